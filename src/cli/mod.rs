@@ -1,0 +1,35 @@
+//! The command line: `caustic render`, and (until the GUI lands) a default-scene render when
+//! run without a subcommand.
+
+pub mod render;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+
+#[derive(Parser, Debug)]
+#[command(name = "caustic", version, about = "A progressive, physically based ray tracer")]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Render a scene file to a PNG (sRGB) or EXR (linear) image.
+    Render(render::RenderArgs),
+}
+
+/// Runs the command line; returns the process exit code.
+pub fn run(cli: Cli) -> Result<(), String> {
+    match cli.command {
+        Some(Command::Render(args)) => render::run(&args),
+        None => {
+            let args = render::RenderArgs {
+                scene: None,
+                output: PathBuf::from("caustic-default.png"),
+                ..render::RenderArgs::defaults()
+            };
+            render::run(&args)
+        }
+    }
+}

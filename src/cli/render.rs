@@ -1,0 +1,121 @@
+//! `caustic render`: loads a scene, renders it headlessly, writes PNG or EXR, prints figures.
+
+use crate::core::image_io::write_image;
+use crate::core::integrator;
+use crate::core::render::{RenderOptions, render};
+use crate::core::scene::{IntegratorKind, load_default_scene, load_scene};
+use clap::Args;
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(Args, Debug, Clone)]
+pub struct RenderArgs {
+    /// Scene file (TOML); the built-in default scene when left out.
+    pub scene: Option<PathBuf>,
+    /// Output image: .png (sRGB, clamped) or .exr (linear radiance).
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Samples per pixel (default: the scene's `samples`).
+    #[arg(long)]
+    pub spp: Option<u32>,
+    /// Integrator (default: the scene's `integrator`).
+    #[arg(long)]
+    pub integrator: Option<String>,
+    /// Image width (default: the camera's).
+    #[arg(long)]
+    pub width: Option<u32>,
+    /// Image height (default: the camera's).
+    #[arg(long)]
+    pub height: Option<u32>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Random seed (default: the scene's `seed`).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Exposure for PNG output, in stops.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub exposure: f32,
+}
+
+impl RenderArgs {
+    pub fn defaults() -> RenderArgs {
+        RenderArgs {
+            scene: None,
+            output: PathBuf::new(),
+            spp: None,
+            integrator: None,
+            width: None,
+            height: None,
+            threads: None,
+            seed: None,
+            exposure: 0.0,
+        }
+    }
+}
+
+pub fn run(args: &RenderArgs) -> Result<(), String> {
+    let t_load = Instant::now();
+    let (mut doc, _) = match &args.scene {
+        Some(path) => load_scene(path),
+        None => load_default_scene(),
+    }
+    .map_err(|e| e.to_string())?;
+    if let Some(w) = args.width {
+        doc.camera.width = w;
+    }
+    if let Some(h) = args.height {
+        doc.camera.height = h;
+    }
+    if let Some(name) = &args.integrator {
+        doc.render.integrator = IntegratorKind::parse(name)
+            .ok_or_else(|| format!("--integrator: unknown integrator {name:?} (expected whitted, photon, sppm or path)"))?;
+    }
+    if let Some(seed) = args.seed {
+        doc.render.seed = seed;
+    }
+    if let Some(spp) = args.spp {
+        doc.render.samples = spp;
+    }
+    // Recompile with the overrides so they are validated like the file's own values.
+    let base = args
+        .scene
+        .as_ref()
+        .and_then(|p| p.parent().map(PathBuf::from))
+        .unwrap_or_else(crate::core::scene::default_scene_dir);
+    let scene = crate::core::scene::Scene::compile(&doc, &base).map_err(|e| format!("command line: {e}"))?;
+    let load_time = t_load.elapsed();
+
+    let integrator = integrator::create(doc.render.integrator, &scene)?;
+    let opts = RenderOptions {
+        spp: doc.render.samples,
+        seed: doc.render.seed,
+        ..Default::default()
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.threads.unwrap_or(0))
+        .build()
+        .map_err(|e| format!("cannot start worker threads: {e}"))?;
+    let threads = pool.current_num_threads();
+    let (film, stats) = pool.install(|| render(&scene, integrator.as_ref(), &opts));
+    write_image(&args.output, film.width, film.height, &film.image(), args.exposure)?;
+    println!(
+        "{}: {}x{}, {} spp, {} integrator, {} threads; load {:.3} s ({} triangles, BVH {:.3} s); render {:.3} s, {:.2} Mrays/s",
+        args.output.display(),
+        film.width,
+        film.height,
+        opts.spp,
+        doc.render.integrator.name(),
+        threads,
+        load_time.as_secs_f64(),
+        scene.stats.triangles,
+        scene.stats.bvh_time.as_secs_f64(),
+        stats.elapsed.as_secs_f64(),
+        stats.rays_per_second() / 1e6,
+    );
+    let bad = film.non_finite_count();
+    if bad > 0 {
+        eprintln!("warning: {bad} pixels are not finite");
+    }
+    Ok(())
+}

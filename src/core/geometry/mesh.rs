@@ -1,0 +1,64 @@
+//! Triangle meshes in world space: positions, optional vertex normals and UVs, and a
+//! material per face.
+
+use super::{Aabb, PrimHit, SurfaceHit};
+use crate::core::math::gamma;
+use glam::{Vec2, Vec3};
+
+#[derive(Clone, Debug, Default)]
+pub struct Mesh {
+    pub positions: Vec<Vec3>,
+    /// Per-vertex normals (world space, unit), empty when the OBJ has none.
+    pub normals: Vec<Vec3>,
+    /// Per-vertex texture coordinates, empty when the OBJ has none.
+    pub uvs: Vec<Vec2>,
+    pub indices: Vec<[u32; 3]>,
+    /// Material of each face.
+    pub face_materials: Vec<u32>,
+    /// Interpolate vertex normals for shading.
+    pub smooth: bool,
+}
+
+impl Mesh {
+    pub fn vertices(&self, face: usize) -> [Vec3; 3] {
+        let [a, b, c] = self.indices[face];
+        [self.positions[a as usize], self.positions[b as usize], self.positions[c as usize]]
+    }
+
+    pub fn face_bounds(&self, face: usize) -> Aabb {
+        Aabb::from_points(&self.vertices(face))
+    }
+
+    /// Builds the surface record of a hit on face `face` (barycentrics in `hit`).
+    pub fn surface(&self, face: usize, hit: &PrimHit) -> SurfaceHit {
+        let [i0, i1, i2] = self.indices[face].map(|i| i as usize);
+        let (b1, b2) = (hit.b1, hit.b2);
+        let b0 = 1.0 - b1 - b2;
+        let [p0, p1, p2] = self.vertices(face);
+        let p = p0 * b0 + p1 * b1 + p2 * b2;
+        let p_err = gamma(7) * ((p0 * b0).abs() + (p1 * b1).abs() + (p2 * b2).abs());
+        let n = (p1 - p0).cross(p2 - p0).normalize_or_zero();
+        let mut ns = n;
+        if self.smooth && !self.normals.is_empty() {
+            let interp = self.normals[i0] * b0 + self.normals[i1] * b1 + self.normals[i2] * b2;
+            let interp = interp.normalize_or_zero();
+            if interp != Vec3::ZERO {
+                ns = if interp.dot(n) < 0.0 { -interp } else { interp };
+            }
+        }
+        let uv = if self.uvs.is_empty() {
+            Vec2::new(b1, b2)
+        } else {
+            self.uvs[i0] * b0 + self.uvs[i1] * b1 + self.uvs[i2] * b2
+        };
+        SurfaceHit {
+            t: hit.t,
+            p,
+            p_err,
+            n,
+            ns,
+            uv,
+            material: self.face_materials[face],
+        }
+    }
+}

@@ -1,0 +1,93 @@
+//! Every shape of a compiled scene in flat arrays, addressed by a compact [`PrimRef`].
+
+use super::{Aabb, Mesh, Plane, PrimHit, Quadric, Sphere, SurfaceHit, triangle::intersect_triangle};
+use crate::core::math::Ray;
+use glam::Vec3;
+
+/// A reference to one primitive: a kind tag and an index into that kind's array.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PrimRef {
+    Triangle(u32),
+    Sphere(u32),
+    Quadric(u32),
+    Plane(u32),
+}
+
+/// All shapes of a scene. Triangles of every mesh are kept in one array of world-space
+/// vertex triples (so the BVH leaf test touches one cache line per triangle), with the
+/// mesh and face they came from beside it for shading.
+#[derive(Clone, Debug, Default)]
+pub struct Shapes {
+    pub spheres: Vec<Sphere>,
+    pub planes: Vec<Plane>,
+    pub quadrics: Vec<Quadric>,
+    pub meshes: Vec<Mesh>,
+    pub triangles: Vec<[Vec3; 3]>,
+    /// (mesh index, face index) of each entry of `triangles`.
+    pub triangle_faces: Vec<(u32, u32)>,
+}
+
+impl Shapes {
+    /// Appends a mesh and its faces to the triangle array.
+    pub fn add_mesh(&mut self, mesh: Mesh) {
+        let mesh_index = self.meshes.len() as u32;
+        for face in 0..mesh.indices.len() {
+            self.triangles.push(mesh.vertices(face));
+            self.triangle_faces.push((mesh_index, face as u32));
+        }
+        self.meshes.push(mesh);
+    }
+
+    /// Bounded primitives with their boxes, and the unbounded ones.
+    pub fn partition(&self) -> (Vec<PrimRef>, Vec<Aabb>, Vec<PrimRef>) {
+        let mut bounded = Vec::with_capacity(self.triangles.len() + self.spheres.len());
+        let mut boxes = Vec::with_capacity(bounded.capacity());
+        let mut unbounded = Vec::new();
+        for (i, t) in self.triangles.iter().enumerate() {
+            bounded.push(PrimRef::Triangle(i as u32));
+            boxes.push(Aabb::from_points(t));
+        }
+        for (i, s) in self.spheres.iter().enumerate() {
+            bounded.push(PrimRef::Sphere(i as u32));
+            boxes.push(s.bounds());
+        }
+        for (i, q) in self.quadrics.iter().enumerate() {
+            match q.bounds() {
+                Some(b) => {
+                    bounded.push(PrimRef::Quadric(i as u32));
+                    boxes.push(b);
+                }
+                None => unbounded.push(PrimRef::Quadric(i as u32)),
+            }
+        }
+        for i in 0..self.planes.len() {
+            unbounded.push(PrimRef::Plane(i as u32));
+        }
+        (bounded, boxes, unbounded)
+    }
+
+    #[inline]
+    pub fn intersect(&self, prim: PrimRef, ray: &Ray, t_max: f32) -> Option<PrimHit> {
+        match prim {
+            PrimRef::Triangle(i) => {
+                let [a, b, c] = self.triangles[i as usize];
+                intersect_triangle(ray, t_max, a, b, c)
+            }
+            PrimRef::Sphere(i) => self.spheres[i as usize].intersect(ray, t_max),
+            PrimRef::Quadric(i) => self.quadrics[i as usize].intersect(ray, t_max),
+            PrimRef::Plane(i) => self.planes[i as usize].intersect(ray, t_max),
+        }
+    }
+
+    pub fn surface(&self, prim: PrimRef, ray: &Ray, hit: &PrimHit) -> SurfaceHit {
+        match prim {
+            PrimRef::Triangle(i) => {
+                let (mesh, face) = self.triangle_faces[i as usize];
+                self.meshes[mesh as usize].surface(face as usize, hit)
+            }
+            PrimRef::Sphere(i) => self.spheres[i as usize].surface(ray, hit),
+            PrimRef::Quadric(i) => self.quadrics[i as usize].surface(ray, hit),
+            PrimRef::Plane(i) => self.planes[i as usize].surface(ray, hit),
+        }
+    }
+}

@@ -1,0 +1,82 @@
+//! Writing and reading images: linear float EXR, and sRGB-encoded 8-bit PNG with exposure.
+
+use glam::Vec3;
+use std::path::Path;
+
+/// The sRGB opto-electronic transfer function.
+pub fn linear_to_srgb(v: f32) -> f32 {
+    if v <= 0.003_130_8 { v * 12.92 } else { 1.055 * v.powf(1.0 / 2.4) - 0.055 }
+}
+
+/// Tone maps linear radiance to 8-bit sRGB: scale by 2^exposure, clamp to [0, 1], encode.
+pub fn to_srgb8(pixels: &[Vec3], exposure: f32) -> Vec<u8> {
+    let scale = 2f32.powf(exposure);
+    pixels
+        .iter()
+        .flat_map(|p| {
+            let c = *p * scale;
+            [c.x, c.y, c.z].map(|v| {
+                let v = if v.is_finite() { v.clamp(0.0, 1.0) } else { 0.0 };
+                (linear_to_srgb(v) * 255.0 + 0.5) as u8
+            })
+        })
+        .collect()
+}
+
+/// Writes `pixels` (linear radiance, row-major from the top) to `path`: EXR keeps the linear
+/// floats, PNG gets the sRGB-encoded, clamped image. The format follows the extension.
+pub fn write_image(path: &Path, width: u32, height: u32, pixels: &[Vec3], exposure: f32) -> Result<(), String> {
+    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let result = match ext.as_deref() {
+        Some("exr") => {
+            let data: Vec<f32> = pixels.iter().flat_map(|p| [p.x, p.y, p.z]).collect();
+            let img = image::Rgb32FImage::from_raw(width, height, data).ok_or("image size mismatch")?;
+            image::DynamicImage::ImageRgb32F(img).save(path)
+        }
+        Some("png") => {
+            let img = image::RgbImage::from_raw(width, height, to_srgb8(pixels, exposure)).ok_or("image size mismatch")?;
+            img.save(path)
+        }
+        _ => return Err(format!("{}: output must end in .png or .exr", path.display())),
+    };
+    result.map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
+/// Reads an EXR (or any format `image` decodes) as linear RGB floats.
+pub fn read_linear_image(path: &Path) -> Result<(u32, u32, Vec<Vec3>), String> {
+    let img = image::open(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let rgb = img.to_rgb32f();
+    let pixels = rgb.pixels().map(|p| Vec3::new(p[0], p[1], p[2])).collect();
+    Ok((rgb.width(), rgb.height(), pixels))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exr_round_trips_linear_values() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("x.exr");
+        let px = vec![Vec3::new(0.0, 1.5, 100.0), Vec3::new(0.25, 0.5, 0.75)];
+        write_image(&path, 2, 1, &px, 0.0).unwrap();
+        let (w, h, back) = read_linear_image(&path).unwrap();
+        assert_eq!((w, h), (2, 1));
+        assert_eq!(back, px);
+    }
+
+    #[test]
+    fn png_is_srgb_encoded_and_clamped() {
+        let v = to_srgb8(&[Vec3::new(0.0, 0.2158605, 7.0), Vec3::splat(f32::NAN)], 0.0);
+        assert_eq!(&v[..3], &[0, 128, 255]);
+        assert_eq!(&v[3..], &[0, 0, 0]);
+        // One stop of exposure doubles the linear value.
+        let w = to_srgb8(&[Vec3::splat(0.2158605 / 2.0)], 1.0);
+        assert_eq!(w[0], 128);
+    }
+
+    #[test]
+    fn unknown_extension_is_an_error() {
+        assert!(write_image(Path::new("/tmp/x.bmp"), 1, 1, &[Vec3::ZERO], 0.0).is_err());
+    }
+}

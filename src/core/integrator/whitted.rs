@@ -1,0 +1,132 @@
+//! Whitted ray tracing: direct light from point lights with shadow rays at diffuse and Phong
+//! surfaces; mirrors and dielectrics followed recursively, blended as
+//! `Kr * reflected + Kt * refracted` with the exact Fresnel Kr.
+
+use super::{Integrator, RayCounter};
+use crate::core::geometry::SurfaceHit;
+use crate::core::material::Material;
+use crate::core::material::fresnel::{fresnel_dielectric, reflect, refract};
+use crate::core::math::offset::{SHADOW_EPSILON, offset_ray_origin};
+use crate::core::math::{Pcg32, Ray};
+use crate::core::scene::Scene;
+use glam::Vec3;
+
+/// A ray whose throughput (the most it can contribute relative to the radiance it finds)
+/// falls below this cannot change an 8-bit pixel unless it meets radiance above ~20; it is
+/// not traced.
+pub const NEGLIGIBLE_THROUGHPUT: f32 = 1e-4;
+
+pub struct Whitted {
+    /// Longest path, counted in scattering events (1 = direct light only).
+    pub max_depth: u32,
+}
+
+impl Whitted {
+    pub fn new(max_depth: u32) -> Whitted {
+        Whitted { max_depth }
+    }
+
+    fn trace(&self, scene: &Scene, ray: &Ray, scatterings: u32, throughput: Vec3, counter: &mut RayCounter) -> Vec3 {
+        counter.rays += 1;
+        let Some(hit) = scene.geometry.intersect(ray, f32::INFINITY) else {
+            return scene.background;
+        };
+        let wo = -ray.d;
+        let front = hit.n.dot(wo) > 0.0;
+        let material = scene.material(hit.material);
+        if let Material::Emissive { radiance } = material {
+            return if front { *radiance } else { Vec3::ZERO };
+        }
+        if scatterings >= self.max_depth {
+            return Vec3::ZERO;
+        }
+        let n = if front { hit.n } else { -hit.n };
+        match material {
+            Material::Diffuse { .. } | Material::Phong { .. } => {
+                let ns = if front { hit.ns } else { -hit.ns };
+                direct_point_lights(scene, &hit, material, n, ns, wo, counter)
+            }
+            Material::Mirror { color } => {
+                let dir = reflect(wo, n);
+                self.spawn(scene, &hit, n, dir, scatterings, throughput * *color, counter) * *color
+            }
+            Material::Dielectric { ior, tint } => {
+                let kr = fresnel_dielectric(wo.dot(hit.n), *ior);
+                let mut l = Vec3::ZERO;
+                if kr > 0.0 {
+                    let dir = reflect(wo, n);
+                    l += kr * self.spawn(scene, &hit, n, dir, scatterings, throughput * kr, counter);
+                }
+                if kr < 1.0
+                    && let Some((dir, eta)) = refract(wo, hit.n, *ior)
+                {
+                    // Radiance is compressed into the denser medium: scale by 1 / eta^2.
+                    let kt = *tint * ((1.0 - kr) / (eta * eta));
+                    l += kt * self.spawn(scene, &hit, n, dir, scatterings, throughput * kt, counter);
+                }
+                l
+            }
+            Material::Emissive { .. } => unreachable!("handled above"),
+        }
+    }
+
+    /// Traces the continuation of a specular bounce from `hit` in direction `dir`.
+    #[allow(clippy::too_many_arguments)]
+    fn spawn(
+        &self,
+        scene: &Scene,
+        hit: &SurfaceHit,
+        n: Vec3,
+        dir: Vec3,
+        scatterings: u32,
+        throughput: Vec3,
+        counter: &mut RayCounter,
+    ) -> Vec3 {
+        if throughput.max_element() < NEGLIGIBLE_THROUGHPUT {
+            return Vec3::ZERO;
+        }
+        let origin = offset_ray_origin(hit.p, hit.p_err, n, dir);
+        self.trace(scene, &Ray::new(origin, dir), scatterings + 1, throughput, counter)
+    }
+}
+
+/// Reflected radiance from all point lights at a diffuse or Phong hit; `n` and `ns` face the
+/// viewer `wo`.
+pub fn direct_point_lights(
+    scene: &Scene,
+    hit: &SurfaceHit,
+    material: &Material,
+    n: Vec3,
+    ns: Vec3,
+    wo: Vec3,
+    counter: &mut RayCounter,
+) -> Vec3 {
+    let mut l = Vec3::ZERO;
+    for light in &scene.point_lights {
+        let to_light = light.position - hit.p;
+        let dist2 = to_light.length_squared();
+        if dist2 == 0.0 {
+            continue;
+        }
+        let wi = to_light / dist2.sqrt();
+        let cos = wi.dot(ns);
+        if wi.dot(n) <= 0.0 || cos <= 0.0 {
+            continue;
+        }
+        let origin = offset_ray_origin(hit.p, hit.p_err, n, wi);
+        let seg = light.position - origin;
+        let len = seg.length();
+        counter.rays += 1;
+        if scene.geometry.occluded(&Ray::new(origin, seg / len), len * (1.0 - SHADOW_EPSILON)) {
+            continue;
+        }
+        l += material.brdf(hit.uv, ns, wo, wi) * light.intensity * (cos / dist2);
+    }
+    l
+}
+
+impl Integrator for Whitted {
+    fn radiance(&self, scene: &Scene, ray: &Ray, _rng: &mut Pcg32, counter: &mut RayCounter) -> Vec3 {
+        self.trace(scene, ray, 0, Vec3::ONE, counter)
+    }
+}

@@ -1,0 +1,99 @@
+//! Surface materials: Lambertian diffuse, Phong, perfect mirror, dielectric (exact Fresnel,
+//! Snell refraction, total internal reflection) and emissive; colours may come from textures.
+
+pub mod fresnel;
+pub mod texture;
+
+pub use texture::Texture;
+
+use glam::{Vec2, Vec3};
+use std::f32::consts::FRAC_1_PI;
+use std::sync::Arc;
+
+/// A colour that is either constant or looked up in a texture by UV.
+#[derive(Clone, Debug)]
+pub enum ColorSource {
+    Constant(Vec3),
+    Texture(Arc<Texture>),
+}
+
+impl ColorSource {
+    #[inline]
+    pub fn eval(&self, uv: Vec2) -> Vec3 {
+        match self {
+            ColorSource::Constant(c) => *c,
+            ColorSource::Texture(t) => t.sample(uv),
+        }
+    }
+
+    pub fn is_textured(&self) -> bool {
+        matches!(self, ColorSource::Texture(_))
+    }
+
+    /// The mean colour (of the texture, or the constant), for decisions that need one value.
+    pub fn average(&self) -> Vec3 {
+        match self {
+            ColorSource::Constant(c) => *c,
+            ColorSource::Texture(t) => t.average(),
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+pub enum Material {
+    /// Lambertian reflection with the given albedo.
+    Diffuse { albedo: ColorSource },
+    /// Lambertian plus a normalised Phong lobe: `f = kd/pi + ks (n+2)/(2 pi) cos^n(alpha)`,
+    /// alpha the angle between the mirror direction of the light and the viewer.
+    Phong {
+        diffuse: ColorSource,
+        specular: Vec3,
+        shininess: f32,
+    },
+    /// Perfect specular reflection, scaled by `color`.
+    Mirror { color: Vec3 },
+    /// Smooth dielectric interface with relative index `ior` (inside over outside); the
+    /// transmitted part is tinted by `tint`.
+    Dielectric { ior: f32, tint: Vec3 },
+    /// A light-emitting surface with the given radiance; it reflects nothing.
+    Emissive { radiance: Vec3 },
+}
+
+impl Material {
+    /// Whether the material has a non-delta (glossy or diffuse) reflection component.
+    pub fn is_diffuse_like(&self) -> bool {
+        matches!(self, Material::Diffuse { .. } | Material::Phong { .. })
+    }
+
+    pub fn is_specular(&self) -> bool {
+        matches!(self, Material::Mirror { .. } | Material::Dielectric { .. })
+    }
+
+    pub fn is_textured(&self) -> bool {
+        match self {
+            Material::Diffuse { albedo } => albedo.is_textured(),
+            Material::Phong { diffuse, .. } => diffuse.is_textured(),
+            _ => false,
+        }
+    }
+
+    /// The BRDF value of the non-delta part for unit directions `wo` (towards the viewer)
+    /// and `wi` (towards the light), both on the side of the shading normal `n`.
+    #[inline]
+    pub fn brdf(&self, uv: Vec2, n: Vec3, wo: Vec3, wi: Vec3) -> Vec3 {
+        match self {
+            Material::Diffuse { albedo } => albedo.eval(uv) * FRAC_1_PI,
+            Material::Phong {
+                diffuse,
+                specular,
+                shininess,
+            } => {
+                let r = fresnel::reflect(wi, n);
+                let cos_alpha = r.dot(wo).max(0.0);
+                let lobe = (shininess + 2.0) * 0.5 * FRAC_1_PI * cos_alpha.powf(*shininess);
+                diffuse.eval(uv) * FRAC_1_PI + *specular * lobe
+            }
+            _ => Vec3::ZERO,
+        }
+    }
+}

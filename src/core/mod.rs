@@ -1,0 +1,14 @@
+//! The renderer: scene description, geometry, acceleration, materials, lights, cameras,
+//! integrators and film. Nothing here knows about a GUI or a terminal.
+
+pub mod accel;
+pub mod camera;
+pub mod film;
+pub mod geometry;
+pub mod image_io;
+pub mod integrator;
+pub mod light;
+pub mod material;
+pub mod math;
+pub mod render;
+pub mod scene;

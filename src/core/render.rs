@@ -1,0 +1,121 @@
+//! Renders a whole image in tiles on the rayon pool. Each sample of each pixel draws from
+//! its own random stream, so the image is the same whatever the number of threads.
+
+use crate::core::film::{Film, PixelSum};
+use crate::core::integrator::{Integrator, RayCounter};
+use crate::core::math::Pcg32;
+use crate::core::scene::Scene;
+use rayon::prelude::*;
+use std::time::{Duration, Instant};
+
+#[derive(Clone, Debug)]
+pub struct RenderOptions {
+    /// Samples per pixel.
+    pub spp: u32,
+    pub seed: u64,
+    pub tile_size: u32,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        RenderOptions {
+            spp: 1,
+            seed: 1,
+            tile_size: 32,
+        }
+    }
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct RenderStats {
+    pub rays: u64,
+    pub samples: u64,
+    pub elapsed: Duration,
+}
+
+impl RenderStats {
+    pub fn rays_per_second(&self) -> f64 {
+        self.rays as f64 / self.elapsed.as_secs_f64().max(1e-9)
+    }
+}
+
+#[derive(Clone, Copy)]
+struct Tile {
+    x0: u32,
+    y0: u32,
+    x1: u32,
+    y1: u32,
+}
+
+fn tiles(width: u32, height: u32, size: u32) -> Vec<Tile> {
+    let size = size.max(1);
+    let mut v = Vec::new();
+    for y0 in (0..height).step_by(size as usize) {
+        for x0 in (0..width).step_by(size as usize) {
+            v.push(Tile {
+                x0,
+                y0,
+                x1: (x0 + size).min(width),
+                y1: (y0 + size).min(height),
+            });
+        }
+    }
+    v
+}
+
+/// Adds `spp` samples, numbered from `first_sample`, to every pixel of `film`.
+pub fn render_samples(
+    scene: &Scene,
+    integrator: &dyn Integrator,
+    film: &mut Film,
+    first_sample: u32,
+    opts: &RenderOptions,
+) -> RenderStats {
+    let start = Instant::now();
+    let (w, h) = (film.width, film.height);
+    let results: Vec<(Tile, Vec<PixelSum>, u64)> = tiles(w, h, opts.tile_size)
+        .into_par_iter()
+        .map(|tile| {
+            let mut counter = RayCounter::default();
+            let mut out = Vec::with_capacity(((tile.x1 - tile.x0) * (tile.y1 - tile.y0)) as usize);
+            for y in tile.y0..tile.y1 {
+                for x in tile.x0..tile.x1 {
+                    let mut px = film.pixels[(y * w + x) as usize];
+                    let pixel_index = (y as u64) * w as u64 + x as u64;
+                    for s in first_sample..first_sample + opts.spp {
+                        let mut rng = Pcg32::for_sample(opts.seed, pixel_index, s as u64);
+                        let j = rng.next_2d();
+                        let ray = scene.camera.ray(x as f32 + j.x, y as f32 + j.y);
+                        let l = integrator.radiance(scene, &ray, &mut rng, &mut counter);
+                        px.add(l);
+                    }
+                    out.push(px);
+                }
+            }
+            (tile, out, counter.rays)
+        })
+        .collect();
+    let mut rays = 0;
+    for (tile, out, r) in results {
+        rays += r;
+        let mut k = 0;
+        for y in tile.y0..tile.y1 {
+            for x in tile.x0..tile.x1 {
+                film.pixels[(y * w + x) as usize] = out[k];
+                k += 1;
+            }
+        }
+    }
+    RenderStats {
+        rays,
+        samples: w as u64 * h as u64 * opts.spp as u64,
+        elapsed: start.elapsed(),
+    }
+}
+
+/// Renders a fresh image at the scene camera's resolution.
+pub fn render(scene: &Scene, integrator: &dyn Integrator, opts: &RenderOptions) -> (Film, RenderStats) {
+    let mut film = Film::new(scene.camera.width, scene.camera.height);
+    let stats = render_samples(scene, integrator, &mut film, 0, opts);
+    (film, stats)
+}

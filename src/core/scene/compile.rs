@@ -1,0 +1,221 @@
+//! Turns a validated [`SceneDoc`] into a renderable [`Scene`]: loads meshes and textures,
+//! applies transforms, flattens materials and builds the BVH.
+
+use super::doc::{LightDoc, MaterialDoc, RenderSettings, SceneDoc, ShapeDoc};
+use super::error::{KeyError, KeyPath};
+use super::obj::{MeshMaterials, load_obj};
+use super::textures::TextureCache;
+use crate::core::accel::Aggregate;
+use crate::core::camera::Camera;
+use crate::core::geometry::plane::default_tangents;
+use crate::core::geometry::quadric::QuadricCoefficients;
+use crate::core::geometry::{Plane, Quadric, Shapes, Sphere};
+use crate::core::light::PointLight;
+use crate::core::material::{ColorSource, Material};
+use glam::{DAffine3, DVec3, Mat3, Vec3};
+use std::collections::HashMap;
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+/// A scene ready to render.
+pub struct Scene {
+    pub camera: Camera,
+    pub settings: RenderSettings,
+    pub materials: Vec<Material>,
+    pub material_names: Vec<String>,
+    pub point_lights: Vec<PointLight>,
+    pub geometry: Aggregate,
+    pub background: Vec3,
+    pub stats: CompileStats,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct CompileStats {
+    pub triangles: usize,
+    pub load_time: Duration,
+    pub bvh_time: Duration,
+    pub bvh_nodes: usize,
+    pub bvh_bytes: usize,
+}
+
+impl Scene {
+    /// Checks and compiles `doc`; relative file names are resolved against `base_dir`.
+    pub fn compile(doc: &SceneDoc, base_dir: &Path) -> Result<Scene, KeyError> {
+        doc.validate()?;
+        let t0 = Instant::now();
+        let mut textures = TextureCache::default();
+        let mut materials: Vec<(String, Material)> = Vec::new();
+        let mut index_of: HashMap<&str, u32> = HashMap::new();
+        for (name, m) in &doc.materials {
+            let path = KeyPath::root().key("materials").key(name);
+            index_of.insert(name.as_str(), materials.len() as u32);
+            materials.push((name.clone(), compile_material(m, base_dir, &mut textures, &path)?));
+        }
+
+        let mut shapes = Shapes::default();
+        for (i, o) in doc.objects.iter().enumerate() {
+            let op = KeyPath::root().key("objects").index(i);
+            let material = o.material.as_deref().map(|n| index_of[n]);
+            let transform = o.transform.unwrap_or_default();
+            let m = transform.matrix();
+            match &o.shape {
+                ShapeDoc::Sphere { center, radius } => {
+                    let material = material.expect("validated: spheres have a material");
+                    add_sphere(&mut shapes, Vec3::from(*center), *radius, &transform, m, material);
+                }
+                ShapeDoc::Plane { point, normal, uv_scale } => {
+                    let material = material.expect("validated: planes have a material");
+                    shapes.planes.push(make_plane(Vec3::from(*point), Vec3::from(*normal), *uv_scale, m, material));
+                }
+                ShapeDoc::Quadric { coefficients, clip } => {
+                    let material = material.expect("validated: quadrics have a material");
+                    let clip = clip.map(|c| (DVec3::from(c.min), DVec3::from(c.max)));
+                    shapes.quadrics.push(Quadric::new(coefficients, m, clip, material));
+                }
+                ShapeDoc::Mesh { file, smooth } => {
+                    let which = match material {
+                        Some(id) => MeshMaterials::Fixed(id),
+                        None => MeshMaterials::FromMtl,
+                    };
+                    let path = base_dir.join(file);
+                    let mesh = load_obj(&path, &m, *smooth, which, &mut materials, &mut textures)
+                        .map_err(|e| KeyError::new(op.key("file"), e))?;
+                    shapes.add_mesh(mesh);
+                }
+            }
+        }
+        let load_time = t0.elapsed();
+
+        let c = &doc.camera;
+        let camera = Camera::look_at(
+            Vec3::from(c.position),
+            Vec3::from(c.look_at),
+            Vec3::from(c.up),
+            c.fov_y,
+            c.width,
+            c.height,
+        );
+        let point_lights = doc
+            .lights
+            .iter()
+            .map(|l| match l {
+                LightDoc::Point { position, intensity } => PointLight {
+                    position: Vec3::from(*position),
+                    intensity: Vec3::from(*intensity),
+                },
+            })
+            .collect();
+
+        let triangles = shapes.triangles.len();
+        let t1 = Instant::now();
+        let geometry = Aggregate::new(shapes);
+        let bvh_time = t1.elapsed();
+        let (material_names, materials) = materials.into_iter().unzip();
+        Ok(Scene {
+            camera,
+            settings: doc.render.clone(),
+            materials,
+            material_names,
+            point_lights,
+            background: Vec3::from(doc.render.background),
+            stats: CompileStats {
+                triangles,
+                load_time,
+                bvh_time,
+                bvh_nodes: geometry.bvh().node_count(),
+                bvh_bytes: geometry.bvh().memory_bytes(),
+            },
+            geometry,
+        })
+    }
+
+    pub fn material(&self, id: u32) -> &Material {
+        &self.materials[id as usize]
+    }
+}
+
+fn compile_material(m: &MaterialDoc, base_dir: &Path, textures: &mut TextureCache, path: &KeyPath) -> Result<Material, KeyError> {
+    let mut source = |color: &[f32; 3], texture: &Option<String>| -> Result<ColorSource, KeyError> {
+        Ok(match texture {
+            Some(file) => ColorSource::Texture(
+                textures
+                    .get(&base_dir.join(file))
+                    .map_err(|e| KeyError::new(path.key("texture"), e))?,
+            ),
+            None => ColorSource::Constant(Vec3::from(*color)),
+        })
+    };
+    Ok(match m {
+        MaterialDoc::Diffuse { color, texture } => Material::Diffuse {
+            albedo: source(color, texture)?,
+        },
+        MaterialDoc::Phong {
+            color,
+            specular,
+            shininess,
+            texture,
+        } => Material::Phong {
+            diffuse: source(color, texture)?,
+            specular: Vec3::from(*specular),
+            shininess: *shininess,
+        },
+        MaterialDoc::Mirror { color } => Material::Mirror { color: Vec3::from(*color) },
+        MaterialDoc::Dielectric { ior, color } => Material::Dielectric {
+            ior: *ior,
+            tint: Vec3::from(*color),
+        },
+        MaterialDoc::Emissive { radiance } => Material::Emissive {
+            radiance: Vec3::from(*radiance),
+        },
+    })
+}
+
+/// A sphere under a similarity transform stays a sphere (its rotation kept for the texture);
+/// under a non-uniform scale it becomes an ellipsoid, compiled as a clipped quadric.
+fn add_sphere(shapes: &mut Shapes, center: Vec3, radius: f32, t: &super::doc::TransformDoc, m: DAffine3, material: u32) {
+    if t.is_similarity() {
+        let (scale, rotation, _) = m.to_scale_rotation_translation();
+        let world_center = m.transform_point3(center.as_dvec3()).as_vec3();
+        shapes.spheres.push(Sphere {
+            center: world_center,
+            radius: radius * scale.x.abs() as f32,
+            world_to_local: Mat3::from_quat(rotation.inverse().as_quat()),
+            material,
+        });
+    } else {
+        let unit = QuadricCoefficients {
+            a: 1.0,
+            e: 1.0,
+            h: 1.0,
+            j: -1.0,
+            ..Default::default()
+        };
+        let to_world = m * DAffine3::from_scale_rotation_translation(
+            DVec3::splat(radius as f64),
+            glam::DQuat::IDENTITY,
+            center.as_dvec3(),
+        );
+        let pad = 1.0 + 1e-9;
+        shapes.quadrics.push(Quadric::new(&unit, to_world, Some((DVec3::splat(-pad), DVec3::splat(pad))), material));
+    }
+}
+
+fn make_plane(point: Vec3, normal: Vec3, uv_scale: f32, m: DAffine3, material: u32) -> Plane {
+    let n_obj = normal.normalize();
+    let (tu, tv) = default_tangents(n_obj);
+    let normal_matrix = m.matrix3.inverse().transpose();
+    let n = (normal_matrix * n_obj.as_dvec3()).normalize().as_vec3();
+    let tu = (m.matrix3 * tu.as_dvec3()).as_vec3();
+    let tu = (tu - n * tu.dot(n)).normalize();
+    let tv_dir = (m.matrix3 * tv.as_dvec3()).as_vec3();
+    let tv = n.cross(tu);
+    let tv = if tv.dot(tv_dir) < 0.0 { -tv } else { tv };
+    Plane {
+        point: m.transform_point3(point.as_dvec3()).as_vec3(),
+        normal: n,
+        tangent_u: tu,
+        tangent_v: tv,
+        uv_scale,
+        material,
+    }
+}
