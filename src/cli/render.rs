@@ -55,6 +55,7 @@ impl RenderArgs {
 }
 
 pub fn run(args: &RenderArgs) -> Result<(), String> {
+    check_output_path(&args.output)?;
     let t_load = Instant::now();
     let (mut doc, _) = match &args.scene {
         Some(path) => load_scene(path),
@@ -68,8 +69,11 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
         doc.camera.height = h;
     }
     if let Some(name) = &args.integrator {
-        doc.render.integrator = IntegratorKind::parse(name)
-            .ok_or_else(|| format!("--integrator: unknown integrator {name:?} (expected whitted, photon, sppm or path)"))?;
+        doc.render.integrator = IntegratorKind::parse(name).ok_or_else(|| {
+            format!(
+                "--integrator: unknown integrator {name:?} (expected whitted, photon, sppm or path)"
+            )
+        })?;
     }
     if let Some(seed) = args.seed {
         doc.render.seed = seed;
@@ -83,7 +87,8 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
         .as_ref()
         .and_then(|p| p.parent().map(PathBuf::from))
         .unwrap_or_else(crate::core::scene::default_scene_dir);
-    let scene = crate::core::scene::Scene::compile(&doc, &base).map_err(|e| format!("command line: {e}"))?;
+    let scene = crate::core::scene::Scene::compile(&doc, &base)
+        .map_err(|e| format!("command line: {e}"))?;
     let load_time = t_load.elapsed();
 
     let integrator = integrator::create(doc.render.integrator, &scene)?;
@@ -98,7 +103,13 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
         .map_err(|e| format!("cannot start worker threads: {e}"))?;
     let threads = pool.current_num_threads();
     let (film, stats) = pool.install(|| render(&scene, integrator.as_ref(), &opts));
-    write_image(&args.output, film.width, film.height, &film.image(), args.exposure)?;
+    write_image(
+        &args.output,
+        film.width,
+        film.height,
+        &film.image(),
+        args.exposure,
+    )?;
     println!(
         "{}: {}x{}, {} spp, {} integrator, {} threads; load {:.3} s ({} triangles, BVH {:.3} s); render {:.3} s, {:.2} Mrays/s",
         args.output.display(),
@@ -116,6 +127,19 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
     let bad = film.non_finite_count();
     if bad > 0 {
         eprintln!("warning: {bad} pixels are not finite");
+    }
+    Ok(())
+}
+
+/// Rejects an output name that could not be written, before any time is spent rendering.
+fn check_output_path(path: &std::path::Path) -> Result<(), String> {
+    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    if !matches!(ext.as_deref(), Some("png" | "exr")) {
+        return Err(format!("{}: output must end in .png or .exr", path.display()));
+    }
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+    if !dir.is_dir() {
+        return Err(format!("cannot write {}: folder {} does not exist", path.display(), dir.display()));
     }
     Ok(())
 }

@@ -17,7 +17,14 @@ pub struct Camera {
 impl Camera {
     /// `fov_y` in degrees. The caller has checked that the view direction is non-zero and not
     /// parallel to `up`.
-    pub fn look_at(position: Vec3, target: Vec3, up: Vec3, fov_y: f32, width: u32, height: u32) -> Camera {
+    pub fn look_at(
+        position: Vec3,
+        target: Vec3,
+        up: Vec3,
+        fov_y: f32,
+        width: u32,
+        height: u32,
+    ) -> Camera {
         let forward = (target - position).normalize();
         let right = forward.cross(up).normalize();
         let true_up = right.cross(forward);
@@ -53,7 +60,14 @@ mod tests {
 
     #[test]
     fn centre_ray_looks_at_target_and_fov_is_vertical() {
-        let c = Camera::look_at(Vec3::new(0.0, 1.0, 3.0), Vec3::new(0.0, 1.0, 0.0), Vec3::Y, 90.0, 200, 100);
+        let c = Camera::look_at(
+            Vec3::new(0.0, 1.0, 3.0),
+            Vec3::new(0.0, 1.0, 0.0),
+            Vec3::Y,
+            90.0,
+            200,
+            100,
+        );
         let r = c.ray(100.0, 50.0);
         assert!((r.d - -Vec3::Z).length() < 1e-6);
         // Top edge at 45 degrees up for a 90 degree vertical fov.

@@ -20,7 +20,11 @@ impl PixelSum {
 
     #[inline]
     pub fn mean(&self) -> Vec3 {
-        if self.count == 0 { Vec3::ZERO } else { self.sum / self.count as f32 }
+        if self.count == 0 {
+            Vec3::ZERO
+        } else {
+            self.sum / self.count as f32
+        }
     }
 }
 

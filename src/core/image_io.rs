@@ -5,7 +5,11 @@ use std::path::Path;
 
 /// The sRGB opto-electronic transfer function.
 pub fn linear_to_srgb(v: f32) -> f32 {
-    if v <= 0.003_130_8 { v * 12.92 } else { 1.055 * v.powf(1.0 / 2.4) - 0.055 }
+    if v <= 0.003_130_8 {
+        v * 12.92
+    } else {
+        1.055 * v.powf(1.0 / 2.4) - 0.055
+    }
 }
 
 /// Tone maps linear radiance to 8-bit sRGB: scale by 2^exposure, clamp to [0, 1], encode.
@@ -16,7 +20,11 @@ pub fn to_srgb8(pixels: &[Vec3], exposure: f32) -> Vec<u8> {
         .flat_map(|p| {
             let c = *p * scale;
             [c.x, c.y, c.z].map(|v| {
-                let v = if v.is_finite() { v.clamp(0.0, 1.0) } else { 0.0 };
+                let v = if v.is_finite() {
+                    v.clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
                 (linear_to_srgb(v) * 255.0 + 0.5) as u8
             })
         })
@@ -25,19 +33,35 @@ pub fn to_srgb8(pixels: &[Vec3], exposure: f32) -> Vec<u8> {
 
 /// Writes `pixels` (linear radiance, row-major from the top) to `path`: EXR keeps the linear
 /// floats, PNG gets the sRGB-encoded, clamped image. The format follows the extension.
-pub fn write_image(path: &Path, width: u32, height: u32, pixels: &[Vec3], exposure: f32) -> Result<(), String> {
-    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+pub fn write_image(
+    path: &Path,
+    width: u32,
+    height: u32,
+    pixels: &[Vec3],
+    exposure: f32,
+) -> Result<(), String> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
     let result = match ext.as_deref() {
         Some("exr") => {
             let data: Vec<f32> = pixels.iter().flat_map(|p| [p.x, p.y, p.z]).collect();
-            let img = image::Rgb32FImage::from_raw(width, height, data).ok_or("image size mismatch")?;
+            let img =
+                image::Rgb32FImage::from_raw(width, height, data).ok_or("image size mismatch")?;
             image::DynamicImage::ImageRgb32F(img).save(path)
         }
         Some("png") => {
-            let img = image::RgbImage::from_raw(width, height, to_srgb8(pixels, exposure)).ok_or("image size mismatch")?;
+            let img = image::RgbImage::from_raw(width, height, to_srgb8(pixels, exposure))
+                .ok_or("image size mismatch")?;
             img.save(path)
         }
-        _ => return Err(format!("{}: output must end in .png or .exr", path.display())),
+        _ => {
+            return Err(format!(
+                "{}: output must end in .png or .exr",
+                path.display()
+            ));
+        }
     };
     result.map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
@@ -67,7 +91,10 @@ mod tests {
 
     #[test]
     fn png_is_srgb_encoded_and_clamped() {
-        let v = to_srgb8(&[Vec3::new(0.0, 0.2158605, 7.0), Vec3::splat(f32::NAN)], 0.0);
+        let v = to_srgb8(
+            &[Vec3::new(0.0, 0.2158605, 7.0), Vec3::splat(f32::NAN)],
+            0.0,
+        );
         assert_eq!(&v[..3], &[0, 128, 255]);
         assert_eq!(&v[3..], &[0, 0, 0]);
         // One stop of exposure doubles the linear value.

@@ -114,7 +114,11 @@ pub fn render_samples(
 }
 
 /// Renders a fresh image at the scene camera's resolution.
-pub fn render(scene: &Scene, integrator: &dyn Integrator, opts: &RenderOptions) -> (Film, RenderStats) {
+pub fn render(
+    scene: &Scene,
+    integrator: &dyn Integrator,
+    opts: &RenderOptions,
+) -> (Film, RenderStats) {
     let mut film = Film::new(scene.camera.width, scene.camera.height);
     let stats = render_samples(scene, integrator, &mut film, 0, opts);
     (film, stats)

@@ -75,7 +75,12 @@ impl Bvh {
     /// Front-to-back closest-hit traversal. `leaf(slot, t_max)` tests the primitive in leaf
     /// slot `slot` and returns its hit distance if it is closer than `t_max`.
     #[inline]
-    pub fn intersect<F: FnMut(u32, f32) -> Option<f32>>(&self, ray: &Ray, mut t_max: f32, mut leaf: F) {
+    pub fn intersect<F: FnMut(u32, f32) -> Option<f32>>(
+        &self,
+        ray: &Ray,
+        mut t_max: f32,
+        mut leaf: F,
+    ) {
         if self.nodes.is_empty() {
             return;
         }
@@ -225,7 +230,13 @@ impl Builder<'_> {
 
     /// The best binned-SAH split of the range: (axis, partition point), or None if keeping
     /// a leaf is cheaper (only when the range is small) or the centroids cannot be split.
-    fn sah_split(&mut self, start: usize, end: usize, bounds: &Aabb, cbounds: &Aabb) -> Option<(usize, usize)> {
+    fn sah_split(
+        &mut self,
+        start: usize,
+        end: usize,
+        bounds: &Aabb,
+        cbounds: &Aabb,
+    ) -> Option<(usize, usize)> {
         let n = end - start;
         let extent = cbounds.extent();
         let mut best: Option<(f32, usize, usize)> = None; // (cost, axis, bin)
@@ -302,7 +313,10 @@ mod tests {
         let boxes: Vec<Aabb> = (0..1000)
             .map(|i| {
                 let p = Vec3::new((i % 10) as f32, ((i / 10) % 10) as f32, (i / 100) as f32);
-                Aabb { min: p, max: p + 0.5 }
+                Aabb {
+                    min: p,
+                    max: p + 0.5,
+                }
             })
             .collect();
         let bvh = Bvh::build(&boxes);
@@ -311,13 +325,24 @@ mod tests {
             seen[i as usize] += 1;
         }
         assert!(seen.iter().all(|&c| c == 1));
-        let leaf_slots: usize = bvh.nodes.iter().filter(|n| n.count > 0).map(|n| n.count as usize).sum();
+        let leaf_slots: usize = bvh
+            .nodes
+            .iter()
+            .filter(|n| n.count > 0)
+            .map(|n| n.count as usize)
+            .sum();
         assert_eq!(leaf_slots, boxes.len());
     }
 
     #[test]
     fn coincident_centroids_still_build() {
-        let boxes = vec![Aabb { min: Vec3::ZERO, max: Vec3::ONE }; 100];
+        let boxes = vec![
+            Aabb {
+                min: Vec3::ZERO,
+                max: Vec3::ONE
+            };
+            100
+        ];
         let bvh = Bvh::build(&boxes);
         assert_eq!(bvh.order().len(), 100);
     }

@@ -75,11 +75,18 @@ impl Aggregate {
     /// Whether anything lies on the ray in `(0, t_max)`; stops at the first hit found.
     #[inline]
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
-        if self.unbounded.iter().any(|&p| self.shapes.intersect(p, ray, t_max).is_some()) {
+        if self
+            .unbounded
+            .iter()
+            .any(|&p| self.shapes.intersect(p, ray, t_max).is_some())
+        {
             return true;
         }
-        self.bvh
-            .any_hit(ray, t_max, |i| self.shapes.intersect(self.bounded[i as usize], ray, t_max).is_some())
+        self.bvh.any_hit(ray, t_max, |i| {
+            self.shapes
+                .intersect(self.bounded[i as usize], ray, t_max)
+                .is_some()
+        })
     }
 
     /// Closest hit by testing every primitive: the reference the BVH is tested against.

@@ -92,11 +92,17 @@ mod tests {
             max: Vec3::splat(1.0),
         };
         let inv = |d: Vec3| Vec3::ONE / d;
-        assert_eq!(b.hit(Vec3::new(0.0, 0.0, -5.0), inv(Vec3::Z), 100.0), Some(4.0));
+        assert_eq!(
+            b.hit(Vec3::new(0.0, 0.0, -5.0), inv(Vec3::Z), 100.0),
+            Some(4.0)
+        );
         assert_eq!(b.hit(Vec3::new(0.0, 0.0, -5.0), inv(-Vec3::Z), 100.0), None);
         assert_eq!(b.hit(Vec3::new(0.0, 0.0, -5.0), inv(Vec3::Z), 3.0), None);
         // Axis-parallel ray exactly on a face plane: the NaN from 0 * inf must not cull it.
-        assert!(b.hit(Vec3::new(1.0, 0.0, -5.0), inv(Vec3::Z), 100.0).is_some());
+        assert!(
+            b.hit(Vec3::new(1.0, 0.0, -5.0), inv(Vec3::Z), 100.0)
+                .is_some()
+        );
         assert_eq!(b.hit(Vec3::ZERO, inv(Vec3::X), 100.0), Some(0.0));
     }
 }

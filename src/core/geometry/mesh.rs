@@ -22,7 +22,11 @@ pub struct Mesh {
 impl Mesh {
     pub fn vertices(&self, face: usize) -> [Vec3; 3] {
         let [a, b, c] = self.indices[face];
-        [self.positions[a as usize], self.positions[b as usize], self.positions[c as usize]]
+        [
+            self.positions[a as usize],
+            self.positions[b as usize],
+            self.positions[c as usize],
+        ]
     }
 
     pub fn face_bounds(&self, face: usize) -> Aabb {
@@ -60,5 +64,65 @@ impl Mesh {
             uv,
             material: self.face_materials[face],
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn one_triangle(smooth: bool) -> Mesh {
+        Mesh {
+            positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
+            normals: vec![Vec3::Z, Vec3::new(0.0, 0.6, 0.8), Vec3::new(0.6, 0.0, 0.8)],
+            uvs: vec![
+                Vec2::new(0.0, 0.0),
+                Vec2::new(1.0, 0.0),
+                Vec2::new(0.5, 1.0),
+            ],
+            indices: vec![[0, 1, 2]],
+            face_materials: vec![7],
+            smooth,
+        }
+    }
+
+    #[test]
+    fn uv_and_position_are_barycentric_interpolations() {
+        let m = one_triangle(true);
+        let s = m.surface(
+            0,
+            &PrimHit {
+                t: 1.0,
+                b1: 0.2,
+                b2: 0.3,
+            },
+        );
+        assert!((s.p - Vec3::new(0.2, 0.3, 0.0)).length() < 1e-6);
+        // uv = 0.5 * (0,0) + 0.2 * (1,0) + 0.3 * (0.5,1)
+        assert!((s.uv - Vec2::new(0.35, 0.3)).length() < 1e-6, "{:?}", s.uv);
+        assert_eq!(s.material, 7);
+        assert!((s.n - Vec3::Z).length() < 1e-6);
+    }
+
+    #[test]
+    fn smooth_shading_interpolates_normals_flat_does_not() {
+        let s = one_triangle(true).surface(
+            0,
+            &PrimHit {
+                t: 1.0,
+                b1: 1.0,
+                b2: 0.0,
+            },
+        );
+        assert!((s.ns - Vec3::new(0.0, 0.6, 0.8)).length() < 1e-6);
+        let f = one_triangle(false).surface(
+            0,
+            &PrimHit {
+                t: 1.0,
+                b1: 1.0,
+                b2: 0.0,
+            },
+        );
+        assert!((f.ns - Vec3::Z).length() < 1e-6);
     }
 }

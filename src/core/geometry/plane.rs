@@ -39,7 +39,11 @@ impl Plane {
         }
         let t = (self.point - ray.o).dot(self.normal) / denom;
         if t > 0.0 && t < t_max {
-            Some(PrimHit { t, b1: 0.0, b2: 0.0 })
+            Some(PrimHit {
+                t,
+                b1: 0.0,
+                b2: 0.0,
+            })
         } else {
             None
         }
@@ -51,7 +55,8 @@ impl Plane {
         let rel = raw - self.point;
         let rel = rel - self.normal * rel.dot(self.normal);
         let p = self.point + rel;
-        let p_err = gamma(6) * (self.point.abs() + rel.abs()) + gamma(2) * raw.abs() * self.normal.abs();
+        let p_err =
+            gamma(6) * (self.point.abs() + rel.abs()) + gamma(2) * raw.abs() * self.normal.abs();
         let uv = Vec2::new(rel.dot(self.tangent_u), rel.dot(self.tangent_v)) * self.uv_scale;
         SurfaceHit {
             t: hit.t,
@@ -90,19 +95,31 @@ mod tests {
         let s = p.surface(&down, &h);
         assert_eq!(s.p.y, 0.0);
         assert!((s.uv - Vec2::new(1.0, 2.0)).length() < 1e-6, "{:?}", s.uv);
-        assert!(p.intersect(&Ray::new(Vec3::new(0.0, -1.0, 0.0), Vec3::Y), 10.0).is_some());
+        assert!(
+            p.intersect(&Ray::new(Vec3::new(0.0, -1.0, 0.0), Vec3::Y), 10.0)
+                .is_some()
+        );
     }
 
     #[test]
     fn parallel_ray_misses() {
         let p = floor();
-        assert!(p.intersect(&Ray::new(Vec3::new(0.0, 1.0, 0.0), Vec3::X), 1e30).is_none());
+        assert!(
+            p.intersect(&Ray::new(Vec3::new(0.0, 1.0, 0.0), Vec3::X), 1e30)
+                .is_none()
+        );
         assert!(p.intersect(&Ray::new(Vec3::ZERO, Vec3::X), 1e30).is_none());
     }
 
     #[test]
     fn tangents_are_orthonormal() {
-        for n in [Vec3::Y, -Vec3::Y, Vec3::Z, Vec3::X, Vec3::new(1.0, 1.0, 0.0).normalize()] {
+        for n in [
+            Vec3::Y,
+            -Vec3::Y,
+            Vec3::Z,
+            Vec3::X,
+            Vec3::new(1.0, 1.0, 0.0).normalize(),
+        ] {
             let (u, v) = default_tangents(n);
             assert!(u.dot(v).abs() < 1e-6 && u.dot(n).abs() < 1e-6 && v.dot(n).abs() < 1e-6);
             assert!((u.length() - 1.0).abs() < 1e-6 && (v.length() - 1.0).abs() < 1e-6);

@@ -37,7 +37,9 @@ impl QuadricCoefficients {
     }
 
     pub fn as_array(&self) -> [f64; 10] {
-        [self.a, self.b, self.c, self.d, self.e, self.f, self.g, self.h, self.i, self.j]
+        [
+            self.a, self.b, self.c, self.d, self.e, self.f, self.g, self.h, self.i, self.j,
+        ]
     }
 }
 
@@ -139,7 +141,11 @@ impl Quadric {
             return ([0.0, 0.0], 2);
         }
         let (t0, t1) = (q / a, c / q);
-        if t0 <= t1 { ([t0, t1], 2) } else { ([t1, t0], 2) }
+        if t0 <= t1 {
+            ([t0, t1], 2)
+        } else {
+            ([t1, t0], 2)
+        }
     }
 
     #[inline]
@@ -151,7 +157,14 @@ impl Quadric {
             if t > 0.0 && t < t_max as f64 && self.inside_clip(o + d * t) {
                 let t32 = t as f32;
                 if t32 > 0.0 {
-                    return Some(PrimHit { t: t32, b1: 0.0, b2: 0.0 });
+                    // Keep the f64 root exactly: the f32 rounding of t alone would move the
+                    // hit point along the ray by more than its error bound.
+                    let t_low = (t - t32 as f64) as f32;
+                    return Some(PrimHit {
+                        t: t32,
+                        b1: t_low,
+                        b2: 0.0,
+                    });
                 }
             }
         }
@@ -164,7 +177,8 @@ impl Quadric {
     }
 
     pub fn surface(&self, ray: &Ray, hit: &PrimHit) -> SurfaceHit {
-        let p64 = ray.o.as_dvec3() + ray.d.as_dvec3() * hit.t as f64;
+        let t = hit.t as f64 + hit.b1 as f64;
+        let p64 = ray.o.as_dvec3() + ray.d.as_dvec3() * t;
         let n = self.normal_at(p64).as_vec3();
         let n = if n == Vec3::ZERO { -ray.d } else { n };
         let p = p64.as_vec3();
@@ -197,19 +211,36 @@ mod tests {
 
     #[test]
     fn scaled_unit_sphere_is_the_ellipsoid() {
-        let q = Quadric::new(&unit_sphere(), DAffine3::from_scale(DVec3::new(2.0, 1.0, 1.0)), None, 0);
+        let q = Quadric::new(
+            &unit_sphere(),
+            DAffine3::from_scale(DVec3::new(2.0, 1.0, 1.0)),
+            None,
+            0,
+        );
         // x^2/4 + y^2 + z^2 = 1: points on it evaluate to zero.
-        for &(x, y, z) in &[(2.0, 0.0, 0.0), (0.0, 1.0, 0.0), (1.0, 0.0, 0.75f64.sqrt()), (-1.2, 0.6, 0.4)] {
+        for &(x, y, z) in &[
+            (2.0, 0.0, 0.0),
+            (0.0, 1.0, 0.0),
+            (1.0, 0.0, 0.75f64.sqrt()),
+            (-1.2, 0.6, 0.4),
+        ] {
             let expected = x * x / 4.0 + y * y + z * z - 1.0;
             assert!((q.value(DVec3::new(x, y, z)) - expected).abs() < 1e-12);
         }
-        let h = q.intersect(&Ray::new(Vec3::new(-5.0, 0.0, 0.0), Vec3::X), 100.0).unwrap();
+        let h = q
+            .intersect(&Ray::new(Vec3::new(-5.0, 0.0, 0.0), Vec3::X), 100.0)
+            .unwrap();
         assert!((h.t - 3.0).abs() < 1e-5);
     }
 
     #[test]
     fn normal_is_normalised_gradient() {
-        let q = Quadric::new(&unit_sphere(), DAffine3::from_scale(DVec3::new(2.0, 1.0, 1.0)), None, 0);
+        let q = Quadric::new(
+            &unit_sphere(),
+            DAffine3::from_scale(DVec3::new(2.0, 1.0, 1.0)),
+            None,
+            0,
+        );
         let p = DVec3::new(1.0, 0.5, 0.5f64.sqrt());
         // gradient of x^2/4 + y^2 + z^2 - 1 is (x/2, 2y, 2z)
         let g = DVec3::new(p.x / 2.0, 2.0 * p.y, 2.0 * p.z).normalize();
@@ -227,14 +258,28 @@ mod tests {
         };
         let clip = Some((DVec3::new(-1.0, 0.0, -1.0), DVec3::new(1.0, 1.0, 1.0)));
         let q = Quadric::new(&cyl, DAffine3::IDENTITY, clip, 0);
-        assert!(q.intersect(&Ray::new(Vec3::new(-5.0, 0.5, 0.0), Vec3::X), 100.0).is_some());
-        assert!(q.intersect(&Ray::new(Vec3::new(-5.0, 1.5, 0.0), Vec3::X), 100.0).is_none());
-        assert!(q.intersect(&Ray::new(Vec3::new(-5.0, -0.5, 0.0), Vec3::X), 100.0).is_none());
+        assert!(
+            q.intersect(&Ray::new(Vec3::new(-5.0, 0.5, 0.0), Vec3::X), 100.0)
+                .is_some()
+        );
+        assert!(
+            q.intersect(&Ray::new(Vec3::new(-5.0, 1.5, 0.0), Vec3::X), 100.0)
+                .is_none()
+        );
+        assert!(
+            q.intersect(&Ray::new(Vec3::new(-5.0, -0.5, 0.0), Vec3::X), 100.0)
+                .is_none()
+        );
         // A ray down into the open tube from above hits the inside wall below y = 1 only if
         // it is slanted; straight down the axis it escapes through both open ends.
-        assert!(q.intersect(&Ray::new(Vec3::new(0.0, 3.0, 0.0), -Vec3::Y), 100.0).is_none());
+        assert!(
+            q.intersect(&Ray::new(Vec3::new(0.0, 3.0, 0.0), -Vec3::Y), 100.0)
+                .is_none()
+        );
         let slant = Vec3::new(1.0, -1.0, 0.0).normalize();
-        let h = q.intersect(&Ray::new(Vec3::new(0.0, 1.5, 0.0), slant), 100.0).unwrap();
+        let h = q
+            .intersect(&Ray::new(Vec3::new(0.0, 1.5, 0.0), slant), 100.0)
+            .unwrap();
         let p = Ray::new(Vec3::new(0.0, 1.5, 0.0), slant).at(h.t);
         assert!((p.x - 1.0).abs() < 1e-5 && p.y < 1.0 && p.y > 0.0);
     }
@@ -253,7 +298,9 @@ mod tests {
             DVec3::new(0.0, 2.0, 0.0),
         );
         let q = Quadric::new(&cyl, m, None, 0);
-        let h = q.intersect(&Ray::new(Vec3::new(3.0, 5.0, 0.0), -Vec3::Y), 100.0).unwrap();
+        let h = q
+            .intersect(&Ray::new(Vec3::new(3.0, 5.0, 0.0), -Vec3::Y), 100.0)
+            .unwrap();
         assert!((h.t - 2.5).abs() < 1e-5, "{}", h.t);
     }
 
@@ -268,7 +315,9 @@ mod tests {
             ..Default::default()
         };
         let q = Quadric::new(&para, DAffine3::IDENTITY, None, 0);
-        let h = q.intersect(&Ray::new(Vec3::new(1.0, 10.0, 1.0), -Vec3::Y), 100.0).unwrap();
+        let h = q
+            .intersect(&Ray::new(Vec3::new(1.0, 10.0, 1.0), -Vec3::Y), 100.0)
+            .unwrap();
         assert!((h.t - 8.0).abs() < 1e-5, "{}", h.t);
     }
 }

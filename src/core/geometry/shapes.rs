@@ -1,6 +1,8 @@
 //! Every shape of a compiled scene in flat arrays, addressed by a compact [`PrimRef`].
 
-use super::{Aabb, Mesh, Plane, PrimHit, Quadric, Sphere, SurfaceHit, triangle::intersect_triangle};
+use super::{
+    Aabb, Mesh, Plane, PrimHit, Quadric, Sphere, SurfaceHit, triangle::intersect_triangle,
+};
 use crate::core::math::Ray;
 use glam::Vec3;
 

@@ -105,7 +105,8 @@ pub fn intersect_triangle(ray: &Ray, t_max: f32, p0: Vec3, p1: Vec3, p2: Vec3) -
     let delta_y = gamma(5) * (max_yt + max_zt);
     let delta_e = 2.0 * (gamma(2) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
     let max_e = e0.abs().max(e1.abs()).max(e2.abs());
-    let delta_t = 3.0 * (gamma(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * inv_det.abs();
+    let delta_t =
+        3.0 * (gamma(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * inv_det.abs();
     if t <= delta_t {
         return None;
     }
@@ -122,21 +123,73 @@ mod tests {
 
     #[test]
     fn hits_inside_and_misses_outside() {
-        let (a, b, c) = (Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0), Vec3::new(0.0, 1.0, 0.0));
-        let h = intersect_triangle(&Ray::new(Vec3::new(0.25, 0.25, 2.0), -Vec3::Z), 10.0, a, b, c).unwrap();
+        let (a, b, c) = (
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(0.0, 1.0, 0.0),
+        );
+        let h = intersect_triangle(
+            &Ray::new(Vec3::new(0.25, 0.25, 2.0), -Vec3::Z),
+            10.0,
+            a,
+            b,
+            c,
+        )
+        .unwrap();
         assert!((h.t - 2.0).abs() < 1e-6);
         assert!((h.b1 - 0.25).abs() < 1e-6 && (h.b2 - 0.25).abs() < 1e-6);
         // Both facing directions hit (the test is two-sided).
-        assert!(intersect_triangle(&Ray::new(Vec3::new(0.25, 0.25, -2.0), Vec3::Z), 10.0, a, b, c).is_some());
-        assert!(intersect_triangle(&Ray::new(Vec3::new(0.75, 0.75, 2.0), -Vec3::Z), 10.0, a, b, c).is_none());
-        assert!(intersect_triangle(&Ray::new(Vec3::new(0.25, 0.25, 2.0), -Vec3::Z), 1.0, a, b, c).is_none());
-        assert!(intersect_triangle(&Ray::new(Vec3::new(0.25, 0.25, 2.0), Vec3::Z), 10.0, a, b, c).is_none());
+        assert!(
+            intersect_triangle(
+                &Ray::new(Vec3::new(0.25, 0.25, -2.0), Vec3::Z),
+                10.0,
+                a,
+                b,
+                c
+            )
+            .is_some()
+        );
+        assert!(
+            intersect_triangle(
+                &Ray::new(Vec3::new(0.75, 0.75, 2.0), -Vec3::Z),
+                10.0,
+                a,
+                b,
+                c
+            )
+            .is_none()
+        );
+        assert!(
+            intersect_triangle(
+                &Ray::new(Vec3::new(0.25, 0.25, 2.0), -Vec3::Z),
+                1.0,
+                a,
+                b,
+                c
+            )
+            .is_none()
+        );
+        assert!(
+            intersect_triangle(
+                &Ray::new(Vec3::new(0.25, 0.25, 2.0), Vec3::Z),
+                10.0,
+                a,
+                b,
+                c
+            )
+            .is_none()
+        );
     }
 
     #[test]
     fn ray_through_shared_edge_hits_exactly_one_triangle() {
         // Quad split along the diagonal from (0,0) to (1,1), consistently wound.
-        let v = [Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0), Vec3::new(1.0, 1.0, 0.0), Vec3::new(0.0, 1.0, 0.0)];
+        let v = [
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(1.0, 1.0, 0.0),
+            Vec3::new(0.0, 1.0, 0.0),
+        ];
         let t1 = (v[0], v[1], v[2]);
         let t2 = (v[0], v[2], v[3]);
         for k in 1..100 {
@@ -155,6 +208,15 @@ mod tests {
     fn degenerate_triangle_is_never_hit() {
         let a = Vec3::ZERO;
         let b = Vec3::X;
-        assert!(intersect_triangle(&Ray::new(Vec3::new(0.5, 0.0, 1.0), -Vec3::Z), 10.0, a, b, b * 2.0).is_none());
+        assert!(
+            intersect_triangle(
+                &Ray::new(Vec3::new(0.5, 0.0, 1.0), -Vec3::Z),
+                10.0,
+                a,
+                b,
+                b * 2.0
+            )
+            .is_none()
+        );
     }
 }

@@ -16,7 +16,8 @@ pub struct RayCounter {
 
 /// Estimates radiance along camera rays. Implementations are shared across threads.
 pub trait Integrator: Sync {
-    fn radiance(&self, scene: &Scene, ray: &Ray, rng: &mut Pcg32, counter: &mut RayCounter) -> Vec3;
+    fn radiance(&self, scene: &Scene, ray: &Ray, rng: &mut Pcg32, counter: &mut RayCounter)
+    -> Vec3;
 }
 
 /// Makes the integrator of the given kind for `scene`, or says why it is not available.

@@ -26,7 +26,14 @@ impl Whitted {
         Whitted { max_depth }
     }
 
-    fn trace(&self, scene: &Scene, ray: &Ray, scatterings: u32, throughput: Vec3, counter: &mut RayCounter) -> Vec3 {
+    fn trace(
+        &self,
+        scene: &Scene,
+        ray: &Ray,
+        scatterings: u32,
+        throughput: Vec3,
+        counter: &mut RayCounter,
+    ) -> Vec3 {
         counter.rays += 1;
         let Some(hit) = scene.geometry.intersect(ray, f32::INFINITY) else {
             return scene.background;
@@ -48,21 +55,31 @@ impl Whitted {
             }
             Material::Mirror { color } => {
                 let dir = reflect(wo, n);
-                self.spawn(scene, &hit, n, dir, scatterings, throughput * *color, counter) * *color
+                self.spawn(
+                    scene,
+                    &hit,
+                    n,
+                    dir,
+                    scatterings,
+                    throughput * *color,
+                    counter,
+                ) * *color
             }
             Material::Dielectric { ior, tint } => {
                 let kr = fresnel_dielectric(wo.dot(hit.n), *ior);
                 let mut l = Vec3::ZERO;
                 if kr > 0.0 {
                     let dir = reflect(wo, n);
-                    l += kr * self.spawn(scene, &hit, n, dir, scatterings, throughput * kr, counter);
+                    l +=
+                        kr * self.spawn(scene, &hit, n, dir, scatterings, throughput * kr, counter);
                 }
                 if kr < 1.0
                     && let Some((dir, eta)) = refract(wo, hit.n, *ior)
                 {
                     // Radiance is compressed into the denser medium: scale by 1 / eta^2.
                     let kt = *tint * ((1.0 - kr) / (eta * eta));
-                    l += kt * self.spawn(scene, &hit, n, dir, scatterings, throughput * kt, counter);
+                    l +=
+                        kt * self.spawn(scene, &hit, n, dir, scatterings, throughput * kt, counter);
                 }
                 l
             }
@@ -86,7 +103,13 @@ impl Whitted {
             return Vec3::ZERO;
         }
         let origin = offset_ray_origin(hit.p, hit.p_err, n, dir);
-        self.trace(scene, &Ray::new(origin, dir), scatterings + 1, throughput, counter)
+        self.trace(
+            scene,
+            &Ray::new(origin, dir),
+            scatterings + 1,
+            throughput,
+            counter,
+        )
     }
 }
 
@@ -117,7 +140,10 @@ pub fn direct_point_lights(
         let seg = light.position - origin;
         let len = seg.length();
         counter.rays += 1;
-        if scene.geometry.occluded(&Ray::new(origin, seg / len), len * (1.0 - SHADOW_EPSILON)) {
+        if scene
+            .geometry
+            .occluded(&Ray::new(origin, seg / len), len * (1.0 - SHADOW_EPSILON))
+        {
             continue;
         }
         l += material.brdf(hit.uv, ns, wo, wi) * light.intensity * (cos / dist2);
@@ -126,7 +152,13 @@ pub fn direct_point_lights(
 }
 
 impl Integrator for Whitted {
-    fn radiance(&self, scene: &Scene, ray: &Ray, _rng: &mut Pcg32, counter: &mut RayCounter) -> Vec3 {
+    fn radiance(
+        &self,
+        scene: &Scene,
+        ray: &Ray,
+        _rng: &mut Pcg32,
+        counter: &mut RayCounter,
+    ) -> Vec3 {
         self.trace(scene, ray, 0, Vec3::ONE, counter)
     }
 }

@@ -15,7 +15,11 @@ pub struct Texture {
 
 /// The sRGB electro-optical transfer function.
 pub fn srgb_to_linear(v: f32) -> f32 {
-    if v <= 0.04045 { v / 12.92 } else { ((v + 0.055) / 1.055).powf(2.4) }
+    if v <= 0.04045 {
+        v / 12.92
+    } else {
+        ((v + 0.055) / 1.055).powf(2.4)
+    }
 }
 
 impl Texture {
@@ -33,9 +37,19 @@ impl Texture {
         let rgb = img.to_rgb32f();
         let texels = rgb
             .pixels()
-            .map(|p| Vec3::new(srgb_to_linear(p[0]), srgb_to_linear(p[1]), srgb_to_linear(p[2])))
+            .map(|p| {
+                Vec3::new(
+                    srgb_to_linear(p[0]),
+                    srgb_to_linear(p[1]),
+                    srgb_to_linear(p[2]),
+                )
+            })
             .collect();
-        Ok(Texture::from_linear(rgb.width() as usize, rgb.height() as usize, texels))
+        Ok(Texture::from_linear(
+            rgb.width() as usize,
+            rgb.height() as usize,
+            texels,
+        ))
     }
 
     /// A texture from linear texels (row-major, row 0 at the top).

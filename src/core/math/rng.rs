@@ -82,9 +82,18 @@ mod tests {
 
     #[test]
     fn sample_streams_differ_and_repeat() {
-        let a: Vec<u32> = (0..4).map(|_| 0).scan(Pcg32::for_sample(1, 10, 0), |r, _: u32| Some(r.next_u32())).collect();
-        let b: Vec<u32> = (0..4).map(|_| 0).scan(Pcg32::for_sample(1, 10, 0), |r, _: u32| Some(r.next_u32())).collect();
-        let c: Vec<u32> = (0..4).map(|_| 0).scan(Pcg32::for_sample(1, 11, 0), |r, _: u32| Some(r.next_u32())).collect();
+        let a: Vec<u32> = (0..4)
+            .map(|_| 0)
+            .scan(Pcg32::for_sample(1, 10, 0), |r, _: u32| Some(r.next_u32()))
+            .collect();
+        let b: Vec<u32> = (0..4)
+            .map(|_| 0)
+            .scan(Pcg32::for_sample(1, 10, 0), |r, _: u32| Some(r.next_u32()))
+            .collect();
+        let c: Vec<u32> = (0..4)
+            .map(|_| 0)
+            .scan(Pcg32::for_sample(1, 11, 0), |r, _: u32| Some(r.next_u32()))
+            .collect();
         assert_eq!(a, b);
         assert_ne!(a, c);
     }

@@ -36,6 +36,13 @@ pub struct CompileStats {
     pub bvh_time: Duration,
     pub bvh_nodes: usize,
     pub bvh_bytes: usize,
+    /// Objects left out because their material is an invisible IOR-1 interface.
+    pub skipped_invisible: usize,
+}
+
+/// A dielectric of IOR 1 and white tint: light passes it unchanged.
+fn is_null_interface(m: &Material) -> bool {
+    matches!(m, Material::Dielectric { ior, tint } if *ior == 1.0 && *tint == Vec3::ONE)
 }
 
 impl Scene {
@@ -49,28 +56,57 @@ impl Scene {
         for (name, m) in &doc.materials {
             let path = KeyPath::root().key("materials").key(name);
             index_of.insert(name.as_str(), materials.len() as u32);
-            materials.push((name.clone(), compile_material(m, base_dir, &mut textures, &path)?));
+            materials.push((
+                name.clone(),
+                compile_material(m, base_dir, &mut textures, &path)?,
+            ));
         }
 
         let mut shapes = Shapes::default();
+        let mut skipped_invisible = 0;
         for (i, o) in doc.objects.iter().enumerate() {
             let op = KeyPath::root().key("objects").index(i);
             let material = o.material.as_deref().map(|n| index_of[n]);
+            if material.is_some_and(|m| is_null_interface(&materials[m as usize].1)) {
+                // Clear glass with IOR 1 neither bends nor dims any ray: leave it out, so that
+                // shadow rays pass it too.
+                skipped_invisible += 1;
+                continue;
+            }
             let transform = o.transform.unwrap_or_default();
             let m = transform.matrix();
             match &o.shape {
                 ShapeDoc::Sphere { center, radius } => {
                     let material = material.expect("validated: spheres have a material");
-                    add_sphere(&mut shapes, Vec3::from(*center), *radius, &transform, m, material);
+                    add_sphere(
+                        &mut shapes,
+                        Vec3::from(*center),
+                        *radius,
+                        &transform,
+                        m,
+                        material,
+                    );
                 }
-                ShapeDoc::Plane { point, normal, uv_scale } => {
+                ShapeDoc::Plane {
+                    point,
+                    normal,
+                    uv_scale,
+                } => {
                     let material = material.expect("validated: planes have a material");
-                    shapes.planes.push(make_plane(Vec3::from(*point), Vec3::from(*normal), *uv_scale, m, material));
+                    shapes.planes.push(make_plane(
+                        Vec3::from(*point),
+                        Vec3::from(*normal),
+                        *uv_scale,
+                        m,
+                        material,
+                    ));
                 }
                 ShapeDoc::Quadric { coefficients, clip } => {
                     let material = material.expect("validated: quadrics have a material");
                     let clip = clip.map(|c| (DVec3::from(c.min), DVec3::from(c.max)));
-                    shapes.quadrics.push(Quadric::new(coefficients, m, clip, material));
+                    shapes
+                        .quadrics
+                        .push(Quadric::new(coefficients, m, clip, material));
                 }
                 ShapeDoc::Mesh { file, smooth } => {
                     let which = match material {
@@ -99,7 +135,10 @@ impl Scene {
             .lights
             .iter()
             .map(|l| match l {
-                LightDoc::Point { position, intensity } => PointLight {
+                LightDoc::Point {
+                    position,
+                    intensity,
+                } => PointLight {
                     position: Vec3::from(*position),
                     intensity: Vec3::from(*intensity),
                 },
@@ -124,6 +163,7 @@ impl Scene {
                 bvh_time,
                 bvh_nodes: geometry.bvh().node_count(),
                 bvh_bytes: geometry.bvh().memory_bytes(),
+                skipped_invisible,
             },
             geometry,
         })
@@ -134,17 +174,23 @@ impl Scene {
     }
 }
 
-fn compile_material(m: &MaterialDoc, base_dir: &Path, textures: &mut TextureCache, path: &KeyPath) -> Result<Material, KeyError> {
-    let mut source = |color: &[f32; 3], texture: &Option<String>| -> Result<ColorSource, KeyError> {
-        Ok(match texture {
-            Some(file) => ColorSource::Texture(
-                textures
-                    .get(&base_dir.join(file))
-                    .map_err(|e| KeyError::new(path.key("texture"), e))?,
-            ),
-            None => ColorSource::Constant(Vec3::from(*color)),
-        })
-    };
+fn compile_material(
+    m: &MaterialDoc,
+    base_dir: &Path,
+    textures: &mut TextureCache,
+    path: &KeyPath,
+) -> Result<Material, KeyError> {
+    let mut source =
+        |color: &[f32; 3], texture: &Option<String>| -> Result<ColorSource, KeyError> {
+            Ok(match texture {
+                Some(file) => ColorSource::Texture(
+                    textures
+                        .get(&base_dir.join(file))
+                        .map_err(|e| KeyError::new(path.key("texture"), e))?,
+                ),
+                None => ColorSource::Constant(Vec3::from(*color)),
+            })
+        };
     Ok(match m {
         MaterialDoc::Diffuse { color, texture } => Material::Diffuse {
             albedo: source(color, texture)?,
@@ -159,7 +205,9 @@ fn compile_material(m: &MaterialDoc, base_dir: &Path, textures: &mut TextureCach
             specular: Vec3::from(*specular),
             shininess: *shininess,
         },
-        MaterialDoc::Mirror { color } => Material::Mirror { color: Vec3::from(*color) },
+        MaterialDoc::Mirror { color } => Material::Mirror {
+            color: Vec3::from(*color),
+        },
         MaterialDoc::Dielectric { ior, color } => Material::Dielectric {
             ior: *ior,
             tint: Vec3::from(*color),
@@ -172,7 +220,14 @@ fn compile_material(m: &MaterialDoc, base_dir: &Path, textures: &mut TextureCach
 
 /// A sphere under a similarity transform stays a sphere (its rotation kept for the texture);
 /// under a non-uniform scale it becomes an ellipsoid, compiled as a clipped quadric.
-fn add_sphere(shapes: &mut Shapes, center: Vec3, radius: f32, t: &super::doc::TransformDoc, m: DAffine3, material: u32) {
+fn add_sphere(
+    shapes: &mut Shapes,
+    center: Vec3,
+    radius: f32,
+    t: &super::doc::TransformDoc,
+    m: DAffine3,
+    material: u32,
+) {
     if t.is_similarity() {
         let (scale, rotation, _) = m.to_scale_rotation_translation();
         let world_center = m.transform_point3(center.as_dvec3()).as_vec3();
@@ -196,7 +251,12 @@ fn add_sphere(shapes: &mut Shapes, center: Vec3, radius: f32, t: &super::doc::Tr
             center.as_dvec3(),
         );
         let pad = 1.0 + 1e-9;
-        shapes.quadrics.push(Quadric::new(&unit, to_world, Some((DVec3::splat(-pad), DVec3::splat(pad))), material));
+        shapes.quadrics.push(Quadric::new(
+            &unit,
+            to_world,
+            Some((DVec3::splat(-pad), DVec3::splat(pad))),
+            material,
+        ));
     }
 }
 

@@ -128,7 +128,10 @@ impl MaterialDoc {
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum LightDoc {
-    Point { position: [f32; 3], intensity: [f32; 3] },
+    Point {
+        position: [f32; 3],
+        intensity: [f32; 3],
+    },
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -201,7 +204,8 @@ impl TransformDoc {
     /// The object-to-world matrix `M = T Rz Ry Rx S`.
     pub fn matrix(&self) -> DAffine3 {
         let [rx, ry, rz] = self.rotate.map(f64::to_radians);
-        let rotation = DQuat::from_rotation_z(rz) * DQuat::from_rotation_y(ry) * DQuat::from_rotation_x(rx);
+        let rotation =
+            DQuat::from_rotation_z(rz) * DQuat::from_rotation_y(ry) * DQuat::from_rotation_x(rx);
         DAffine3::from_scale_rotation_translation(
             DVec3::from_array(self.scale),
             rotation,
@@ -299,7 +303,9 @@ impl SceneDoc {
                 other => {
                     return Err(KeyError::new(
                         path.key("kind"),
-                        format!("unknown light kind {other:?} (expected point; area lights are emissive objects)"),
+                        format!(
+                            "unknown light kind {other:?} (expected point; area lights are emissive objects)"
+                        ),
                     ));
                 }
             }
@@ -342,12 +348,19 @@ impl SceneDoc {
                 background: Some(r.background),
                 seed: Some(r.seed),
             }),
-            materials: self.materials.iter().map(|(k, m)| (k.clone(), material_to_raw(m))).collect(),
+            materials: self
+                .materials
+                .iter()
+                .map(|(k, m)| (k.clone(), material_to_raw(m)))
+                .collect(),
             lights: self
                 .lights
                 .iter()
                 .map(|l| match l {
-                    LightDoc::Point { position, intensity } => RawLight {
+                    LightDoc::Point {
+                        position,
+                        intensity,
+                    } => RawLight {
                         kind: Some("point".into()),
                         position: Some(*position),
                         intensity: Some(*intensity),
@@ -376,12 +389,24 @@ fn material_from_raw(m: RawMaterial, path: &KeyPath) -> R<MaterialDoc> {
         _ => false,
     };
     let check = |allowed: &[&str]| -> R<()> {
-        let others: Vec<(&str, bool)> = ["color", "texture", "specular", "shininess", "ior", "radiance"]
-            .into_iter()
-            .filter(|k| !allowed.contains(k))
-            .map(|k| (k, has(k)))
-            .collect();
-        reject_present(path, &format!("{kind} material"), &allowed.join(", "), &others)
+        let others: Vec<(&str, bool)> = [
+            "color",
+            "texture",
+            "specular",
+            "shininess",
+            "ior",
+            "radiance",
+        ]
+        .into_iter()
+        .filter(|k| !allowed.contains(k))
+        .map(|k| (k, has(k)))
+        .collect();
+        reject_present(
+            path,
+            &format!("{kind} material"),
+            &allowed.join(", "),
+            &others,
+        )
     };
     Ok(match kind.as_str() {
         "diffuse" => {
@@ -422,7 +447,9 @@ fn material_from_raw(m: RawMaterial, path: &KeyPath) -> R<MaterialDoc> {
         other => {
             return Err(KeyError::new(
                 path.key("kind"),
-                format!("unknown material kind {other:?} (expected diffuse, phong, mirror, dielectric or emissive)"),
+                format!(
+                    "unknown material kind {other:?} (expected diffuse, phong, mirror, dielectric or emissive)"
+                ),
             ));
         }
     })
@@ -472,7 +499,8 @@ fn object_from_raw(o: RawObject, path: &KeyPath) -> R<ObjectDoc> {
             ("clip", o.clip.is_some()),
             ("file", o.file.is_some()),
         ];
-        let mut v: Vec<(&'static str, bool)> = all.into_iter().filter(|(k, _)| !keys.contains(k)).collect();
+        let mut v: Vec<(&'static str, bool)> =
+            all.into_iter().filter(|(k, _)| !keys.contains(k)).collect();
         if !keys.contains(&"smooth") {
             v.push(("smooth", o.smooth.is_some()));
         }
@@ -480,14 +508,24 @@ fn object_from_raw(o: RawObject, path: &KeyPath) -> R<ObjectDoc> {
     };
     let shape = match kind.as_str() {
         "sphere" => {
-            reject_present(path, "sphere", "center, radius", &present(&["center", "radius"]))?;
+            reject_present(
+                path,
+                "sphere",
+                "center, radius",
+                &present(&["center", "radius"]),
+            )?;
             ShapeDoc::Sphere {
                 center: required(o.center, &path.key("center"), "sphere center")?,
                 radius: required(o.radius, &path.key("radius"), "sphere radius")?,
             }
         }
         "plane" => {
-            reject_present(path, "plane", "point, normal, uv_scale", &present(&["point", "normal", "uv_scale"]))?;
+            reject_present(
+                path,
+                "plane",
+                "point, normal, uv_scale",
+                &present(&["point", "normal", "uv_scale"]),
+            )?;
             ShapeDoc::Plane {
                 point: required(o.point, &path.key("point"), "plane point")?,
                 normal: required(o.normal, &path.key("normal"), "plane normal")?,
@@ -495,8 +533,17 @@ fn object_from_raw(o: RawObject, path: &KeyPath) -> R<ObjectDoc> {
             }
         }
         "quadric" => {
-            reject_present(path, "quadric", "coefficients, clip", &present(&["coefficients", "clip"]))?;
-            let c = required(o.coefficients, &path.key("coefficients"), "quadric coefficients")?;
+            reject_present(
+                path,
+                "quadric",
+                "coefficients, clip",
+                &present(&["coefficients", "clip"]),
+            )?;
+            let c = required(
+                o.coefficients,
+                &path.key("coefficients"),
+                "quadric coefficients",
+            )?;
             ShapeDoc::Quadric {
                 coefficients: QuadricCoefficients {
                     a: c.a,
@@ -510,7 +557,10 @@ fn object_from_raw(o: RawObject, path: &KeyPath) -> R<ObjectDoc> {
                     i: c.i,
                     j: c.j,
                 },
-                clip: o.clip.map(|c| ClipBox { min: c.min, max: c.max }),
+                clip: o.clip.map(|c| ClipBox {
+                    min: c.min,
+                    max: c.max,
+                }),
             }
         }
         "mesh" => {
@@ -530,7 +580,7 @@ fn object_from_raw(o: RawObject, path: &KeyPath) -> R<ObjectDoc> {
     if o.material.is_none() && !matches!(shape, ShapeDoc::Mesh { .. }) {
         return Err(KeyError::new(
             path.key("material"),
-            format!("missing material (only meshes may use their OBJ's materials instead)"),
+            "missing material (only meshes may use their OBJ's materials instead)",
         ));
     }
     let transform = o.transform.map(|t| TransformDoc {
@@ -563,12 +613,19 @@ fn object_to_raw(o: &ObjectDoc) -> RawObject {
             r.center = Some(*center);
             r.radius = Some(*radius);
         }
-        ShapeDoc::Plane { point, normal, uv_scale } => {
+        ShapeDoc::Plane {
+            point,
+            normal,
+            uv_scale,
+        } => {
             r.point = Some(*point);
             r.normal = Some(*normal);
             r.uv_scale = Some(*uv_scale);
         }
-        ShapeDoc::Quadric { coefficients: c, clip } => {
+        ShapeDoc::Quadric {
+            coefficients: c,
+            clip,
+        } => {
             r.coefficients = Some(RawCoefficients {
                 a: c.a,
                 b: c.b,
@@ -581,7 +638,10 @@ fn object_to_raw(o: &ObjectDoc) -> RawObject {
                 i: c.i,
                 j: c.j,
             });
-            r.clip = clip.map(|c| RawClip { min: c.min, max: c.max });
+            r.clip = clip.map(|c| RawClip {
+                min: c.min,
+                max: c.max,
+            });
         }
         ShapeDoc::Mesh { file, smooth } => {
             r.file = Some(file.clone());
@@ -598,14 +658,20 @@ fn finite<const N: usize, T: Into<f64> + Copy>(v: [T; N], path: &KeyPath) -> R<(
     if v.iter().all(|x| (*x).into().is_finite()) {
         Ok(())
     } else {
-        Err(KeyError::new(path.clone(), "must be finite (no NaN or infinity)"))
+        Err(KeyError::new(
+            path.clone(),
+            "must be finite (no NaN or infinity)",
+        ))
     }
 }
 
 fn colour(v: [f32; 3], path: &KeyPath) -> R<()> {
     finite(v, path)?;
     if v.iter().any(|&x| x < 0.0) {
-        return Err(KeyError::new(path.clone(), format!("colour must not be negative, got {v:?}")));
+        return Err(KeyError::new(
+            path.clone(),
+            format!("colour must not be negative, got {v:?}"),
+        ));
     }
     Ok(())
 }
@@ -614,7 +680,10 @@ fn positive(x: f32, path: &KeyPath, what: &str) -> R<()> {
     if x.is_finite() && x > 0.0 {
         Ok(())
     } else {
-        Err(KeyError::new(path.clone(), format!("{what} must be positive and finite, got {x}")))
+        Err(KeyError::new(
+            path.clone(),
+            format!("{what} must be positive and finite, got {x}"),
+        ))
     }
 }
 
@@ -629,18 +698,30 @@ impl SceneDoc {
         finite(c.up, &cp.key("up"))?;
         let view = Vec3::from(c.look_at) - Vec3::from(c.position);
         if view.length_squared() == 0.0 {
-            return Err(KeyError::new(cp.key("look_at"), "look_at equals position: no view direction"));
+            return Err(KeyError::new(
+                cp.key("look_at"),
+                "look_at equals position: no view direction",
+            ));
         }
         let up = Vec3::from(c.up);
         if up.length_squared() == 0.0 || view.normalize().cross(up.normalize()).length() < 1e-6 {
-            return Err(KeyError::new(cp.key("up"), "up must be non-zero and not parallel to the view direction"));
+            return Err(KeyError::new(
+                cp.key("up"),
+                "up must be non-zero and not parallel to the view direction",
+            ));
         }
         if !(c.fov_y.is_finite() && c.fov_y > 0.0 && c.fov_y < 180.0) {
-            return Err(KeyError::new(cp.key("fov_y"), format!("fov_y must be between 0 and 180 degrees, got {}", c.fov_y)));
+            return Err(KeyError::new(
+                cp.key("fov_y"),
+                format!("fov_y must be between 0 and 180 degrees, got {}", c.fov_y),
+            ));
         }
         for (key, v) in [("width", c.width), ("height", c.height)] {
             if v == 0 || v > MAX_IMAGE_SIDE {
-                return Err(KeyError::new(cp.key(key), format!("must be between 1 and {MAX_IMAGE_SIDE}, got {v}")));
+                return Err(KeyError::new(
+                    cp.key(key),
+                    format!("must be between 1 and {MAX_IMAGE_SIDE}, got {v}"),
+                ));
             }
         }
 
@@ -653,9 +734,15 @@ impl SceneDoc {
             return Err(KeyError::new(rp.key("samples"), "must be at least 1"));
         }
         if !(r.aa_threshold.is_finite() && r.aa_threshold >= 0.0) {
-            return Err(KeyError::new(rp.key("aa_threshold"), format!("must be finite and not negative, got {}", r.aa_threshold)));
+            return Err(KeyError::new(
+                rp.key("aa_threshold"),
+                format!("must be finite and not negative, got {}", r.aa_threshold),
+            ));
         }
-        for (key, v) in [("photons", r.photons), ("caustic_photons", r.caustic_photons)] {
+        for (key, v) in [
+            ("photons", r.photons),
+            ("caustic_photons", r.caustic_photons),
+        ] {
             if v > MAX_PHOTONS {
                 return Err(KeyError::new(
                     rp.key(key),
@@ -685,7 +772,10 @@ impl SceneDoc {
                     colour(*color, &mp.key("color"))?;
                     colour(*specular, &mp.key("specular"))?;
                     if !(shininess.is_finite() && *shininess >= 0.0) {
-                        return Err(KeyError::new(mp.key("shininess"), format!("must be finite and not negative, got {shininess}")));
+                        return Err(KeyError::new(
+                            mp.key("shininess"),
+                            format!("must be finite and not negative, got {shininess}"),
+                        ));
                     }
                     nonempty_path(texture.as_deref(), &mp.key("texture"))?;
                 }
@@ -701,7 +791,10 @@ impl SceneDoc {
         for (i, l) in self.lights.iter().enumerate() {
             let lp = root.key("lights").index(i);
             match l {
-                LightDoc::Point { position, intensity } => {
+                LightDoc::Point {
+                    position,
+                    intensity,
+                } => {
                     finite(*position, &lp.key("position"))?;
                     colour(*intensity, &lp.key("intensity"))?;
                 }
@@ -709,7 +802,10 @@ impl SceneDoc {
         }
 
         if self.objects.is_empty() {
-            return Err(KeyError::new(root.key("objects"), "the scene has no objects"));
+            return Err(KeyError::new(
+                root.key("objects"),
+                "the scene has no objects",
+            ));
         }
         for (i, o) in self.objects.iter().enumerate() {
             self.validate_object(o, &root.key("objects").index(i))?;
@@ -721,7 +817,10 @@ impl SceneDoc {
         let material = match &o.material {
             Some(name) => Some(self.materials.get(name).ok_or_else(|| {
                 let known: Vec<&str> = self.materials.keys().map(String::as_str).collect();
-                KeyError::new(op.key("material"), format!("no material named {name:?} (known: {})", known.join(", ")))
+                KeyError::new(
+                    op.key("material"),
+                    format!("no material named {name:?} (known: {})", known.join(", ")),
+                )
             })?),
             None => None,
         };
@@ -731,7 +830,11 @@ impl SceneDoc {
                 finite(*center, &op.key("center"))?;
                 positive(*radius, &op.key("radius"), "radius")?;
             }
-            ShapeDoc::Plane { point, normal, uv_scale } => {
+            ShapeDoc::Plane {
+                point,
+                normal,
+                uv_scale,
+            } => {
                 finite(*point, &op.key("point"))?;
                 finite(*normal, &op.key("normal"))?;
                 if Vec3::from(*normal).length_squared() == 0.0 {
@@ -739,7 +842,10 @@ impl SceneDoc {
                 }
                 positive(*uv_scale, &op.key("uv_scale"), "uv_scale")?;
                 if emissive {
-                    return Err(KeyError::new(op.key("material"), "a plane cannot be emissive (it would emit infinite power)"));
+                    return Err(KeyError::new(
+                        op.key("material"),
+                        "a plane cannot be emissive (it would emit infinite power)",
+                    ));
                 }
             }
             ShapeDoc::Quadric { coefficients, clip } => {
@@ -748,21 +854,33 @@ impl SceneDoc {
                     return Err(KeyError::new(cp, "coefficients must be finite"));
                 }
                 if coefficients.is_zero() {
-                    return Err(KeyError::new(cp, "all coefficients are zero: that is not a surface"));
+                    return Err(KeyError::new(
+                        cp,
+                        "all coefficients are zero: that is not a surface",
+                    ));
                 }
                 let [a, b, c, d, e, f, g, h, i, _] = coefficients.as_array();
                 if [a, b, c, d, e, f, g, h, i].iter().all(|&x| x == 0.0) {
-                    return Err(KeyError::new(cp, "only j is non-zero: the equation has no solutions"));
+                    return Err(KeyError::new(
+                        cp,
+                        "only j is non-zero: the equation has no solutions",
+                    ));
                 }
                 if let Some(clip) = clip {
                     finite(clip.min, &op.key("clip").key("min"))?;
                     finite(clip.max, &op.key("clip").key("max"))?;
                     if (0..3).any(|k| clip.min[k] > clip.max[k]) {
-                        return Err(KeyError::new(op.key("clip"), format!("clip min {:?} exceeds max {:?}", clip.min, clip.max)));
+                        return Err(KeyError::new(
+                            op.key("clip"),
+                            format!("clip min {:?} exceeds max {:?}", clip.min, clip.max),
+                        ));
                     }
                 }
                 if emissive {
-                    return Err(KeyError::new(op.key("material"), "only spheres and meshes can be emissive"));
+                    return Err(KeyError::new(
+                        op.key("material"),
+                        "only spheres and meshes can be emissive",
+                    ));
                 }
             }
             ShapeDoc::Mesh { file, .. } => {
@@ -776,8 +894,11 @@ impl SceneDoc {
             finite(t.translate, &tp.key("translate"))?;
             finite(t.rotate, &tp.key("rotate"))?;
             finite(t.scale, &tp.key("scale"))?;
-            if t.scale.iter().any(|&s| s == 0.0) {
-                return Err(KeyError::new(tp.key("scale"), format!("a zero scale {:?} makes the transform singular", t.scale)));
+            if t.scale.contains(&0.0) {
+                return Err(KeyError::new(
+                    tp.key("scale"),
+                    format!("a zero scale {:?} makes the transform singular", t.scale),
+                ));
             }
         }
         Ok(())

@@ -85,7 +85,11 @@ impl SceneError {
         SceneError {
             file,
             line,
-            key: if e.path.0.is_empty() { None } else { Some(e.path.to_string()) },
+            key: if e.path.0.is_empty() {
+                None
+            } else {
+                Some(e.path.to_string())
+            },
             message: e.message,
         }
     }
@@ -103,7 +107,11 @@ impl fmt::Display for SceneError {
             write!(f, "{key}: ")?;
         }
         // Keep it on one line whatever the underlying library printed.
-        let msg = self.message.split_whitespace().collect::<Vec<_>>().join(" ");
+        let msg = self
+            .message
+            .split_whitespace()
+            .collect::<Vec<_>>()
+            .join(" ");
         write!(f, "{msg}")
     }
 }

@@ -6,7 +6,11 @@ use toml::de::{DeTable, DeValue};
 
 /// 1-based line number of a byte offset.
 pub fn line_of_offset(src: &str, offset: usize) -> usize {
-    src.as_bytes()[..offset.min(src.len())].iter().filter(|&&b| b == b'\n').count() + 1
+    src.as_bytes()[..offset.min(src.len())]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count()
+        + 1
 }
 
 /// A parsed source that answers "which line is this key on" and "which key is at this
@@ -40,7 +44,10 @@ impl<'a> Locator<'a> {
                         },
                         _ => break,
                     };
-                    let Some((key, v)) = t.iter().find(|(key, _)| key.get_ref().as_ref() == k.as_str()) else {
+                    let Some((key, v)) = t
+                        .iter()
+                        .find(|(key, _)| key.get_ref().as_ref() == k.as_str())
+                    else {
                         break;
                     };
                     best = Some(key.span().start);

@@ -30,7 +30,10 @@ pub fn parse_scene(src: &str, file: Option<&Path>) -> Result<SceneDoc, SceneErro
     let raw: raw::RawScene = toml::from_str(src).map_err(|e| {
         let offset = e.span().map(|s| s.start);
         let locator = Locator::new(src);
-        let key = offset.and_then(|o| locator.path_at(o)).map(|p| p.to_string()).filter(|k| !k.is_empty());
+        let key = offset
+            .and_then(|o| locator.path_at(o))
+            .map(|p| p.to_string())
+            .filter(|k| !k.is_empty());
         SceneError {
             file: file_buf.clone(),
             line: offset.map(|o| line_of_offset(src, o)),
@@ -73,6 +76,7 @@ pub fn load_scene(path: &Path) -> Result<(SceneDoc, Scene), SceneError> {
 pub fn load_default_scene() -> Result<(SceneDoc, Scene), SceneError> {
     let name = Path::new("<built-in default scene>");
     let doc = parse_scene(DEFAULT_SCENE, Some(name))?;
-    let scene = Scene::compile(&doc, &default_scene_dir()).map_err(|e| locate_error(e, DEFAULT_SCENE, Some(name)))?;
+    let scene = Scene::compile(&doc, &default_scene_dir())
+        .map_err(|e| locate_error(e, DEFAULT_SCENE, Some(name)))?;
     Ok((doc, scene))
 }

@@ -30,10 +30,9 @@ pub fn load_obj(
         single_index: true,
         ignore_points: true,
         ignore_lines: true,
-        ..Default::default()
     };
-    let (models, mtl) =
-        tobj::load_obj(path, &opts).map_err(|e| format!("cannot load OBJ {}: {e}", path.display()))?;
+    let (models, mtl) = tobj::load_obj(path, &opts)
+        .map_err(|e| format!("cannot load OBJ {}: {e}", path.display()))?;
 
     let mtl_base = materials.len() as u32;
     let mtl_count = match (&which, mtl) {
@@ -41,13 +40,20 @@ pub fn load_obj(
         (MeshMaterials::FromMtl, Ok(list)) if !list.is_empty() => {
             let dir = path.parent().unwrap_or(Path::new("."));
             for m in &list {
-                let name = format!("{}:{}", path.file_name().unwrap_or_default().to_string_lossy(), m.name);
+                let name = format!(
+                    "{}:{}",
+                    path.file_name().unwrap_or_default().to_string_lossy(),
+                    m.name
+                );
                 materials.push((name, convert_mtl(m, dir, textures)?));
             }
             list.len() as u32
         }
         (MeshMaterials::FromMtl, Ok(_)) => {
-            return Err(format!("OBJ {} has no MTL materials: give the object a material", path.display()));
+            return Err(format!(
+                "OBJ {} has no MTL materials: give the object a material",
+                path.display()
+            ));
         }
         (MeshMaterials::FromMtl, Err(e)) => {
             return Err(format!(
@@ -75,7 +81,10 @@ pub fn load_obj(
         let base = mesh.positions.len() as u32;
         let nverts = m.positions.len() / 3;
         if m.positions.iter().any(|x| !x.is_finite()) {
-            return Err(format!("OBJ {}: a vertex position is not a finite number", path.display()));
+            return Err(format!(
+                "OBJ {}: a vertex position is not a finite number",
+                path.display()
+            ));
         }
         for v in m.positions.chunks_exact(3) {
             let p = to_world.transform_point3(DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64));
@@ -83,7 +92,10 @@ pub fn load_obj(
         }
         if all_have_normals {
             if m.normals.len() != m.positions.len() {
-                return Err(format!("OBJ {}: normal count does not match vertex count", path.display()));
+                return Err(format!(
+                    "OBJ {}: normal count does not match vertex count",
+                    path.display()
+                ));
             }
             for n in m.normals.chunks_exact(3) {
                 let w = normal_matrix * DVec3::new(n[0] as f64, n[1] as f64, n[2] as f64);
@@ -92,7 +104,10 @@ pub fn load_obj(
         }
         if all_have_uvs {
             if m.texcoords.len() / 2 != nverts {
-                return Err(format!("OBJ {}: texture coordinate count does not match vertex count", path.display()));
+                return Err(format!(
+                    "OBJ {}: texture coordinate count does not match vertex count",
+                    path.display()
+                ));
             }
             for t in m.texcoords.chunks_exact(2) {
                 mesh.uvs.push(Vec2::new(t[0], t[1]));
@@ -111,7 +126,10 @@ pub fn load_obj(
         };
         for tri in m.indices.chunks_exact(3) {
             if tri.iter().any(|&i| i as usize >= nverts) {
-                return Err(format!("OBJ {}: a face refers to a vertex that does not exist", path.display()));
+                return Err(format!(
+                    "OBJ {}: a face refers to a vertex that does not exist",
+                    path.display()
+                ));
             }
             let [a, b, c] = [tri[0] + base, tri[1] + base, tri[2] + base];
             mesh.indices.push(if flips { [a, c, b] } else { [a, b, c] });
@@ -124,24 +142,35 @@ pub fn load_obj(
     Ok(mesh)
 }
 
-fn convert_mtl(m: &tobj::Material, dir: &Path, textures: &mut TextureCache) -> Result<Material, String> {
+fn convert_mtl(
+    m: &tobj::Material,
+    dir: &Path,
+    textures: &mut TextureCache,
+) -> Result<Material, String> {
     let kd = Vec3::from(m.diffuse.unwrap_or([0.8; 3]));
     let ks = Vec3::from(m.specular.unwrap_or([0.0; 3]));
     let diffuse = match &m.diffuse_texture {
         Some(file) => ColorSource::Texture(textures.get(&dir.join(file))?),
         None => ColorSource::Constant(kd),
     };
-    let transparent = m.dissolve.is_some_and(|d| d < 1.0) || matches!(m.illumination_model, Some(4 | 6 | 7));
+    let transparent =
+        m.dissolve.is_some_and(|d| d < 1.0) || matches!(m.illumination_model, Some(4 | 6 | 7));
     let finite = |v: Vec3| v.is_finite() && v.min_element() >= 0.0;
     if !finite(kd) || !finite(ks) {
-        return Err(format!("MTL material {:?}: Kd and Ks must be finite and not negative", m.name));
+        return Err(format!(
+            "MTL material {:?}: Kd and Ks must be finite and not negative",
+            m.name
+        ));
     }
     Ok(if transparent {
         let ior = m.optical_density.unwrap_or(1.5);
         if !(ior.is_finite() && ior > 0.0) {
             return Err(format!("MTL material {:?}: Ni must be positive", m.name));
         }
-        Material::Dielectric { ior, tint: Vec3::ONE }
+        Material::Dielectric {
+            ior,
+            tint: Vec3::ONE,
+        }
     } else if ks.max_element() > 0.0 {
         Material::Phong {
             diffuse,

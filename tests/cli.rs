@@ -1,0 +1,99 @@
+//! The `caustic` executable: renders files, reports figures, fails with one-line errors.
+
+use std::process::Command;
+
+fn caustic() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_caustic"))
+}
+
+const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+
+#[test]
+fn render_writes_png_and_exr_and_prints_figures() {
+    let dir = tempfile::tempdir().unwrap();
+    for name in ["out.png", "out.exr"] {
+        let out = dir.path().join(name);
+        let res = caustic()
+            .args(["render", &format!("{ROOT}/scenes/default.toml"), "-o"])
+            .arg(&out)
+            .args([
+                "--width",
+                "64",
+                "--height",
+                "48",
+                "--spp",
+                "1",
+                "--threads",
+                "2",
+                "--seed",
+                "3",
+            ])
+            .output()
+            .unwrap();
+        assert!(
+            res.status.success(),
+            "{}",
+            String::from_utf8_lossy(&res.stderr)
+        );
+        let stdout = String::from_utf8_lossy(&res.stdout);
+        assert!(
+            stdout.contains("64x48") && stdout.contains("Mrays/s"),
+            "{stdout}"
+        );
+        let img = image::open(&out).unwrap();
+        assert_eq!((img.width(), img.height()), (64, 48));
+    }
+}
+
+#[test]
+fn bad_input_exits_non_zero_with_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.png");
+    for args in [
+        vec![
+            "render".to_string(),
+            format!("{ROOT}/tests/bad_scenes/negative_radius.toml"),
+            "-o".into(),
+        ],
+        vec![
+            "render".to_string(),
+            format!("{ROOT}/no/such/scene.toml"),
+            "-o".into(),
+        ],
+        vec![
+            "render".to_string(),
+            format!("{ROOT}/scenes/default.toml"),
+            "--integrator".into(),
+            "magic".into(),
+            "-o".into(),
+        ],
+    ] {
+        let res = caustic().args(&args).arg(&out).output().unwrap();
+        assert!(!res.status.success());
+        let err = String::from_utf8_lossy(&res.stderr);
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(err.starts_with("caustic: "), "{err}");
+        assert!(!err.contains("panicked"), "{err}");
+        assert!(!out.exists());
+    }
+}
+
+#[test]
+fn unwritable_output_is_a_clean_error() {
+    let res = caustic()
+        .args([
+            "render",
+            &format!("{ROOT}/scenes/default.toml"),
+            "--width",
+            "8",
+            "--height",
+            "8",
+            "-o",
+            "/no/such/dir/x.png",
+        ])
+        .output()
+        .unwrap();
+    assert!(!res.status.success());
+    let err = String::from_utf8_lossy(&res.stderr);
+    assert!(err.contains("cannot write"), "{err}");
+}

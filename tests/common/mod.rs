@@ -1,0 +1,28 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use caustic::core::film::Film;
+use caustic::core::integrator;
+use caustic::core::render::{RenderOptions, render};
+use caustic::core::scene::{Scene, parse_scene};
+use std::path::Path;
+
+/// Compiles scene text; relative paths resolve against the crate's `scenes/` folder.
+pub fn scene_from_str(src: &str) -> Scene {
+    let doc = parse_scene(src, None).unwrap_or_else(|e| panic!("{e}"));
+    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    Scene::compile(&doc, &base).unwrap_or_else(|e| panic!("{e}"))
+}
+
+pub fn render_scene(scene: &Scene, spp: u32, seed: u64) -> Film {
+    let integrator = integrator::create(scene.settings.integrator, scene).unwrap();
+    let opts = RenderOptions {
+        spp,
+        seed,
+        ..Default::default()
+    };
+    render(scene, integrator.as_ref(), &opts).0
+}
+
+/// A camera looking down -z at the origin from z = 3 with a narrow field of view.
+pub const CAMERA: &str = "[camera]\nposition = [0.0, 0.0, 3.0]\nlook_at = [0.0, 0.0, 0.0]\nfov_y = 2.0\nwidth = 8\nheight = 8\n";
