@@ -133,13 +133,26 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
 
 /// Rejects an output name that could not be written, before any time is spent rendering.
 fn check_output_path(path: &std::path::Path) -> Result<(), String> {
-    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
     if !matches!(ext.as_deref(), Some("png" | "exr")) {
-        return Err(format!("{}: output must end in .png or .exr", path.display()));
+        return Err(format!(
+            "{}: output must end in .png or .exr",
+            path.display()
+        ));
     }
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(std::path::Path::new("."));
     if !dir.is_dir() {
-        return Err(format!("cannot write {}: folder {} does not exist", path.display(), dir.display()));
+        return Err(format!(
+            "cannot write {}: folder {} does not exist",
+            path.display(),
+            dir.display()
+        ));
     }
     Ok(())
 }
