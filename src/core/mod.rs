@@ -10,5 +10,6 @@ pub mod integrator;
 pub mod light;
 pub mod material;
 pub mod math;
+pub mod metrics;
 pub mod render;
 pub mod scene;

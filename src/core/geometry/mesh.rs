@@ -1,7 +1,7 @@
 //! Triangle meshes in world space: positions, optional vertex normals and UVs, and a
 //! material per face.
 
-use super::{Aabb, PrimHit, SurfaceHit};
+use super::{Aabb, PrimHit, PrimRef, SurfaceHit};
 use crate::core::math::gamma;
 use glam::{Vec2, Vec3};
 
@@ -34,7 +34,7 @@ impl Mesh {
     }
 
     /// Builds the surface record of a hit on face `face` (barycentrics in `hit`).
-    pub fn surface(&self, face: usize, hit: &PrimHit) -> SurfaceHit {
+    pub fn surface(&self, face: usize, hit: &PrimHit, prim: PrimRef) -> SurfaceHit {
         let [i0, i1, i2] = self.indices[face].map(|i| i as usize);
         let (b1, b2) = (hit.b1, hit.b2);
         let b0 = 1.0 - b1 - b2;
@@ -63,6 +63,7 @@ impl Mesh {
             ns,
             uv,
             material: self.face_materials[face],
+            prim,
         }
     }
 }
@@ -96,6 +97,7 @@ mod tests {
                 b1: 0.2,
                 b2: 0.3,
             },
+            PrimRef::Triangle(0),
         );
         assert!((s.p - Vec3::new(0.2, 0.3, 0.0)).length() < 1e-6);
         // uv = 0.5 * (0,0) + 0.2 * (1,0) + 0.3 * (0.5,1)
@@ -113,6 +115,7 @@ mod tests {
                 b1: 1.0,
                 b2: 0.0,
             },
+            PrimRef::Triangle(0),
         );
         assert!((s.ns - Vec3::new(0.0, 0.6, 0.8)).length() < 1e-6);
         let f = one_triangle(false).surface(
@@ -122,6 +125,7 @@ mod tests {
                 b1: 1.0,
                 b2: 0.0,
             },
+            PrimRef::Triangle(0),
         );
         assert!((f.ns - Vec3::Z).length() < 1e-6);
     }

@@ -48,4 +48,6 @@ pub struct SurfaceHit {
     pub uv: Vec2,
     /// Index into the scene's material table.
     pub material: u32,
+    /// The primitive that was hit.
+    pub prim: PrimRef,
 }

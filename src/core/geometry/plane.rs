@@ -1,6 +1,6 @@
 //! Infinite planes, with texture coordinates from the position along two tangent axes.
 
-use super::{PrimHit, SurfaceHit};
+use super::{PrimHit, PrimRef, SurfaceHit};
 use crate::core::math::{Ray, gamma};
 use glam::{Vec2, Vec3};
 
@@ -49,7 +49,7 @@ impl Plane {
         }
     }
 
-    pub fn surface(&self, ray: &Ray, hit: &PrimHit) -> SurfaceHit {
+    pub fn surface(&self, ray: &Ray, hit: &PrimHit, prim: PrimRef) -> SurfaceHit {
         let raw = ray.at(hit.t);
         // Project onto the plane to remove the error along the normal that o + t d carries.
         let rel = raw - self.point;
@@ -66,6 +66,7 @@ impl Plane {
             ns: self.normal,
             uv,
             material: self.material,
+            prim,
         }
     }
 }
@@ -92,7 +93,7 @@ mod tests {
         let down = Ray::new(Vec3::new(0.5, 2.0, -1.0), -Vec3::Y);
         let h = p.intersect(&down, 10.0).unwrap();
         assert!((h.t - 2.0).abs() < 1e-6);
-        let s = p.surface(&down, &h);
+        let s = p.surface(&down, &h, PrimRef::Plane(0));
         assert_eq!(s.p.y, 0.0);
         assert!((s.uv - Vec2::new(1.0, 2.0)).length() < 1e-6, "{:?}", s.uv);
         assert!(

@@ -2,7 +2,7 @@
 //! transformed as `Q_world = M^-T Q M^-1`, optionally clipped to a box in object space.
 //! Intersection runs in f64 with the cancellation-free quadratic formula.
 
-use super::{Aabb, PrimHit, SurfaceHit, spherical_uv::spherical_uv};
+use super::{Aabb, PrimHit, PrimRef, SurfaceHit, spherical_uv::spherical_uv};
 use crate::core::math::{Ray, gamma};
 use glam::{DAffine3, DMat4, DVec3, DVec4, Vec3};
 
@@ -176,7 +176,7 @@ impl Quadric {
         (self.q * p.extend(1.0)).truncate().normalize_or_zero()
     }
 
-    pub fn surface(&self, ray: &Ray, hit: &PrimHit) -> SurfaceHit {
+    pub fn surface(&self, ray: &Ray, hit: &PrimHit, prim: PrimRef) -> SurfaceHit {
         let t = hit.t as f64 + hit.b1 as f64;
         let p64 = ray.o.as_dvec3() + ray.d.as_dvec3() * t;
         let n = self.normal_at(p64).as_vec3();
@@ -190,6 +190,7 @@ impl Quadric {
             ns: n,
             uv: spherical_uv(self.world_to_object.transform_point3(p64).as_vec3()),
             material: self.material,
+            prim,
         }
     }
 }

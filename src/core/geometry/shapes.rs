@@ -85,11 +85,11 @@ impl Shapes {
         match prim {
             PrimRef::Triangle(i) => {
                 let (mesh, face) = self.triangle_faces[i as usize];
-                self.meshes[mesh as usize].surface(face as usize, hit)
+                self.meshes[mesh as usize].surface(face as usize, hit, prim)
             }
-            PrimRef::Sphere(i) => self.spheres[i as usize].surface(ray, hit),
-            PrimRef::Quadric(i) => self.quadrics[i as usize].surface(ray, hit),
-            PrimRef::Plane(i) => self.planes[i as usize].surface(ray, hit),
+            PrimRef::Sphere(i) => self.spheres[i as usize].surface(ray, hit, prim),
+            PrimRef::Quadric(i) => self.quadrics[i as usize].surface(ray, hit, prim),
+            PrimRef::Plane(i) => self.planes[i as usize].surface(ray, hit, prim),
         }
     }
 }

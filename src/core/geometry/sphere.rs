@@ -1,6 +1,6 @@
 //! Spheres, intersected with a root selection that cannot return the surface a ray starts on.
 
-use super::{Aabb, PrimHit, SurfaceHit, spherical_uv::spherical_uv};
+use super::{Aabb, PrimHit, PrimRef, SurfaceHit, spherical_uv::spherical_uv};
 use crate::core::math::{Ray, gamma};
 use glam::{Mat3, Vec3};
 
@@ -63,7 +63,7 @@ impl Sphere {
         }
     }
 
-    pub fn surface(&self, ray: &Ray, hit: &PrimHit) -> SurfaceHit {
+    pub fn surface(&self, ray: &Ray, hit: &PrimHit, prim: PrimRef) -> SurfaceHit {
         let raw = ray.at(hit.t) - self.center;
         let n = raw.normalize_or_zero();
         let n = if n == Vec3::ZERO { Vec3::Y } else { n };
@@ -79,6 +79,7 @@ impl Sphere {
             ns: n,
             uv: spherical_uv(self.world_to_local * n),
             material: self.material,
+            prim,
         }
     }
 }
@@ -103,7 +104,11 @@ mod tests {
             .intersect(&Ray::new(Vec3::new(0.0, 0.0, -3.0), Vec3::Z), 100.0)
             .unwrap();
         assert!((h.t - 2.0).abs() < 1e-6);
-        let sh = s.surface(&Ray::new(Vec3::new(0.0, 0.0, -3.0), Vec3::Z), &h);
+        let sh = s.surface(
+            &Ray::new(Vec3::new(0.0, 0.0, -3.0), Vec3::Z),
+            &h,
+            PrimRef::Sphere(0),
+        );
         assert!((sh.n - Vec3::new(0.0, 0.0, -1.0)).length() < 1e-6);
     }
 

@@ -1,7 +1,9 @@
 //! Integrators: the estimators of the radiance arriving along a camera ray.
 
+pub mod path;
 pub mod whitted;
 
+pub use path::PathTracer;
 pub use whitted::Whitted;
 
 use crate::core::math::{Pcg32, Ray};
@@ -24,8 +26,9 @@ pub trait Integrator: Sync {
 pub fn create(kind: IntegratorKind, scene: &Scene) -> Result<Box<dyn Integrator>, String> {
     match kind {
         IntegratorKind::Whitted => Ok(Box::new(Whitted::new(scene.settings.max_depth))),
+        IntegratorKind::Path => Ok(Box::new(PathTracer::new(scene.settings.max_depth))),
         other => Err(format!(
-            "integrator {:?} is not available yet in this version of caustic (use --integrator whitted)",
+            "integrator {:?} is not available yet in this version of caustic (use --integrator whitted or path)",
             other.name()
         )),
     }

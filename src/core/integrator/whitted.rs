@@ -4,7 +4,9 @@
 
 use super::{Integrator, RayCounter};
 use crate::core::geometry::SurfaceHit;
+use crate::core::light::Light;
 use crate::core::material::Material;
+use crate::core::material::bsdf::Shading;
 use crate::core::material::fresnel::{fresnel_dielectric, reflect, refract};
 use crate::core::math::offset::{SHADOW_EPSILON, offset_ray_origin};
 use crate::core::math::{Pcg32, Ray};
@@ -39,26 +41,28 @@ impl Whitted {
             return scene.background;
         };
         let wo = -ray.d;
-        let front = hit.n.dot(wo) > 0.0;
         let material = scene.material(hit.material);
         if let Material::Emissive { radiance } = material {
-            return if front { *radiance } else { Vec3::ZERO };
+            return if hit.n.dot(wo) > 0.0 {
+                *radiance
+            } else {
+                Vec3::ZERO
+            };
         }
         if scatterings >= self.max_depth {
             return Vec3::ZERO;
         }
-        let n = if front { hit.n } else { -hit.n };
+        let sh = Shading::new(&hit, wo);
         match material {
             Material::Diffuse { .. } | Material::Phong { .. } => {
-                let ns = if front { hit.ns } else { -hit.ns };
-                direct_point_lights(scene, &hit, material, n, ns, wo, counter)
+                direct_point_lights(scene, &hit, material, &sh, wo, counter)
             }
             Material::Mirror { color } => {
-                let dir = reflect(wo, n);
+                let dir = reflect(wo, sh.n);
                 self.spawn(
                     scene,
                     &hit,
-                    n,
+                    sh.ng,
                     dir,
                     scatterings,
                     throughput * *color,
@@ -66,20 +70,36 @@ impl Whitted {
                 ) * *color
             }
             Material::Dielectric { ior, tint } => {
-                let kr = fresnel_dielectric(wo.dot(hit.n), *ior);
+                let kr = fresnel_dielectric(wo.dot(sh.n_outward), *ior);
                 let mut l = Vec3::ZERO;
                 if kr > 0.0 {
-                    let dir = reflect(wo, n);
-                    l +=
-                        kr * self.spawn(scene, &hit, n, dir, scatterings, throughput * kr, counter);
+                    let dir = reflect(wo, sh.n);
+                    l += kr
+                        * self.spawn(
+                            scene,
+                            &hit,
+                            sh.ng,
+                            dir,
+                            scatterings,
+                            throughput * kr,
+                            counter,
+                        );
                 }
                 if kr < 1.0
-                    && let Some((dir, eta)) = refract(wo, hit.n, *ior)
+                    && let Some((dir, eta)) = refract(wo, sh.n_outward, *ior)
                 {
                     // Radiance is compressed into the denser medium: scale by 1 / eta^2.
                     let kt = *tint * ((1.0 - kr) / (eta * eta));
-                    l +=
-                        kt * self.spawn(scene, &hit, n, dir, scatterings, throughput * kt, counter);
+                    l += kt
+                        * self.spawn(
+                            scene,
+                            &hit,
+                            -sh.ng,
+                            dir,
+                            scatterings,
+                            throughput * kt,
+                            counter,
+                        );
                 }
                 l
             }
@@ -113,30 +133,31 @@ impl Whitted {
     }
 }
 
-/// Reflected radiance from all point lights at a diffuse or Phong hit; `n` and `ns` face the
-/// viewer `wo`.
+/// Reflected radiance from all point lights at a diffuse or Phong hit seen from `wo`.
 pub fn direct_point_lights(
     scene: &Scene,
     hit: &SurfaceHit,
     material: &Material,
-    n: Vec3,
-    ns: Vec3,
+    sh: &Shading,
     wo: Vec3,
     counter: &mut RayCounter,
 ) -> Vec3 {
     let mut l = Vec3::ZERO;
-    for light in &scene.point_lights {
+    for light in &scene.lights.lights {
+        let Light::Point(light) = light else {
+            continue; // area lights need the path tracer's sampling
+        };
         let to_light = light.position - hit.p;
         let dist2 = to_light.length_squared();
         if dist2 == 0.0 {
             continue;
         }
         let wi = to_light / dist2.sqrt();
-        let cos = wi.dot(ns);
-        if wi.dot(n) <= 0.0 || cos <= 0.0 {
+        let cos = wi.dot(sh.n);
+        if wi.dot(sh.ng) <= 0.0 || cos <= 0.0 {
             continue;
         }
-        let origin = offset_ray_origin(hit.p, hit.p_err, n, wi);
+        let origin = offset_ray_origin(hit.p, hit.p_err, sh.ng, wi);
         let seg = light.position - origin;
         let len = seg.length();
         counter.rays += 1;
@@ -146,7 +167,7 @@ pub fn direct_point_lights(
         {
             continue;
         }
-        l += material.brdf(hit.uv, ns, wo, wi) * light.intensity * (cos / dist2);
+        l += material.eval_bsdf(sh, wo, wi).0 * light.intensity * (cos / dist2);
     }
     l
 }

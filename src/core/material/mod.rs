@@ -1,13 +1,13 @@
 //! Surface materials: Lambertian diffuse, Phong, perfect mirror, dielectric (exact Fresnel,
 //! Snell refraction, total internal reflection) and emissive; colours may come from textures.
 
+pub mod bsdf;
 pub mod fresnel;
 pub mod texture;
 
 pub use texture::Texture;
 
 use glam::{Vec2, Vec3};
-use std::f32::consts::FRAC_1_PI;
 use std::sync::Arc;
 
 /// A colour that is either constant or looked up in a texture by UV.
@@ -74,26 +74,6 @@ impl Material {
             Material::Diffuse { albedo } => albedo.is_textured(),
             Material::Phong { diffuse, .. } => diffuse.is_textured(),
             _ => false,
-        }
-    }
-
-    /// The BRDF value of the non-delta part for unit directions `wo` (towards the viewer)
-    /// and `wi` (towards the light), both on the side of the shading normal `n`.
-    #[inline]
-    pub fn brdf(&self, uv: Vec2, n: Vec3, wo: Vec3, wi: Vec3) -> Vec3 {
-        match self {
-            Material::Diffuse { albedo } => albedo.eval(uv) * FRAC_1_PI,
-            Material::Phong {
-                diffuse,
-                specular,
-                shininess,
-            } => {
-                let r = fresnel::reflect(wi, n);
-                let cos_alpha = r.dot(wo).max(0.0);
-                let lobe = (shininess + 2.0) * 0.5 * FRAC_1_PI * cos_alpha.powf(*shininess);
-                diffuse.eval(uv) * FRAC_1_PI + *specular * lobe
-            }
-            _ => Vec3::ZERO,
         }
     }
 }

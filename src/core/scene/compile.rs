@@ -10,7 +10,7 @@ use crate::core::camera::Camera;
 use crate::core::geometry::plane::default_tangents;
 use crate::core::geometry::quadric::QuadricCoefficients;
 use crate::core::geometry::{Plane, Quadric, Shapes, Sphere};
-use crate::core::light::PointLight;
+use crate::core::light::{Lights, PointLight};
 use crate::core::material::{ColorSource, Material};
 use glam::{DAffine3, DVec3, Mat3, Vec3};
 use std::collections::HashMap;
@@ -23,7 +23,7 @@ pub struct Scene {
     pub settings: RenderSettings,
     pub materials: Vec<Material>,
     pub material_names: Vec<String>,
-    pub point_lights: Vec<PointLight>,
+    pub lights: Lights,
     pub geometry: Aggregate,
     pub background: Vec3,
     pub stats: CompileStats,
@@ -131,7 +131,7 @@ impl Scene {
             c.width,
             c.height,
         );
-        let point_lights = doc
+        let point_lights: Vec<PointLight> = doc
             .lights
             .iter()
             .map(|l| match l {
@@ -149,13 +149,15 @@ impl Scene {
         let t1 = Instant::now();
         let geometry = Aggregate::new(shapes);
         let bvh_time = t1.elapsed();
-        let (material_names, materials) = materials.into_iter().unzip();
+        let (material_names, materials): (Vec<String>, Vec<Material>) =
+            materials.into_iter().unzip();
+        let lights = Lights::new(point_lights, &geometry.shapes, &materials);
         Ok(Scene {
             camera,
             settings: doc.render.clone(),
             materials,
             material_names,
-            point_lights,
+            lights,
             background: Vec3::from(doc.render.background),
             stats: CompileStats {
                 triangles,

@@ -1,0 +1,171 @@
+//! Image error metrics against a reference: relMSE (with the top 0.1% of per-pixel errors
+//! discarded, as is usual for Monte Carlo images with fireflies), RMSE, MAPE, and a
+//! false-colour per-pixel error map.
+
+use glam::Vec3;
+
+/// Added to r^2 (relMSE) and |r| (MAPE) so that black reference pixels do not divide by
+/// zero.
+pub const RELATIVE_EPSILON: f32 = 0.01;
+/// Fraction of the largest per-pixel relMSE values left out of the mean.
+pub const DISCARD_FRACTION: f64 = 0.001;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ErrorMetrics {
+    /// Mean over pixels and channels of (x - r)^2 / (r^2 + 0.01), the largest 0.1% of
+    /// per-pixel values discarded.
+    pub rel_mse: f64,
+    /// Root mean square error over pixels and channels.
+    pub rmse: f64,
+    /// Mean absolute percentage error: mean of |x - r| / (|r| + 0.01).
+    pub mape: f64,
+    /// Pixels of the image that are NaN or infinite (left out of the other figures).
+    pub non_finite: usize,
+}
+
+/// Per-pixel relMSE (mean over the three channels).
+pub fn pixel_rel_mse(x: Vec3, r: Vec3) -> f32 {
+    let d = x - r;
+    let e = d * d / (r * r + Vec3::splat(RELATIVE_EPSILON));
+    (e.x + e.y + e.z) / 3.0
+}
+
+/// Compares `image` with `reference` (same size, linear RGB).
+pub fn compare(image: &[Vec3], reference: &[Vec3]) -> Result<ErrorMetrics, String> {
+    if image.len() != reference.len() {
+        return Err(format!(
+            "images differ in size: {} pixels against {}",
+            image.len(),
+            reference.len()
+        ));
+    }
+    if image.is_empty() {
+        return Err("images are empty".into());
+    }
+    let mut rel: Vec<f32> = Vec::with_capacity(image.len());
+    let (mut se, mut ape, mut n) = (0.0f64, 0.0f64, 0usize);
+    let mut non_finite = 0;
+    for (&x, &r) in image.iter().zip(reference) {
+        if !x.is_finite() {
+            non_finite += 1;
+            continue;
+        }
+        let r = if r.is_finite() { r } else { Vec3::ZERO };
+        rel.push(pixel_rel_mse(x, r));
+        let d = x - r;
+        se += d.length_squared() as f64;
+        let a = d.abs() / (r.abs() + Vec3::splat(RELATIVE_EPSILON));
+        ape += (a.x + a.y + a.z) as f64;
+        n += 1;
+    }
+    if n == 0 {
+        return Ok(ErrorMetrics {
+            rel_mse: f64::INFINITY,
+            rmse: f64::INFINITY,
+            mape: f64::INFINITY,
+            non_finite,
+        });
+    }
+    let keep = rel.len() - ((rel.len() as f64 * DISCARD_FRACTION).floor() as usize);
+    rel.select_nth_unstable_by(keep.saturating_sub(1), |a, b| a.total_cmp(b));
+    let rel_mse = rel[..keep].iter().map(|&e| e as f64).sum::<f64>() / keep as f64;
+    Ok(ErrorMetrics {
+        rel_mse,
+        rmse: (se / (3 * n) as f64).sqrt(),
+        mape: ape / (3 * n) as f64,
+        non_finite,
+    })
+}
+
+/// A false-colour map of per-pixel relMSE on a log scale from 1e-4 (dark blue) to 1
+/// (yellow-white); non-finite pixels are magenta. Returns RGB8 pixels.
+pub fn heatmap(image: &[Vec3], reference: &[Vec3]) -> Vec<u8> {
+    image
+        .iter()
+        .zip(reference)
+        .flat_map(|(&x, &r)| {
+            if !x.is_finite() {
+                return [255, 0, 255];
+            }
+            let e = pixel_rel_mse(x, r).max(1e-12);
+            let t = ((e.log10() + 4.0) / 4.0).clamp(0.0, 1.0);
+            false_colour(t)
+        })
+        .collect()
+}
+
+/// A perceptually ordered colour ramp (dark blue, purple, orange, pale yellow) for t in [0, 1].
+pub fn false_colour(t: f32) -> [u8; 3] {
+    const STOPS: [[f32; 3]; 5] = [
+        [0.05, 0.03, 0.25],
+        [0.45, 0.10, 0.55],
+        [0.85, 0.30, 0.30],
+        [0.98, 0.65, 0.10],
+        [0.99, 0.98, 0.70],
+    ];
+    let x = t.clamp(0.0, 1.0) * (STOPS.len() - 1) as f32;
+    let i = (x.floor() as usize).min(STOPS.len() - 2);
+    let f = x - i as f32;
+    let c = Vec3::from(STOPS[i]).lerp(Vec3::from(STOPS[i + 1]), f);
+    [c.x, c.y, c.z].map(|v| (v * 255.0 + 0.5) as u8)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn identical_images_have_zero_error() {
+        let a = vec![Vec3::new(0.5, 1.0, 2.0); 100];
+        let m = compare(&a, &a).unwrap();
+        assert_eq!(
+            (m.rel_mse, m.rmse, m.mape, m.non_finite),
+            (0.0, 0.0, 0.0, 0)
+        );
+    }
+
+    #[test]
+    fn known_answers_for_a_constant_offset() {
+        // Reference 1, image 1.1: (0.1)^2 / (1 + 0.01) per channel; RMSE 0.1; MAPE 0.1/1.01.
+        let r = vec![Vec3::ONE; 1000];
+        let x = vec![Vec3::splat(1.1); 1000];
+        let m = compare(&x, &r).unwrap();
+        assert!((m.rel_mse - 0.01 / 1.01).abs() < 1e-6, "{}", m.rel_mse);
+        assert!((m.rmse - 0.1).abs() < 1e-6);
+        assert!((m.mape - 0.1 / 1.01).abs() < 1e-6);
+    }
+
+    #[test]
+    fn top_tenth_of_a_percent_is_discarded_and_non_finite_counted() {
+        // 2000 pixels, two of them fireflies: both dropped (0.1% of 2000 = 2).
+        let r = vec![Vec3::ONE; 2000];
+        let mut x = r.clone();
+        x[5] = Vec3::splat(1000.0);
+        x[9] = Vec3::splat(500.0);
+        let m = compare(&x, &r).unwrap();
+        assert_eq!(m.rel_mse, 0.0);
+        assert!(m.rmse > 1.0, "RMSE keeps them");
+        // A third firefly is too many to drop.
+        x[11] = Vec3::splat(2.0);
+        assert!(compare(&x, &r).unwrap().rel_mse > 0.0);
+        x[12] = Vec3::splat(f32::NAN);
+        assert_eq!(compare(&x, &r).unwrap().non_finite, 1);
+    }
+
+    #[test]
+    fn black_reference_uses_the_epsilon() {
+        let m = compare(&[Vec3::splat(0.1)], &[Vec3::ZERO]).unwrap();
+        assert!((m.rel_mse - 0.01 / 0.01).abs() < 1e-6);
+        assert!(compare(&[Vec3::ZERO], &[Vec3::ZERO; 2]).is_err());
+    }
+
+    #[test]
+    fn heatmap_marks_non_finite_in_magenta() {
+        let h = heatmap(
+            &[Vec3::ONE, Vec3::splat(f32::INFINITY)],
+            &[Vec3::ONE, Vec3::ONE],
+        );
+        assert_eq!(&h[3..], &[255, 0, 255]);
+        assert_eq!(&h[..3], &false_colour(0.0));
+    }
+}
