@@ -1,6 +1,9 @@
 //! The command line: `caustic render`, and (until the GUI lands) a default-scene render when
 //! run without a subcommand.
 
+pub mod bench;
+pub mod compare;
+pub mod plot;
 pub mod render;
 
 use clap::{Parser, Subcommand};
@@ -21,12 +24,19 @@ pub struct Cli {
 pub enum Command {
     /// Render a scene file to a PNG (sRGB) or EXR (linear) image.
     Render(render::RenderArgs),
+    /// Print relMSE, RMSE, MAPE and the non-finite count of an image against a reference.
+    Compare(compare::CompareArgs),
+    /// Benchmarks: `bench error` (error against render time per integrator).
+    #[command(subcommand)]
+    Bench(bench::BenchCommand),
 }
 
 /// Runs the command line; returns the process exit code.
 pub fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
         Some(Command::Render(args)) => render::run(&args),
+        Some(Command::Compare(args)) => compare::run(&args),
+        Some(Command::Bench(cmd)) => bench::run(&cmd),
         None => {
             let args = render::RenderArgs {
                 scene: None,

@@ -2,11 +2,12 @@
 
 use crate::core::image_io::write_image;
 use crate::core::integrator;
-use crate::core::render::{RenderOptions, render};
+use crate::core::render::{Budget, render_to_budget};
 use crate::core::scene::{IntegratorKind, load_default_scene, load_scene};
 use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 #[derive(Args, Debug, Clone)]
 pub struct RenderArgs {
@@ -16,8 +17,11 @@ pub struct RenderArgs {
     #[arg(short, long)]
     pub output: PathBuf,
     /// Samples per pixel (default: the scene's `samples`).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "time")]
     pub spp: Option<u32>,
+    /// Render whole passes until this many seconds have passed, instead of a sample count.
+    #[arg(long)]
+    pub time: Option<f64>,
     /// Integrator (default: the scene's `integrator`).
     #[arg(long)]
     pub integrator: Option<String>,
@@ -44,6 +48,7 @@ impl RenderArgs {
             scene: None,
             output: PathBuf::new(),
             spp: None,
+            time: None,
             integrator: None,
             width: None,
             height: None,
@@ -92,17 +97,35 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
     let load_time = t_load.elapsed();
 
     let integrator = integrator::create(doc.render.integrator, &scene)?;
-    let opts = RenderOptions {
-        spp: doc.render.samples,
-        seed: doc.render.seed,
-        ..Default::default()
+    let budget = match args.time {
+        Some(t) if t.is_finite() && t > 0.0 => Budget::Time(Duration::from_secs_f64(t)),
+        Some(t) => {
+            return Err(format!(
+                "--time must be a positive number of seconds, got {t}"
+            ));
+        }
+        None => Budget::Samples(doc.render.samples),
     };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.threads.unwrap_or(0))
         .build()
         .map_err(|e| format!("cannot start worker threads: {e}"))?;
     let threads = pool.current_num_threads();
-    let (film, stats) = pool.install(|| render(&scene, integrator.as_ref(), &opts));
+    let bar = progress_bar(budget);
+    let (film, stats) = pool.install(|| {
+        render_to_budget(
+            &scene,
+            integrator.as_ref(),
+            budget,
+            doc.render.seed,
+            |pass, elapsed| match budget {
+                Budget::Samples(_) => bar.set_position(pass as u64),
+                Budget::Time(_) => bar.set_position(elapsed.as_millis() as u64),
+            },
+        )
+    });
+    bar.finish_and_clear();
+    let spp = film.pixels.first().map_or(0, |p| p.count);
     write_image(
         &args.output,
         film.width,
@@ -115,7 +138,7 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
         args.output.display(),
         film.width,
         film.height,
-        opts.spp,
+        spp,
         doc.render.integrator.name(),
         threads,
         load_time.as_secs_f64(),
@@ -155,4 +178,23 @@ fn check_output_path(path: &std::path::Path) -> Result<(), String> {
         ));
     }
     Ok(())
+}
+
+/// A progress bar on stderr; indicatif draws nothing when stderr is not a terminal.
+fn progress_bar(budget: Budget) -> ProgressBar {
+    let (len, template) = match budget {
+        Budget::Samples(n) => (
+            n as u64,
+            "{bar:40} {pos}/{len} spp, {elapsed} elapsed, {eta} left",
+        ),
+        Budget::Time(t) => (
+            t.as_millis() as u64,
+            "{bar:40} {elapsed} of the time budget",
+        ),
+    };
+    let bar = ProgressBar::new(len);
+    if let Ok(style) = ProgressStyle::with_template(template) {
+        bar.set_style(style);
+    }
+    bar
 }

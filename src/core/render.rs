@@ -123,3 +123,47 @@ pub fn render(
     let stats = render_samples(scene, integrator, &mut film, 0, opts);
     (film, stats)
 }
+
+/// How long a render runs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Budget {
+    /// This many samples per pixel.
+    Samples(u32),
+    /// Whole one-sample passes until this much time has passed (at least one pass).
+    Time(Duration),
+}
+
+/// Renders one-sample passes until `budget` is met; `on_pass(passes_done, elapsed)` is
+/// called after each pass (the CLI drives its progress bar from it). Sample `k` of every
+/// pixel is the same whether the image is rendered in one call or pass by pass.
+pub fn render_to_budget(
+    scene: &Scene,
+    integrator: &dyn Integrator,
+    budget: Budget,
+    seed: u64,
+    mut on_pass: impl FnMut(u32, Duration),
+) -> (Film, RenderStats) {
+    let mut film = Film::new(scene.camera.width, scene.camera.height);
+    let opts = RenderOptions {
+        spp: 1,
+        seed,
+        ..Default::default()
+    };
+    let start = Instant::now();
+    let mut total = RenderStats::default();
+    let mut pass = 0u32;
+    loop {
+        match budget {
+            Budget::Samples(n) if pass >= n => break,
+            Budget::Time(t) if pass > 0 && start.elapsed() >= t => break,
+            _ => {}
+        }
+        let s = render_samples(scene, integrator, &mut film, pass, &opts);
+        total.rays += s.rays;
+        total.samples += s.samples;
+        pass += 1;
+        on_pass(pass, start.elapsed());
+    }
+    total.elapsed = start.elapsed();
+    (film, total)
+}

@@ -105,7 +105,7 @@ impl Integrator for PathTracer {
             };
             let wo = -ray.d;
             let material = scene.material(hit.material);
-            if let Material::Emissive { radiance } = material {
+            if let Material::Emissive { radiance, .. } = material {
                 if hit.n.dot(wo) > 0.0 {
                     let weight = if prev_delta {
                         1.0
@@ -123,14 +123,15 @@ impl Integrator for PathTracer {
                     };
                     l += beta * *radiance * weight;
                 }
-                break;
+                if !material.is_diffuse_like() {
+                    break;
+                }
             }
             if scatterings >= self.max_depth {
                 break;
             }
             let sh = Shading::new(&hit, wo);
-            let delta = material.is_specular();
-            if !delta {
+            if material.is_diffuse_like() {
                 l += beta * self.sample_light(scene, &hit, material, &sh, wo, rng, counter);
             }
             let Some(bs) = material.sample_bsdf(&sh, wo, rng.next_f32(), rng.next_2d()) else {

@@ -42,20 +42,20 @@ impl Whitted {
         };
         let wo = -ray.d;
         let material = scene.material(hit.material);
-        if let Material::Emissive { radiance } = material {
-            return if hit.n.dot(wo) > 0.0 {
-                *radiance
-            } else {
-                Vec3::ZERO
-            };
+        let emitted = match material {
+            Material::Emissive { radiance, .. } if hit.n.dot(wo) > 0.0 => *radiance,
+            _ => Vec3::ZERO,
+        };
+        if matches!(material, Material::Emissive { .. }) && !material.is_diffuse_like() {
+            return emitted;
         }
         if scatterings >= self.max_depth {
             return Vec3::ZERO;
         }
         let sh = Shading::new(&hit, wo);
         match material {
-            Material::Diffuse { .. } | Material::Phong { .. } => {
-                direct_point_lights(scene, &hit, material, &sh, wo, counter)
+            Material::Diffuse { .. } | Material::Phong { .. } | Material::Emissive { .. } => {
+                emitted + direct_point_lights(scene, &hit, material, &sh, wo, counter)
             }
             Material::Mirror { color } => {
                 let dir = reflect(wo, sh.n);
@@ -103,7 +103,6 @@ impl Whitted {
                 }
                 l
             }
-            Material::Emissive { .. } => unreachable!("handled above"),
         }
     }
 

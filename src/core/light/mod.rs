@@ -83,7 +83,7 @@ impl Lights {
     pub fn new(points: Vec<PointLight>, shapes: &Shapes, materials: &[Material]) -> Lights {
         let mut lights: Vec<Light> = points.into_iter().map(Light::Point).collect();
         let emission = |m: u32| match &materials[m as usize] {
-            Material::Emissive { radiance } if radiance.max_element() > 0.0 => Some(*radiance),
+            Material::Emissive { radiance, .. } if radiance.max_element() > 0.0 => Some(*radiance),
             _ => None,
         };
         let mut sphere_light = vec![NONE; shapes.spheres.len()];

@@ -73,6 +73,9 @@ impl Material {
             Material::Diffuse { albedo } => {
                 (albedo.eval(sh.uv) * FRAC_1_PI, cosine_hemisphere_pdf(cos))
             }
+            Material::Emissive { albedo, .. } if albedo.max_element() > 0.0 => {
+                (*albedo * FRAC_1_PI, cosine_hemisphere_pdf(cos))
+            }
             Material::Phong {
                 diffuse,
                 specular,
@@ -93,7 +96,10 @@ impl Material {
     /// (absorbed, or a sample below the surface).
     pub fn sample_bsdf(&self, sh: &Shading, wo: Vec3, u_lobe: f32, u: Vec2) -> Option<BsdfSample> {
         match self {
-            Material::Diffuse { .. } | Material::Phong { .. } => {
+            Material::Diffuse { .. } | Material::Phong { .. } | Material::Emissive { .. } => {
+                if !self.is_diffuse_like() {
+                    return None;
+                }
                 let wi = match self {
                     Material::Phong {
                         diffuse,
@@ -150,7 +156,6 @@ impl Material {
                     transmitted: true,
                 })
             }
-            Material::Emissive { .. } => None,
         }
     }
 }

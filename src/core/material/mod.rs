@@ -55,14 +55,20 @@ pub enum Material {
     /// Smooth dielectric interface with relative index `ior` (inside over outside); the
     /// transmitted part is tinted by `tint`.
     Dielectric { ior: f32, tint: Vec3 },
-    /// A light-emitting surface with the given radiance; it reflects nothing.
-    Emissive { radiance: Vec3 },
+    /// A light-emitting surface with the given radiance (one-sided: towards the outside of
+    /// a sphere, the winding side of a triangle) that also reflects diffusely with `albedo`
+    /// (zero unless the scene asks for it).
+    Emissive { radiance: Vec3, albedo: Vec3 },
 }
 
 impl Material {
     /// Whether the material has a non-delta (glossy or diffuse) reflection component.
     pub fn is_diffuse_like(&self) -> bool {
-        matches!(self, Material::Diffuse { .. } | Material::Phong { .. })
+        match self {
+            Material::Diffuse { .. } | Material::Phong { .. } => true,
+            Material::Emissive { albedo, .. } => albedo.max_element() > 0.0,
+            _ => false,
+        }
     }
 
     pub fn is_specular(&self) -> bool {

@@ -214,8 +214,9 @@ fn compile_material(
             ior: *ior,
             tint: Vec3::from(*color),
         },
-        MaterialDoc::Emissive { radiance } => Material::Emissive {
+        MaterialDoc::Emissive { radiance, albedo } => Material::Emissive {
             radiance: Vec3::from(*radiance),
+            albedo: Vec3::from(*albedo),
         },
     })
 }

@@ -111,6 +111,8 @@ pub enum MaterialDoc {
     },
     Emissive {
         radiance: [f32; 3],
+        /// Diffuse reflectance of the emitter (an added key; default 0, a pure emitter).
+        albedo: [f32; 3],
     },
 }
 
@@ -386,6 +388,7 @@ fn material_from_raw(m: RawMaterial, path: &KeyPath) -> R<MaterialDoc> {
         "shininess" => m.shininess.is_some(),
         "ior" => m.ior.is_some(),
         "radiance" => m.radiance.is_some(),
+        "albedo" => m.albedo.is_some(),
         _ => false,
     };
     let check = |allowed: &[&str]| -> R<()> {
@@ -396,6 +399,7 @@ fn material_from_raw(m: RawMaterial, path: &KeyPath) -> R<MaterialDoc> {
             "shininess",
             "ior",
             "radiance",
+            "albedo",
         ]
         .into_iter()
         .filter(|k| !allowed.contains(k))
@@ -439,9 +443,10 @@ fn material_from_raw(m: RawMaterial, path: &KeyPath) -> R<MaterialDoc> {
             }
         }
         "emissive" => {
-            check(&["radiance"])?;
+            check(&["radiance", "albedo"])?;
             MaterialDoc::Emissive {
                 radiance: required(m.radiance, &path.key("radiance"), "emissive radiance")?,
+                albedo: m.albedo.unwrap_or([0.0; 3]),
             }
         }
         other => {
@@ -481,7 +486,12 @@ fn material_to_raw(m: &MaterialDoc) -> RawMaterial {
             r.ior = Some(*ior);
             r.color = Some(*color);
         }
-        MaterialDoc::Emissive { radiance } => r.radiance = Some(*radiance),
+        MaterialDoc::Emissive { radiance, albedo } => {
+            r.radiance = Some(*radiance);
+            if *albedo != [0.0; 3] {
+                r.albedo = Some(*albedo);
+            }
+        }
     }
     r
 }
@@ -784,7 +794,10 @@ impl SceneDoc {
                     positive(*ior, &mp.key("ior"), "ior")?;
                     colour(*color, &mp.key("color"))?;
                 }
-                MaterialDoc::Emissive { radiance } => colour(*radiance, &mp.key("radiance"))?,
+                MaterialDoc::Emissive { radiance, albedo } => {
+                    colour(*radiance, &mp.key("radiance"))?;
+                    colour(*albedo, &mp.key("albedo"))?;
+                }
             }
         }
 

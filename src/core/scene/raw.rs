@@ -60,6 +60,8 @@ pub struct RawMaterial {
     pub ior: Option<f32>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub radiance: Option<[f32; 3]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub albedo: Option<[f32; 3]>,
 }
 
 #[derive(Clone, Debug, Default, Deserialize, Serialize)]

@@ -1,0 +1,229 @@
+//! `caustic bench`: measurements. `bench error` renders a scene with each integrator at
+//! each time budget (several seeds) and records error against a reference as time grows.
+
+use super::plot::{Series, error_vs_time};
+use crate::core::image_io::{read_linear_image, write_image};
+use crate::core::integrator;
+use crate::core::metrics::compare;
+use crate::core::render::{Budget, render_to_budget};
+use crate::core::scene::{IntegratorKind, Scene, load_scene};
+use clap::{Args, Subcommand};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+#[derive(Subcommand, Debug, Clone)]
+pub enum BenchCommand {
+    /// Error against a reference as a function of render time, per integrator.
+    Error(ErrorArgs),
+}
+
+#[derive(Args, Debug, Clone)]
+pub struct ErrorArgs {
+    /// Scene file.
+    pub scene: PathBuf,
+    /// Reference image (EXR). Without it, one is rendered with the path tracer.
+    #[arg(long)]
+    pub reference: Option<PathBuf>,
+    /// Samples per pixel of the path-traced reference made when no --reference is given.
+    #[arg(long, default_value_t = 1024)]
+    pub reference_spp: u32,
+    /// Integrators to compare, by name.
+    #[arg(long, value_delimiter = ',', default_value = "whitted,path")]
+    pub integrators: Vec<String>,
+    /// Time budgets in seconds.
+    #[arg(long, value_delimiter = ',', default_value = "1,2,4,8,16")]
+    pub times: Vec<f64>,
+    /// Renders (seeds) per integrator and budget; the table and plot show the median.
+    #[arg(long, default_value_t = 3)]
+    pub repeats: u32,
+    /// Output folder; results go to OUT/<scene>/.
+    #[arg(long, default_value = "bench")]
+    pub out: PathBuf,
+}
+
+pub fn run(cmd: &BenchCommand) -> Result<(), String> {
+    match cmd {
+        BenchCommand::Error(args) => run_error(args),
+    }
+}
+
+/// One measured render.
+struct Row {
+    integrator: &'static str,
+    budget: f64,
+    seconds: f64,
+    spp: u32,
+    rel_mse: f64,
+    rmse: f64,
+    mape: f64,
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    let n = v.len();
+    if n == 0 {
+        f64::NAN
+    } else if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+fn run_error(args: &ErrorArgs) -> Result<(), String> {
+    let (doc, scene) = load_scene(&args.scene).map_err(|e| e.to_string())?;
+    let name = args
+        .scene
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("scene")
+        .to_string();
+    let dir = args.out.join(&name);
+    std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let kinds: Vec<IntegratorKind> = args
+        .integrators
+        .iter()
+        .map(|n| {
+            IntegratorKind::parse(n.trim())
+                .ok_or_else(|| format!("--integrators: unknown integrator {n:?}"))
+        })
+        .collect::<Result<_, _>>()?;
+    if args.times.iter().any(|t| !(t.is_finite() && *t > 0.0)) {
+        return Err("--times must be positive numbers of seconds".into());
+    }
+    let reference = match &args.reference {
+        Some(path) => {
+            let (w, h, px) = read_linear_image(path)?;
+            if (w, h) != (scene.camera.width, scene.camera.height) {
+                return Err(format!(
+                    "reference {} is {w}x{h}, the scene renders {}x{}",
+                    path.display(),
+                    scene.camera.width,
+                    scene.camera.height
+                ));
+            }
+            px
+        }
+        None => make_reference(&scene, args.reference_spp, &dir)?,
+    };
+
+    let mut rows = Vec::new();
+    for &kind in &kinds {
+        let integ = integrator::create(kind, &scene)?;
+        for &t in &args.times {
+            for r in 0..args.repeats {
+                let seed = doc.render.seed.wrapping_add(1000 + r as u64);
+                let (film, stats) = render_to_budget(
+                    &scene,
+                    integ.as_ref(),
+                    Budget::Time(Duration::from_secs_f64(t)),
+                    seed,
+                    |_, _| {},
+                );
+                let m = compare(&film.image(), &reference)?;
+                rows.push(Row {
+                    integrator: kind.name(),
+                    budget: t,
+                    seconds: stats.elapsed.as_secs_f64(),
+                    spp: film.pixels.first().map_or(0, |p| p.count),
+                    rel_mse: m.rel_mse,
+                    rmse: m.rmse,
+                    mape: m.mape,
+                });
+                eprintln!(
+                    "{name}: {} {t} s seed {seed}: {} spp, relMSE {:.4e}",
+                    kind.name(),
+                    rows.last().unwrap().spp,
+                    m.rel_mse
+                );
+            }
+        }
+    }
+
+    let mut csv = String::from("integrator,budget,seconds,samples,relMSE,RMSE,MAPE\n");
+    for r in &rows {
+        let _ = writeln!(
+            csv,
+            "{},{},{:.4},{},{:.6e},{:.6e},{:.6e}",
+            r.integrator, r.budget, r.seconds, r.spp, r.rel_mse, r.rmse, r.mape
+        );
+    }
+    let csv_path = dir.join("error_vs_time.csv");
+    std::fs::write(&csv_path, csv)
+        .map_err(|e| format!("cannot write {}: {e}", csv_path.display()))?;
+
+    println!("{name}: median of {} renders per cell", args.repeats);
+    println!(
+        "{:<10} {:>8} {:>9} {:>7} {:>12} {:>12} {:>12}",
+        "integrator", "budget", "seconds", "spp", "relMSE", "RMSE", "MAPE"
+    );
+    let mut series = Vec::new();
+    for &kind in &kinds {
+        let mut points = Vec::new();
+        for &t in &args.times {
+            let cell: Vec<&Row> = rows
+                .iter()
+                .filter(|r| r.integrator == kind.name() && r.budget == t)
+                .collect();
+            let med = |f: fn(&Row) -> f64| median(cell.iter().map(|r| f(r)).collect());
+            let (secs, rel) = (med(|r| r.seconds), med(|r| r.rel_mse));
+            println!(
+                "{:<10} {:>8} {:>9.3} {:>7} {:>12.4e} {:>12.4e} {:>12.4e}",
+                kind.name(),
+                t,
+                secs,
+                med(|r| r.spp as f64) as u32,
+                rel,
+                med(|r| r.rmse),
+                med(|r| r.mape)
+            );
+            points.push((secs, rel));
+        }
+        if let [(x0, y0), .., (x1, y1)] = points[..] {
+            let slope = (y1.ln() - y0.ln()) / (x1.ln() - x0.ln());
+            println!(
+                "{:<10} log-log slope of relMSE against time: {slope:.2}",
+                kind.name()
+            );
+        }
+        series.push(Series {
+            name: kind.name().to_string(),
+            points,
+        });
+    }
+    let plot = dir.join("error_vs_time.png");
+    error_vs_time(
+        &plot,
+        &format!("{name}: relMSE against render time"),
+        "relMSE (median)",
+        &series,
+    )?;
+    println!("wrote {} and {}", csv_path.display(), plot.display());
+    Ok(())
+}
+
+fn make_reference(scene: &Scene, spp: u32, dir: &Path) -> Result<Vec<glam::Vec3>, String> {
+    let path = dir.join(format!("reference_path_{spp}spp.exr"));
+    if let Ok((w, h, px)) = read_linear_image(&path)
+        && (w, h) == (scene.camera.width, scene.camera.height)
+    {
+        eprintln!("using the reference {}", path.display());
+        return Ok(px);
+    }
+    eprintln!(
+        "rendering a {spp} spp path-traced reference to {}",
+        path.display()
+    );
+    let integ = integrator::create(IntegratorKind::Path, scene)?;
+    let (film, _) = render_to_budget(
+        scene,
+        integ.as_ref(),
+        Budget::Samples(spp),
+        0x5eed_0f7e57,
+        |_, _| {},
+    );
+    let img = film.image();
+    write_image(&path, film.width, film.height, &img, 0.0)?;
+    Ok(img)
+}

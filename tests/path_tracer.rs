@@ -1,0 +1,220 @@
+//! The path tracer against analytic answers: a white furnace, the irradiance of a sphere
+//! light by each sampling strategy, agreement with Whitted on direct light, and no
+//! non-finite pixel on any example scene.
+
+mod common;
+
+use caustic::core::integrator::path::{LightStrategy, PathTracer};
+use caustic::core::integrator::{self, Integrator};
+use caustic::core::render::{RenderOptions, render};
+use caustic::core::scene::{IntegratorKind, Scene, load_scene};
+use common::{CAMERA, scene_from_str};
+use glam::Vec3;
+use std::fmt::Write as _;
+use std::path::Path;
+
+fn mean_image(scene: &Scene, integ: &dyn Integrator, spp: u32) -> Vec3 {
+    let (film, _) = render(
+        scene,
+        integ,
+        &RenderOptions {
+            spp,
+            seed: 5,
+            ..Default::default()
+        },
+    );
+    let img = film.image();
+    img.iter().fold(Vec3::ZERO, |a, &b| a + b) / img.len() as f32
+}
+
+/// A subdivided icosahedron OBJ, wound so its faces point inwards.
+fn inward_icosphere(levels: u32) -> String {
+    let t = (1.0 + 5f32.sqrt()) / 2.0;
+    let mut v: Vec<Vec3> = [
+        (-1.0, t, 0.0),
+        (1.0, t, 0.0),
+        (-1.0, -t, 0.0),
+        (1.0, -t, 0.0),
+        (0.0, -1.0, t),
+        (0.0, 1.0, t),
+        (0.0, -1.0, -t),
+        (0.0, 1.0, -t),
+        (t, 0.0, -1.0),
+        (t, 0.0, 1.0),
+        (-t, 0.0, -1.0),
+        (-t, 0.0, 1.0),
+    ]
+    .iter()
+    .map(|&(x, y, z)| Vec3::new(x, y, z).normalize())
+    .collect();
+    let mut f: Vec<[usize; 3]> = vec![
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
+    ];
+    for _ in 0..levels {
+        let mut next = Vec::new();
+        let mut mid = std::collections::HashMap::new();
+        let mut midpoint = |a: usize, b: usize, v: &mut Vec<Vec3>| {
+            *mid.entry((a.min(b), a.max(b))).or_insert_with(|| {
+                v.push(((v[a] + v[b]) * 0.5).normalize());
+                v.len() - 1
+            })
+        };
+        for [a, b, c] in f {
+            let (ab, bc, ca) = (
+                midpoint(a, b, &mut v),
+                midpoint(b, c, &mut v),
+                midpoint(c, a, &mut v),
+            );
+            next.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
+        }
+        f = next;
+    }
+    let mut s = String::new();
+    for p in &v {
+        let _ = writeln!(s, "v {} {} {}", p.x, p.y, p.z);
+    }
+    for [a, b, c] in f {
+        // Reversed winding: normals point to the centre.
+        let _ = writeln!(s, "f {} {} {}", a + 1, c + 1, b + 1);
+    }
+    s
+}
+
+#[test]
+fn white_furnace_converges_to_le_over_one_minus_albedo() {
+    let dir = tempfile::tempdir().unwrap();
+    let obj = dir.path().join("sphere.obj");
+    std::fs::write(&obj, inward_icosphere(2)).unwrap();
+    let src = format!(
+        "[camera]\nposition = [0.0, 0.0, 0.3]\nlook_at = [0.0, 0.0, -1.0]\nfov_y = 90.0\nwidth = 16\nheight = 16\n\
+         [render]\nintegrator = \"path\"\nmax_depth = 200\n\
+         [materials.glow]\nkind = \"emissive\"\nradiance = [1.0, 1.0, 1.0]\nalbedo = [0.8, 0.8, 0.8]\n\
+         [[objects]]\nkind = \"mesh\"\nfile = \"{}\"\nmaterial = \"glow\"\n",
+        obj.display()
+    );
+    let scene = scene_from_str(&src);
+    let integ = integrator::create(IntegratorKind::Path, &scene).unwrap();
+    let mean = mean_image(&scene, integ.as_ref(), 256);
+    let want = 1.0 / (1.0 - 0.8);
+    assert!(
+        (mean.x - want).abs() < 0.01 * want,
+        "furnace radiance {mean} vs {want}"
+    );
+    // Whitted sees only the emission of the wall (no light sampling of area lights).
+    let whitted = integrator::create(IntegratorKind::Whitted, &scene).unwrap();
+    assert!((mean_image(&scene, whitted.as_ref(), 1).x - 1.0).abs() < 1e-5);
+}
+
+#[test]
+fn sphere_light_irradiance_by_each_strategy() {
+    // A white Lambertian floor under a sphere light of radiance L, radius r, at height d:
+    // E = pi L (r/d)^2, so the floor's radiance is L (r/d)^2 (albedo 1, direct light only).
+    let (l, r, d) = (10.0f32, 0.1f32, 1.0f32);
+    let src = format!(
+        "[camera]\nposition = [0.0, 1.0, 2.0]\nlook_at = [0.0, 0.0, 0.0]\nfov_y = 1.0\nwidth = 8\nheight = 8\n\
+         [render]\nintegrator = \"path\"\nmax_depth = 1\n\
+         [materials.white]\nkind = \"diffuse\"\ncolor = [1.0, 1.0, 1.0]\n\
+         [materials.lamp]\nkind = \"emissive\"\nradiance = [{l}, {l}, {l}]\n\
+         [[objects]]\nkind = \"plane\"\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 1.0, 0.0]\nmaterial = \"white\"\n\
+         [[objects]]\nkind = \"sphere\"\ncenter = [0.0, {d}, 0.0]\nradius = {r}\nmaterial = \"lamp\"\n"
+    );
+    let scene = scene_from_str(&src);
+    let want = l * (r / d) * (r / d);
+    for (strategy, spp, tol) in [
+        (LightStrategy::Mis, 64, 0.01),
+        (LightStrategy::LightSamplingOnly, 64, 0.01),
+        (LightStrategy::BsdfSamplingOnly, 4096, 0.03),
+    ] {
+        let pt = PathTracer {
+            max_depth: 1,
+            strategy,
+        };
+        let got = mean_image(&scene, &pt, spp).x;
+        assert!(
+            (got - want).abs() < tol * want,
+            "{strategy:?}: {got} vs {want}"
+        );
+    }
+}
+
+#[test]
+fn path_tracer_matches_whitted_on_direct_point_light() {
+    let src = format!(
+        "{CAMERA}[render]\nmax_depth = 1\n[materials.w]\nkind = \"phong\"\ncolor = [0.5, 0.25, 0.1]\nspecular = [0.3, 0.3, 0.3]\nshininess = 20.0\n\
+         [[lights]]\nkind = \"point\"\nposition = [0.5, 0.3, 2.0]\nintensity = [4.0, 4.0, 4.0]\n\
+         [[objects]]\nkind = \"plane\"\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\nmaterial = \"w\"\n"
+    );
+    let scene = scene_from_str(&src);
+    let w = mean_image(
+        &scene,
+        integrator::create(IntegratorKind::Whitted, &scene)
+            .unwrap()
+            .as_ref(),
+        4,
+    );
+    let p = mean_image(
+        &scene,
+        integrator::create(IntegratorKind::Path, &scene)
+            .unwrap()
+            .as_ref(),
+        4,
+    );
+    assert!(
+        (w - p).abs().max_element() < 1e-4 * w.max_element(),
+        "{w} vs {p}"
+    );
+    assert!(w.max_element() > 0.05);
+}
+
+#[test]
+fn no_example_scene_produces_a_non_finite_pixel() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        let (mut doc, _) = load_scene(&path).unwrap();
+        doc.camera.width = 48;
+        doc.camera.height = 36;
+        let scene = Scene::compile(&doc, &dir).unwrap();
+        for kind in [IntegratorKind::Whitted, IntegratorKind::Path] {
+            let integ = integrator::create(kind, &scene).unwrap();
+            let (film, _) = render(
+                &scene,
+                integ.as_ref(),
+                &RenderOptions {
+                    spp: 4,
+                    seed: 2,
+                    ..Default::default()
+                },
+            );
+            assert_eq!(
+                film.non_finite_count(),
+                0,
+                "{} with {}",
+                path.display(),
+                kind.name()
+            );
+        }
+    }
+}
