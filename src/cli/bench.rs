@@ -40,6 +40,9 @@ pub struct ErrorArgs {
     /// Output folder; results go to OUT/<scene>/.
     #[arg(long, default_value = "bench")]
     pub out: PathBuf,
+    /// Image width (default: the camera's); the height follows the camera's aspect ratio.
+    #[arg(long)]
+    pub width: Option<u32>,
 }
 
 pub fn run(cmd: &BenchCommand) -> Result<(), String> {
@@ -72,7 +75,17 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 fn run_error(args: &ErrorArgs) -> Result<(), String> {
-    let (doc, scene) = load_scene(&args.scene).map_err(|e| e.to_string())?;
+    let (mut doc, scene) = load_scene(&args.scene).map_err(|e| e.to_string())?;
+    let scene = match args.width {
+        Some(w) if w != doc.camera.width => {
+            let aspect = doc.camera.height as f64 / doc.camera.width as f64;
+            doc.camera.width = w;
+            doc.camera.height = ((w as f64 * aspect).round() as u32).max(1);
+            let base = args.scene.parent().unwrap_or(Path::new("."));
+            Scene::compile(&doc, base).map_err(|e| format!("--width: {e}"))?
+        }
+        _ => scene,
+    };
     let name = args
         .scene
         .file_stem()

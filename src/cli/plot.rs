@@ -61,6 +61,15 @@ pub fn error_vs_time(
         .configure_mesh()
         .x_desc("render time (s)")
         .y_desc(y_label)
+        .x_labels(12)
+        .y_labels(12)
+        .x_label_formatter(&|x| {
+            format!("{x:.3}")
+                .trim_end_matches('0')
+                .trim_end_matches('.')
+                .to_string()
+        })
+        .y_label_formatter(&|y| format!("{y:.0e}"))
         .label_style(("sans-serif", 14))
         .draw()
         .map_err(|e| err(e.to_string()))?;
@@ -88,6 +97,74 @@ pub fn error_vs_time(
         .label_font(("sans-serif", 15))
         .draw()
         .map_err(|e| err(e.to_string()))?;
+    root.present().map_err(|e| err(e.to_string()))?;
+    Ok(())
+}
+
+/// Writes false-colour panels (each `width` x `height` RGB8 with a title) side by side,
+/// each with a log-scale colour bar labelled from `lo` to `hi` in `unit`.
+pub fn density_panels(
+    path: &Path,
+    width: u32,
+    height: u32,
+    panels: &[(&str, Vec<u8>)],
+    lo: f32,
+    hi: f32,
+    unit: &str,
+) -> Result<(), String> {
+    REGISTER.call_once(|| {
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    });
+    let err = |e: String| format!("cannot write {}: {e}", path.display());
+    let bar = 90u32;
+    let top = 28u32;
+    let (pw, ph) = (width + bar, height + top);
+    let root = BitMapBackend::new(path, (pw * panels.len() as u32, ph)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
+    for (k, (title, rgb)) in panels.iter().enumerate() {
+        let x0 = k as u32 * pw;
+        root.draw_text(
+            title,
+            &("sans-serif", 16).into_font().color(&BLACK),
+            (x0 as i32 + 6, 6),
+        )
+        .map_err(|e| err(e.to_string()))?;
+        for y in 0..height {
+            for x in 0..width {
+                let i = ((y * width + x) * 3) as usize;
+                root.draw_pixel(
+                    ((x0 + x) as i32, (top + y) as i32),
+                    &RGBColor(rgb[i], rgb[i + 1], rgb[i + 2]),
+                )
+                .map_err(|e| err(e.to_string()))?;
+            }
+        }
+        // Colour bar: bottom = lo, top = hi, log scale, with a label per decade.
+        let bx = (x0 + width + 10) as i32;
+        for y in 0..height {
+            let t = 1.0 - y as f32 / (height - 1).max(1) as f32;
+            let [r, g, b] = crate::core::metrics::false_colour(t);
+            root.draw(&Rectangle::new(
+                [(bx, (top + y) as i32), (bx + 14, (top + y + 1) as i32)],
+                RGBColor(r, g, b).filled(),
+            ))
+            .map_err(|e| err(e.to_string()))?;
+        }
+        let (l0, l1) = (lo.log10(), hi.log10());
+        let mut d = l0.ceil() as i32;
+        while d as f32 <= l1 {
+            let t = (d as f32 - l0) / (l1 - l0);
+            let y = top as i32 + ((1.0 - t) * (height - 1) as f32) as i32;
+            root.draw_text(
+                &format!("1e{d}"),
+                &("sans-serif", 12).into_font().color(&BLACK),
+                (bx + 18, y - 6),
+            )
+            .map_err(|e| err(e.to_string()))?;
+            d += 1;
+        }
+        let _ = unit;
+    }
     root.present().map_err(|e| err(e.to_string()))?;
     Ok(())
 }

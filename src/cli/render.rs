@@ -37,6 +37,10 @@ pub struct RenderArgs {
     /// Random seed (default: the scene's `seed`).
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Also write the photon density each pixel sees (caustic and global maps, false colour
+    /// with a legend in photons per m^2) to this PNG; photon integrator only.
+    #[arg(long)]
+    pub photon_density: Option<PathBuf>,
     /// Exposure for PNG output, in stops.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub exposure: f32,
@@ -54,6 +58,7 @@ impl RenderArgs {
             height: None,
             threads: None,
             seed: None,
+            photon_density: None,
             exposure: 0.0,
         }
     }
@@ -96,7 +101,14 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
         .map_err(|e| format!("command line: {e}"))?;
     let load_time = t_load.elapsed();
 
-    let integrator = integrator::create(doc.render.integrator, &scene)?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.threads.unwrap_or(0))
+        .build()
+        .map_err(|e| format!("cannot start worker threads: {e}"))?;
+    let threads = pool.current_num_threads();
+    let t_prepare = Instant::now();
+    let integrator = pool.install(|| integrator::create(doc.render.integrator, &scene))?;
+    let prepare_time = t_prepare.elapsed();
     let budget = match args.time {
         Some(t) if t.is_finite() && t > 0.0 => Budget::Time(Duration::from_secs_f64(t)),
         Some(t) => {
@@ -106,11 +118,6 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
         }
         None => Budget::Samples(doc.render.samples),
     };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.threads.unwrap_or(0))
-        .build()
-        .map_err(|e| format!("cannot start worker threads: {e}"))?;
-    let threads = pool.current_num_threads();
     let bar = progress_bar(budget);
     let (film, stats) = pool.install(|| {
         render_to_budget(
@@ -147,6 +154,25 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
         stats.elapsed.as_secs_f64(),
         stats.rays_per_second() / 1e6,
     );
+    if let Some(path) = &args.photon_density {
+        let pm = integrator
+            .photon_mapper()
+            .ok_or("--photon-density needs the photon integrator (--integrator photon)")?;
+        write_density(path, &scene, pm)?;
+        println!("  photon density written to {}", path.display());
+    }
+    for line in integrator.report() {
+        println!("  {line}");
+    }
+    if stats.estimates > 0 {
+        println!(
+            "  photon pass {:.3} s; {} radiance estimates ({:.2} M/s of render time), {} shadow rays avoided by shadow photons",
+            prepare_time.as_secs_f64(),
+            stats.estimates,
+            stats.estimates as f64 / stats.elapsed.as_secs_f64().max(1e-9) / 1e6,
+            stats.shadow_rays_avoided
+        );
+    }
     let bad = film.non_finite_count();
     if bad > 0 {
         eprintln!("warning: {bad} pixels are not finite");
@@ -197,4 +223,36 @@ fn progress_bar(budget: Budget) -> ProgressBar {
         bar.set_style(style);
     }
     bar
+}
+
+fn write_density(
+    path: &std::path::Path,
+    scene: &crate::core::scene::Scene,
+    pm: &crate::core::integrator::PhotonMapper,
+) -> Result<(), String> {
+    use crate::core::integrator::photon::density::{false_colour_log, photon_density};
+    let d = photon_density(
+        scene,
+        &pm.maps,
+        pm.settings.k_nearest,
+        pm.settings.max_radius,
+    );
+    let max = d
+        .caustic
+        .iter()
+        .chain(&d.global)
+        .fold(0.0f32, |m, &v| m.max(v));
+    let hi = 10f32.powf(max.max(1.0).log10().ceil());
+    let lo = hi * 1e-4;
+    let panels = [
+        (
+            "caustic map, photons/m^2",
+            false_colour_log(&d.caustic, lo, hi),
+        ),
+        (
+            "global map, photons/m^2",
+            false_colour_log(&d.global, lo, hi),
+        ),
+    ];
+    crate::cli::plot::density_panels(path, d.width, d.height, &panels, lo, hi, "photons/m^2")
 }

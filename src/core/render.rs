@@ -29,6 +29,8 @@ impl Default for RenderOptions {
 #[derive(Clone, Debug, Default)]
 pub struct RenderStats {
     pub rays: u64,
+    pub estimates: u64,
+    pub shadow_rays_avoided: u64,
     pub samples: u64,
     pub elapsed: Duration,
 }
@@ -73,7 +75,7 @@ pub fn render_samples(
 ) -> RenderStats {
     let start = Instant::now();
     let (w, h) = (film.width, film.height);
-    let results: Vec<(Tile, Vec<PixelSum>, u64)> = tiles(w, h, opts.tile_size)
+    let results: Vec<(Tile, Vec<PixelSum>, RayCounter)> = tiles(w, h, opts.tile_size)
         .into_par_iter()
         .map(|tile| {
             let mut counter = RayCounter::default();
@@ -92,12 +94,12 @@ pub fn render_samples(
                     out.push(px);
                 }
             }
-            (tile, out, counter.rays)
+            (tile, out, counter)
         })
         .collect();
-    let mut rays = 0;
-    for (tile, out, r) in results {
-        rays += r;
+    let mut counter = RayCounter::default();
+    for (tile, out, c) in results {
+        counter.add(&c);
         let mut k = 0;
         for y in tile.y0..tile.y1 {
             for x in tile.x0..tile.x1 {
@@ -107,7 +109,9 @@ pub fn render_samples(
         }
     }
     RenderStats {
-        rays,
+        rays: counter.rays,
+        estimates: counter.estimates,
+        shadow_rays_avoided: counter.shadow_rays_avoided,
         samples: w as u64 * h as u64 * opts.spp as u64,
         elapsed: start.elapsed(),
     }
@@ -160,6 +164,8 @@ pub fn render_to_budget(
         }
         let s = render_samples(scene, integrator, &mut film, pass, &opts);
         total.rays += s.rays;
+        total.estimates += s.estimates;
+        total.shadow_rays_avoided += s.shadow_rays_avoided;
         total.samples += s.samples;
         pass += 1;
         on_pass(pass, start.elapsed());

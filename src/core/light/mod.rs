@@ -62,6 +62,8 @@ pub struct LightSample {
     pub pdf: f32,
     /// Point lights cannot be hit by BSDF sampling, so they take no MIS weight.
     pub is_delta: bool,
+    /// Index of the light in [`Lights::lights`].
+    pub light: u32,
 }
 
 /// The scene's lights with their selection distribution.
@@ -157,8 +159,13 @@ impl Lights {
         (i != NONE).then_some(i as usize)
     }
 
+    /// The probability with which `light` is chosen.
+    pub fn probability(&self, light: usize) -> f32 {
+        self.probability[light]
+    }
+
     /// Picks a light by power.
-    fn choose(&self, u: f32) -> usize {
+    pub fn choose(&self, u: f32) -> usize {
         let i = self.cdf.partition_point(|&c| c <= u);
         // Skip zero-probability entries a rounding of the cdf may land on.
         let mut i = i.min(self.cdf.len() - 1);
@@ -177,6 +184,7 @@ impl Lights {
         let choice = self.probability[i];
         let mut s = sample_light(&self.lights[i], p, u)?;
         s.pdf *= choice;
+        s.light = i as u32;
         Some(s)
     }
 
@@ -221,6 +229,7 @@ fn sample_light(light: &Light, p: Vec3, u: Vec2) -> Option<LightSample> {
                 radiance: pl.intensity / d2,
                 pdf: 1.0,
                 is_delta: true,
+                light: 0,
             })
         }
         Light::Sphere {
@@ -257,6 +266,7 @@ fn sample_light(light: &Light, p: Vec3, u: Vec2) -> Option<LightSample> {
                 radiance: *radiance,
                 pdf: 1.0 / (2.0 * PI * one_minus_cos),
                 is_delta: false,
+                light: 0,
             })
         }
         Light::Triangle {
@@ -283,6 +293,7 @@ fn sample_light(light: &Light, p: Vec3, u: Vec2) -> Option<LightSample> {
                 radiance: *radiance,
                 pdf: d2 / (cos_l * area),
                 is_delta: false,
+                light: 0,
             })
         }
     }

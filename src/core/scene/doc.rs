@@ -4,6 +4,7 @@
 use super::error::{KeyError, KeyPath};
 use super::raw::*;
 use crate::core::geometry::quadric::QuadricCoefficients;
+use crate::core::integrator::photon::kernel::Kernel;
 use glam::{DAffine3, DQuat, DVec3, Vec3};
 use std::collections::BTreeMap;
 
@@ -71,6 +72,13 @@ pub struct RenderSettings {
     pub max_radius: f32,
     pub background: [f32; 3],
     pub seed: u64,
+    /// Photon density kernel (an added key): "gaussian" (default), "cone" or "uniform".
+    pub kernel: Kernel,
+    /// Final-gather rays per indirect estimate (an added key; 0 = read the global map
+    /// directly).
+    pub final_gather: u32,
+    /// Use shadow photons to skip shadow rays where all nearby marks agree (an added key).
+    pub shadow_photons: bool,
 }
 
 impl Default for RenderSettings {
@@ -86,6 +94,9 @@ impl Default for RenderSettings {
             max_radius: 0.1,
             background: [0.0; 3],
             seed: 1,
+            kernel: Kernel::Gaussian,
+            final_gather: 0,
+            shadow_photons: true,
         }
     }
 }
@@ -286,6 +297,17 @@ impl SceneDoc {
             max_radius: r.max_radius.unwrap_or(d.max_radius),
             background: r.background.unwrap_or(d.background),
             seed: r.seed.unwrap_or(d.seed),
+            kernel: match r.kernel {
+                None => d.kernel,
+                Some(name) => Kernel::parse(&name).ok_or_else(|| {
+                    KeyError::new(
+                        root.key("render").key("kernel"),
+                        format!("unknown kernel {name:?} (expected gaussian, cone or uniform)"),
+                    )
+                })?,
+            },
+            final_gather: r.final_gather.unwrap_or(d.final_gather),
+            shadow_photons: r.shadow_photons.unwrap_or(d.shadow_photons),
         };
 
         let mut materials = BTreeMap::new();
@@ -349,6 +371,9 @@ impl SceneDoc {
                 max_radius: Some(r.max_radius),
                 background: Some(r.background),
                 seed: Some(r.seed),
+                kernel: Some(r.kernel.name().to_string()),
+                final_gather: Some(r.final_gather),
+                shadow_photons: Some(r.shadow_photons),
             }),
             materials: self
                 .materials

@@ -42,6 +42,9 @@ pub struct RawRender {
     pub max_radius: Option<f32>,
     pub background: Option<[f32; 3]>,
     pub seed: Option<u64>,
+    pub kernel: Option<String>,
+    pub final_gather: Option<u32>,
+    pub shadow_photons: Option<bool>,
 }
 
 #[derive(Clone, Debug, Default, Deserialize, Serialize)]

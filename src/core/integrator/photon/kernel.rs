@@ -1,0 +1,119 @@
+//! Density-estimation kernels over the gather disk, each normalised to integrate to one
+//! over the disk of radius r, so a uniform photon disk of density rho gives back rho.
+
+/// Jensen's Gaussian filter constants (Jensen, "Realistic Image Synthesis Using Photon
+/// Mapping", 2001; the original project's seed).
+pub const GAUSS_ALPHA: f32 = 0.918;
+pub const GAUSS_BETA: f32 = 1.953;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Kernel {
+    /// Every photon in the disk counts the same.
+    Uniform,
+    /// Jensen's cone filter, w = 1 - d / r.
+    Cone,
+    /// Jensen's Gaussian, w = alpha (1 - (1 - exp(-beta d^2 / 2r^2)) / (1 - exp(-beta))).
+    Gaussian,
+}
+
+impl Kernel {
+    pub const ALL: [Kernel; 3] = [Kernel::Uniform, Kernel::Cone, Kernel::Gaussian];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Kernel::Uniform => "uniform",
+            Kernel::Cone => "cone",
+            Kernel::Gaussian => "gaussian",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<Kernel> {
+        Kernel::ALL.into_iter().find(|k| k.name() == s)
+    }
+
+    /// Unnormalised weight of a photon at squared distance `d2` in a disk of squared radius
+    /// `r2`.
+    #[inline]
+    pub fn weight(self, d2: f32, r2: f32) -> f32 {
+        match self {
+            Kernel::Uniform => 1.0,
+            Kernel::Cone => (1.0 - (d2 / r2).sqrt()).max(0.0),
+            Kernel::Gaussian => {
+                GAUSS_ALPHA
+                    * (1.0
+                        - (1.0 - (-GAUSS_BETA * d2 / (2.0 * r2)).exp())
+                            / (1.0 - (-GAUSS_BETA).exp()))
+            }
+        }
+    }
+
+    /// The integral of `weight` over the unit-radius disk divided by pi: dividing the
+    /// weighted sum by `normalisation() * pi * r^2` makes the kernel integrate to one.
+    pub fn normalisation(self) -> f32 {
+        match self {
+            Kernel::Uniform => 1.0,
+            // integral of (1 - s) 2 pi s ds over [0, 1] = pi / 3
+            Kernel::Cone => 1.0 / 3.0,
+            // alpha (1 - (1 - (2/beta)(1 - exp(-beta/2))) / (1 - exp(-beta))), in closed form
+            Kernel::Gaussian => {
+                let b = GAUSS_BETA as f64;
+                let inner = 1.0 - (2.0 / b) * (1.0 - (-b / 2.0).exp());
+                (GAUSS_ALPHA as f64 * (1.0 - inner / (1.0 - (-b).exp()))) as f32
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::integrator::photon::map::{Photon, PhotonMap};
+    use glam::Vec3;
+    use std::f32::consts::PI;
+
+    /// Photons on a square lattice of spacing h (density 1/h^2), each of unit power; the
+    /// kernel estimate at the centre with a fixed radius must be that density.
+    #[test]
+    fn every_kernel_returns_the_density_of_a_uniform_photon_disk() {
+        let h = 0.002f32;
+        let n = 400i32;
+        let mut photons = Vec::new();
+        for i in -n..=n {
+            for j in -n..=n {
+                photons.push(Photon {
+                    position: Vec3::new(i as f32 * h + 0.3 * h, 0.0, j as f32 * h + 0.7 * h),
+                    incoming: Vec3::Y,
+                    power: Vec3::ONE,
+                });
+            }
+        }
+        let map = PhotonMap::new(photons);
+        let radius = 0.5f32; // 250 lattice spacings
+        let mut found = Vec::new();
+        let r2 = map.nearest(Vec3::ZERO, 10_000_000, radius, &mut found);
+        assert_eq!(r2, radius * radius);
+        let density = 1.0 / (h * h);
+        for kernel in Kernel::ALL {
+            let sum: f32 = found.iter().map(|&(_, d2)| kernel.weight(d2, r2)).sum();
+            let estimate = sum / (kernel.normalisation() * PI * r2);
+            assert!(
+                (estimate / density - 1.0).abs() < 0.005,
+                "{}: {estimate} vs {density}",
+                kernel.name()
+            );
+        }
+    }
+
+    #[test]
+    fn gaussian_normalisation_matches_numeric_integration() {
+        let n = 100_000;
+        let mut sum = 0.0f64;
+        for i in 0..n {
+            let s = (i as f64 + 0.5) / n as f64;
+            sum += Kernel::Gaussian.weight((s * s) as f32, 1.0) as f64 * 2.0 * s / n as f64;
+        }
+        assert!((sum as f32 - Kernel::Gaussian.normalisation()).abs() < 1e-5);
+        // And it is not 1: dividing by pi r^2 alone, as the original project did, under-counts.
+        assert!((Kernel::Gaussian.normalisation() - 0.531).abs() < 0.002);
+    }
+}

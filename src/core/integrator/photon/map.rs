@@ -1,0 +1,71 @@
+//! A photon map: the stored photons and a `kiddo` kd-tree over their positions, built once
+//! per photon pass and queried for the k nearest photons within a maximum radius.
+
+use glam::Vec3;
+use kiddo::{ImmutableKdTree, SquaredEuclidean};
+use std::num::NonZeroUsize;
+
+/// A photon stored on a diffuse surface.
+#[derive(Clone, Copy, Debug)]
+pub struct Photon {
+    pub position: Vec3,
+    /// Unit direction the photon came from (pointing away from the surface).
+    pub incoming: Vec3,
+    /// Flux the photon carries (W), already divided by the number emitted for its map.
+    pub power: Vec3,
+}
+
+pub struct PhotonMap {
+    pub photons: Vec<Photon>,
+    tree: Option<ImmutableKdTree<f32, 3>>,
+}
+
+impl PhotonMap {
+    pub fn new(photons: Vec<Photon>) -> PhotonMap {
+        let points: Vec<[f32; 3]> = photons.iter().map(|p| p.position.to_array()).collect();
+        let tree = if points.is_empty() {
+            None
+        } else {
+            ImmutableKdTree::new_from_slice(&points).ok()
+        };
+        PhotonMap { photons, tree }
+    }
+
+    pub fn len(&self) -> usize {
+        self.photons.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.photons.is_empty()
+    }
+
+    /// Bytes held by the photons (the tree adds about as much again).
+    pub fn memory_bytes(&self) -> usize {
+        self.photons.len() * std::mem::size_of::<Photon>()
+    }
+
+    /// The (up to) `k` nearest photons within `max_radius` of `p`, as (index, squared
+    /// distance), and the squared radius of the estimate: the k-th distance when k photons
+    /// were found, else `max_radius`^2.
+    pub fn nearest(&self, p: Vec3, k: usize, max_radius: f32, out: &mut Vec<(u32, f32)>) -> f32 {
+        out.clear();
+        let max_r2 = max_radius * max_radius;
+        let Some(tree) = &self.tree else {
+            return max_r2;
+        };
+        let Some(k_nz) = NonZeroUsize::new(k) else {
+            return max_r2;
+        };
+        let found = tree
+            .query(&p.to_array())
+            .nearest_n::<SquaredEuclidean<f32>>(k_nz)
+            .within(max_r2)
+            .execute();
+        out.extend(found.iter().map(|r| (r.item, r.distance)));
+        if out.len() >= k {
+            out.iter().fold(0.0f32, |m, &(_, d2)| m.max(d2))
+        } else {
+            max_r2
+        }
+    }
+}

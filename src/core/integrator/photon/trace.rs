@@ -1,0 +1,414 @@
+//! Pass 1 of photon mapping: photons leave the lights in proportion to their power, are
+//! traced with importance transport (no 1/eta^2 scaling), and Russian roulette at each hit
+//! picks absorb, reflect or refract. Photons are stored only on non-delta surfaces: the
+//! caustic map keeps light -> specular+ -> diffuse paths, from photons aimed at the
+//! specular objects; the global map keeps every diffuse hit after the first. Shadow
+//! photons continue each first hit through the scene and mark where that light is blocked.
+
+use super::map::Photon;
+use crate::core::light::Light;
+use crate::core::material::bsdf::Shading;
+use crate::core::math::offset::offset_ray_origin;
+use crate::core::math::rng::mix64;
+use crate::core::math::sampling::{
+    cosine_hemisphere, uniform_cone, uniform_sphere, uniform_triangle,
+};
+use crate::core::math::{Frame, Pcg32, Ray, gamma};
+use crate::core::scene::Scene;
+use glam::Vec3;
+use rayon::prelude::*;
+use std::f32::consts::PI;
+
+/// Photons traced per parallel work item; fixed, so results do not depend on threads.
+const CHUNK: u64 = 2048;
+
+/// A mark left by a shadow photon: whether light `light` reaches `position` directly.
+#[derive(Clone, Copy, Debug)]
+pub struct ShadowMark {
+    pub position: Vec3,
+    pub light: u32,
+    pub lit: bool,
+}
+
+/// The bounding sphere of a specular object, at which caustic photons are aimed.
+#[derive(Clone, Copy, Debug)]
+pub struct Target {
+    pub center: Vec3,
+    pub radius: f32,
+}
+
+/// Where caustic photons go: cones towards each specular object's bounding sphere, and the
+/// whole sphere of directions if an unbounded specular surface (plane, open quadric) exists.
+#[derive(Clone, Debug, Default)]
+pub struct CausticTargets {
+    pub targets: Vec<Target>,
+    pub everywhere: bool,
+}
+
+impl CausticTargets {
+    pub fn of(scene: &Scene) -> CausticTargets {
+        let shapes = &scene.geometry.shapes;
+        let specular = |m: u32| scene.material(m).is_specular();
+        let mut t = CausticTargets::default();
+        for s in &shapes.spheres {
+            if specular(s.material) {
+                t.targets.push(Target {
+                    center: s.center,
+                    radius: s.radius,
+                });
+            }
+        }
+        for q in &shapes.quadrics {
+            if specular(q.material) {
+                match q.bounds() {
+                    Some(b) => t.targets.push(Target {
+                        center: b.centroid(),
+                        radius: 0.5 * b.extent().length(),
+                    }),
+                    None => t.everywhere = true,
+                }
+            }
+        }
+        for p in &shapes.planes {
+            t.everywhere |= specular(p.material);
+        }
+        for m in &shapes.meshes {
+            let mut b = crate::core::geometry::Aabb::EMPTY;
+            for (face, &mat) in m.face_materials.iter().enumerate() {
+                if specular(mat) {
+                    b = b.union(m.face_bounds(face));
+                }
+            }
+            if !b.is_empty() {
+                t.targets.push(Target {
+                    center: b.centroid(),
+                    radius: 0.5 * b.extent().length() * (1.0 + 1e-4),
+                });
+            }
+        }
+        t
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.targets.is_empty() && !self.everywhere
+    }
+
+    fn components(&self) -> usize {
+        self.targets.len() + usize::from(self.everywhere)
+    }
+
+    /// Cone (axis, cos_max, 1 - cos_max) of target `i` seen from `x`; None when `x` is inside
+    /// its bounding sphere (the whole sphere of directions then).
+    fn cone(&self, i: usize, x: Vec3) -> Option<(Vec3, f32, f32)> {
+        let t = self.targets.get(i)?;
+        let d = t.center - x;
+        let dist2 = d.length_squared();
+        let r2 = t.radius * t.radius;
+        if dist2 <= r2 {
+            return None;
+        }
+        let sin2 = r2 / dist2;
+        let cos_max = (1.0 - sin2).sqrt();
+        let one_minus = if sin2 < 1e-3 {
+            sin2 * 0.5 + sin2 * sin2 * 0.125
+        } else {
+            1.0 - cos_max
+        };
+        Some((d / dist2.sqrt(), cos_max, one_minus))
+    }
+
+    /// Samples a direction from `x` by the equal-weight mixture of the cones; returns it
+    /// with the mixture's pdf (so overlapping cones are not counted twice).
+    fn sample(&self, x: Vec3, rng: &mut Pcg32) -> Option<(Vec3, f32)> {
+        let m = self.components();
+        if m == 0 {
+            return None;
+        }
+        let j = ((rng.next_f32() * m as f32) as usize).min(m - 1);
+        let u = rng.next_2d();
+        let w = match self.cone(j, x) {
+            Some((axis, cos_max, _)) => Frame::from_normal(axis).to_world(uniform_cone(u, cos_max)),
+            None => uniform_sphere(u),
+        };
+        Some((w, self.pdf(x, w)))
+    }
+
+    fn pdf(&self, x: Vec3, w: Vec3) -> f32 {
+        let m = self.components();
+        let mut sum = 0.0;
+        for j in 0..m {
+            sum += match self.cone(j, x) {
+                Some((axis, cos_max, one_minus)) => {
+                    if w.dot(axis) >= cos_max {
+                        1.0 / (2.0 * PI * one_minus)
+                    } else {
+                        0.0
+                    }
+                }
+                None => 1.0 / (4.0 * PI),
+            };
+        }
+        sum / m as f32
+    }
+}
+
+/// Which map a batch of photons is for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MapKind {
+    Global,
+    Caustic,
+}
+
+/// What one batch of emitted photons left behind.
+#[derive(Default)]
+pub struct Traced {
+    /// Diffuse hits after the first diffuse bounce (global map, indirect light).
+    pub indirect: Vec<Photon>,
+    /// First diffuse hits of global photons (kept only for final gathering).
+    pub first_hits: Vec<Photon>,
+    /// Light -> specular+ -> diffuse hits (caustic map).
+    pub caustic: Vec<Photon>,
+    pub shadow: Vec<ShadowMark>,
+    /// Photon segments traced (rays).
+    pub rays: u64,
+}
+
+pub struct TraceOptions {
+    pub max_depth: u32,
+    pub seed: u64,
+    pub keep_first_hits: bool,
+    pub shadow_photons: bool,
+}
+
+/// Traces `count` photons for `kind`; their powers are divided by `count`.
+pub fn trace_photons(
+    scene: &Scene,
+    kind: MapKind,
+    count: u64,
+    targets: &CausticTargets,
+    opts: &TraceOptions,
+) -> Traced {
+    if count == 0 || scene.lights.is_empty() {
+        return Traced::default();
+    }
+    let chunks = count.div_ceil(CHUNK);
+    let scale = 1.0 / count as f32;
+    let parts: Vec<Traced> = (0..chunks)
+        .into_par_iter()
+        .map(|c| {
+            let mut out = Traced::default();
+            let stream = mix64(
+                opts.seed
+                    ^ if kind == MapKind::Caustic {
+                        0xca05_71c0
+                    } else {
+                        0x610b_a100
+                    },
+            );
+            let mut rng = Pcg32::new(stream, c);
+            for _ in c * CHUNK..((c + 1) * CHUNK).min(count) {
+                let emitted = match kind {
+                    MapKind::Global => emit_global(scene, &mut rng),
+                    MapKind::Caustic => emit_caustic(scene, targets, &mut rng),
+                };
+                if let Some((ray, power, light)) = emitted {
+                    trace_one(
+                        scene,
+                        kind,
+                        ray,
+                        power * scale,
+                        light,
+                        &mut rng,
+                        opts,
+                        &mut out,
+                    );
+                }
+            }
+            out
+        })
+        .collect();
+    let mut all = Traced::default();
+    for p in parts {
+        all.indirect.extend(p.indirect);
+        all.first_hits.extend(p.first_hits);
+        all.caustic.extend(p.caustic);
+        all.shadow.extend(p.shadow);
+        all.rays += p.rays;
+    }
+    all
+}
+
+/// A point on light `l` (with the error bound of its position), its normal (zero for point
+/// lights) and the reciprocal of the area pdf (1 for point lights).
+fn point_on_light(light: &Light, rng: &mut Pcg32) -> (Vec3, Vec3, Vec3, f32) {
+    match light {
+        Light::Point(p) => (p.position, Vec3::ZERO, Vec3::ZERO, 1.0),
+        Light::Sphere { center, radius, .. } => {
+            let n = uniform_sphere(rng.next_2d());
+            let p = *center + n * *radius;
+            (
+                p,
+                gamma(5) * (center.abs() + (n * *radius).abs()),
+                n,
+                4.0 * PI * radius * radius,
+            )
+        }
+        Light::Triangle {
+            p, normal, area, ..
+        } => {
+            let (b0, b1) = uniform_triangle(rng.next_2d());
+            let x = p[0] * b0 + p[1] * b1 + p[2] * (1.0 - b0 - b1);
+            let err =
+                gamma(7) * ((p[0] * b0).abs() + (p[1] * b1).abs() + (p[2] * (1.0 - b0 - b1)).abs());
+            (x, err, *normal, *area)
+        }
+    }
+}
+
+fn emission_ray(x: Vec3, err: Vec3, n: Vec3, w: Vec3) -> Ray {
+    let o = if n == Vec3::ZERO {
+        x
+    } else {
+        offset_ray_origin(x, err, n, w)
+    };
+    Ray::new(o, w)
+}
+
+/// A global photon: a light chosen by power, a point on it, a direction by its emission
+/// distribution (uniform for points, cosine for area lights). Returns flux / p_light.
+fn emit_global(scene: &Scene, rng: &mut Pcg32) -> Option<(Ray, Vec3, u32)> {
+    let l = scene.lights.choose(rng.next_f32());
+    let p_light = scene.lights.probability(l);
+    let light = &scene.lights.lights[l];
+    let (x, err, n, inv_pdf_area) = point_on_light(light, rng);
+    let (w, power) = match light {
+        Light::Point(p) => (uniform_sphere(rng.next_2d()), p.intensity * (4.0 * PI)),
+        Light::Sphere { radiance, .. } | Light::Triangle { radiance, .. } => {
+            let w = Frame::from_normal(n).to_world(cosine_hemisphere(rng.next_2d()));
+            (w, *radiance * (PI * inv_pdf_area))
+        }
+    };
+    if p_light <= 0.0 {
+        return None;
+    }
+    Some((emission_ray(x, err, n, w), power / p_light, l as u32))
+}
+
+/// A caustic photon: aimed at the specular objects by the cone mixture; its flux is the
+/// emitted radiance (or intensity) over the joint pdf of point and direction.
+fn emit_caustic(
+    scene: &Scene,
+    targets: &CausticTargets,
+    rng: &mut Pcg32,
+) -> Option<(Ray, Vec3, u32)> {
+    let l = scene.lights.choose(rng.next_f32());
+    let p_light = scene.lights.probability(l);
+    let light = &scene.lights.lights[l];
+    let (x, err, n, inv_pdf_area) = point_on_light(light, rng);
+    let (w, pdf) = targets.sample(x, rng)?;
+    if pdf <= 0.0 || p_light <= 0.0 {
+        return None;
+    }
+    let power = match light {
+        Light::Point(p) => p.intensity / pdf,
+        Light::Sphere { radiance, .. } | Light::Triangle { radiance, .. } => {
+            let cos = n.dot(w);
+            if cos <= 0.0 {
+                return None;
+            }
+            *radiance * (cos * inv_pdf_area / pdf)
+        }
+    };
+    Some((emission_ray(x, err, n, w), power / p_light, l as u32))
+}
+
+/// Continues the first segment of a global photon past its first hit, marking every
+/// further surface it crosses as shadowed from `light`.
+fn shadow_photons(scene: &Scene, ray: &Ray, first_t: f32, light: u32, out: &mut Traced) {
+    let mut o = ray.at(first_t);
+    for _ in 0..4 {
+        let r = Ray::new(o + ray.d * (1e-4 * (1.0 + o.abs().max_element())), ray.d);
+        out.rays += 1;
+        let Some(h) = scene.geometry.intersect(&r, f32::INFINITY) else {
+            return;
+        };
+        if scene.material(h.material).is_diffuse_like() {
+            out.shadow.push(ShadowMark {
+                position: h.p,
+                light,
+                lit: false,
+            });
+        }
+        o = h.p;
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn trace_one(
+    scene: &Scene,
+    kind: MapKind,
+    mut ray: Ray,
+    mut power: Vec3,
+    light: u32,
+    rng: &mut Pcg32,
+    opts: &TraceOptions,
+    out: &mut Traced,
+) {
+    let mut diffuse_seen = false;
+    for bounce in 0..opts.max_depth.max(1) {
+        out.rays += 1;
+        let Some(hit) = scene.geometry.intersect(&ray, f32::INFINITY) else {
+            return;
+        };
+        let material = scene.material(hit.material);
+        let wo = -ray.d;
+        if bounce == 0 && kind == MapKind::Global && opts.shadow_photons {
+            if material.is_diffuse_like() {
+                out.shadow.push(ShadowMark {
+                    position: hit.p,
+                    light,
+                    lit: true,
+                });
+            }
+            shadow_photons(scene, &ray, hit.t, light, out);
+        }
+        if material.is_diffuse_like() {
+            let photon = Photon {
+                position: hit.p,
+                incoming: wo,
+                power,
+            };
+            match kind {
+                MapKind::Caustic => {
+                    if bounce > 0 {
+                        out.caustic.push(photon);
+                    }
+                    return;
+                }
+                MapKind::Global if diffuse_seen => out.indirect.push(photon),
+                MapKind::Global if opts.keep_first_hits => out.first_hits.push(photon),
+                MapKind::Global => {}
+            }
+            diffuse_seen = true;
+        } else if !material.is_specular() {
+            return; // an emitter that reflects nothing absorbs the photon
+        }
+        let sh = Shading::new(&hit, wo);
+        let Some(bs) = material.sample_bsdf(&sh, wo, rng.next_f32(), rng.next_2d()) else {
+            return;
+        };
+        // Importance transport: undo the radiance compression of refraction.
+        let weight = if bs.transmitted {
+            bs.weight * (bs.eta * bs.eta)
+        } else {
+            bs.weight
+        };
+        let survive = weight.max_element().min(1.0);
+        if survive <= 0.0 || rng.next_f32() >= survive {
+            return;
+        }
+        power *= weight / survive;
+        let side = if bs.transmitted { -sh.ng } else { sh.ng };
+        ray = Ray::new(offset_ray_origin(hit.p, hit.p_err, side, bs.wi), bs.wi);
+    }
+}

@@ -1,0 +1,175 @@
+//! Photon mapping against the path tracer: the lifted glass sphere's caustic lands where the
+//! path tracer puts it with the same power; diffuse scenes agree; skips are reported and
+//! change nothing; the photon pass is deterministic whatever the thread count.
+
+mod common;
+
+use caustic::core::integrator::photon::density::photon_density;
+use caustic::core::integrator::{self, Integrator};
+use caustic::core::math::luminance;
+use caustic::core::render::{RenderOptions, render};
+use caustic::core::scene::{IntegratorKind, Scene, SceneDoc, load_scene};
+use glam::Vec3;
+use std::path::Path;
+
+fn scene_file(name: &str, width: u32, edit: impl FnOnce(&mut SceneDoc)) -> Scene {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes")
+        .join(name);
+    let (mut doc, _) = load_scene(&path).unwrap();
+    let aspect = doc.camera.height as f32 / doc.camera.width as f32;
+    doc.camera.width = width;
+    doc.camera.height = (width as f32 * aspect).round() as u32;
+    edit(&mut doc);
+    Scene::compile(&doc, path.parent().unwrap()).unwrap()
+}
+
+fn image(scene: &Scene, kind: IntegratorKind, spp: u32) -> (Vec<Vec3>, Box<dyn Integrator>) {
+    let integ = integrator::create(kind, scene).unwrap();
+    let (film, _) = render(
+        scene,
+        integ.as_ref(),
+        &RenderOptions {
+            spp,
+            seed: 3,
+            ..Default::default()
+        },
+    );
+    (film.image(), integ)
+}
+
+/// Sum and 3x3 peak of luminance in a window (fractions of the image).
+fn window_stats(
+    img: &[Vec3],
+    w: u32,
+    h: u32,
+    x: (f32, f32),
+    y: (f32, f32),
+) -> (f32, f32, (u32, u32)) {
+    let (x0, x1) = ((x.0 * w as f32) as u32, (x.1 * w as f32) as u32);
+    let (y0, y1) = ((y.0 * h as f32) as u32, (y.1 * h as f32) as u32);
+    let lum = |x: u32, y: u32| luminance(img[(y * w + x) as usize]);
+    let mut sum = 0.0;
+    let (mut peak, mut at) = (0.0, (0, 0));
+    for yy in y0..y1 {
+        for xx in x0..x1 {
+            sum += lum(xx, yy);
+            if xx > x0 && yy > y0 && xx + 1 < x1 && yy + 1 < y1 {
+                let mut b = 0.0;
+                for dy in 0..3 {
+                    for dx in 0..3 {
+                        b += lum(xx + dx - 1, yy + dy - 1) / 9.0;
+                    }
+                }
+                if b > peak {
+                    peak = b;
+                    at = (xx, yy);
+                }
+            }
+        }
+    }
+    (sum, peak, at)
+}
+
+/// The path-traced reference of `caustic_glass.toml` at 64x48: made by
+/// `caustic render scenes/caustic_glass.toml --integrator path --spp 32768 --width 64
+/// --height 48 --seed 77 -o tests/references/caustic_glass_64x48_path_32768spp.exr`
+/// (a caustic from a small light needs that many paths; 2048 spp still overshoots the
+/// peak by 25% with fireflies).
+const CAUSTIC_REFERENCE: &str = "tests/references/caustic_glass_64x48_path_32768spp.exr";
+
+#[test]
+fn lifted_glass_sphere_caustic_matches_the_path_tracer() {
+    let scene = scene_file("caustic_glass.toml", 64, |_| {});
+    let (w, h) = (scene.camera.width, scene.camera.height);
+    let reference = Path::new(env!("CARGO_MANIFEST_DIR")).join(CAUSTIC_REFERENCE);
+    let (rw, rh, path) = caustic::core::image_io::read_linear_image(&reference).unwrap();
+    assert_eq!((rw, rh), (w, h));
+    let (photon, _) = image(&scene, IntegratorKind::Photon, 16);
+    // The spot lies under the lifted sphere, in the lower left of the frame.
+    let win = ((0.12, 0.5), (0.55, 0.92));
+    let (ps, pp, pat) = window_stats(&path, w, h, win.0, win.1);
+    let (ms, mp, mat) = window_stats(&photon, w, h, win.0, win.1);
+    assert!(
+        (ms / ps - 1.0).abs() < 0.10,
+        "caustic power: photon {ms} vs path {ps}"
+    );
+    assert!(
+        (mp / pp - 1.0).abs() < 0.10,
+        "caustic peak: photon {mp} vs path {pp}"
+    );
+    assert!(
+        pat.0.abs_diff(mat.0) <= 1 && pat.1.abs_diff(mat.1) <= 1,
+        "peak at {mat:?} vs {pat:?}"
+    );
+    // Focused: the peak stands well above the mean of its window.
+    let mean = ms / ((0.38 * w as f32) * (0.37 * h as f32));
+    assert!(mp > 4.0 * mean, "peak {mp} vs window mean {mean}");
+}
+
+#[test]
+fn diffuse_scene_agrees_with_the_path_tracer() {
+    let scene = scene_file("cornell.toml", 48, |_| {});
+    let (path, _) = image(&scene, IntegratorKind::Path, 256);
+    let (photon, integ) = image(&scene, IntegratorKind::Photon, 8);
+    let mean = |v: &[Vec3]| v.iter().fold(Vec3::ZERO, |a, &b| a + b) / v.len() as f32;
+    let (a, b) = (mean(&path), mean(&photon));
+    assert!(
+        ((b - a).abs() / a).max_element() < 0.05,
+        "photon {b} vs path {a}"
+    );
+    let report = integ.report().join("\n");
+    assert!(
+        report.contains("skipped: caustic map (no specular surfaces)"),
+        "{report}"
+    );
+}
+
+#[test]
+fn skipping_the_caustic_map_changes_no_pixel() {
+    let skipped = scene_file("cornell.toml", 24, |_| {});
+    let zero = scene_file("cornell.toml", 24, |d| d.render.caustic_photons = 0);
+    let (a, _) = image(&skipped, IntegratorKind::Photon, 2);
+    let (b, _) = image(&zero, IntegratorKind::Photon, 2);
+    assert_eq!(a, b);
+}
+
+#[test]
+fn photon_render_is_identical_on_one_and_two_threads() {
+    let scene = scene_file("caustic_glass.toml", 32, |d| {
+        d.render.photons = 20_000;
+        d.render.caustic_photons = 50_000;
+    });
+    let run = |t: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build()
+            .unwrap()
+            .install(|| image(&scene, IntegratorKind::Photon, 2).0)
+    };
+    assert_eq!(run(1), run(2));
+}
+
+#[test]
+fn density_view_shows_the_caustic_spot() {
+    let scene = scene_file("caustic_glass.toml", 64, |_| {});
+    let integ = integrator::create(IntegratorKind::Photon, &scene).unwrap();
+    let pm = integ.photon_mapper().unwrap();
+    let d = photon_density(
+        &scene,
+        &pm.maps,
+        pm.settings.k_nearest,
+        pm.settings.max_radius,
+    );
+    let (w, h) = (d.width as usize, d.height as usize);
+    let at = |fx: f32, fy: f32| d.caustic[(fy * h as f32) as usize * w + (fx * w as f32) as usize];
+    let spot = (0..w * h).map(|i| d.caustic[i]).fold(0.0f32, f32::max);
+    // The brightest caustic density is under the glass sphere, and far above the floor's
+    // density at the right edge of the frame.
+    assert!(
+        spot > 10.0 * at(0.95, 0.9),
+        "spot {spot} vs floor {}",
+        at(0.95, 0.9)
+    );
+    assert!(d.global.iter().any(|&v| v > 0.0));
+}
