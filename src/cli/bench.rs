@@ -76,6 +76,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 fn run_error(args: &ErrorArgs) -> Result<(), String> {
     let (mut doc, scene) = load_scene(&args.scene).map_err(|e| e.to_string())?;
+    // Scene loading (meshes, BVH) is not timed; the integrator's own preparation is.
     let scene = match args.width {
         Some(w) if w != doc.camera.width => {
             let aspect = doc.camera.height as f64 / doc.camera.width as f64;
@@ -122,30 +123,39 @@ fn run_error(args: &ErrorArgs) -> Result<(), String> {
     };
 
     let mut rows = Vec::new();
+    let base = args.scene.parent().unwrap_or(Path::new(".")).to_path_buf();
     for &kind in &kinds {
-        let integ = integrator::create(kind, &scene)?;
         for &t in &args.times {
             for r in 0..args.repeats {
+                // Each repeat is a fresh render with its own seed, photon pass included: the
+                // time to build the integrator counts against the budget.
                 let seed = doc.render.seed.wrapping_add(1000 + r as u64);
-                let (film, stats) = render_to_budget(
-                    &scene,
+                let mut seeded = doc.clone();
+                seeded.render.seed = seed;
+                let scene_r = Scene::compile(&seeded, &base).map_err(|e| e.to_string())?;
+                let start = std::time::Instant::now();
+                let integ = integrator::create(kind, &scene_r)?;
+                let left = Duration::from_secs_f64(t).saturating_sub(start.elapsed());
+                let (film, _) = render_to_budget(
+                    &scene_r,
                     integ.as_ref(),
-                    Budget::Time(Duration::from_secs_f64(t)),
+                    Budget::Time(left),
                     seed,
                     |_, _| {},
                 );
+                let seconds = start.elapsed().as_secs_f64();
                 let m = compare(&film.image(), &reference)?;
                 rows.push(Row {
                     integrator: kind.name(),
                     budget: t,
-                    seconds: stats.elapsed.as_secs_f64(),
+                    seconds,
                     spp: film.pixels.first().map_or(0, |p| p.count),
                     rel_mse: m.rel_mse,
                     rmse: m.rmse,
                     mape: m.mape,
                 });
                 eprintln!(
-                    "{name}: {} {t} s seed {seed}: {} spp, relMSE {:.4e}",
+                    "{name}: {} {t} s seed {seed}: {} spp in {seconds:.2} s, relMSE {:.4e}",
                     kind.name(),
                     rows.last().unwrap().spp,
                     m.rel_mse
