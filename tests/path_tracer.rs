@@ -199,7 +199,7 @@ fn no_example_scene_produces_a_non_finite_pixel() {
         let scene = Scene::compile(&doc, &dir).unwrap();
         for kind in [IntegratorKind::Whitted, IntegratorKind::Path] {
             let integ = integrator::create(kind, &scene).unwrap();
-            let (film, _) = render(
+            let (film, stats) = render(
                 &scene,
                 integ.as_ref(),
                 &RenderOptions {
@@ -207,6 +207,13 @@ fn no_example_scene_produces_a_non_finite_pixel() {
                     seed: 2,
                     ..Default::default()
                 },
+            );
+            assert_eq!(
+                stats.non_finite,
+                0,
+                "{} with {}",
+                path.display(),
+                kind.name()
             );
             assert_eq!(
                 film.non_finite_count(),

@@ -102,9 +102,16 @@ fn lifted_glass_sphere_caustic_matches_the_path_tracer() {
         pat.0.abs_diff(mat.0) <= 1 && pat.1.abs_diff(mat.1) <= 1,
         "peak at {mat:?} vs {pat:?}"
     );
-    // Focused: the peak stands well above the mean of its window.
-    let mean = ms / ((0.38 * w as f32) * (0.37 * h as f32));
-    assert!(mp > 4.0 * mean, "peak {mp} vs window mean {mean}");
+    // Focused: the peak stands far above the directly lit floor beside the shadow, whose
+    // radiance is albedo / pi * pi L (r/d)^2 = 0.7 * 400 * (0.05 / 2.2)^2 = 0.145 (the lamp
+    // is nearly overhead). At 64x48 a pixel averages over the spot, so 2.5x, not the 8x of
+    // full resolution.
+    let lit_floor = 0.7 * 400.0 * (0.05f32 / 2.2).powi(2);
+    assert!(mp > 2.5 * lit_floor, "peak {mp} vs lit floor {lit_floor}");
+    assert!(
+        pp > 2.5 * lit_floor,
+        "reference peak {pp} vs lit floor {lit_floor}"
+    );
 }
 
 #[test]

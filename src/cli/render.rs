@@ -1,9 +1,8 @@
 //! `caustic render`: loads a scene, renders it headlessly, writes PNG or EXR, prints figures.
 
 use crate::core::image_io::write_image;
-use crate::core::integrator;
-use crate::core::render::{Budget, render_to_budget};
 use crate::core::scene::{IntegratorKind, load_default_scene, load_scene};
+use crate::core::session::{Session, SessionBudget, SessionOptions};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
@@ -37,6 +36,9 @@ pub struct RenderArgs {
     /// Random seed (default: the scene's `seed`).
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Also write the anti-aliasing edge mask (white: pixels that got four more samples).
+    #[arg(long)]
+    pub edge_mask: Option<PathBuf>,
     /// Also write the photon density each pixel sees (caustic and global maps, false colour
     /// with a legend in photons per m^2) to this PNG; photon integrator only.
     #[arg(long)]
@@ -59,6 +61,7 @@ impl RenderArgs {
             threads: None,
             seed: None,
             photon_density: None,
+            edge_mask: None,
             exposure: 0.0,
         }
     }
@@ -101,38 +104,45 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
         .map_err(|e| format!("command line: {e}"))?;
     let load_time = t_load.elapsed();
 
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.threads.unwrap_or(0))
-        .build()
-        .map_err(|e| format!("cannot start worker threads: {e}"))?;
-    let threads = pool.current_num_threads();
-    let t_prepare = Instant::now();
-    let integrator = pool.install(|| integrator::create(doc.render.integrator, &scene))?;
-    let prepare_time = t_prepare.elapsed();
     let budget = match args.time {
-        Some(t) if t.is_finite() && t > 0.0 => Budget::Time(Duration::from_secs_f64(t)),
+        Some(t) if t.is_finite() && t > 0.0 => SessionBudget::Time(Duration::from_secs_f64(t)),
         Some(t) => {
             return Err(format!(
                 "--time must be a positive number of seconds, got {t}"
             ));
         }
-        None => Budget::Samples(doc.render.samples),
+        None => SessionBudget::Samples(doc.render.samples),
     };
+    let threads = args
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let triangles = scene.stats.triangles;
+    let bvh_time = scene.stats.bvh_time;
+    let options = SessionOptions {
+        budget,
+        threads: Some(threads),
+        previews: false,
+        photon_density: args.photon_density.is_some(),
+        ..Default::default()
+    };
+    let session = Session::from_compiled(doc.clone(), scene, base, options);
     let bar = progress_bar(budget);
-    let (film, stats) = pool.install(|| {
-        render_to_budget(
-            &scene,
-            integrator.as_ref(),
-            budget,
-            doc.render.seed,
-            |pass, elapsed| match budget {
-                Budget::Samples(_) => bar.set_position(pass as u64),
-                Budget::Time(_) => bar.set_position(elapsed.as_millis() as u64),
-            },
-        )
-    });
+    loop {
+        let p = session.progress();
+        match budget {
+            SessionBudget::Time(_) => bar.set_position(p.elapsed.as_millis() as u64),
+            _ => bar.set_position(p.spp as u64),
+        }
+        if p.done || p.error.is_some() {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let film = session.wait()?;
     bar.finish_and_clear();
-    let spp = film.pixels.first().map_or(0, |p| p.count);
+    let progress = session.progress();
+    let stats = session.stats();
+    let spp = progress.spp;
     write_image(
         &args.output,
         film.width,
@@ -141,41 +151,53 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
         args.exposure,
     )?;
     println!(
-        "{}: {}x{}, {} spp, {} integrator, {} threads; load {:.3} s ({} triangles, BVH {:.3} s); render {:.3} s, {:.2} Mrays/s",
+        "{}: {}x{}, {} spp (+4 on {} edge pixels), {} integrator, {} threads; load {:.3} s ({} triangles, BVH {:.3} s); render {:.3} s, {:.2} Mrays/s",
         args.output.display(),
         film.width,
         film.height,
         spp,
+        stats.edge_pixels,
         doc.render.integrator.name(),
         threads,
         load_time.as_secs_f64(),
-        scene.stats.triangles,
-        scene.stats.bvh_time.as_secs_f64(),
-        stats.elapsed.as_secs_f64(),
-        stats.rays_per_second() / 1e6,
+        triangles,
+        bvh_time.as_secs_f64(),
+        progress.elapsed.as_secs_f64(),
+        progress.rays_per_second / 1e6,
     );
+    if let Some(path) = &args.edge_mask {
+        write_mask(path, film.width, film.height, &session.edge_mask())?;
+        println!(
+            "  edge mask ({} pixels) written to {}",
+            stats.edge_pixels,
+            path.display()
+        );
+    }
     if let Some(path) = &args.photon_density {
-        let pm = integrator
-            .photon_mapper()
+        let d = session
+            .photon_density()
             .ok_or("--photon-density needs the photon integrator (--integrator photon)")?;
-        write_density(path, &scene, pm)?;
+        write_density(path, &d)?;
         println!("  photon density written to {}", path.display());
     }
-    for line in integrator.report() {
+    for line in &stats.report {
         println!("  {line}");
     }
     if stats.estimates > 0 {
         println!(
-            "  photon pass {:.3} s; {} radiance estimates ({:.2} M/s of render time), {} shadow rays avoided by shadow photons",
-            prepare_time.as_secs_f64(),
+            "  {} radiance estimates ({:.2} M/s of render time)",
             stats.estimates,
-            stats.estimates as f64 / stats.elapsed.as_secs_f64().max(1e-9) / 1e6,
-            stats.shadow_rays_avoided
+            stats.estimates as f64 / progress.elapsed.as_secs_f64().max(1e-9) / 1e6
         );
     }
-    let bad = film.non_finite_count();
-    if bad > 0 {
-        eprintln!("warning: {bad} pixels are not finite");
+    for skip in &stats.skipped {
+        println!("  skipped: {skip}");
+    }
+    if stats.non_finite > 0 {
+        eprintln!(
+            "warning: {} samples were NaN or infinite and were dropped",
+            stats.non_finite
+        );
     }
     Ok(())
 }
@@ -207,16 +229,17 @@ fn check_output_path(path: &std::path::Path) -> Result<(), String> {
 }
 
 /// A progress bar on stderr; indicatif draws nothing when stderr is not a terminal.
-fn progress_bar(budget: Budget) -> ProgressBar {
+fn progress_bar(budget: SessionBudget) -> ProgressBar {
     let (len, template) = match budget {
-        Budget::Samples(n) => (
-            n as u64,
-            "{bar:40} {pos}/{len} spp, {elapsed} elapsed, {eta} left",
-        ),
-        Budget::Time(t) => (
+        SessionBudget::Time(t) => (
             t.as_millis() as u64,
             "{bar:40} {elapsed} of the time budget",
         ),
+        SessionBudget::Samples(n) => (
+            n as u64,
+            "{bar:40} {pos}/{len} spp, {elapsed} elapsed, {eta} left",
+        ),
+        SessionBudget::Unlimited => (0, "{spinner} {pos} spp"),
     };
     let bar = ProgressBar::new(len);
     if let Ok(style) = ProgressStyle::with_template(template) {
@@ -227,16 +250,9 @@ fn progress_bar(budget: Budget) -> ProgressBar {
 
 fn write_density(
     path: &std::path::Path,
-    scene: &crate::core::scene::Scene,
-    pm: &crate::core::integrator::PhotonMapper,
+    d: &crate::core::integrator::photon::density::DensityImage,
 ) -> Result<(), String> {
-    use crate::core::integrator::photon::density::{false_colour_log, photon_density};
-    let d = photon_density(
-        scene,
-        &pm.maps,
-        pm.settings.k_nearest,
-        pm.settings.max_radius,
-    );
+    use crate::core::integrator::photon::density::false_colour_log;
     let max = d
         .caustic
         .iter()
@@ -255,4 +271,21 @@ fn write_density(
         ),
     ];
     crate::cli::plot::density_panels(path, d.width, d.height, &panels, lo, hi, "photons/m^2")
+}
+
+/// Writes the edge mask as a black and white PNG (white: the pixel got the extra samples).
+fn write_mask(
+    path: &std::path::Path,
+    width: u32,
+    height: u32,
+    mask: &[bool],
+) -> Result<(), String> {
+    let px: Vec<u8> = if mask.is_empty() {
+        vec![0; (width * height) as usize]
+    } else {
+        mask.iter().map(|&m| if m { 255 } else { 0 }).collect()
+    };
+    let img = image::GrayImage::from_raw(width, height, px).ok_or("edge mask size")?;
+    img.save(path)
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))
 }

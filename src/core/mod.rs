@@ -1,6 +1,7 @@
 //! The renderer: scene description, geometry, acceleration, materials, lights, cameras,
 //! integrators and film. Nothing here knows about a GUI or a terminal.
 
+pub mod aa;
 pub mod accel;
 pub mod camera;
 pub mod film;
@@ -13,3 +14,4 @@ pub mod math;
 pub mod metrics;
 pub mod render;
 pub mod scene;
+pub mod session;

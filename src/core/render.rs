@@ -29,6 +29,8 @@ impl Default for RenderOptions {
 #[derive(Clone, Debug, Default)]
 pub struct RenderStats {
     pub rays: u64,
+    /// Samples that came out NaN or infinite (and were dropped).
+    pub non_finite: u64,
     pub estimates: u64,
     pub shadow_rays_avoided: u64,
     pub samples: u64,
@@ -41,15 +43,62 @@ impl RenderStats {
     }
 }
 
-#[derive(Clone, Copy)]
-struct Tile {
-    x0: u32,
-    y0: u32,
-    x1: u32,
-    y1: u32,
+/// A rectangle of pixels `[x0, x1) x [y0, y1)`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Tile {
+    pub x0: u32,
+    pub y0: u32,
+    pub x1: u32,
+    pub y1: u32,
 }
 
-fn tiles(width: u32, height: u32, size: u32) -> Vec<Tile> {
+/// Samples of one pixel are stratified over a 4x4 grid of its area, in a random order per
+/// pixel and per group of 16 samples.
+const STRATA: u64 = 16;
+
+/// The jitter inside the pixel for sample `k` of pixel `pixel`, and the random stream the
+/// sample continues with.
+pub fn stratified_sample(seed: u64, pixel: u64, k: u64) -> (glam::Vec2, Pcg32) {
+    let mut order = Pcg32::for_sample(seed ^ 0x57a7_1f1e_d000, pixel, k / STRATA);
+    let mut perm: [u8; STRATA as usize] = std::array::from_fn(|i| i as u8);
+    for i in (1..perm.len()).rev() {
+        let j = (order.next_u32() as usize) % (i + 1);
+        perm.swap(i, j);
+    }
+    let s = perm[(k % STRATA) as usize] as f32;
+    let mut rng = Pcg32::for_sample(seed, pixel, k);
+    let u = rng.next_2d();
+    (
+        glam::Vec2::new(((s % 4.0) + u.x) / 4.0, ((s / 4.0).floor() + u.y) / 4.0),
+        rng,
+    )
+}
+
+/// The radiance of one camera sample through film position (x, y) + jitter.
+#[inline]
+pub fn sample_pixel(
+    scene: &Scene,
+    integrator: &dyn Integrator,
+    x: u32,
+    y: u32,
+    jitter: glam::Vec2,
+    rng: &mut Pcg32,
+    counter: &mut RayCounter,
+) -> glam::Vec3 {
+    let ray = scene.camera.ray(x as f32 + jitter.x, y as f32 + jitter.y);
+    let l = integrator.radiance(scene, &ray, rng, counter);
+    // A non-finite sample is a bug: count it (the tests require zero) and keep it out of
+    // the film, so one bad path cannot blank a pixel for the rest of the render.
+    if l.is_finite() {
+        l
+    } else {
+        counter.non_finite += 1;
+        glam::Vec3::ZERO
+    }
+}
+
+/// Splits the image into tiles of `size` pixels.
+pub fn tiles(width: u32, height: u32, size: u32) -> Vec<Tile> {
     let size = size.max(1);
     let mut v = Vec::new();
     for y0 in (0..height).step_by(size as usize) {
@@ -85,11 +134,16 @@ pub fn render_samples(
                     let mut px = film.pixels[(y * w + x) as usize];
                     let pixel_index = (y as u64) * w as u64 + x as u64;
                     for s in first_sample..first_sample + opts.spp {
-                        let mut rng = Pcg32::for_sample(opts.seed, pixel_index, s as u64);
-                        let j = rng.next_2d();
-                        let ray = scene.camera.ray(x as f32 + j.x, y as f32 + j.y);
-                        let l = integrator.radiance(scene, &ray, &mut rng, &mut counter);
-                        px.add(l);
+                        let (j, mut rng) = stratified_sample(opts.seed, pixel_index, s as u64);
+                        px.add(sample_pixel(
+                            scene,
+                            integrator,
+                            x,
+                            y,
+                            j,
+                            &mut rng,
+                            &mut counter,
+                        ));
                     }
                     out.push(px);
                 }
@@ -110,6 +164,7 @@ pub fn render_samples(
     }
     RenderStats {
         rays: counter.rays,
+        non_finite: counter.non_finite,
         estimates: counter.estimates,
         shadow_rays_avoided: counter.shadow_rays_avoided,
         samples: w as u64 * h as u64 * opts.spp as u64,
@@ -164,6 +219,7 @@ pub fn render_to_budget(
         }
         let s = render_samples(scene, integrator, &mut film, pass, &opts);
         total.rays += s.rays;
+        total.non_finite += s.non_finite;
         total.estimates += s.estimates;
         total.shadow_rays_avoided += s.shadow_rays_avoided;
         total.samples += s.samples;

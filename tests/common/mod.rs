@@ -14,6 +14,7 @@ pub fn scene_from_str(src: &str) -> Scene {
     Scene::compile(&doc, &base).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// Renders with the scene's integrator; panics if any sample came out NaN or infinite.
 pub fn render_scene(scene: &Scene, spp: u32, seed: u64) -> Film {
     let integrator = integrator::create(scene.settings.integrator, scene).unwrap();
     let opts = RenderOptions {
@@ -21,7 +22,9 @@ pub fn render_scene(scene: &Scene, spp: u32, seed: u64) -> Film {
         seed,
         ..Default::default()
     };
-    render(scene, integrator.as_ref(), &opts).0
+    let (film, stats) = render(scene, integrator.as_ref(), &opts);
+    assert_eq!(stats.non_finite, 0, "non-finite samples");
+    film
 }
 
 /// A camera looking down -z at the origin from z = 3 with a narrow field of view.

@@ -20,6 +20,8 @@ pub struct RayCounter {
     pub estimates: u64,
     /// Shadow rays that shadow photons made unnecessary.
     pub shadow_rays_avoided: u64,
+    /// Camera samples that came out NaN or infinite.
+    pub non_finite: u64,
 }
 
 impl RayCounter {
@@ -27,6 +29,7 @@ impl RayCounter {
         self.rays += o.rays;
         self.estimates += o.estimates;
         self.shadow_rays_avoided += o.shadow_rays_avoided;
+        self.non_finite += o.non_finite;
     }
 }
 

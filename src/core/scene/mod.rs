@@ -4,6 +4,7 @@
 pub mod compile;
 pub mod doc;
 pub mod error;
+pub mod features;
 pub mod locate;
 pub mod obj;
 pub mod raw;

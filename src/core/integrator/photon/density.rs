@@ -14,6 +14,7 @@ use glam::Vec3;
 use rayon::prelude::*;
 use std::f32::consts::PI;
 
+#[derive(Clone, Debug)]
 pub struct DensityImage {
     pub width: u32,
     pub height: u32,

@@ -21,6 +21,7 @@ use glam::Vec3;
 use kernel::Kernel;
 use map::PhotonMap;
 use std::f32::consts::PI;
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 use trace::{CausticTargets, MapKind, TraceOptions, trace_photons};
 use visibility::VisibilityMap;
@@ -37,6 +38,9 @@ pub struct PhotonSettings {
     pub shadow_photons: bool,
     pub max_depth: u32,
     pub seed: u64,
+    /// Trace the caustic map even where the scene has no specular surface (photons aimed
+    /// everywhere): only for the test that proves skipping it changes no pixel.
+    pub force_caustic_map: bool,
 }
 
 impl PhotonSettings {
@@ -52,6 +56,7 @@ impl PhotonSettings {
             shadow_photons: s.shadow_photons,
             max_depth: s.max_depth,
             seed: s.seed,
+            force_caustic_map: false,
         }
     }
 }
@@ -80,7 +85,10 @@ pub struct PhotonMaps {
 impl PhotonMaps {
     pub fn build(scene: &Scene, s: &PhotonSettings) -> PhotonMaps {
         let mut stats = PhotonStats::default();
-        let targets = CausticTargets::of(scene);
+        let mut targets = CausticTargets::of(scene);
+        if s.force_caustic_map && targets.is_empty() {
+            targets.everywhere = true;
+        }
         let opts = TraceOptions {
             max_depth: s.max_depth,
             seed: s.seed,
@@ -189,7 +197,8 @@ impl PhotonMaps {
 }
 
 pub struct PhotonMapper {
-    pub maps: PhotonMaps,
+    /// Shared, so that an edit of k or the kernel re-estimates without retracing.
+    pub maps: Arc<PhotonMaps>,
     pub settings: PhotonSettings,
 }
 
@@ -198,8 +207,25 @@ impl PhotonMapper {
     pub fn new(scene: &Scene) -> PhotonMapper {
         let settings = PhotonSettings::of(scene);
         PhotonMapper {
-            maps: PhotonMaps::build(scene, &settings),
+            maps: Arc::new(PhotonMaps::build(scene, &settings)),
             settings,
+        }
+    }
+
+    /// A renderer over photon maps already traced, with the scene's current estimate
+    /// settings (k, radius, kernel, final gather).
+    /// A renderer over photon maps built with explicit settings.
+    pub fn with_settings(scene: &Scene, settings: PhotonSettings) -> PhotonMapper {
+        PhotonMapper {
+            maps: Arc::new(PhotonMaps::build(scene, &settings)),
+            settings,
+        }
+    }
+
+    pub fn with_maps(scene: &Scene, maps: Arc<PhotonMaps>) -> PhotonMapper {
+        PhotonMapper {
+            maps,
+            settings: PhotonSettings::of(scene),
         }
     }
 

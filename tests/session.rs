@@ -1,0 +1,232 @@
+//! The progressive session: edits redo only what they touch, the anti-aliasing mask is what
+//! it should be, skips change no pixel, cancelling stops within a few tiles, and the session
+//! renders what the plain renderer renders.
+
+use caustic::core::integrator::photon::{PhotonMapper, PhotonSettings};
+use caustic::core::integrator::{self, Integrator};
+use caustic::core::render::{RenderOptions, render};
+use caustic::core::scene::{IntegratorKind, Scene, SceneDoc, load_scene, parse_scene};
+use caustic::core::session::{Session, SessionBudget, SessionOptions};
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+fn scenes() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes")
+}
+
+fn doc(name: &str, width: u32) -> SceneDoc {
+    let (mut d, _) = load_scene(&scenes().join(name)).unwrap();
+    let aspect = d.camera.height as f32 / d.camera.width as f32;
+    d.camera.width = width;
+    d.camera.height = (width as f32 * aspect).round() as u32;
+    d
+}
+
+fn options(spp: u32) -> SessionOptions {
+    SessionOptions {
+        budget: SessionBudget::Samples(spp),
+        threads: Some(2),
+        previews: true,
+        ..Default::default()
+    }
+}
+
+#[test]
+fn camera_edit_keeps_the_photons_and_matches_a_fresh_render() {
+    let mut d = doc("caustic_glass.toml", 48);
+    d.render.integrator = IntegratorKind::Photon;
+    d.render.photons = 20_000;
+    d.render.caustic_photons = 60_000;
+    let s = Session::new(d.clone(), scenes(), options(2));
+    s.wait().unwrap();
+    let mut moved = d.clone();
+    moved.camera.position[0] += 0.3;
+    s.update(moved.clone());
+    let after = s.wait().unwrap();
+    let runs = s.stats().runs;
+    assert_eq!(runs.photon_trace, 1, "{runs:?}");
+    assert_eq!(runs.compile, 1);
+    assert_eq!(runs.camera, 1);
+    let fresh = Session::new(moved, scenes(), options(2)).wait().unwrap();
+    assert!(
+        after == fresh,
+        "the edited session differs from a fresh render of the new camera"
+    );
+}
+
+#[test]
+fn estimate_edit_keeps_the_photons_material_edit_retraces() {
+    let mut d = doc("caustic_glass.toml", 32);
+    d.render.integrator = IntegratorKind::Photon;
+    d.render.photons = 10_000;
+    d.render.caustic_photons = 20_000;
+    let s = Session::new(d.clone(), scenes(), options(1));
+    s.wait().unwrap();
+    d.render.k_nearest = 16;
+    s.update(d.clone());
+    s.wait().unwrap();
+    assert_eq!(s.stats().runs.photon_trace, 1);
+    assert_eq!(s.stats().runs.estimator, 2);
+    if let Some(m) = d.materials.get_mut("floor") {
+        *m = caustic::core::scene::doc::MaterialDoc::Diffuse {
+            color: [0.2, 0.7, 0.2],
+            texture: None,
+        };
+    }
+    s.update(d);
+    s.wait().unwrap();
+    let runs = s.stats().runs;
+    assert_eq!((runs.compile, runs.photon_trace), (2, 2), "{runs:?}");
+}
+
+#[test]
+fn aa_threshold_edit_redoes_only_the_mask_and_the_mask_is_the_silhouette_ring() {
+    // A black sphere on a white (glowing) background: the only edges are its outline.
+    let src = "[camera]\nposition = [0.0, 0.0, 3.0]\nlook_at = [0.0, 0.0, 0.0]\nfov_y = 30.0\nwidth = 64\nheight = 64\n\
+               [render]\nintegrator = \"whitted\"\nbackground = [1.0, 1.0, 1.0]\n\
+               [materials.black]\nkind = \"diffuse\"\ncolor = [0.0, 0.0, 0.0]\n\
+               [[objects]]\nkind = \"sphere\"\ncenter = [0.0, 0.0, 0.0]\nradius = 0.5\nmaterial = \"black\"\n";
+    let d = parse_scene(src, None).unwrap();
+    let s = Session::new(d.clone(), scenes(), options(1));
+    s.wait().unwrap();
+    let mask = s.edge_mask();
+    // The sphere's silhouette radius in pixels: tan(asin(0.5/3)) / tan(15 deg) * 32.
+    let r_px = (0.5f32 / 3.0).asin().tan() / 15f32.to_radians().tan() * 32.0;
+    let mut ring = 0;
+    for (i, &m) in mask.iter().enumerate() {
+        let (x, y) = ((i % 64) as f32 + 0.5 - 32.0, (i / 64) as f32 + 0.5 - 32.0);
+        let d = (x * x + y * y).sqrt();
+        if m {
+            ring += 1;
+            assert!(
+                (d - r_px).abs() < 1.6,
+                "mask pixel at distance {d} from the centre, silhouette at {r_px}"
+            );
+        }
+    }
+    // Most of the circumference is marked.
+    assert!(
+        ring as f32 > 2.0 * std::f32::consts::PI * r_px,
+        "{ring} ring pixels for radius {r_px}"
+    );
+    let before = s.stats().runs;
+    let mut d2 = d.clone();
+    d2.render.aa_threshold = 10.0;
+    s.update(d2);
+    s.wait().unwrap();
+    let after = s.stats();
+    assert_eq!(
+        after.runs.base_pass, before.base_pass,
+        "the one-sample pass was redone"
+    );
+    assert_eq!(after.runs.edge_mask, before.edge_mask + 1);
+    assert_eq!(after.edge_pixels, 0);
+    assert!(
+        after
+            .skipped
+            .iter()
+            .any(|s| s.starts_with("anti-aliasing pass"))
+    );
+}
+
+#[test]
+fn skipping_the_caustic_map_changes_no_pixel() {
+    // Cornell has no specular surface: the caustic map is skipped. Forcing it on (photons
+    // aimed everywhere) must give the very same image.
+    let d = doc("cornell.toml", 24);
+    let scene = Scene::compile(&d, &scenes()).unwrap();
+    let skipped = PhotonMapper::new(&scene);
+    assert!(
+        skipped
+            .report()
+            .iter()
+            .any(|l| l.contains("skipped: caustic map (no specular surfaces)"))
+    );
+    let mut forced = PhotonSettings::of(&scene);
+    forced.force_caustic_map = true;
+    let forced = PhotonMapper::with_settings(&scene, forced);
+    assert!(!forced.report().iter().any(|l| l.contains("caustic map")));
+    let opts = RenderOptions {
+        spp: 2,
+        seed: 4,
+        ..Default::default()
+    };
+    let (a, _) = render(&scene, &skipped, &opts);
+    let (b, _) = render(&scene, &forced, &opts);
+    assert!(a == b);
+}
+
+#[test]
+fn skipping_the_aa_pass_changes_no_pixel() {
+    // With a threshold no pixel reaches, the AA pass is skipped; the image equals the plain
+    // renderer's (which has no AA pass at all).
+    let mut d = doc("default.toml", 48);
+    d.render.aa_threshold = 100.0;
+    let mut o = options(3);
+    o.previews = false;
+    let s = Session::new(d.clone(), scenes(), o);
+    let film = s.wait().unwrap();
+    assert!(
+        s.stats()
+            .skipped
+            .iter()
+            .any(|l| l.starts_with("anti-aliasing pass"))
+    );
+    let scene = Scene::compile(&d, &scenes()).unwrap();
+    let integ = integrator::create(IntegratorKind::Whitted, &scene).unwrap();
+    let (plain, _) = render(
+        &scene,
+        integ.as_ref(),
+        &RenderOptions {
+            spp: 3,
+            seed: d.render.seed,
+            ..Default::default()
+        },
+    );
+    assert!(film == plain, "the session and the plain renderer differ");
+}
+
+#[test]
+fn cancelling_stops_within_a_few_tiles() {
+    let mut d = doc("caustic_glass.toml", 320);
+    d.render.integrator = IntegratorKind::Path;
+    let mut o = options(1);
+    o.budget = SessionBudget::Unlimited;
+    o.previews = false;
+    o.tile_size = 16;
+    let s = Session::new(d, scenes(), o);
+    let t0 = Instant::now();
+    while s.stats().runs.tiles < 20 {
+        assert!(t0.elapsed() < Duration::from_secs(60));
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let at_cancel = s.stats().runs.tiles;
+    s.cancel();
+    s.wait_idle();
+    let after = s.stats().runs.tiles;
+    // At most the tiles already in flight (one per thread) finish.
+    assert!(
+        after - at_cancel <= 2,
+        "{} tiles after cancel",
+        after - at_cancel
+    );
+}
+
+#[test]
+fn a_bad_edit_reports_an_error_and_a_good_one_recovers() {
+    let d = doc("cornell.toml", 16);
+    let s = Session::new(d.clone(), scenes(), options(1));
+    s.wait().unwrap();
+    let mut bad = d.clone();
+    if let Some(o) = bad.objects.get_mut(7) {
+        o.shape = caustic::core::scene::doc::ShapeDoc::Sphere {
+            center: [0.0; 3],
+            radius: -1.0,
+        };
+    }
+    s.update(bad);
+    let err = s.wait().unwrap_err();
+    assert!(err.contains("radius"), "{err}");
+    s.update(d);
+    assert!(s.wait().is_ok());
+}
