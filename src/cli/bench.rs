@@ -7,6 +7,7 @@ use crate::core::integrator;
 use crate::core::metrics::compare;
 use crate::core::render::{Budget, render_to_budget};
 use crate::core::scene::{IntegratorKind, Scene, load_scene};
+use crate::core::session::{Session, SessionBudget, SessionOptions};
 use clap::{Args, Subcommand};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -16,6 +17,18 @@ use std::time::Duration;
 pub enum BenchCommand {
     /// Error against a reference as a function of render time, per integrator.
     Error(ErrorArgs),
+    /// Latency of edits: time from `update` to the first coarse preview and to the full
+    /// one-sample image, for camera moves on a scene.
+    Edit(EditArgs),
+}
+
+#[derive(Args, Debug, Clone)]
+pub struct EditArgs {
+    /// Scene file (default: the built-in default scene).
+    pub scene: Option<PathBuf>,
+    /// Camera edits to time.
+    #[arg(long, default_value_t = 9)]
+    pub edits: u32,
 }
 
 #[derive(Args, Debug, Clone)]
@@ -43,11 +56,25 @@ pub struct ErrorArgs {
     /// Image width (default: the camera's); the height follows the camera's aspect ratio.
     #[arg(long)]
     pub width: Option<u32>,
+    /// Anti-aliasing threshold for every render (default: the scene's; a large value turns
+    /// the adaptive pass off, for comparisons).
+    #[arg(long)]
+    pub aa_threshold: Option<f32>,
+    /// Integrator of the reference made when no --reference is given.
+    #[arg(long, default_value = "path")]
+    pub reference_integrator: String,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Name of the output folder under --out (default: the scene's file name).
+    #[arg(long)]
+    pub name: Option<String>,
 }
 
 pub fn run(cmd: &BenchCommand) -> Result<(), String> {
     match cmd {
         BenchCommand::Error(args) => run_error(args),
+        BenchCommand::Edit(args) => run_edit(args),
     }
 }
 
@@ -87,12 +114,15 @@ fn run_error(args: &ErrorArgs) -> Result<(), String> {
         }
         _ => scene,
     };
-    let name = args
-        .scene
-        .file_stem()
-        .and_then(|s| s.to_str())
-        .unwrap_or("scene")
-        .to_string();
+    let name = match &args.name {
+        Some(n) => n.clone(),
+        None => args
+            .scene
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("scene")
+            .to_string(),
+    };
     let dir = args.out.join(&name);
     std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     let kinds: Vec<IntegratorKind> = args
@@ -119,7 +149,15 @@ fn run_error(args: &ErrorArgs) -> Result<(), String> {
             }
             px
         }
-        None => make_reference(&scene, args.reference_spp, &dir)?,
+        None => {
+            let kind = IntegratorKind::parse(&args.reference_integrator).ok_or_else(|| {
+                format!(
+                    "--reference-integrator: unknown integrator {:?}",
+                    args.reference_integrator
+                )
+            })?;
+            make_reference(&scene, kind, args.reference_spp, &dir)?
+        }
     };
 
     let mut rows = Vec::new();
@@ -132,24 +170,28 @@ fn run_error(args: &ErrorArgs) -> Result<(), String> {
                 let seed = doc.render.seed.wrapping_add(1000 + r as u64);
                 let mut seeded = doc.clone();
                 seeded.render.seed = seed;
+                seeded.render.integrator = kind;
+                if let Some(a) = args.aa_threshold {
+                    seeded.render.aa_threshold = a;
+                }
                 let scene_r = Scene::compile(&seeded, &base).map_err(|e| e.to_string())?;
                 let start = std::time::Instant::now();
-                let integ = integrator::create(kind, &scene_r)?;
-                let left = Duration::from_secs_f64(t).saturating_sub(start.elapsed());
-                let (film, _) = render_to_budget(
-                    &scene_r,
-                    integ.as_ref(),
-                    Budget::Time(left),
-                    seed,
-                    |_, _| {},
-                );
+                let options = SessionOptions {
+                    budget: SessionBudget::Time(Duration::from_secs_f64(t)),
+                    threads: args.threads,
+                    previews: false,
+                    ..Default::default()
+                };
+                let session =
+                    Session::from_compiled(seeded.clone(), scene_r, base.clone(), options);
+                let film = session.wait()?;
                 let seconds = start.elapsed().as_secs_f64();
                 let m = compare(&film.image(), &reference)?;
                 rows.push(Row {
                     integrator: kind.name(),
                     budget: t,
                     seconds,
-                    spp: film.pixels.first().map_or(0, |p| p.count),
+                    spp: session.progress().spp,
                     rel_mse: m.rel_mse,
                     rmse: m.rmse,
                     mape: m.mape,
@@ -226,8 +268,13 @@ fn run_error(args: &ErrorArgs) -> Result<(), String> {
     Ok(())
 }
 
-fn make_reference(scene: &Scene, spp: u32, dir: &Path) -> Result<Vec<glam::Vec3>, String> {
-    let path = dir.join(format!("reference_path_{spp}spp.exr"));
+fn make_reference(
+    scene: &Scene,
+    kind: IntegratorKind,
+    spp: u32,
+    dir: &Path,
+) -> Result<Vec<glam::Vec3>, String> {
+    let path = dir.join(format!("reference_{}_{spp}spp.exr", kind.name()));
     if let Ok((w, h, px)) = read_linear_image(&path)
         && (w, h) == (scene.camera.width, scene.camera.height)
     {
@@ -235,10 +282,11 @@ fn make_reference(scene: &Scene, spp: u32, dir: &Path) -> Result<Vec<glam::Vec3>
         return Ok(px);
     }
     eprintln!(
-        "rendering a {spp} spp path-traced reference to {}",
+        "rendering a {spp} spp {} reference to {}",
+        kind.name(),
         path.display()
     );
-    let integ = integrator::create(IntegratorKind::Path, scene)?;
+    let integ = integrator::create(kind, scene)?;
     let (film, _) = render_to_budget(
         scene,
         integ.as_ref(),
@@ -249,4 +297,60 @@ fn make_reference(scene: &Scene, spp: u32, dir: &Path) -> Result<Vec<glam::Vec3>
     let img = film.image();
     write_image(&path, film.width, film.height, &img, 0.0)?;
     Ok(img)
+}
+
+fn run_edit(args: &EditArgs) -> Result<(), String> {
+    let (doc, base) = match &args.scene {
+        Some(p) => (
+            load_scene(p).map_err(|e| e.to_string())?.0,
+            p.parent().unwrap_or(Path::new(".")).to_path_buf(),
+        ),
+        None => (
+            crate::core::scene::load_default_scene()
+                .map_err(|e| e.to_string())?
+                .0,
+            crate::core::scene::default_scene_dir(),
+        ),
+    };
+    let session = Session::new(doc.clone(), base, SessionOptions::default());
+    let wait_for = |what: &dyn Fn(&crate::core::session::StageRuns) -> u32, target: u32| {
+        let t0 = std::time::Instant::now();
+        while what(&session.stats().runs) < target && t0.elapsed() < Duration::from_secs(120) {
+            std::thread::sleep(Duration::from_micros(200));
+        }
+    };
+    wait_for(&|r| r.base_pass, 1);
+    let (mut preview, mut full) = (Vec::new(), Vec::new());
+    for i in 0..args.edits {
+        let runs = session.stats().runs;
+        let mut d = doc.clone();
+        d.camera.position[0] += 0.02 * (i + 1) as f32;
+        let t0 = std::time::Instant::now();
+        session.update(d);
+        wait_for(&|r| r.preview, runs.preview + 1);
+        preview.push(t0.elapsed().as_secs_f64() * 1e3);
+        wait_for(&|r| r.base_pass, runs.base_pass + 1);
+        full.push(t0.elapsed().as_secs_f64() * 1e3);
+    }
+    let fmt = |v: &[f64]| {
+        v.iter()
+            .map(|x| format!("{x:.1}"))
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    println!(
+        "{}x{}, {} camera edits",
+        doc.camera.width, doc.camera.height, args.edits
+    );
+    println!(
+        "update -> first preview (8x8 blocks), ms: median {:.1}  [{}]",
+        median(preview.clone()),
+        fmt(&preview)
+    );
+    println!(
+        "update -> full one-sample image, ms:     median {:.1}  [{}]",
+        median(full.clone()),
+        fmt(&full)
+    );
+    Ok(())
 }
