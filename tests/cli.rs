@@ -97,3 +97,30 @@ fn unwritable_output_is_a_clean_error() {
     let err = String::from_utf8_lossy(&res.stderr);
     assert!(err.contains("cannot write"), "{err}");
 }
+
+#[test]
+fn a_closed_stdout_is_not_a_panic() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut child = caustic()
+        .args([
+            "render",
+            &format!("{ROOT}/scenes/cornell.toml"),
+            "--spp",
+            "1",
+            "--width",
+            "16",
+            "--height",
+            "16",
+            "-o",
+        ])
+        .arg(dir.path().join("x.png"))
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(out.status.success());
+}

@@ -218,10 +218,16 @@ fn run_error(args: &ErrorArgs) -> Result<(), String> {
     std::fs::write(&csv_path, csv)
         .map_err(|e| format!("cannot write {}: {e}", csv_path.display()))?;
 
-    println!("{name}: median of {} renders per cell", args.repeats);
-    println!(
+    say!("{name}: median of {} renders per cell", args.repeats);
+    say!(
         "{:<10} {:>8} {:>9} {:>7} {:>12} {:>12} {:>12}",
-        "integrator", "budget", "seconds", "spp", "relMSE", "RMSE", "MAPE"
+        "integrator",
+        "budget",
+        "seconds",
+        "spp",
+        "relMSE",
+        "RMSE",
+        "MAPE"
     );
     let mut series = Vec::new();
     for &kind in &kinds {
@@ -233,7 +239,7 @@ fn run_error(args: &ErrorArgs) -> Result<(), String> {
                 .collect();
             let med = |f: fn(&Row) -> f64| median(cell.iter().map(|r| f(r)).collect());
             let (secs, rel) = (med(|r| r.seconds), med(|r| r.rel_mse));
-            println!(
+            say!(
                 "{:<10} {:>8} {:>9.3} {:>7} {:>12.4e} {:>12.4e} {:>12.4e}",
                 kind.name(),
                 t,
@@ -247,7 +253,7 @@ fn run_error(args: &ErrorArgs) -> Result<(), String> {
         }
         if let [(x0, y0), .., (x1, y1)] = points[..] {
             let slope = (y1.ln() - y0.ln()) / (x1.ln() - x0.ln());
-            println!(
+            say!(
                 "{:<10} log-log slope of relMSE against time: {slope:.2}",
                 kind.name()
             );
@@ -264,7 +270,7 @@ fn run_error(args: &ErrorArgs) -> Result<(), String> {
         "relMSE (median)",
         &series,
     )?;
-    println!("wrote {} and {}", csv_path.display(), plot.display());
+    say!("wrote {} and {}", csv_path.display(), plot.display());
     Ok(())
 }
 
@@ -338,16 +344,18 @@ fn run_edit(args: &EditArgs) -> Result<(), String> {
             .collect::<Vec<_>>()
             .join(" ")
     };
-    println!(
+    say!(
         "{}x{}, {} camera edits",
-        doc.camera.width, doc.camera.height, args.edits
+        doc.camera.width,
+        doc.camera.height,
+        args.edits
     );
-    println!(
+    say!(
         "update -> first preview (8x8 blocks), ms: median {:.1}  [{}]",
         median(preview.clone()),
         fmt(&preview)
     );
-    println!(
+    say!(
         "update -> full one-sample image, ms:     median {:.1}  [{}]",
         median(full.clone()),
         fmt(&full)

@@ -27,9 +27,12 @@ pub fn run(args: &CompareArgs) -> Result<(), String> {
         ));
     }
     let m = compare(&img, &reference)?;
-    println!(
+    say!(
         "relMSE {:.6e}  RMSE {:.6e}  MAPE {:.6e}  non-finite {}",
-        m.rel_mse, m.rmse, m.mape, m.non_finite
+        m.rel_mse,
+        m.rmse,
+        m.mape,
+        m.non_finite
     );
     if let Some(path) = &args.heatmap {
         let rgb =

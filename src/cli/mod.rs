@@ -1,6 +1,14 @@
 //! The command line: `caustic render`, and (until the GUI lands) a default-scene render when
 //! run without a subcommand.
 
+/// `println!` that ignores a closed stdout (`caustic render ... | head -1` must not panic).
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
+
 pub mod bench;
 pub mod compare;
 pub mod plot;

@@ -150,7 +150,7 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
         &film.image(),
         args.exposure,
     )?;
-    println!(
+    say!(
         "{}: {}x{}, {} spp (+4 on {} edge pixels), {} integrator, {} threads; load {:.3} s ({} triangles, BVH {:.3} s); render {:.3} s, {:.2} Mrays/s",
         args.output.display(),
         film.width,
@@ -167,7 +167,7 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
     );
     if let Some(path) = &args.edge_mask {
         write_mask(path, film.width, film.height, &session.edge_mask())?;
-        println!(
+        say!(
             "  edge mask ({} pixels) written to {}",
             stats.edge_pixels,
             path.display()
@@ -178,20 +178,20 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
             .photon_density()
             .ok_or("--photon-density needs the photon integrator (--integrator photon)")?;
         write_density(path, &d)?;
-        println!("  photon density written to {}", path.display());
+        say!("  photon density written to {}", path.display());
     }
     for line in &stats.report {
-        println!("  {line}");
+        say!("  {line}");
     }
     if stats.estimates > 0 {
-        println!(
+        say!(
             "  {} radiance estimates ({:.2} M/s of render time)",
             stats.estimates,
             stats.estimates as f64 / progress.elapsed.as_secs_f64().max(1e-9) / 1e6
         );
     }
     for skip in &stats.skipped {
-        println!("  skipped: {skip}");
+        say!("  skipped: {skip}");
     }
     if stats.non_finite > 0 {
         eprintln!(
