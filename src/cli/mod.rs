@@ -26,6 +26,8 @@ use std::path::PathBuf;
 pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
+    /// A scene to open in the app (without a subcommand).
+    pub scene: Option<PathBuf>,
 }
 
 #[derive(Subcommand, Debug)]
@@ -45,13 +47,22 @@ pub fn run(cli: Cli) -> Result<(), String> {
         Some(Command::Render(args)) => render::run(&args),
         Some(Command::Compare(args)) => compare::run(&args),
         Some(Command::Bench(cmd)) => bench::run(&cmd),
-        None => {
-            let args = render::RenderArgs {
-                scene: None,
-                output: PathBuf::from("caustic-default.png"),
-                ..render::RenderArgs::defaults()
-            };
-            render::run(&args)
-        }
+        None => open_app(cli.scene),
     }
+}
+
+#[cfg(feature = "gui")]
+fn open_app(scene: Option<PathBuf>) -> Result<(), String> {
+    crate::app::run(scene)
+}
+
+/// Without the GUI feature, no subcommand renders the default scene to a PNG.
+#[cfg(not(feature = "gui"))]
+fn open_app(scene: Option<PathBuf>) -> Result<(), String> {
+    let args = render::RenderArgs {
+        scene,
+        output: PathBuf::from("caustic-default.png"),
+        ..render::RenderArgs::defaults()
+    };
+    render::run(&args)
 }

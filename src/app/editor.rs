@@ -1,0 +1,209 @@
+//! The scene model the GUI edits: the document, its file, undo and redo, the render session
+//! it drives, and the messages shown to the user. No egui here, so it is tested directly.
+
+use crate::core::scene::{SceneDoc, load_scene_doc, parse_scene};
+use crate::core::session::{Session, SessionBudget, SessionOptions};
+use std::path::{Path, PathBuf};
+
+/// Most undo steps kept.
+const UNDO_LIMIT: usize = 200;
+
+pub struct Editor {
+    pub doc: SceneDoc,
+    /// The file the document came from or was saved to.
+    pub path: Option<PathBuf>,
+    /// Folder relative asset paths resolve against.
+    pub base_dir: PathBuf,
+    /// Unsaved edits exist.
+    pub dirty: bool,
+    undo: Vec<SceneDoc>,
+    redo: Vec<SceneDoc>,
+    pub session: Session,
+    /// Edits sent to the session (each bumps its generation).
+    pub generation: u64,
+    /// The last error to show (a bad file, a failed render).
+    pub error: Option<String>,
+    pub selected_object: Option<usize>,
+    /// Where unsaved work is written after each edit, to be offered at the next start.
+    pub recovery_path: Option<PathBuf>,
+    /// The widget of the last edit: consecutive edits by one drag make one undo step.
+    last_tag: Option<u64>,
+}
+
+impl Editor {
+    /// An editor on `doc`; rendering starts at once.
+    pub fn new(doc: SceneDoc, path: Option<PathBuf>, base_dir: PathBuf) -> Editor {
+        let session = Session::new(
+            doc.clone(),
+            base_dir.clone(),
+            SessionOptions {
+                budget: SessionBudget::Samples(doc.render.samples.max(1)),
+                previews: true,
+                photon_density: true,
+                ..Default::default()
+            },
+        );
+        Editor {
+            doc,
+            path,
+            base_dir,
+            dirty: false,
+            undo: Vec::new(),
+            redo: Vec::new(),
+            session,
+            generation: 1,
+            error: None,
+            selected_object: None,
+            recovery_path: None,
+            last_tag: None,
+        }
+    }
+
+    /// The built-in default scene.
+    pub fn default_scene() -> Editor {
+        let doc = parse_scene(crate::core::scene::DEFAULT_SCENE, None)
+            .expect("the built-in scene parses");
+        Editor::new(doc, None, crate::core::scene::default_scene_dir())
+    }
+
+    /// Applies an edit: remembered for undo, sent to the session (which redoes only what it
+    /// touches), written to the recovery file.
+    pub fn edit(&mut self, f: impl FnOnce(&mut SceneDoc)) {
+        self.edit_merging(None, f);
+    }
+
+    /// Like `edit`, but successive edits with the same `tag` (one widget being dragged)
+    /// merge into a single undo step.
+    pub fn edit_merging(&mut self, tag: Option<u64>, f: impl FnOnce(&mut SceneDoc)) {
+        let mut next = self.doc.clone();
+        f(&mut next);
+        if next == self.doc {
+            return;
+        }
+        let merge = tag.is_some() && tag == self.last_tag && !self.undo.is_empty();
+        self.last_tag = tag;
+        let prev = std::mem::replace(&mut self.doc, next);
+        if !merge {
+            self.undo.push(prev);
+        }
+        if self.undo.len() > UNDO_LIMIT {
+            self.undo.remove(0);
+        }
+        self.redo.clear();
+        self.changed();
+    }
+
+    fn changed(&mut self) {
+        self.dirty = true;
+        self.error = self.doc.validate().err().map(|e| e.to_string());
+        self.session.update(self.doc.clone());
+        self.generation += 1;
+        self.write_recovery();
+    }
+
+    pub fn can_undo(&self) -> bool {
+        !self.undo.is_empty()
+    }
+
+    pub fn can_redo(&self) -> bool {
+        !self.redo.is_empty()
+    }
+
+    pub fn undo(&mut self) {
+        self.last_tag = None;
+        if let Some(prev) = self.undo.pop() {
+            self.redo.push(std::mem::replace(&mut self.doc, prev));
+            self.changed();
+        }
+    }
+
+    pub fn redo(&mut self) {
+        self.last_tag = None;
+        if let Some(next) = self.redo.pop() {
+            self.undo.push(std::mem::replace(&mut self.doc, next));
+            self.changed();
+        }
+    }
+
+    /// Opens a scene file. On any error the current scene stays and the error is shown.
+    pub fn open(&mut self, path: &Path) -> bool {
+        match load_scene_doc(path) {
+            Ok((doc, _)) => {
+                let base = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+                let recovery = self.recovery_path.take();
+                *self = Editor::new(doc, Some(path.to_path_buf()), base);
+                self.recovery_path = recovery;
+                true
+            }
+            Err(e) => {
+                self.error = Some(e.to_string());
+                false
+            }
+        }
+    }
+
+    /// Saves to `path` through a temporary file and a rename, so a crash mid-save cannot
+    /// leave a half-written scene.
+    pub fn save_as(&mut self, path: &Path) -> Result<(), String> {
+        write_atomically(path, &self.doc.to_toml())?;
+        self.path = Some(path.to_path_buf());
+        self.dirty = false;
+        if let Some(r) = &self.recovery_path {
+            let _ = std::fs::remove_file(r);
+        }
+        Ok(())
+    }
+
+    fn write_recovery(&self) {
+        if let Some(r) = &self.recovery_path {
+            let _ = write_atomically(r, &self.doc.to_toml());
+        }
+    }
+
+    /// Adds an OBJ file (dropped on the window) as a mesh object using its MTL materials.
+    pub fn add_mesh(&mut self, obj: &Path) {
+        let file = obj.to_string_lossy().to_string();
+        let name = obj.file_stem().map(|s| s.to_string_lossy().to_string());
+        self.edit(|d| {
+            d.objects.push(crate::core::scene::doc::ObjectDoc {
+                name,
+                shape: crate::core::scene::doc::ShapeDoc::Mesh { file, smooth: true },
+                material: None,
+                transform: None,
+            })
+        });
+        self.selected_object = Some(self.doc.objects.len() - 1);
+    }
+}
+
+/// Writes `text` to `path` via a temporary file in the same folder and a rename.
+pub fn write_atomically(path: &Path, text: &str) -> Result<(), String> {
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let tmp = dir.join(format!(
+        ".{}.tmp-{}",
+        path.file_name()
+            .map(|n| n.to_string_lossy().to_string())
+            .unwrap_or_default(),
+        std::process::id()
+    ));
+    std::fs::write(&tmp, text).map_err(|e| format!("cannot write {}: {e}", tmp.display()))?;
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        format!("cannot save {}: {e}", path.display())
+    })
+}
+
+/// Where unsaved work is kept between runs.
+pub fn default_recovery_path() -> Option<PathBuf> {
+    let base = std::env::var_os("XDG_STATE_HOME")
+        .map(PathBuf::from)
+        .or_else(|| {
+            std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".local").join("state"))
+        })?;
+    let dir = base.join("caustic");
+    std::fs::create_dir_all(&dir).ok()?;
+    Some(dir.join("recovery.toml"))
+}

@@ -1,0 +1,29 @@
+//! The desktop app: an eframe/egui front end over the core's render session. `editor.rs`
+//! holds the model (document, undo, files, session), `ui.rs` the window, `panels.rs` the
+//! scene editors, `viewport.rs` the image and its overlays.
+
+pub mod editor;
+pub mod panels;
+pub mod ui;
+pub mod viewport;
+
+pub use ui::CausticApp;
+
+use std::path::PathBuf;
+
+/// Opens the window on `scene` (or the built-in default scene) and runs until it closes.
+pub fn run(scene: Option<PathBuf>) -> Result<(), String> {
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title("caustic")
+            .with_inner_size([1280.0, 800.0]),
+        persist_window: true,
+        ..Default::default()
+    };
+    eframe::run_native(
+        "caustic",
+        options,
+        Box::new(move |cc| Ok(Box::new(CausticApp::new(cc, scene)))),
+    )
+    .map_err(|e| format!("cannot open the window: {e}"))
+}

@@ -1,0 +1,466 @@
+//! The window: menu bar, side panel, status bar and viewport; file dialogs off the UI
+//! thread; confirmation before unsaved edits are dropped; a recovery file offered at start;
+//! undo and redo with keyboard shortcuts; errors shown in the window, never fatal.
+
+use super::editor::{Editor, default_recovery_path};
+use super::panels::{TextureRequest, side_panel};
+use super::viewport::{Overlay, Viewport};
+use crate::core::image_io::write_image;
+use std::path::{Path, PathBuf};
+use std::sync::mpsc::{Receiver, Sender, channel};
+
+/// What a file dialog was opened for.
+enum Chosen {
+    Open(PathBuf),
+    SaveAs(PathBuf),
+    Export(PathBuf),
+    Texture(String, PathBuf),
+}
+
+/// An action waiting for the user to confirm dropping unsaved edits.
+#[derive(Clone, Debug, PartialEq)]
+enum Pending {
+    New,
+    Open(Option<PathBuf>),
+    Quit,
+}
+
+pub struct CausticApp {
+    pub editor: Editor,
+    pub viewport: Viewport,
+    dialogs: (Sender<Chosen>, Receiver<Chosen>),
+    pending: Option<Pending>,
+    recovery_offer: Option<PathBuf>,
+    recent: Vec<String>,
+    quitting: bool,
+    /// Messages shown briefly in the status bar.
+    pub notice: Option<String>,
+    /// With CAUSTIC_PROFILE_UI set: durations of the UI's frames, reported to stderr.
+    frame_times: Option<Vec<f64>>,
+}
+
+const RECENT_KEY: &str = "caustic.recent";
+
+impl CausticApp {
+    pub fn new(cc: &eframe::CreationContext<'_>, scene: Option<PathBuf>) -> CausticApp {
+        let recent = cc
+            .storage
+            .and_then(|s| s.get_string(RECENT_KEY))
+            .map(|v| v.lines().map(str::to_string).collect())
+            .unwrap_or_default();
+        let mut app = CausticApp::with_editor(Editor::default_scene());
+        app.recent = recent;
+        let recovery = default_recovery_path();
+        if let Some(r) = &recovery
+            && r.exists()
+        {
+            app.recovery_offer = Some(r.clone());
+        }
+        app.editor.recovery_path = recovery;
+        if let Some(path) = scene {
+            app.open(&path);
+        }
+        app
+    }
+
+    /// An app over an editor, without a window (tests drive it with egui_kittest).
+    pub fn with_editor(editor: Editor) -> CausticApp {
+        CausticApp {
+            editor,
+            viewport: Viewport::default(),
+            dialogs: channel(),
+            pending: None,
+            recovery_offer: None,
+            recent: Vec::new(),
+            quitting: false,
+            notice: None,
+            frame_times: std::env::var_os("CAUSTIC_PROFILE_UI").map(|_| Vec::new()),
+        }
+    }
+
+    pub fn open(&mut self, path: &Path) {
+        if self.editor.open(path) {
+            let p = path.display().to_string();
+            self.recent.retain(|r| r != &p);
+            self.recent.insert(0, p);
+            self.recent.truncate(8);
+        }
+    }
+
+    fn dialog(&self, kind: &'static str) {
+        let tx = self.dialogs.0.clone();
+        let dir = self.editor.base_dir.clone();
+        std::thread::spawn(move || {
+            let d = rfd::FileDialog::new().set_directory(&dir);
+            let chosen = match kind {
+                "open" => d
+                    .add_filter("scene", &["toml"])
+                    .pick_file()
+                    .map(Chosen::Open),
+                "save" => d
+                    .add_filter("scene", &["toml"])
+                    .save_file()
+                    .map(Chosen::SaveAs),
+                "export" => d
+                    .add_filter("image", &["png", "exr"])
+                    .save_file()
+                    .map(Chosen::Export),
+                _ => None,
+            };
+            if let Some(c) = chosen {
+                let _ = tx.send(c);
+            }
+        });
+    }
+
+    fn texture_dialog(&self, request: TextureRequest) {
+        let tx = self.dialogs.0.clone();
+        let dir = self.editor.base_dir.clone();
+        std::thread::spawn(move || {
+            if let Some(p) = rfd::FileDialog::new()
+                .set_directory(&dir)
+                .add_filter("image", &["png", "jpg", "jpeg"])
+                .pick_file()
+            {
+                let _ = tx.send(Chosen::Texture(request.0, p));
+            }
+        });
+    }
+
+    /// Writes the current image: PNG (sRGB) or EXR (linear) by extension.
+    pub fn export(&mut self, path: &Path) {
+        let film = self.editor.session.film();
+        match write_image(
+            path,
+            film.width,
+            film.height,
+            &film.image(),
+            self.viewport.exposure,
+        ) {
+            Ok(()) => self.notice = Some(format!("exported {}", path.display())),
+            Err(e) => self.editor.error = Some(e),
+        }
+    }
+
+    fn save(&mut self) {
+        match self.editor.path.clone() {
+            Some(p) => match self.editor.save_as(&p) {
+                Ok(()) => self.notice = Some(format!("saved {}", p.display())),
+                Err(e) => self.editor.error = Some(e),
+            },
+            None => self.dialog("save"),
+        }
+    }
+
+    fn request(&mut self, action: Pending) {
+        if self.editor.dirty {
+            self.pending = Some(action);
+        } else {
+            self.perform(action);
+        }
+    }
+
+    fn perform(&mut self, action: Pending) {
+        match action {
+            Pending::New => {
+                let recovery = self.editor.recovery_path.clone();
+                self.editor = Editor::default_scene();
+                self.editor.recovery_path = recovery;
+            }
+            Pending::Open(Some(p)) => self.open(&p),
+            Pending::Open(None) => self.dialog("open"),
+            Pending::Quit => self.quitting = true,
+        }
+    }
+
+    fn handle_dialogs(&mut self) {
+        while let Ok(c) = self.dialogs.1.try_recv() {
+            match c {
+                Chosen::Open(p) => self.open(&p),
+                Chosen::SaveAs(p) => {
+                    let p = if p.extension().is_none() {
+                        p.with_extension("toml")
+                    } else {
+                        p
+                    };
+                    match self.editor.save_as(&p) {
+                        Ok(()) => self.notice = Some(format!("saved {}", p.display())),
+                        Err(e) => self.editor.error = Some(e),
+                    }
+                }
+                Chosen::Export(p) => self.export(&p),
+                Chosen::Texture(material, p) => {
+                    let file = p.to_string_lossy().to_string();
+                    self.editor.edit(|d| {
+                        if let Some(m) = d.materials.get_mut(&material) {
+                            use crate::core::scene::doc::MaterialDoc;
+                            match m {
+                                MaterialDoc::Diffuse { texture, .. }
+                                | MaterialDoc::Phong { texture, .. } => *texture = Some(file),
+                                _ => {}
+                            }
+                        }
+                    });
+                }
+            }
+        }
+    }
+
+    fn shortcuts(&mut self, ui: &mut egui::Ui) {
+        use egui::{Key, KeyboardShortcut, Modifiers};
+        let pressed = |m: Modifiers, k: Key| {
+            ui.input_mut(|i| i.consume_shortcut(&KeyboardShortcut::new(m, k)))
+        };
+        let shift = Modifiers::COMMAND | Modifiers::SHIFT;
+        if pressed(shift, Key::Z) {
+            self.editor.redo();
+        }
+        if pressed(Modifiers::COMMAND, Key::Z) {
+            self.editor.undo();
+        }
+        if pressed(Modifiers::COMMAND, Key::S) {
+            self.save();
+        }
+        if pressed(Modifiers::COMMAND, Key::O) {
+            self.request(Pending::Open(None));
+        }
+        if pressed(Modifiers::COMMAND, Key::N) {
+            self.request(Pending::New);
+        }
+        if pressed(Modifiers::COMMAND, Key::Q) {
+            self.request(Pending::Quit);
+        }
+    }
+
+    fn menu(&mut self, ui: &mut egui::Ui) {
+        egui::MenuBar::new().ui(ui, |ui| {
+            ui.menu_button("File", |ui| {
+                if ui.button("New").clicked() {
+                    self.request(Pending::New);
+                }
+                if ui.button("Open...").clicked() {
+                    self.request(Pending::Open(None));
+                }
+                ui.menu_button("Open recent", |ui| {
+                    for r in self.recent.clone() {
+                        if ui.button(&r).clicked() {
+                            self.request(Pending::Open(Some(PathBuf::from(r))));
+                        }
+                    }
+                });
+                if ui.button("Save").clicked() {
+                    self.save();
+                }
+                if ui.button("Save As...").clicked() {
+                    self.dialog("save");
+                }
+                if ui.button("Export PNG / EXR...").clicked() {
+                    self.dialog("export");
+                }
+                if ui.button("Quit").clicked() {
+                    self.request(Pending::Quit);
+                }
+            });
+            ui.menu_button("Edit", |ui| {
+                if ui.add_enabled(self.editor.can_undo(), egui::Button::new("Undo")).clicked() {
+                    self.editor.undo();
+                }
+                if ui.add_enabled(self.editor.can_redo(), egui::Button::new("Redo")).clicked() {
+                    self.editor.redo();
+                }
+            });
+            ui.menu_button("View", |ui| {
+                for (o, name) in [
+                    (Overlay::None, "No overlay"),
+                    (Overlay::EdgeMask, "AA edge mask"),
+                    (Overlay::CausticDensity, "Photon density: caustic map"),
+                    (Overlay::GlobalDensity, "Photon density: global map"),
+                ] {
+                    ui.radio_value(&mut self.viewport.overlay, o, name);
+                }
+                ui.add(egui::Slider::new(&mut self.viewport.opacity, 0.0..=1.0).text("Overlay opacity"));
+                ui.add(egui::Slider::new(&mut self.viewport.exposure, -6.0..=6.0).text("Exposure"));
+            });
+            ui.menu_button("Render", |ui| {
+                if ui.button("Restart").clicked() {
+                    let d = self.editor.doc.clone();
+                    self.editor.session.cancel();
+                    self.editor.session.update(d);
+                }
+                if ui.button("Stop").clicked() {
+                    self.editor.session.cancel();
+                }
+            });
+            ui.menu_button("Help", |ui| {
+                ui.label("caustic: a progressive, physically based ray tracer.");
+                ui.label("Drag in the image to orbit, scroll to zoom. Ctrl+Z / Ctrl+Shift+Z undo and redo.");
+            });
+        });
+    }
+
+    fn status(&mut self, ui: &mut egui::Ui) {
+        let p = self.editor.session.progress();
+        let st = self.editor.session.stats();
+        ui.horizontal(|ui| {
+            ui.label(format!(
+                "{:?} | {} spp | {:.1} s | {:.2} Mrays/s | edges {}",
+                p.pass,
+                p.spp,
+                p.elapsed.as_secs_f64(),
+                p.rays_per_second / 1e6,
+                st.edge_pixels
+            ));
+            if !st.skipped.is_empty() {
+                ui.label(format!("| skipped: {}", st.skipped.join("; ")))
+                    .on_hover_text(st.report.join("\n"));
+            }
+            if let Some((lo, hi)) = self.viewport.legend {
+                ui.label(format!("| density {lo:.0e} .. {hi:.0e} photons/m^2 (log)"));
+            }
+            if let Some(n) = &self.notice {
+                ui.label(format!("| {n}"));
+            }
+        });
+    }
+
+    fn dialogs_windows(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
+        if let Some(err) = self
+            .editor
+            .error
+            .clone()
+            .or_else(|| self.editor.session.progress().error)
+        {
+            egui::Window::new("Problem")
+                .collapsible(false)
+                .show(&ctx, |ui| {
+                    ui.label(&err);
+                    if ui.button("OK").clicked() {
+                        self.editor.error = None;
+                    }
+                });
+        }
+        if let Some(action) = self.pending.clone() {
+            egui::Window::new("Unsaved changes")
+                .collapsible(false)
+                .show(&ctx, |ui| {
+                    ui.label("The scene has unsaved changes.");
+                    ui.horizontal(|ui| {
+                        if ui.button("Save").clicked() {
+                            self.save();
+                            self.pending = None;
+                            if !self.editor.dirty {
+                                self.perform(action.clone());
+                            }
+                        }
+                        if ui.button("Discard").clicked() {
+                            self.pending = None;
+                            self.editor.dirty = false;
+                            self.perform(action.clone());
+                        }
+                        if ui.button("Cancel").clicked() {
+                            self.pending = None;
+                        }
+                    });
+                });
+        }
+        if let Some(r) = self.recovery_offer.clone() {
+            egui::Window::new("Recover unsaved work?")
+                .collapsible(false)
+                .show(&ctx, |ui| {
+                    ui.label(format!(
+                        "A scene with unsaved edits was kept in {}.",
+                        r.display()
+                    ));
+                    ui.horizontal(|ui| {
+                        if ui.button("Recover").clicked() {
+                            let recovery = self.editor.recovery_path.clone();
+                            self.open(&r);
+                            self.editor.base_dir = crate::core::scene::default_scene_dir();
+                            self.editor.path = None;
+                            self.editor.dirty = true;
+                            self.editor.recovery_path = recovery;
+                            self.recovery_offer = None;
+                        }
+                        if ui.button("Discard").clicked() {
+                            let _ = std::fs::remove_file(&r);
+                            self.recovery_offer = None;
+                        }
+                    });
+                });
+        }
+    }
+
+    /// The whole UI for one frame (eframe calls it; tests call it through kittest).
+    pub fn show(&mut self, ui: &mut egui::Ui) {
+        self.handle_dialogs();
+        self.shortcuts(ui);
+        let dropped: Vec<PathBuf> = ui.input(|i| {
+            i.raw
+                .dropped_files
+                .iter()
+                .map(|f| f.path().to_path_buf())
+                .filter(|p| !p.as_os_str().is_empty())
+                .collect()
+        });
+        for p in dropped {
+            match p.extension().and_then(|e| e.to_str()) {
+                Some("toml") => self.request(Pending::Open(Some(p))),
+                Some("obj") => self.editor.add_mesh(&p),
+                _ => {
+                    self.editor.error = Some(format!(
+                        "{}: drop a .toml scene or an .obj mesh",
+                        p.display()
+                    ))
+                }
+            }
+        }
+        egui::Panel::top("menu").show(ui, |ui| self.menu(ui));
+        egui::Panel::bottom("status").show(ui, |ui| self.status(ui));
+        egui::Panel::left("scene")
+            .resizable(true)
+            .default_size(360.0)
+            .show(ui, |ui| {
+                if let Some(r) = side_panel(ui, &mut self.editor) {
+                    self.texture_dialog(r);
+                }
+            });
+        egui::CentralPanel::default().show(ui, |ui| self.viewport.show(ui, &mut self.editor));
+        self.dialogs_windows(ui);
+        if !self.editor.session.progress().done {
+            ui.ctx()
+                .request_repaint_after(std::time::Duration::from_millis(30));
+        }
+    }
+}
+
+impl eframe::App for CausticApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        if ui.ctx().input(|i| i.viewport().close_requested()) && !self.quitting && self.editor.dirty
+        {
+            ui.ctx()
+                .send_viewport_cmd(egui::ViewportCommand::CancelClose);
+            self.pending = Some(Pending::Quit);
+        }
+        let t0 = std::time::Instant::now();
+        self.show(ui);
+        if let Some(times) = &mut self.frame_times {
+            times.push(t0.elapsed().as_secs_f64() * 1e3);
+            if times.len() == 200 {
+                let mut v = std::mem::take(times);
+                v.sort_by(|a, b| a.total_cmp(b));
+                eprintln!(
+                    "ui frame time over 200 frames: median {:.2} ms, worst {:.2} ms",
+                    v[100], v[199]
+                );
+            }
+        }
+        if self.quitting {
+            ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
+        }
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        storage.set_string(RECENT_KEY, self.recent.join("\n"));
+    }
+}

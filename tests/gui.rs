@@ -1,0 +1,104 @@
+//! The app driven headlessly through its real widgets (egui_kittest, no GPU or display).
+#![cfg(feature = "gui")]
+
+use caustic::app::CausticApp;
+use caustic::app::editor::Editor;
+use caustic::core::scene::doc::MaterialDoc;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use std::path::Path;
+
+fn glass_ior(editor: &Editor) -> f32 {
+    match editor.doc.materials.get("glass") {
+        Some(MaterialDoc::Dielectric { ior, .. }) => *ior,
+        other => panic!("no glass material: {other:?}"),
+    }
+}
+
+fn harness() -> Harness<'static, CausticApp> {
+    let mut editor = Editor::default_scene();
+    editor.selected_object = editor
+        .doc
+        .objects
+        .iter()
+        .position(|o| o.material.as_deref() == Some("glass"));
+    assert!(editor.selected_object.is_some());
+    let mut h = Harness::new_ui_state(
+        |ui, app: &mut CausticApp| app.show(ui),
+        CausticApp::with_editor(editor),
+    );
+    h.set_size(egui::vec2(1200.0, 900.0));
+    h.step();
+    h
+}
+
+#[test]
+fn ior_widget_edits_the_model_and_the_session_and_undo_restores_it() {
+    let mut h = harness();
+    let generation = h.state().editor.generation;
+    assert_eq!(glass_ior(&h.state().editor), 1.5);
+    h.get_by_role_and_label(egui::accesskit::Role::SpinButton, "IOR")
+        .set_value_accesskit(1.7);
+    h.step();
+    h.step();
+    let ed = &h.state().editor;
+    assert!(
+        (glass_ior(ed) - 1.7).abs() < 1e-6,
+        "IOR is {}",
+        glass_ior(ed)
+    );
+    assert!(ed.generation > generation, "the session was not told");
+    assert!(ed.dirty);
+    match ed.session.doc().materials.get("glass") {
+        Some(MaterialDoc::Dielectric { ior, .. }) => assert!((ior - 1.7).abs() < 1e-6),
+        other => panic!("{other:?}"),
+    }
+    // Undo through the keyboard shortcut.
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.step();
+    h.step();
+    assert_eq!(glass_ior(&h.state().editor), 1.5);
+    // And redo.
+    h.key_press_modifiers(
+        egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
+        egui::Key::Z,
+    );
+    h.step();
+    h.step();
+    assert!((glass_ior(&h.state().editor) - 1.7).abs() < 1e-6);
+}
+
+#[test]
+fn a_malformed_scene_shows_its_error_and_the_old_scene_stays() {
+    let mut h = harness();
+    let before = h.state().editor.doc.clone();
+    let bad = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad_scenes/negative_radius.toml");
+    h.state_mut().open(&bad);
+    h.step();
+    h.step();
+    assert_eq!(h.state().editor.doc, before, "the old scene was replaced");
+    let err = h.state().editor.error.clone().expect("an error is shown");
+    assert!(
+        err.contains("negative_radius.toml") && err.contains("radius"),
+        "{err}"
+    );
+    // The error is on screen, in a window the user can dismiss.
+    h.get_by_label_contains("radius must be positive");
+    h.get_by_label("OK").click();
+    h.step();
+    h.step();
+    assert!(h.state().editor.error.is_none());
+}
+
+#[test]
+fn saving_is_atomic_and_round_trips() {
+    let mut h = harness();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("saved.toml");
+    h.state_mut().editor.save_as(&path).unwrap();
+    let (doc, _) = caustic::core::scene::load_scene_doc(&path).unwrap();
+    assert_eq!(doc, h.state().editor.doc);
+    assert!(!h.state().editor.dirty);
+    // No temporary file is left behind.
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+}
