@@ -446,12 +446,12 @@ impl eframe::App for CausticApp {
         self.show(ui);
         if let Some(times) = &mut self.frame_times {
             times.push(t0.elapsed().as_secs_f64() * 1e3);
-            if times.len() == 200 {
+            if times.len() == 50 {
                 let mut v = std::mem::take(times);
                 v.sort_by(|a, b| a.total_cmp(b));
                 eprintln!(
-                    "ui frame time over 200 frames: median {:.2} ms, worst {:.2} ms",
-                    v[100], v[199]
+                    "ui frame time over 50 frames: median {:.2} ms, worst {:.2} ms",
+                    v[25], v[49]
                 );
             }
         }

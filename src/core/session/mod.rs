@@ -231,6 +231,8 @@ impl Session {
             .spawn(move || {
                 let pool = rayon::ThreadPoolBuilder::new()
                     .num_threads(options.threads.unwrap_or(0))
+                    .thread_name(|i| format!("caustic-worker-{i}"))
+                    .start_handler(|_| lower_priority())
                     .build();
                 let run =
                     || Worker::new(worker_shared.clone(), doc, scene, base_dir, options).run();
@@ -897,4 +899,15 @@ fn skips(scene: &Scene, report: &[String]) -> Vec<String> {
         v.push("unbounded-object tests (no planes or unclipped quadrics)".into());
     }
     v
+}
+
+/// Render workers run at a lower scheduling priority than the thread that created the
+/// session, so a window stays responsive while every core renders (Linux nice values are
+/// per thread).
+fn lower_priority() {
+    #[cfg(target_os = "linux")]
+    // SAFETY: nice() only changes the calling thread's scheduling priority.
+    unsafe {
+        libc::nice(5);
+    }
 }
