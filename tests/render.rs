@@ -134,3 +134,26 @@ fn default_scene_is_finite_and_identical_on_one_and_two_threads() {
         .count();
     assert!(lit > one.pixels.len() / 2, "only {lit} lit pixels");
 }
+
+#[test]
+fn object_at_a_pixel_is_the_document_object_seen_there() {
+    let scene = scene_from_str(
+        "[camera]\nposition = [0.0, 0.0, 3.0]\nlook_at = [0.0, 0.0, 0.0]\nfov_y = 40.0\nwidth = 64\nheight = 32\n\
+         [materials.w]\nkind = \"diffuse\"\n\
+         [[objects]]\nkind = \"plane\"\npoint = [0.0, 0.0, -2.0]\nnormal = [0.0, 0.0, 1.0]\nmaterial = \"w\"\n\
+         [[objects]]\nkind = \"sphere\"\ncenter = [-0.6, 0.0, 0.0]\nradius = 0.4\nmaterial = \"w\"\n\
+         [[objects]]\nkind = \"mesh\"\nfile = \"../assets/torus.obj\"\nmaterial = \"w\"\n[objects.transform]\ntranslate = [0.6, 0.0, 0.0]\nrotate = [90.0, 0.0, 0.0]\n",
+    );
+    // Left sphere, the torus's ring on the right, the wall between and through the torus hole.
+    let sphere_x = 32.0 - 0.6 / (3.0 * 20f32.to_radians().tan()) * 16.0;
+    assert_eq!(scene.object_at(sphere_x, 16.0), Some(1));
+    let ring_x = 32.0
+        + 0.6 / (3.0 * 20f32.to_radians().tan()) * 16.0
+        + 0.36 / (3.0 * 20f32.to_radians().tan()) * 16.0;
+    assert_eq!(scene.object_at(ring_x, 16.0), Some(2));
+    assert_eq!(scene.object_at(32.0, 16.0), Some(0));
+    assert_eq!(
+        scene.object_at(32.0 + 0.6 / (3.0 * 20f32.to_radians().tan()) * 16.0, 16.0),
+        Some(0)
+    );
+}

@@ -20,8 +20,15 @@ pub struct Viewport {
     pub exposure: f32,
     /// The density range of the overlay legend (photons/m^2).
     pub legend: Option<(f32, f32)>,
-    /// Time from the last edit to the first new preview, for the status bar.
+    /// Frames drawn.
     pub frames: u64,
+    /// The scene used to find the object under a click, with the objects and materials it
+    /// was compiled from.
+    picker: Option<(
+        Vec<crate::core::scene::doc::ObjectDoc>,
+        std::collections::BTreeMap<String, crate::core::scene::doc::MaterialDoc>,
+        crate::core::scene::Scene,
+    )>,
 }
 
 impl Default for Viewport {
@@ -33,6 +40,7 @@ impl Default for Viewport {
             exposure: 0.0,
             legend: None,
             frames: 0,
+            picker: None,
         }
     }
 }
@@ -68,6 +76,12 @@ impl Viewport {
                 ui.add(egui::Image::new((tex.id(), size)).sense(egui::Sense::click_and_drag()))
             })
             .inner;
+        if response.clicked()
+            && let Some(pos) = response.interact_pointer_pos()
+        {
+            let rel = (pos - response.rect.min) / scale;
+            self.pick(editor, rel.x, rel.y);
+        }
         if response.dragged() {
             let d = response.drag_delta();
             editor.edit(|doc| orbit(doc, -d.x * 0.005, -d.y * 0.005));
@@ -79,6 +93,37 @@ impl Viewport {
             }
         }
         self.frames += 1;
+    }
+
+    /// Selects the object under film position (x, y). The picking scene is compiled on the
+    /// UI thread on the first click after a geometry edit (camera moves only move its camera).
+    fn pick(&mut self, editor: &mut Editor, x: f32, y: f32) {
+        let doc = &editor.doc;
+        let stale = self.picker.as_ref().is_none_or(|(objects, materials, _)| {
+            objects != &doc.objects || materials != &doc.materials
+        });
+        if stale {
+            let mut d = doc.clone();
+            d.render.integrator = crate::core::scene::IntegratorKind::Whitted;
+            match crate::core::scene::Scene::compile(&d, &editor.base_dir) {
+                Ok(scene) => {
+                    self.picker = Some((doc.objects.clone(), doc.materials.clone(), scene))
+                }
+                Err(_) => return,
+            }
+        }
+        if let Some((_, _, scene)) = &mut self.picker {
+            let c = &doc.camera;
+            scene.camera = crate::core::camera::Camera::look_at(
+                Vec3::from(c.position),
+                Vec3::from(c.look_at),
+                Vec3::from(c.up),
+                c.fov_y,
+                c.width,
+                c.height,
+            );
+            editor.selected_object = scene.object_at(x, y);
+        }
     }
 
     fn blend_overlay(&mut self, editor: &Editor, rgba: &mut [u8], w: usize, h: usize) {

@@ -9,7 +9,7 @@ use crate::core::accel::Aggregate;
 use crate::core::camera::Camera;
 use crate::core::geometry::plane::default_tangents;
 use crate::core::geometry::quadric::QuadricCoefficients;
-use crate::core::geometry::{Plane, Quadric, Shapes, Sphere};
+use crate::core::geometry::{Plane, PrimRef, Quadric, Shapes, Sphere};
 use crate::core::light::{Lights, PointLight};
 use crate::core::material::{ColorSource, Material};
 use glam::{DAffine3, DVec3, Mat3, Vec3};
@@ -27,6 +27,44 @@ pub struct Scene {
     pub geometry: Aggregate,
     pub background: Vec3,
     pub stats: CompileStats,
+    /// Which document object each primitive came from.
+    pub objects: ObjectMap,
+}
+
+/// For each document object, how many spheres, planes, quadrics and meshes the shape arrays
+/// held once it was compiled: enough to find the object of any primitive.
+#[derive(Clone, Debug, Default)]
+pub struct ObjectMap {
+    ends: Vec<(usize, [usize; 4])>,
+}
+
+impl ObjectMap {
+    fn record(&mut self, object: usize, shapes: &Shapes) {
+        self.ends.push((
+            object,
+            [
+                shapes.spheres.len(),
+                shapes.planes.len(),
+                shapes.quadrics.len(),
+                shapes.meshes.len(),
+            ],
+        ));
+    }
+
+    fn find(&self, kind: usize, index: usize) -> Option<usize> {
+        let i = self.ends.partition_point(|(_, ends)| ends[kind] <= index);
+        self.ends.get(i).map(|(o, _)| *o)
+    }
+
+    /// The document object a primitive belongs to.
+    pub fn object_of(&self, prim: PrimRef, shapes: &Shapes) -> Option<usize> {
+        match prim {
+            PrimRef::Sphere(i) => self.find(0, i as usize),
+            PrimRef::Plane(i) => self.find(1, i as usize),
+            PrimRef::Quadric(i) => self.find(2, i as usize),
+            PrimRef::Triangle(t) => self.find(3, shapes.triangle_faces.get(t as usize)?.0 as usize),
+        }
+    }
 }
 
 #[derive(Clone, Debug, Default)]
@@ -63,6 +101,7 @@ impl Scene {
         }
 
         let mut shapes = Shapes::default();
+        let mut objects = ObjectMap::default();
         let mut skipped_invisible = 0;
         for (i, o) in doc.objects.iter().enumerate() {
             let op = KeyPath::root().key("objects").index(i);
@@ -119,6 +158,7 @@ impl Scene {
                     shapes.add_mesh(mesh);
                 }
             }
+            objects.record(i, &shapes);
         }
         let load_time = t0.elapsed();
 
@@ -167,12 +207,20 @@ impl Scene {
                 bvh_bytes: geometry.bvh().memory_bytes(),
                 skipped_invisible,
             },
+            objects,
             geometry,
         })
     }
 
     pub fn material(&self, id: u32) -> &Material {
         &self.materials[id as usize]
+    }
+
+    /// The document object seen through film position (x, y), in pixels.
+    pub fn object_at(&self, x: f32, y: f32) -> Option<usize> {
+        let ray = self.camera.ray(x, y);
+        let (prim, _) = self.geometry.intersect_prim(&ray, f32::INFINITY)?;
+        self.objects.object_of(prim, &self.geometry.shapes)
     }
 }
 
