@@ -52,6 +52,11 @@ impl Camera {
     pub fn forward(&self) -> Vec3 {
         self.forward
     }
+
+    /// The height of one pixel on a plane facing the camera at `distance`.
+    pub fn pixel_footprint(&self, distance: f32) -> f32 {
+        2.0 * distance * self.up.length() / self.height as f32
+    }
 }
 
 #[cfg(test)]

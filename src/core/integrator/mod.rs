@@ -2,6 +2,7 @@
 
 pub mod path;
 pub mod photon;
+pub mod sppm;
 pub mod whitted;
 
 pub use path::PathTracer;

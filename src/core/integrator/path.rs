@@ -40,7 +40,7 @@ impl PathTracer {
     /// Next-event estimate at a non-delta vertex: one light sample, MIS-weighted against
     /// BSDF sampling for area lights.
     #[allow(clippy::too_many_arguments)]
-    fn sample_light(
+    pub(crate) fn sample_light(
         &self,
         scene: &Scene,
         hit: &SurfaceHit,

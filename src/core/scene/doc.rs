@@ -79,6 +79,9 @@ pub struct RenderSettings {
     pub final_gather: u32,
     /// Use shadow photons to skip shadow rays where all nearby marks agree (an added key).
     pub shadow_photons: bool,
+    /// Initial SPPM gather radius in metres (an added key); 0 picks twice the pixel
+    /// footprint at each pixel's visible point.
+    pub sppm_radius: f32,
 }
 
 impl Default for RenderSettings {
@@ -97,6 +100,7 @@ impl Default for RenderSettings {
             kernel: Kernel::Gaussian,
             final_gather: 0,
             shadow_photons: true,
+            sppm_radius: 0.0,
         }
     }
 }
@@ -308,6 +312,7 @@ impl SceneDoc {
             },
             final_gather: r.final_gather.unwrap_or(d.final_gather),
             shadow_photons: r.shadow_photons.unwrap_or(d.shadow_photons),
+            sppm_radius: r.sppm_radius.unwrap_or(d.sppm_radius),
         };
 
         let mut materials = BTreeMap::new();
@@ -374,6 +379,7 @@ impl SceneDoc {
                 kernel: Some(r.kernel.name().to_string()),
                 final_gather: Some(r.final_gather),
                 shadow_photons: Some(r.shadow_photons),
+                sppm_radius: Some(r.sppm_radius),
             }),
             materials: self
                 .materials
@@ -789,6 +795,12 @@ impl SceneDoc {
             return Err(KeyError::new(rp.key("k_nearest"), "must be at least 1"));
         }
         positive(r.max_radius, &rp.key("max_radius"), "max_radius")?;
+        if !(r.sppm_radius.is_finite() && r.sppm_radius >= 0.0) {
+            return Err(KeyError::new(
+                rp.key("sppm_radius"),
+                format!("must be finite and not negative, got {}", r.sppm_radius),
+            ));
+        }
         colour(r.background, &rp.key("background"))?;
 
         for (name, m) in &self.materials {

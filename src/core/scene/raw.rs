@@ -45,6 +45,7 @@ pub struct RawRender {
     pub kernel: Option<String>,
     pub final_gather: Option<u32>,
     pub shadow_photons: Option<bool>,
+    pub sppm_radius: Option<f32>,
 }
 
 #[derive(Clone, Debug, Default, Deserialize, Serialize)]

@@ -12,6 +12,7 @@ use crate::core::film::{Film, PixelSum};
 use crate::core::image_io::to_srgb8;
 use crate::core::integrator::photon::density::{DensityImage, photon_density};
 use crate::core::integrator::photon::{PhotonMaps, PhotonSettings};
+use crate::core::integrator::sppm::Sppm;
 use crate::core::integrator::{self, Integrator, PhotonMapper, RayCounter};
 use crate::core::math::Pcg32;
 use crate::core::render::{Tile, sample_pixel, stratified_sample, tiles};
@@ -404,6 +405,8 @@ struct Worker {
     scene: Option<Scene>,
     maps: Option<Arc<PhotonMaps>>,
     integrator: Option<Box<dyn Integrator>>,
+    /// The progressive photon mapper's per-pixel state, when the integrator is SPPM.
+    sppm: Option<Sppm>,
     steps: Steps,
     generation: u64,
     /// A uniform pass was interrupted part-way: its samples are in the film for some pixels
@@ -433,6 +436,7 @@ impl Worker {
             scene,
             maps: None,
             integrator: None,
+            sppm: None,
             steps: Steps {
                 compiled,
                 refine_next: 1,
@@ -526,6 +530,10 @@ impl Worker {
             if inv.retrace || inv.reestimate {
                 self.steps.estimator = false;
             }
+            if inv.restart_image && self.sppm.is_some() {
+                // SPPM's state is the image: start it again.
+                self.steps.estimator = false;
+            }
             if inv.restart_image {
                 self.steps.previews_done = 0;
                 self.steps.base_done = false;
@@ -592,8 +600,12 @@ impl Worker {
                 (IntegratorKind::Photon, Some(maps)) => {
                     Box::new(PhotonMapper::with_maps(scene, maps.clone()))
                 }
+                // SPPM refines its own per-pixel state; previews use quick Whitted rays.
+                (IntegratorKind::Sppm, _) => integrator::create(IntegratorKind::Whitted, scene)?,
                 (kind, _) => integrator::create(kind, scene)?,
             };
+            self.sppm =
+                (scene.settings.integrator == IntegratorKind::Sppm).then(|| Sppm::new(scene));
             let mut st = self.shared.lock();
             st.stats.report = integ.report();
             st.stats.skipped = skips(scene, &st.stats.report);
@@ -610,6 +622,10 @@ impl Worker {
                 self.steps.previews_done += 1;
                 self.shared.lock().stats.runs.preview += 1;
             }
+            return Ok(());
+        }
+        if self.sppm.is_some() {
+            self.sppm_iteration();
             return Ok(());
         }
         if !self.steps.base_done {
@@ -661,6 +677,55 @@ impl Worker {
             self.steps.refine_next += 1;
         }
         Ok(())
+    }
+
+    /// One SPPM iteration (camera pass, photon pass, update), then the new estimate.
+    fn sppm_iteration(&mut self) {
+        let done = self.sppm.as_ref().map_or(0, |s| s.iterations);
+        if self.budget_met(done) {
+            let mut st = self.shared.lock();
+            st.progress.done = true;
+            st.progress.pass = PassKind::Done;
+            return;
+        }
+        self.set_pass(if done == 0 {
+            PassKind::Base
+        } else {
+            PassKind::Refine(done)
+        });
+        let scene = self.scene.as_ref().expect("compiled");
+        let sppm = self.sppm.as_mut().expect("sppm state");
+        let counter = sppm.iterate(scene);
+        if self.shared.generation.load(Ordering::SeqCst) != self.generation {
+            return;
+        }
+        let film = sppm.film();
+        let iterations = sppm.iterations;
+        let mut st = self.shared.lock();
+        st.film = film;
+        st.aa = Film::new(st.film.width, st.film.height);
+        st.progress.spp = iterations;
+        st.stats.rays += counter.rays;
+        st.stats.estimates += counter.estimates;
+        if iterations == 1 {
+            st.stats.runs.base_pass += 1;
+            st.base = st.film.image();
+            if !st
+                .stats
+                .skipped
+                .iter()
+                .any(|s| s.starts_with("anti-aliasing pass"))
+            {
+                st.stats
+                    .skipped
+                    .push("anti-aliasing pass (SPPM jitters every iteration)".into());
+            }
+        } else {
+            st.stats.runs.refine_pass += 1;
+        }
+        let secs = st.started.elapsed().as_secs_f64().max(1e-9);
+        st.progress.elapsed = st.started.elapsed();
+        st.progress.rays_per_second = st.stats.rays as f64 / secs;
     }
 
     fn reset_image(&self) {
@@ -883,7 +948,10 @@ fn skips(scene: &Scene, report: &[String]) -> Vec<String> {
         .iter()
         .filter_map(|l| l.strip_prefix("skipped: ").map(str::to_string))
         .collect();
-    if scene.settings.integrator != IntegratorKind::Photon {
+    if matches!(
+        scene.settings.integrator,
+        IntegratorKind::Whitted | IntegratorKind::Path
+    ) {
         v.push(format!(
             "photon tracing (the {} integrator does not use photons)",
             scene.settings.integrator.name()

@@ -44,6 +44,18 @@ impl PhotonMap {
         self.photons.len() * std::mem::size_of::<Photon>()
     }
 
+    /// Every photon within `radius` of `p`, unsorted, as (index, squared distance).
+    pub fn within(&self, p: Vec3, radius: f32, out: &mut Vec<(u32, f32)>) {
+        out.clear();
+        let Some(tree) = &self.tree else { return };
+        let found = tree
+            .query(&p.to_array())
+            .within::<SquaredEuclidean<f32>>(radius * radius)
+            .unsorted()
+            .execute();
+        out.extend(found.iter().map(|r| (r.item, r.distance)));
+    }
+
     /// The (up to) `k` nearest photons within `max_radius` of `p`, as (index, squared
     /// distance), and the squared radius of the estimate: the k-th distance when k photons
     /// were found, else `max_radius`^2.

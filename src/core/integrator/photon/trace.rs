@@ -157,6 +157,9 @@ impl CausticTargets {
 pub enum MapKind {
     Global,
     Caustic,
+    /// Progressive photon mapping: every diffuse hit but the first bounce from the light
+    /// (direct light is estimated by rays), into `indirect`.
+    Progressive,
 }
 
 /// What one batch of emitted photons left behind.
@@ -208,7 +211,7 @@ pub fn trace_photons(
             let mut rng = Pcg32::new(stream, c);
             for _ in c * CHUNK..((c + 1) * CHUNK).min(count) {
                 let emitted = match kind {
-                    MapKind::Global => emit_global(scene, &mut rng),
+                    MapKind::Global | MapKind::Progressive => emit_global(scene, &mut rng),
                     MapKind::Caustic => emit_caustic(scene, targets, &mut rng),
                 };
                 if let Some((ray, power, light)) = emitted {
@@ -388,6 +391,8 @@ fn trace_one(
                 MapKind::Global if diffuse_seen => out.indirect.push(photon),
                 MapKind::Global if opts.keep_first_hits => out.first_hits.push(photon),
                 MapKind::Global => {}
+                MapKind::Progressive if bounce > 0 => out.indirect.push(photon),
+                MapKind::Progressive => {}
             }
             diffuse_seen = true;
         } else if !material.is_specular() {

@@ -1,0 +1,237 @@
+//! Stochastic progressive photon mapping (Hachisuka and Jensen 2009; after pbrt-v4's
+//! SPPMIntegrator). Each iteration traces one camera path per pixel to its first non-delta
+//! vertex (direct light there by next-event estimation; specular bounces followed) and keeps
+//! that visible point; then traces a batch of photons, stored at every diffuse hit but the
+//! first bounce, and gathers them into each visible point within the pixel's radius (a
+//! kd-tree over the batch). The per-pixel update with gamma = 2/3 shrinks the radius so the
+//! estimate converges: N' = N + gamma M, r' = r sqrt(N' / (N + M)), tau' = (tau + Phi) r'^2 / r^2,
+//! L = Ld / iterations + tau / (N_emitted pi r^2). Memory is per pixel; photons of a batch are
+//! dropped after it.
+
+use super::RayCounter;
+use super::path::{LightStrategy, PathTracer};
+use super::photon::map::PhotonMap;
+use super::photon::trace::{CausticTargets, MapKind, TraceOptions, trace_photons};
+use crate::core::film::{Film, PixelSum};
+use crate::core::material::Material;
+use crate::core::material::bsdf::Shading;
+use crate::core::math::Ray;
+use crate::core::math::offset::offset_ray_origin;
+use crate::core::render::stratified_sample;
+use crate::core::scene::Scene;
+use glam::Vec3;
+use rayon::prelude::*;
+use std::f32::consts::PI;
+
+/// The radius-reduction parameter of progressive photon mapping.
+pub const GAMMA: f32 = 2.0 / 3.0;
+
+#[derive(Clone, Copy, Debug, Default)]
+struct SppmPixel {
+    /// Sum over iterations of direct light and emission seen by the camera path.
+    ld: Vec3,
+    radius: f32,
+    n: f32,
+    tau: Vec3,
+}
+
+/// The first non-delta vertex of this iteration's camera path through a pixel.
+#[derive(Clone, Copy)]
+struct VisiblePoint {
+    hit: crate::core::geometry::SurfaceHit,
+    wo: Vec3,
+    beta: Vec3,
+}
+
+pub struct Sppm {
+    pub width: u32,
+    pub height: u32,
+    pixels: Vec<SppmPixel>,
+    pub iterations: u32,
+    pub photons_per_iteration: u64,
+    pub photons_emitted: u64,
+    /// Fixed initial radius (metres); 0 chooses it per pixel from the pixel footprint.
+    pub initial_radius: f32,
+    direct: PathTracer,
+}
+
+impl Sppm {
+    pub fn new(scene: &Scene) -> Sppm {
+        let (w, h) = (scene.camera.width, scene.camera.height);
+        Sppm {
+            width: w,
+            height: h,
+            pixels: vec![SppmPixel::default(); (w * h) as usize],
+            iterations: 0,
+            photons_per_iteration: scene.settings.photons.max(1),
+            photons_emitted: 0,
+            initial_radius: scene.settings.sppm_radius,
+            direct: PathTracer {
+                max_depth: scene.settings.max_depth,
+                strategy: LightStrategy::LightSamplingOnly,
+            },
+        }
+    }
+
+    /// The initial radius of a pixel whose visible point lies `distance` from the camera:
+    /// twice the pixel's footprint there.
+    fn footprint_radius(&self, scene: &Scene, distance: f32) -> f32 {
+        2.0 * scene.camera.pixel_footprint(distance)
+    }
+
+    /// One camera pass, one photon pass, one update. Returns the work counters.
+    pub fn iterate(&mut self, scene: &Scene) -> RayCounter {
+        let seed = scene.settings.seed;
+        let k = self.iterations as u64;
+        let (w, h) = (self.width, self.height);
+        let direct = &self.direct;
+        // 1. Camera paths to visible points.
+        let camera: Vec<(Option<VisiblePoint>, Vec3, f32, RayCounter)> = (0..w * h)
+            .into_par_iter()
+            .map(|i| {
+                let mut counter = RayCounter::default();
+                let (x, y) = (i % w, i / w);
+                let (j, mut rng) = stratified_sample(seed ^ 0x5bb3, i as u64, k);
+                let mut ray = scene.camera.ray(x as f32 + j.x, y as f32 + j.y);
+                let mut beta = Vec3::ONE;
+                let mut ld = Vec3::ZERO;
+                let mut travelled = 0.0;
+                for _ in 0..=scene.settings.max_depth {
+                    counter.rays += 1;
+                    let Some(hit) = scene.geometry.intersect(&ray, f32::INFINITY) else {
+                        ld += beta * scene.background;
+                        break;
+                    };
+                    travelled += hit.t;
+                    let wo = -ray.d;
+                    let m = scene.material(hit.material);
+                    if let Material::Emissive { radiance, .. } = m
+                        && hit.n.dot(wo) > 0.0
+                    {
+                        ld += beta * *radiance;
+                    }
+                    let sh = Shading::new(&hit, wo);
+                    if m.is_diffuse_like() {
+                        ld += beta
+                            * direct.sample_light(scene, &hit, m, &sh, wo, &mut rng, &mut counter);
+                        return (Some(VisiblePoint { hit, wo, beta }), ld, travelled, counter);
+                    }
+                    if !m.is_specular() {
+                        break;
+                    }
+                    let Some(bs) = m.sample_bsdf(&sh, wo, rng.next_f32(), rng.next_2d()) else {
+                        break;
+                    };
+                    beta *= bs.weight;
+                    let side = if bs.transmitted { -sh.ng } else { sh.ng };
+                    ray = Ray::new(offset_ray_origin(hit.p, hit.p_err, side, bs.wi), bs.wi);
+                }
+                (None, ld, travelled, counter)
+            })
+            .collect();
+
+        // 2. A batch of photons, not stored at the first bounce.
+        let opts = TraceOptions {
+            max_depth: scene.settings.max_depth,
+            seed: seed.wrapping_add(0x9e37_79b9_7f4a_7c15u64.wrapping_mul(k + 1)),
+            keep_first_hits: false,
+            shadow_photons: false,
+        };
+        let traced = trace_photons(
+            scene,
+            MapKind::Progressive,
+            self.photons_per_iteration,
+            &CausticTargets::default(),
+            &opts,
+        );
+        // trace_photons divided each photon's power by the batch size; the update below
+        // divides by all photons emitted so far, so undo that here.
+        let batch = self.photons_per_iteration as f32;
+        let mut counter = RayCounter {
+            rays: traced.rays,
+            ..Default::default()
+        };
+        let map = PhotonMap::new(traced.indirect);
+
+        // 3. Gather into visible points and update.
+        let first = self.iterations == 0;
+        let initial = self.initial_radius;
+        let footprints: Vec<f32> = camera
+            .iter()
+            .map(|c| self.footprint_radius(scene, c.2.max(1e-3)))
+            .collect();
+        let gathered: Vec<(Vec3, u32)> = camera
+            .par_iter()
+            .zip(self.pixels.par_iter())
+            .zip(footprints.par_iter())
+            .map_init(Vec::new, |scratch, ((cam, px), &fp)| {
+                let Some(vp) = &cam.0 else {
+                    return (Vec3::ZERO, 0);
+                };
+                let r = if first {
+                    if initial > 0.0 { initial } else { fp }
+                } else {
+                    px.radius
+                };
+                map.within(vp.hit.p, r, scratch);
+                let m = scene.material(vp.hit.material);
+                let sh = Shading::new(&vp.hit, vp.wo);
+                let mut phi = Vec3::ZERO;
+                for &(i, _) in scratch.iter() {
+                    let ph = &map.photons[i as usize];
+                    phi += m.eval_bsdf(&sh, vp.wo, ph.incoming).0 * ph.power * batch;
+                }
+                (vp.beta * phi, scratch.len() as u32)
+            })
+            .collect();
+        for (i, px) in self.pixels.iter_mut().enumerate() {
+            counter.add(&camera[i].3);
+            px.ld += camera[i].1;
+            if first {
+                px.radius = if initial > 0.0 {
+                    initial
+                } else {
+                    footprints[i]
+                };
+            }
+            let (phi, m) = gathered[i];
+            if m > 0 {
+                let n_new = px.n + GAMMA * m as f32;
+                let r_new = px.radius * (n_new / (px.n + m as f32)).sqrt();
+                px.tau = (px.tau + phi) * (r_new * r_new) / (px.radius * px.radius);
+                px.n = n_new;
+                px.radius = r_new;
+            }
+        }
+        counter.estimates += (w * h) as u64;
+        self.iterations += 1;
+        self.photons_emitted += self.photons_per_iteration;
+        counter
+    }
+
+    /// The current estimate as a film (one "sample" per pixel holding the estimate).
+    pub fn film(&self) -> Film {
+        let mut film = Film::new(self.width, self.height);
+        let it = self.iterations.max(1) as f32;
+        let np = self.photons_emitted.max(1) as f32;
+        for (f, px) in film.pixels.iter_mut().zip(&self.pixels) {
+            let indirect = if px.radius > 0.0 {
+                px.tau / (np * PI * px.radius * px.radius)
+            } else {
+                Vec3::ZERO
+            };
+            let l = px.ld / it + indirect;
+            *f = PixelSum {
+                sum: l,
+                sum_sq: l * l,
+                count: 1,
+            };
+        }
+        film
+    }
+
+    /// Per-pixel radii (metres), for the density overlay.
+    pub fn radii(&self) -> Vec<f32> {
+        self.pixels.iter().map(|p| p.radius).collect()
+    }
+}

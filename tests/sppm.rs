@@ -1,0 +1,81 @@
+//! Stochastic progressive photon mapping: it converges towards the path tracer (its error
+//! keeps falling as iterations grow), radii shrink, and memory is per pixel.
+
+use caustic::core::integrator::sppm::Sppm;
+use caustic::core::metrics::compare;
+use caustic::core::scene::{IntegratorKind, Scene, load_scene};
+use caustic::core::session::{Session, SessionBudget, SessionOptions};
+use std::path::Path;
+
+fn scene(
+    name: &str,
+    width: u32,
+    edit: impl FnOnce(&mut caustic::core::scene::SceneDoc),
+) -> (caustic::core::scene::SceneDoc, Scene) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes")
+        .join(name);
+    let (mut doc, _) = load_scene(&path).unwrap();
+    let aspect = doc.camera.height as f32 / doc.camera.width as f32;
+    doc.camera.width = width;
+    doc.camera.height = (width as f32 * aspect).round() as u32;
+    edit(&mut doc);
+    let s = Scene::compile(&doc, path.parent().unwrap()).unwrap();
+    (doc, s)
+}
+
+#[test]
+fn sppm_error_keeps_falling_and_radii_shrink() {
+    let (_, scene) = scene("caustic_glass.toml", 64, |d| d.render.photons = 20_000);
+    let reference = caustic::core::image_io::read_linear_image(
+        &Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/references/caustic_glass_64x48_path_32768spp.exr"),
+    )
+    .unwrap()
+    .2;
+    let mut sppm = Sppm::new(&scene);
+    let mut errors = Vec::new();
+    let mut radius0 = 0.0;
+    for it in 1..=64 {
+        sppm.iterate(&scene);
+        if it == 1 {
+            radius0 = sppm.radii().iter().sum::<f32>();
+        }
+        if it == 4 || it == 64 {
+            errors.push(compare(&sppm.film().image(), &reference).unwrap().rel_mse);
+        }
+    }
+    assert!(
+        errors[1] < 0.7 * errors[0],
+        "relMSE after 4 and 64 iterations: {errors:?}"
+    );
+    let radius = sppm.radii().iter().sum::<f32>();
+    assert!(
+        radius < 0.6 * radius0,
+        "radii did not shrink: {radius0} -> {radius}"
+    );
+    assert_eq!(sppm.photons_emitted, 64 * 20_000);
+}
+
+#[test]
+fn sppm_runs_in_the_session_as_passes() {
+    let (doc, _) = scene("caustic_glass.toml", 32, |d| {
+        d.render.integrator = IntegratorKind::Sppm;
+        d.render.photons = 5_000;
+    });
+    let s = Session::new(
+        doc,
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes"),
+        SessionOptions {
+            budget: SessionBudget::Samples(5),
+            threads: Some(2),
+            previews: true,
+            ..Default::default()
+        },
+    );
+    let film = s.wait().unwrap();
+    assert_eq!(s.progress().spp, 5);
+    assert_eq!(s.stats().runs.base_pass + s.stats().runs.refine_pass, 5);
+    assert!(film.image().iter().any(|p| p.max_element() > 0.05));
+    assert_eq!(s.stats().non_finite, 0);
+}
