@@ -461,11 +461,7 @@ fn render_editor(ui: &mut egui::Ui, doc: &mut SceneDoc) {
         egui::ComboBox::from_label("Integrator")
             .selected_text(r.integrator.name())
             .show_ui(ui, |ui| {
-                for k in [
-                    IntegratorKind::Whitted,
-                    IntegratorKind::Path,
-                    IntegratorKind::Photon,
-                ] {
+                for k in IntegratorKind::ALL {
                     ui.selectable_value(&mut r.integrator, k, k.name());
                 }
             });
