@@ -22,9 +22,27 @@ pub fn srgb_to_linear(v: f32) -> f32 {
     }
 }
 
+/// A JPEG must end with its end-of-image marker: the decoder would otherwise fill the
+/// missing part of a truncated file with grey, silently.
+fn check_not_truncated(path: &Path) -> Result<(), String> {
+    let bytes =
+        std::fs::read(path).map_err(|e| format!("cannot open texture {}: {e}", path.display()))?;
+    if bytes.starts_with(&[0xFF, 0xD8]) {
+        let tail = &bytes[bytes.len().saturating_sub(64)..];
+        if !tail.windows(2).any(|w| w == [0xFF, 0xD9]) {
+            return Err(format!(
+                "texture {} is a truncated JPEG (no end-of-image marker)",
+                path.display()
+            ));
+        }
+    }
+    Ok(())
+}
+
 impl Texture {
     /// Loads and linearises an image file; the error says what is wrong with it.
     pub fn load(path: &Path) -> Result<Texture, String> {
+        check_not_truncated(path)?;
         let img = image::ImageReader::open(path)
             .map_err(|e| format!("cannot open texture {}: {e}", path.display()))?
             .with_guessed_format()
