@@ -114,14 +114,7 @@ impl Viewport {
         }
         if let Some((_, _, scene)) = &mut self.picker {
             let c = &doc.camera;
-            scene.camera = crate::core::camera::Camera::look_at(
-                Vec3::from(c.position),
-                Vec3::from(c.look_at),
-                Vec3::from(c.up),
-                c.fov_y,
-                c.width,
-                c.height,
-            );
+            scene.camera = crate::core::camera::Camera::from_doc(c);
             editor.selected_object = scene.object_at(x, y);
         }
     }

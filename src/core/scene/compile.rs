@@ -163,14 +163,7 @@ impl Scene {
         let load_time = t0.elapsed();
 
         let c = &doc.camera;
-        let camera = Camera::look_at(
-            Vec3::from(c.position),
-            Vec3::from(c.look_at),
-            Vec3::from(c.up),
-            c.fov_y,
-            c.width,
-            c.height,
-        );
+        let camera = Camera::from_doc(c);
         let point_lights: Vec<PointLight> = doc
             .lights
             .iter()

@@ -509,14 +509,7 @@ impl Worker {
             if inv.camera {
                 if let Some(scene) = &mut self.scene {
                     let c = &doc.camera;
-                    scene.camera = crate::core::camera::Camera::look_at(
-                        Vec3::from(c.position),
-                        Vec3::from(c.look_at),
-                        Vec3::from(c.up),
-                        c.fov_y,
-                        c.width,
-                        c.height,
-                    );
+                    scene.camera = crate::core::camera::Camera::from_doc(c);
                 }
                 st.stats.runs.camera += 1;
             }
