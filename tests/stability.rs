@@ -39,19 +39,19 @@ fn random_scene(seed: u64) -> String {
         let _ = write!(s, "[materials.m{i}]\nkind = \"{k}\"\n");
         match *k {
             "dielectric" => {
-                let _ = write!(s, "ior = {}\n", f(1.0, 3.0));
+                let _ = writeln!(s, "ior = {}", f(1.0, 3.0));
             }
             "emissive" => {
-                let _ = write!(
+                let _ = writeln!(
                     s,
-                    "radiance = [{}, {}, {}]\n",
+                    "radiance = [{}, {}, {}]",
                     f(0.0, 50.0),
                     f(0.0, 50.0),
                     f(0.0, 50.0)
                 );
             }
             "phong" => {
-                let _ = write!(s, "shininess = {}\n", f(0.0, 2000.0));
+                let _ = writeln!(s, "shininess = {}", f(0.0, 2000.0));
             }
             _ => {}
         }
