@@ -102,3 +102,25 @@ fn saving_is_atomic_and_round_trips() {
     // No temporary file is left behind.
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
 }
+
+#[test]
+fn pan_moves_camera_and_target_together_orbit_keeps_the_distance() {
+    let mut doc = Editor::default_scene().doc;
+    let (p0, t0) = (
+        glam::Vec3::from(doc.camera.position),
+        glam::Vec3::from(doc.camera.look_at),
+    );
+    caustic::app::viewport::pan(&mut doc, 0.1, 0.05);
+    let (p1, t1) = (
+        glam::Vec3::from(doc.camera.position),
+        glam::Vec3::from(doc.camera.look_at),
+    );
+    assert!(
+        ((p1 - t1) - (p0 - t0)).length() < 1e-5,
+        "the view direction changed"
+    );
+    assert!((p1 - p0).length() > 1e-3);
+    caustic::app::viewport::orbit(&mut doc, 0.3, 0.1);
+    let p2 = glam::Vec3::from(doc.camera.position);
+    assert!(((p2 - t1).length() - (p1 - t1).length()).abs() < 1e-4);
+}

@@ -84,7 +84,15 @@ impl Viewport {
         }
         if response.dragged() {
             let d = response.drag_delta();
-            editor.edit(|doc| orbit(doc, -d.x * 0.005, -d.y * 0.005));
+            let shift = ui.input(|i| i.modifiers.shift);
+            if shift || response.dragged_by(egui::PointerButton::Middle) {
+                editor.edit(|doc| pan(doc, -d.x / size.y, d.y / size.y));
+            } else {
+                editor.edit(|doc| orbit(doc, -d.x * 0.005, -d.y * 0.005));
+            }
+        }
+        if let Some((lo, hi)) = self.legend {
+            legend(ui, response.rect, lo, hi);
         }
         if response.hovered() {
             let scroll = ui.input(|i| i.smooth_scroll_delta.y);
@@ -178,6 +186,68 @@ pub fn orbit(doc: &mut crate::core::scene::SceneDoc, yaw: f32, pitch: f32) {
         yawed
     };
     c.position = (target + next).to_array();
+}
+
+/// Slides the camera and its look-at point sideways and up, by fractions of the view's
+/// height at the look-at distance.
+pub fn pan(doc: &mut crate::core::scene::SceneDoc, right: f32, up: f32) {
+    let c = &mut doc.camera;
+    let (pos, target) = (Vec3::from(c.position), Vec3::from(c.look_at));
+    let forward = (target - pos).normalize_or_zero();
+    let r = forward.cross(Vec3::from(c.up)).normalize_or_zero();
+    let u = r.cross(forward);
+    let height = 2.0 * (target - pos).length() * (c.fov_y.to_radians() * 0.5).tan();
+    let shift = (r * right + u * up) * height;
+    c.position = (pos + shift).to_array();
+    c.look_at = (target + shift).to_array();
+}
+
+/// A colour bar for the density overlay in the viewport's corner, labelled per decade.
+fn legend(ui: &egui::Ui, rect: egui::Rect, lo: f32, hi: f32) {
+    let painter = ui.painter_at(rect);
+    let (w, h) = (14.0, (rect.height() * 0.5).min(220.0));
+    let x0 = rect.right() - w - 70.0;
+    let y0 = rect.top() + 12.0;
+    painter.rect_filled(
+        egui::Rect::from_min_size(
+            egui::pos2(x0 - 6.0, y0 - 6.0),
+            egui::vec2(w + 72.0, h + 28.0),
+        ),
+        4.0,
+        egui::Color32::from_black_alpha(160),
+    );
+    let steps = 64;
+    for k in 0..steps {
+        let t = 1.0 - k as f32 / (steps - 1) as f32;
+        let [r, g, b] = crate::core::metrics::false_colour(t);
+        let y = y0 + h * k as f32 / steps as f32;
+        painter.rect_filled(
+            egui::Rect::from_min_size(egui::pos2(x0, y), egui::vec2(w, h / steps as f32 + 1.0)),
+            0.0,
+            egui::Color32::from_rgb(r, g, b),
+        );
+    }
+    let (l0, l1) = (lo.log10(), hi.log10());
+    let mut d = l0.ceil() as i32;
+    while d as f32 <= l1 {
+        let t = (d as f32 - l0) / (l1 - l0);
+        let y = y0 + (1.0 - t) * h;
+        painter.text(
+            egui::pos2(x0 + w + 4.0, y),
+            egui::Align2::LEFT_CENTER,
+            format!("1e{d}"),
+            egui::FontId::proportional(11.0),
+            egui::Color32::WHITE,
+        );
+        d += 1;
+    }
+    painter.text(
+        egui::pos2(x0, y0 + h + 4.0),
+        egui::Align2::LEFT_TOP,
+        "photons/m^2",
+        egui::FontId::proportional(11.0),
+        egui::Color32::WHITE,
+    );
 }
 
 /// Moves the camera towards (factor < 1) or away from its look-at point.
