@@ -8,20 +8,12 @@ use caustic::core::integrator::photon::density::photon_density;
 use caustic::core::integrator::{self, Integrator};
 use caustic::core::math::luminance;
 use caustic::core::render::{RenderOptions, render};
-use caustic::core::scene::{IntegratorKind, Scene, SceneDoc, load_scene};
+use caustic::core::scene::{IntegratorKind, Scene, SceneDoc};
 use glam::Vec3;
 use std::path::Path;
 
 fn scene_file(name: &str, width: u32, edit: impl FnOnce(&mut SceneDoc)) -> Scene {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenes")
-        .join(name);
-    let (mut doc, _) = load_scene(&path).unwrap();
-    let aspect = doc.camera.height as f32 / doc.camera.width as f32;
-    doc.camera.width = width;
-    doc.camera.height = (width as f32 * aspect).round() as u32;
-    edit(&mut doc);
-    Scene::compile(&doc, path.parent().unwrap()).unwrap()
+    common::example_scene(name, width, edit).1
 }
 
 fn image(scene: &Scene, kind: IntegratorKind, spp: u32) -> (Vec<Vec3>, Box<dyn Integrator>) {

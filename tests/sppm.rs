@@ -1,28 +1,15 @@
 //! Stochastic progressive photon mapping: it converges towards the path tracer (its error
 //! keeps falling as iterations grow), radii shrink, and memory is per pixel.
 
+mod common;
+
 use caustic::core::integrator::sppm::Sppm;
 use caustic::core::metrics::compare;
-use caustic::core::scene::{IntegratorKind, Scene, load_scene};
+use caustic::core::scene::IntegratorKind;
 use caustic::core::session::{Session, SessionBudget, SessionOptions};
 use std::path::Path;
 
-fn scene(
-    name: &str,
-    width: u32,
-    edit: impl FnOnce(&mut caustic::core::scene::SceneDoc),
-) -> (caustic::core::scene::SceneDoc, Scene) {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenes")
-        .join(name);
-    let (mut doc, _) = load_scene(&path).unwrap();
-    let aspect = doc.camera.height as f32 / doc.camera.width as f32;
-    doc.camera.width = width;
-    doc.camera.height = (width as f32 * aspect).round() as u32;
-    edit(&mut doc);
-    let s = Scene::compile(&doc, path.parent().unwrap()).unwrap();
-    (doc, s)
-}
+use common::example_scene as scene;
 
 #[test]
 fn sppm_error_keeps_falling_and_radii_shrink() {

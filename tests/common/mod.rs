@@ -90,3 +90,21 @@ pub fn icosphere(levels: u32) -> (Vec<Vec3>, Vec<[u32; 3]>) {
     }
     (v, f)
 }
+
+/// An example scene from `scenes/`, resized to `width` (keeping its aspect) and edited.
+pub fn example_scene(
+    name: &str,
+    width: u32,
+    edit: impl FnOnce(&mut caustic::core::scene::SceneDoc),
+) -> (caustic::core::scene::SceneDoc, Scene) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes")
+        .join(name);
+    let (mut doc, _) = caustic::core::scene::load_scene(&path).unwrap();
+    let aspect = doc.camera.height as f32 / doc.camera.width as f32;
+    doc.camera.width = width;
+    doc.camera.height = (width as f32 * aspect).round() as u32;
+    edit(&mut doc);
+    let scene = Scene::compile(&doc, path.parent().unwrap()).unwrap();
+    (doc, scene)
+}

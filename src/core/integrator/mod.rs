@@ -34,6 +34,27 @@ impl RayCounter {
     }
 }
 
+/// Whether `target` is visible from `hit`: a shadow ray from the hit point, offset to the
+/// side of the geometric normal `ng` that faces `dir`, stopping just short of the target.
+pub fn unoccluded(
+    scene: &Scene,
+    hit: &crate::core::geometry::SurfaceHit,
+    ng: Vec3,
+    dir: Vec3,
+    target: Vec3,
+    counter: &mut RayCounter,
+) -> bool {
+    use crate::core::math::offset::{SHADOW_EPSILON, offset_ray_origin};
+    let origin = offset_ray_origin(hit.p, hit.p_err, ng, dir);
+    let seg = target - origin;
+    let len = seg.length();
+    counter.rays += 1;
+    len > 0.0
+        && !scene
+            .geometry
+            .occluded(&Ray::new(origin, seg / len), len * (1.0 - SHADOW_EPSILON))
+}
+
 /// Estimates radiance along camera rays. Implementations are shared across threads.
 pub trait Integrator: Send + Sync {
     fn radiance(&self, scene: &Scene, ray: &Ray, rng: &mut Pcg32, counter: &mut RayCounter)

@@ -6,7 +6,7 @@ use super::{Integrator, RayCounter};
 use crate::core::geometry::SurfaceHit;
 use crate::core::material::Material;
 use crate::core::material::bsdf::Shading;
-use crate::core::math::offset::{SHADOW_EPSILON, offset_ray_origin};
+use crate::core::math::offset::offset_ray_origin;
 use crate::core::math::sampling::power_heuristic;
 use crate::core::math::{Pcg32, Ray};
 use crate::core::scene::Scene;
@@ -60,14 +60,7 @@ impl PathTracer {
         if f == Vec3::ZERO {
             return Vec3::ZERO;
         }
-        let origin = offset_ray_origin(hit.p, hit.p_err, sh.ng, ls.wi);
-        let seg = ls.point - origin;
-        let len = seg.length();
-        counter.rays += 1;
-        if scene
-            .geometry
-            .occluded(&Ray::new(origin, seg / len), len * (1.0 - SHADOW_EPSILON))
-        {
+        if !super::unoccluded(scene, hit, sh.ng, ls.wi, ls.point, counter) {
             return Vec3::ZERO;
         }
         let weight = if ls.is_delta || self.strategy == LightStrategy::LightSamplingOnly {

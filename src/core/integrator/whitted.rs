@@ -8,7 +8,7 @@ use crate::core::light::Light;
 use crate::core::material::Material;
 use crate::core::material::bsdf::Shading;
 use crate::core::material::fresnel::{fresnel_dielectric, reflect, refract};
-use crate::core::math::offset::{SHADOW_EPSILON, offset_ray_origin};
+use crate::core::math::offset::offset_ray_origin;
 use crate::core::math::{Pcg32, Ray};
 use crate::core::scene::Scene;
 use glam::Vec3;
@@ -156,14 +156,7 @@ pub fn direct_point_lights(
         if wi.dot(sh.ng) <= 0.0 || cos <= 0.0 {
             continue;
         }
-        let origin = offset_ray_origin(hit.p, hit.p_err, sh.ng, wi);
-        let seg = light.position - origin;
-        let len = seg.length();
-        counter.rays += 1;
-        if scene
-            .geometry
-            .occluded(&Ray::new(origin, seg / len), len * (1.0 - SHADOW_EPSILON))
-        {
+        if !super::unoccluded(scene, hit, sh.ng, wi, light.position, counter) {
             continue;
         }
         l += material.eval_bsdf(sh, wo, wi).0 * light.intensity * (cos / dist2);

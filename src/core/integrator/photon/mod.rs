@@ -14,7 +14,7 @@ use super::{Integrator, RayCounter};
 use crate::core::geometry::SurfaceHit;
 use crate::core::material::Material;
 use crate::core::material::bsdf::Shading;
-use crate::core::math::offset::{SHADOW_EPSILON, offset_ray_origin};
+use crate::core::math::offset::offset_ray_origin;
 use crate::core::math::{Pcg32, Ray};
 use crate::core::scene::Scene;
 use glam::Vec3;
@@ -259,15 +259,7 @@ impl PhotonMapper {
                 counter.shadow_rays_avoided += 1;
                 v
             }
-            None => {
-                let origin = offset_ray_origin(hit.p, hit.p_err, sh.ng, ls.wi);
-                let seg = ls.point - origin;
-                let len = seg.length();
-                counter.rays += 1;
-                !scene
-                    .geometry
-                    .occluded(&Ray::new(origin, seg / len), len * (1.0 - SHADOW_EPSILON))
-            }
+            None => super::unoccluded(scene, hit, sh.ng, ls.wi, ls.point, counter),
         };
         if !visible {
             return Vec3::ZERO;
