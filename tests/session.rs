@@ -6,7 +6,7 @@ use caustic::core::integrator::photon::{PhotonMapper, PhotonSettings};
 use caustic::core::integrator::{self, Integrator};
 use caustic::core::render::{RenderOptions, render};
 use caustic::core::scene::{IntegratorKind, Scene, SceneDoc, load_scene, parse_scene};
-use caustic::core::session::{Session, SessionBudget, SessionOptions};
+use caustic::core::session::{PhotonRetrace, Session, SessionBudget, SessionOptions};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -37,20 +37,64 @@ fn camera_edit_keeps_the_photons_and_matches_a_fresh_render() {
     d.render.integrator = IntegratorKind::Photon;
     d.render.photons = 20_000;
     d.render.caustic_photons = 60_000;
-    let s = Session::new(d.clone(), scenes(), options(2));
+    // One pair of maps per image, so that the two sessions render with the same maps.
+    let one_map = SessionOptions {
+        retrace: PhotonRetrace::Never,
+        ..options(2)
+    };
+    let s = Session::new(d.clone(), scenes(), one_map.clone());
     s.wait().unwrap();
     let mut moved = d.clone();
     moved.camera.position[0] += 0.3;
     s.update(moved.clone());
     let after = s.wait().unwrap();
     let runs = s.stats().runs;
-    assert_eq!(runs.photon_trace, 1, "{runs:?}");
+    assert_eq!((runs.photon_trace, runs.photon_retrace), (1, 0), "{runs:?}");
     assert_eq!(runs.compile, 1);
     assert_eq!(runs.camera, 1);
-    let fresh = Session::new(moved, scenes(), options(2)).wait().unwrap();
+    let fresh = Session::new(moved, scenes(), one_map).wait().unwrap();
     assert!(
         after == fresh,
         "the edited session differs from a fresh render of the new camera"
+    );
+}
+
+/// With few photons the global map's blotches dominate the photon mapper's error; passes
+/// over fresh maps average them away, passes over one map do not.
+#[test]
+fn fresh_photon_maps_per_pass_average_the_map_noise_away() {
+    let mut d = doc("cornell.toml", 24);
+    d.render.integrator = IntegratorKind::Photon;
+    d.render.photons = 3_000;
+    d.render.k_nearest = 16;
+    let reference = {
+        let mut p = d.clone();
+        p.render.integrator = IntegratorKind::Path;
+        let scene = Scene::compile(&p, &scenes()).unwrap();
+        let integ = integrator::create(IntegratorKind::Path, &scene).unwrap();
+        let opts = RenderOptions {
+            spp: 4096,
+            ..Default::default()
+        };
+        render(&scene, integ.as_ref(), &opts).0.image()
+    };
+    let run = |retrace| {
+        let o = SessionOptions {
+            retrace,
+            ..options(24)
+        };
+        let s = Session::new(d.clone(), scenes(), o);
+        let image = s.wait().unwrap().image();
+        let error = caustic::core::metrics::compare(&image, &reference).unwrap();
+        (error.rel_mse, s.stats().runs)
+    };
+    let (one, runs_one) = run(PhotonRetrace::Never);
+    let (fresh, runs_fresh) = run(PhotonRetrace::EveryPass);
+    assert_eq!(runs_one.photon_retrace, 0);
+    assert_eq!(runs_fresh.photon_retrace, 23, "{runs_fresh:?}");
+    assert!(
+        fresh < 0.5 * one,
+        "relMSE with fresh maps {fresh:.3e}, with one map {one:.3e}"
     );
 }
 

@@ -3,9 +3,13 @@
 //! vertex (direct light there by next-event estimation; specular bounces followed) and keeps
 //! that visible point; then traces a batch of photons, stored at every diffuse hit but the
 //! first bounce, and gathers them into each visible point within the pixel's radius (a
-//! kd-tree over the batch). The per-pixel update with gamma = 2/3 shrinks the radius so the
+//! kd-tree over the batch). Where the scene has specular objects the batch is split as the
+//! photon mapper splits its maps: caustic photons aimed at those objects carry the
+//! light -> specular+ -> diffuse paths, global photons the rest (stored only after a diffuse
+//! bounce), so focused caustics get photons in proportion to `caustic_photons`. The per-pixel update with gamma = 2/3 shrinks the radius so the
 //! estimate converges: N' = N + gamma M, r' = r sqrt(N' / (N + M)), tau' = (tau + Phi) r'^2 / r^2,
-//! L = Ld / iterations + tau / (N_emitted pi r^2). Memory is per pixel; photons of a batch are
+//! L = Ld / iterations + tau / (iterations pi r^2), each photon's power divided by the size of
+//! its batch (pbrt's tau / (N_emitted pi r^2) when batches are equal). Memory is per pixel; photons of a batch are
 //! dropped after it.
 
 use super::RayCounter;
@@ -48,8 +52,12 @@ pub struct Sppm {
     pub height: u32,
     pixels: Vec<SppmPixel>,
     pub iterations: u32,
+    /// Photons per iteration, global and caustic together.
     pub photons_per_iteration: u64,
+    /// Of those, aimed at the specular objects (0 when the scene has none).
+    pub caustic_per_iteration: u64,
     pub photons_emitted: u64,
+    targets: CausticTargets,
     /// Fixed initial radius (metres); 0 chooses it per pixel from the pixel footprint.
     pub initial_radius: f32,
     direct: PathTracer,
@@ -58,13 +66,25 @@ pub struct Sppm {
 impl Sppm {
     pub fn new(scene: &Scene) -> Sppm {
         let (w, h) = (scene.camera.width, scene.camera.height);
+        let s = &scene.settings;
+        let targets = CausticTargets::of(scene);
+        let total = s.photons.max(1);
+        // The split of the photon mapper's two maps, scaled to `photons` per iteration.
+        let caustic = if targets.is_empty() {
+            0
+        } else {
+            let share = s.caustic_photons as f64 / (s.photons + s.caustic_photons).max(1) as f64;
+            ((total as f64 * share).round() as u64).min(total - 1)
+        };
         Sppm {
             width: w,
             height: h,
             pixels: vec![SppmPixel::default(); (w * h) as usize],
             iterations: 0,
-            photons_per_iteration: scene.settings.photons.max(1),
+            photons_per_iteration: total,
+            caustic_per_iteration: caustic,
             photons_emitted: 0,
+            targets,
             initial_radius: scene.settings.sppm_radius,
             direct: PathTracer {
                 max_depth: scene.settings.max_depth,
@@ -137,21 +157,36 @@ impl Sppm {
             keep_first_hits: false,
             shadow_photons: false,
         };
-        let traced = trace_photons(
-            scene,
-            MapKind::Progressive,
-            self.photons_per_iteration,
-            &CausticTargets::default(),
-            &opts,
-        );
-        // trace_photons divided each photon's power by the batch size; the update below
-        // divides by all photons emitted so far, so undo that here.
-        let batch = self.photons_per_iteration as f32;
+        let global_count = self.photons_per_iteration - self.caustic_per_iteration;
+        let (photons, rays) = if self.caustic_per_iteration > 0 {
+            let caustic = trace_photons(
+                scene,
+                MapKind::Caustic,
+                self.caustic_per_iteration,
+                &self.targets,
+                &opts,
+            );
+            let mut global =
+                trace_photons(scene, MapKind::Global, global_count, &self.targets, &opts);
+            global.indirect.extend(caustic.caustic);
+            (global.indirect, global.rays + caustic.rays)
+        } else {
+            let all = trace_photons(
+                scene,
+                MapKind::Progressive,
+                global_count,
+                &self.targets,
+                &opts,
+            );
+            (all.indirect, all.rays)
+        };
+        // Each photon's power is already divided by its batch's size: one iteration's
+        // gathered flux is an estimate on its own, and the estimate averages iterations.
         let mut counter = RayCounter {
-            rays: traced.rays,
+            rays,
             ..Default::default()
         };
-        let map = PhotonMap::new(traced.indirect);
+        let map = PhotonMap::new(photons);
 
         // 3. Gather into visible points and update.
         let first = self.iterations == 0;
@@ -179,7 +214,7 @@ impl Sppm {
                 let mut phi = Vec3::ZERO;
                 for &(i, _) in scratch.iter() {
                     let ph = &map.photons[i as usize];
-                    phi += m.eval_bsdf(&sh, vp.wo, ph.incoming).0 * ph.power * batch;
+                    phi += m.eval_bsdf(&sh, vp.wo, ph.incoming).0 * ph.power;
                 }
                 (vp.beta * phi, scratch.len() as u32)
             })
@@ -213,10 +248,9 @@ impl Sppm {
     pub fn film(&self) -> Film {
         let mut film = Film::new(self.width, self.height);
         let it = self.iterations.max(1) as f32;
-        let np = self.photons_emitted.max(1) as f32;
         for (f, px) in film.pixels.iter_mut().zip(&self.pixels) {
             let indirect = if px.radius > 0.0 {
-                px.tau / (np * PI * px.radius * px.radius)
+                px.tau / (it * PI * px.radius * px.radius)
             } else {
                 Vec3::ZERO
             };

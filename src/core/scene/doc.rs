@@ -99,7 +99,7 @@ impl Default for RenderSettings {
             seed: 1,
             kernel: Kernel::Gaussian,
             final_gather: 0,
-            shadow_photons: true,
+            shadow_photons: false,
             sppm_radius: 0.0,
         }
     }

@@ -15,6 +15,7 @@ use crate::core::integrator::photon::{PhotonMaps, PhotonSettings};
 use crate::core::integrator::sppm::Sppm;
 use crate::core::integrator::{self, Integrator, PhotonMapper, RayCounter};
 use crate::core::math::Pcg32;
+use crate::core::math::rng::mix64;
 use crate::core::render::{Tile, sample_pixel, stratified_sample, tiles};
 use crate::core::scene::features::SceneFeatures;
 use crate::core::scene::{IntegratorKind, Scene, SceneDoc};
@@ -48,6 +49,23 @@ pub struct SessionOptions {
     pub tile_size: u32,
     /// Compute the photon-density view (photon integrator only) for each new image.
     pub photon_density: bool,
+    /// When the photon integrator traces fresh photon maps between refinement passes.
+    pub retrace: PhotonRetrace,
+}
+
+/// When the photon integrator traces a fresh, independent pair of photon maps (a new seed)
+/// for the next refinement pass. The image is the mean of its passes, so averaging passes
+/// made with different maps averages the maps' noise away (the blotches of the global map,
+/// the grain of the caustic map); the blur of the k-nearest estimate stays.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PhotonRetrace {
+    /// One photon pass per image: passes differ only in their camera samples.
+    Never,
+    /// When the refinement passes since the last photon pass took as long as it did: about
+    /// half of the time goes to photons, whatever the image size.
+    Balanced,
+    /// Before every refinement pass (for tests).
+    EveryPass,
 }
 
 impl Default for SessionOptions {
@@ -58,6 +76,7 @@ impl Default for SessionOptions {
             previews: true,
             tile_size: 32,
             photon_density: false,
+            retrace: PhotonRetrace::Balanced,
         }
     }
 }
@@ -95,6 +114,8 @@ pub struct StageRuns {
     pub compile: u32,
     pub camera: u32,
     pub photon_trace: u32,
+    /// Fresh photon maps traced between refinement passes (`PhotonRetrace`).
+    pub photon_retrace: u32,
     pub estimator: u32,
     pub preview: u32,
     pub base_pass: u32,
@@ -412,6 +433,11 @@ struct Worker {
     /// A uniform pass was interrupted part-way: its samples are in the film for some pixels
     /// only, so the image must restart before it continues.
     film_dirty: bool,
+    /// Photon maps traced for this scene so far (the seed of the next ones).
+    photon_round: u64,
+    /// How long the last photon pass took, and the refinement passes since.
+    trace_cost: Duration,
+    camera_cost: Duration,
 }
 
 impl Worker {
@@ -444,6 +470,9 @@ impl Worker {
             },
             generation: 1,
             film_dirty: false,
+            photon_round: 0,
+            trace_cost: Duration::ZERO,
+            camera_cost: Duration::ZERO,
         }
     }
 
@@ -580,8 +609,12 @@ impl Worker {
         if !self.steps.photons {
             if scene.settings.integrator == IntegratorKind::Photon {
                 self.set_pass(PassKind::Preparing);
+                let t0 = Instant::now();
                 let maps = PhotonMaps::build(scene, &PhotonSettings::of(scene));
                 self.maps = Some(Arc::new(maps));
+                self.photon_round = 1;
+                self.trace_cost = t0.elapsed();
+                self.camera_cost = Duration::ZERO;
                 self.shared.lock().stats.runs.photon_trace += 1;
             }
             self.steps.photons = true;
@@ -659,7 +692,10 @@ impl Worker {
             st.progress.remaining = Some(Duration::ZERO);
             return Ok(());
         }
+        self.retrace_if_due();
+        let t0 = Instant::now();
         self.uniform_pass(k, PassKind::Refine(k));
+        self.camera_cost += t0.elapsed();
         if self.stale() {
             self.film_dirty = true;
         } else {
@@ -670,6 +706,30 @@ impl Worker {
             self.steps.refine_next += 1;
         }
         Ok(())
+    }
+
+    /// Traces fresh photon maps (the next seed) for the next refinement pass when the
+    /// schedule says so, and puts an estimator over them in place.
+    fn retrace_if_due(&mut self) {
+        let scene = self.scene.as_ref().expect("compiled");
+        let due = match self.options.retrace {
+            PhotonRetrace::Never => false,
+            PhotonRetrace::Balanced => self.camera_cost >= self.trace_cost,
+            PhotonRetrace::EveryPass => true,
+        };
+        if !due || self.maps.is_none() || scene.settings.integrator != IntegratorKind::Photon {
+            return;
+        }
+        let mut settings = PhotonSettings::of(scene);
+        settings.seed = mix64(settings.seed ^ mix64(self.photon_round));
+        let t0 = Instant::now();
+        let maps = Arc::new(PhotonMaps::build(scene, &settings));
+        self.trace_cost = t0.elapsed();
+        self.camera_cost = Duration::ZERO;
+        self.photon_round += 1;
+        self.integrator = Some(Box::new(PhotonMapper::with_maps(scene, maps.clone())));
+        self.maps = Some(maps);
+        self.shared.lock().stats.runs.photon_retrace += 1;
     }
 
     /// One SPPM iteration (camera pass, photon pass, update), then the new estimate.

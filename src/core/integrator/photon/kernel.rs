@@ -84,6 +84,7 @@ mod tests {
                     position: Vec3::new(i as f32 * h + 0.3 * h, 0.0, j as f32 * h + 0.7 * h),
                     incoming: Vec3::Y,
                     power: Vec3::ONE,
+                    normal: Vec3::Y,
                 });
             }
         }

@@ -13,6 +13,8 @@ pub struct Photon {
     pub incoming: Vec3,
     /// Flux the photon carries (W), already divided by the number emitted for its map.
     pub power: Vec3,
+    /// Geometric normal of the surface it landed on, on the side it arrived from.
+    pub normal: Vec3,
 }
 
 pub struct PhotonMap {

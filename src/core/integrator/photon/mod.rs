@@ -5,6 +5,7 @@
 //! indirect light from the global map, read directly or by final gathering.
 
 pub mod density;
+pub mod irradiance;
 pub mod kernel;
 pub mod map;
 pub mod trace;
@@ -18,6 +19,7 @@ use crate::core::math::offset::offset_ray_origin;
 use crate::core::math::{Pcg32, Ray};
 use crate::core::scene::Scene;
 use glam::Vec3;
+use irradiance::IrradianceCache;
 use kernel::Kernel;
 use map::PhotonMap;
 use std::f32::consts::PI;
@@ -68,6 +70,8 @@ pub struct PhotonStats {
     pub photon_rays: u64,
     pub trace_time: Duration,
     pub build_time: Duration,
+    /// Time spent precomputing irradiance for final gathering.
+    pub irradiance_time: Duration,
     pub skipped: Vec<String>,
 }
 
@@ -77,6 +81,8 @@ pub struct PhotonMaps {
     pub global: PhotonMap,
     /// Every diffuse hit of the global photons, for final gathering (else empty).
     pub global_all: PhotonMap,
+    /// Irradiance precomputed at every few photons of `global_all` (final gathering only).
+    pub irradiance: IrradianceCache,
     pub caustic: PhotonMap,
     pub visibility: Option<VisibilityMap>,
     pub stats: PhotonStats,
@@ -154,6 +160,13 @@ impl PhotonMaps {
             },
         );
         stats.build_time = t1.elapsed();
+        let t2 = Instant::now();
+        let irradiance = if s.final_gather > 0 {
+            IrradianceCache::build(&all_map, s.k_nearest, s.max_radius, s.kernel)
+        } else {
+            IrradianceCache::default()
+        };
+        stats.irradiance_time = t2.elapsed();
         if !s.shadow_photons {
             stats
                 .skipped
@@ -162,6 +175,7 @@ impl PhotonMaps {
         PhotonMaps {
             global: global_map,
             global_all: all_map,
+            irradiance,
             caustic: caustic_map,
             visibility,
             stats,
@@ -302,9 +316,7 @@ impl PhotonMapper {
                 let wo2 = -ray.d;
                 let sh2 = Shading::new(&h, wo2);
                 if m.is_diffuse_like() {
-                    counter.estimates += 1;
-                    sum += beta
-                        * PhotonMaps::estimate(&self.maps.global_all, s, &h, m, &sh2, wo2, scratch);
+                    sum += beta * self.gathered(&h, m, &sh2, wo2, counter, scratch);
                     break;
                 }
                 let Some(b2) = m.sample_bsdf(&sh2, wo2, rng.next_f32(), rng.next_2d()) else {
@@ -316,6 +328,27 @@ impl PhotonMapper {
             }
         }
         sum / s.final_gather as f32
+    }
+
+    /// Radiance leaving a diffuse-like surface where a final-gather ray landed: the
+    /// precomputed irradiance times albedo / pi on a Lambertian surface, else (Phong, or no
+    /// cached point on this surface nearby) a k-nearest estimate from the full map.
+    fn gathered(
+        &self,
+        h: &SurfaceHit,
+        m: &Material,
+        sh: &Shading,
+        wo: Vec3,
+        counter: &mut RayCounter,
+        scratch: &mut Vec<(u32, f32)>,
+    ) -> Vec3 {
+        if let Material::Diffuse { albedo } = m
+            && let Some(e) = self.maps.irradiance.lookup(h.p, sh.ng)
+        {
+            return albedo.eval(sh.uv) * e * std::f32::consts::FRAC_1_PI;
+        }
+        counter.estimates += 1;
+        PhotonMaps::estimate(&self.maps.global_all, &self.settings, h, m, sh, wo, scratch)
     }
 }
 
@@ -401,6 +434,13 @@ impl Integrator for PhotonMapper {
             stored as f64 / secs / 1e6,
             st.build_time.as_secs_f64(),
         )];
+        if !self.maps.irradiance.is_empty() {
+            v.push(format!(
+                "final gather: irradiance precomputed at {} photons in {:.3} s",
+                self.maps.irradiance.len(),
+                st.irradiance_time.as_secs_f64()
+            ));
+        }
         for s in &st.skipped {
             v.push(format!("skipped: {s}"));
         }

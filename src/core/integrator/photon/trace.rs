@@ -376,10 +376,12 @@ fn trace_one(
             shadow_photons(scene, &ray, hit.t, light, out);
         }
         if material.is_diffuse_like() {
+            let ng = if hit.n.dot(wo) < 0.0 { -hit.n } else { hit.n };
             let photon = Photon {
                 position: hit.p,
                 incoming: wo,
                 power,
+                normal: ng,
             };
             match kind {
                 MapKind::Caustic => {
