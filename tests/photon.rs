@@ -172,3 +172,60 @@ fn density_view_shows_the_caustic_spot() {
     );
     assert!(d.global.iter().any(|&v| v > 0.0));
 }
+
+/// Final gathering through precomputed irradiance moves the global map's blur one bounce
+/// away from the eye: at many samples per pixel (where the gather rays' noise has gone) the
+/// error against the path tracer is the bias left, and it falls.
+#[test]
+fn final_gather_through_precomputed_irradiance_lowers_the_error() {
+    let base = |fg: u32| {
+        scene_file("cornell.toml", 24, |d| {
+            d.render.photons = 50_000;
+            d.render.final_gather = fg;
+        })
+    };
+    let (reference, _) = image(&base(0), IntegratorKind::Path, 8192);
+    let (direct, _) = image(&base(0), IntegratorKind::Photon, 1024);
+    let (gathered, integ) = image(&base(1), IntegratorKind::Photon, 1024);
+    let error = |x: &[Vec3]| {
+        caustic::core::metrics::compare(x, &reference)
+            .unwrap()
+            .rel_mse
+    };
+    let (e_direct, e_gathered) = (error(&direct), error(&gathered));
+    assert!(
+        e_gathered < 0.6 * e_direct,
+        "relMSE with final gather {e_gathered:.3e}, reading the map directly {e_direct:.3e}"
+    );
+    let report = integ.report().join("\n");
+    assert!(report.contains("irradiance precomputed at"), "{report}");
+}
+
+/// Shadow photons replace shadow rays where the marks agree, without changing the image
+/// beyond noise.
+#[test]
+fn shadow_photons_skip_shadow_rays_and_keep_the_image() {
+    let with = |on: bool| {
+        scene_file("caustic_glass.toml", 48, |d| {
+            d.render.photons = 100_000;
+            d.render.caustic_photons = 100_000;
+            d.render.shadow_photons = on;
+        })
+    };
+    let (off, _) = image(&with(false), IntegratorKind::Photon, 64);
+    let scene_on = with(true);
+    let integ = integrator::create(IntegratorKind::Photon, &scene_on).unwrap();
+    let (film, stats) = render(
+        &scene_on,
+        integ.as_ref(),
+        &RenderOptions {
+            spp: 64,
+            seed: 3,
+            ..Default::default()
+        },
+    );
+    let on = film.image();
+    let diff = caustic::core::metrics::compare(&on, &off).unwrap().rel_mse;
+    assert!(stats.shadow_rays_avoided > 0);
+    assert!(diff < 1e-3, "relMSE between the images {diff:.3e}");
+}
