@@ -183,6 +183,12 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
     for line in &stats.report {
         say!("  {line}");
     }
+    if stats.runs.photon_retrace > 0 {
+        say!(
+            "  {} more photon passes between refinement passes (fresh maps, averaged)",
+            stats.runs.photon_retrace
+        );
+    }
     if stats.estimates > 0 {
         say!(
             "  {} radiance estimates ({:.2} M/s of render time)",

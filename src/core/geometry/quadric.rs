@@ -1,6 +1,8 @@
 //! General quadrics `Ax^2 + 2Bxy + 2Cxz + 2Dx + Ey^2 + 2Fyz + 2Gy + Hz^2 + 2Iz + J = 0`,
-//! transformed as `Q_world = M^-T Q M^-1`, optionally clipped to a box in object space.
-//! Intersection runs in f64 with the cancellation-free quadratic formula.
+//! transformed by their matrix M (world `Q_world = M^-T Q M^-1`), optionally clipped to a
+//! box in object space. Intersection runs in f64 in object space (the ray taken through
+//! M^-1, so a large translation cancels once, exactly, instead of inside every term of a
+//! world-space quadric) with the cancellation-free quadratic formula.
 
 use super::{Aabb, PrimHit, PrimRef, SurfaceHit, spherical_uv::spherical_uv};
 use crate::core::math::{Ray, gamma};
@@ -32,6 +34,27 @@ impl QuadricCoefficients {
         )
     }
 
+    /// The same quadric with every coefficient divided by the largest magnitude.
+    pub fn normalised(&self) -> QuadricCoefficients {
+        let largest = self.as_array().iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        if !(largest > 0.0 && largest.is_finite()) {
+            return *self;
+        }
+        let [a, b, c, d, e, f, g, h, i, j] = self.as_array().map(|x| x / largest);
+        QuadricCoefficients {
+            a,
+            b,
+            c,
+            d,
+            e,
+            f,
+            g,
+            h,
+            i,
+            j,
+        }
+    }
+
     pub fn is_zero(&self) -> bool {
         self.as_array().iter().all(|&x| x == 0.0)
     }
@@ -45,20 +68,21 @@ impl QuadricCoefficients {
 
 #[derive(Clone, Debug)]
 pub struct Quadric {
-    /// World-space matrix, `M^-T Q M^-1`.
+    /// Object-space matrix Q, scaled so its largest coefficient is 1.
     pub q: DMat4,
-    /// Largest absolute entry of `q`, the scale against which a vanishing quadratic term is
-    /// judged.
-    q_scale: f64,
+    /// Q with every entry made positive: the magnitudes rounding errors are relative to.
+    q_abs: DMat4,
     pub world_to_object: DAffine3,
     /// Object-space clip box (min, max).
     pub clip: Option<(DVec3, DVec3)>,
     pub material: u32,
 }
 
-/// Quadratic coefficient below this fraction of the matrix scale counts as zero: the
-/// equation is then solved as linear (a ray along a cylinder's or cone's axis).
-const LINEAR_CASE: f64 = 1e-12;
+/// A quadratic coefficient no larger than this many f64 epsilons of the magnitude of its
+/// terms is rounding noise around zero: the equation is then solved as linear (a ray along
+/// a cone's generator or a cylinder's axis). A small but genuine coefficient (a ray tilted
+/// by 1e-6 from the axis) keeps the quadratic, whose formula loses nothing for it.
+const LINEAR_CASE: f64 = 16.0 * f64::EPSILON;
 
 impl Quadric {
     pub fn new(
@@ -67,12 +91,11 @@ impl Quadric {
         clip: Option<(DVec3, DVec3)>,
         material: u32,
     ) -> Quadric {
-        let m_inv = DMat4::from(object_to_world.inverse());
-        let q = m_inv.transpose() * coefficients.matrix() * m_inv;
-        let q_scale = q.to_cols_array().iter().fold(0.0f64, |m, x| m.max(x.abs()));
         Quadric {
-            q,
-            q_scale,
+            // Scaled so the largest coefficient is one (the surface does not change): huge
+            // or tiny coefficients then neither overflow nor underflow in the discriminant.
+            q: coefficients.normalised().matrix(),
+            q_abs: coefficients.normalised().matrix().abs(),
             world_to_object: object_to_world.inverse(),
             clip,
             material,
@@ -100,9 +123,10 @@ impl Quadric {
         })
     }
 
-    /// The value of the implicit function at a world point (positive outside).
+    /// The value of the implicit function at a world point (positive outside), on the
+    /// scale of the normalised coefficients.
     pub fn value(&self, p: DVec3) -> f64 {
-        let ph = p.extend(1.0);
+        let ph = self.world_to_object.transform_point3(p).extend(1.0);
         ph.dot(self.q * ph)
     }
 
@@ -117,15 +141,18 @@ impl Quadric {
     }
 
     /// The real roots of the ray's quadratic in increasing order (none, one or two).
+    /// `o`, `d` are in world space; t is the same parameter in both spaces.
     pub fn roots(&self, o: DVec3, d: DVec3) -> ([f64; 2], usize) {
-        let oh = o.extend(1.0);
-        let dh = d.extend(0.0);
+        let d_obj = self.world_to_object.transform_vector3(d);
+        let oh = self.world_to_object.transform_point3(o).extend(1.0);
+        let dh = d_obj.extend(0.0);
         let qo = self.q * oh;
         let qd = self.q * dh;
         let a = dh.dot(qd);
         let b = 2.0 * dh.dot(qo);
         let c = oh.dot(qo);
-        if a.abs() <= LINEAR_CASE * self.q_scale * d.length_squared() {
+        let dh_abs = dh.abs();
+        if a.abs() <= LINEAR_CASE * dh_abs.dot(self.q_abs * dh_abs) {
             if b == 0.0 {
                 return ([0.0; 2], 0);
             }
@@ -171,9 +198,12 @@ impl Quadric {
         None
     }
 
-    /// Unit gradient of the implicit function at a world point.
+    /// Unit gradient of the implicit function at a world point: M^-T applied to the
+    /// object-space gradient.
     pub fn normal_at(&self, p: DVec3) -> DVec3 {
-        (self.q * p.extend(1.0)).truncate().normalize_or_zero()
+        let y = self.world_to_object.transform_point3(p).extend(1.0);
+        let g = (self.q * y).truncate();
+        (self.world_to_object.matrix3.transpose() * g).normalize_or_zero()
     }
 
     pub fn surface(&self, ray: &Ray, hit: &PrimHit, prim: PrimRef) -> SurfaceHit {
