@@ -67,6 +67,8 @@ fn fresh_photon_maps_per_pass_average_the_map_noise_away() {
     d.render.integrator = IntegratorKind::Photon;
     d.render.photons = 3_000;
     d.render.k_nearest = 16;
+    // Read directly, the map's noise is the image's (a final gather would hide it).
+    d.render.final_gather = 0;
     let reference = {
         let mut p = d.clone();
         p.render.integrator = IntegratorKind::Path;

@@ -5,168 +5,22 @@
 mod common;
 
 use caustic::core::integrator::{self};
-use caustic::core::math::Pcg32;
 use caustic::core::render::{RenderOptions, render};
-use caustic::core::scene::{IntegratorKind, Scene, parse_scene};
+use caustic::core::scene::{IntegratorKind, Scene};
+use caustic::core::stress::random_scene::render_random_scene;
 use glam::Vec3;
-use std::fmt::Write as _;
 use std::path::Path;
-
-/// A random scene: spheres, planes, quadrics and a mesh with random materials, lights and
-/// camera.
-fn random_scene(seed: u64) -> String {
-    let mut r = Pcg32::new(seed, 77);
-    let mut f = |lo: f32, hi: f32| lo + (hi - lo) * r.next_f32();
-    let mut s = String::new();
-    let cam = [f(-3.0, 3.0), f(0.2, 3.0), f(2.0, 5.0)];
-    let _ = write!(
-        s,
-        "[camera]\nposition = [{}, {}, {}]\nlook_at = [{}, {}, {}]\nfov_y = {}\nwidth = 12\nheight = 9\n\
-         [render]\nmax_depth = 8\nphotons = 3000\ncaustic_photons = 6000\nk_nearest = 8\nbackground = [{}, {}, {}]\n",
-        cam[0],
-        cam[1],
-        cam[2],
-        f(-0.5, 0.5),
-        f(0.0, 1.0),
-        f(-0.5, 0.5),
-        f(10.0, 120.0),
-        f(0.0, 0.3),
-        f(0.0, 0.3),
-        f(0.0, 0.3)
-    );
-    let kinds = ["diffuse", "phong", "mirror", "dielectric", "emissive"];
-    for (i, k) in kinds.iter().enumerate() {
-        let _ = write!(s, "[materials.m{i}]\nkind = \"{k}\"\n");
-        match *k {
-            "dielectric" => {
-                let _ = writeln!(s, "ior = {}", f(1.0, 3.0));
-            }
-            "emissive" => {
-                let _ = writeln!(
-                    s,
-                    "radiance = [{}, {}, {}]",
-                    f(0.0, 50.0),
-                    f(0.0, 50.0),
-                    f(0.0, 50.0)
-                );
-            }
-            "phong" => {
-                let _ = writeln!(s, "shininess = {}", f(0.0, 2000.0));
-            }
-            _ => {}
-        }
-    }
-    for _ in 0..(f(0.0, 3.0) as u32) {
-        let _ = write!(
-            s,
-            "[[lights]]\nkind = \"point\"\nposition = [{}, {}, {}]\nintensity = [{}, {}, {}]\n",
-            f(-2.0, 2.0),
-            f(0.0, 3.0),
-            f(-2.0, 2.0),
-            f(0.0, 20.0),
-            f(0.0, 20.0),
-            f(0.0, 20.0)
-        );
-    }
-    for _ in 0..(f(2.0, 7.0) as u32) {
-        let m = (f(0.0, 4.999)) as u32;
-        let m_opaque = (f(0.0, 3.999)) as u32; // planes and quadrics cannot be emissive
-        match f(0.0, 4.0) as u32 {
-            0 => {
-                let _ = write!(
-                    s,
-                    "[[objects]]\nkind = \"sphere\"\ncenter = [{}, {}, {}]\nradius = {}\nmaterial = \"m{m}\"\n",
-                    f(-1.0, 1.0),
-                    f(0.0, 1.5),
-                    f(-1.0, 1.0),
-                    f(0.01, 0.8)
-                );
-            }
-            1 => {
-                let _ = write!(
-                    s,
-                    "[[objects]]\nkind = \"plane\"\npoint = [0.0, {}, 0.0]\nnormal = [{}, 1.0, {}]\nmaterial = \"m{m_opaque}\"\n",
-                    f(-0.5, 0.0),
-                    f(-0.3, 0.3),
-                    f(-0.3, 0.3)
-                );
-            }
-            2 => {
-                let _ = write!(
-                    s,
-                    "[[objects]]\nkind = \"quadric\"\ncoefficients = {{ a = {}, e = {}, h = {}, g = {}, j = {} }}\nclip = {{ min = [-0.5, -0.5, -0.5], max = [0.5, 0.5, 0.5] }}\nmaterial = \"m{m_opaque}\"\n[objects.transform]\ntranslate = [{}, {}, {}]\nrotate = [{}, {}, {}]\n",
-                    f(-1.0, 1.0),
-                    f(-1.0, 1.0),
-                    f(-1.0, 1.0),
-                    f(-0.5, 0.5),
-                    f(-0.3, 0.1),
-                    f(-1.0, 1.0),
-                    f(0.0, 1.0),
-                    f(-1.0, 1.0),
-                    f(0.0, 360.0),
-                    f(0.0, 360.0),
-                    f(0.0, 360.0)
-                );
-            }
-            _ => {
-                let _ = write!(
-                    s,
-                    "[[objects]]\nkind = \"mesh\"\nfile = \"../assets/torus.obj\"\nmaterial = \"m{m}\"\n[objects.transform]\ntranslate = [{}, {}, {}]\nscale = [{}, {}, {}]\n",
-                    f(-1.0, 1.0),
-                    f(0.0, 1.0),
-                    f(-1.0, 1.0),
-                    f(0.2, 3.0),
-                    f(0.2, 3.0),
-                    f(0.2, 3.0)
-                );
-            }
-        }
-    }
-    s
-}
 
 #[test]
 fn random_scenes_never_produce_a_non_finite_sample() {
     let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
     let mut rendered = 0;
     for seed in 0..40 {
-        let src = random_scene(seed);
-        let Ok(doc) = parse_scene(&src, None) else {
-            continue;
-        };
-        let scene = Scene::compile(&doc, &base).unwrap_or_else(|e| panic!("seed {seed}: {e}"));
-        for kind in [
-            IntegratorKind::Whitted,
-            IntegratorKind::Path,
-            IntegratorKind::Photon,
-        ] {
-            let integ = integrator::create(kind, &scene).unwrap();
-            let (film, stats) = render(
-                &scene,
-                integ.as_ref(),
-                &RenderOptions {
-                    spp: 3,
-                    seed,
-                    ..Default::default()
-                },
-            );
-            assert_eq!(
-                stats.non_finite,
-                0,
-                "seed {seed}, {}: non-finite samples\n{src}",
-                kind.name()
-            );
-            assert_eq!(film.non_finite_count(), 0);
+        match render_random_scene(seed, &base) {
+            None => continue,
+            Some(Ok(counts)) => rendered += counts.scenes,
+            Some(Err(e)) => panic!("{e}"),
         }
-        let mut sppm = caustic::core::integrator::sppm::Sppm::new(&scene);
-        for _ in 0..2 {
-            sppm.iterate(&scene);
-        }
-        assert!(
-            sppm.film().image().iter().all(|p| p.is_finite()),
-            "seed {seed}: SPPM\n{src}"
-        );
-        rendered += 1;
     }
     assert!(rendered >= 30, "only {rendered} random scenes were valid");
 }

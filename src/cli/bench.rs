@@ -4,7 +4,7 @@
 use super::plot::{Series, error_vs_time};
 use crate::core::image_io::{read_linear_image, write_image};
 use crate::core::integrator;
-use crate::core::metrics::compare;
+use crate::core::metrics::{compare_with_noise, twin_reference};
 use crate::core::render::{Budget, render_to_budget};
 use crate::core::scene::{IntegratorKind, Scene, load_scene};
 use crate::core::session::{Session, SessionBudget, SessionOptions};
@@ -20,6 +20,17 @@ pub enum BenchCommand {
     /// Latency of edits: time from `update` to the first coarse preview and to the full
     /// one-sample image, for camera moves on a scene.
     Edit(EditArgs),
+    /// A numerical soak: random scenes through every integrator (non-finite samples), rays
+    /// spawned from every primitive kind at random scales and distances (self-hits), rays
+    /// at the vertices and edges of closed meshes (leaks), until the time is up.
+    Stress(StressArgs),
+}
+
+#[derive(Args, Debug, Clone)]
+pub struct StressArgs {
+    /// Minutes to run.
+    #[arg(long, default_value_t = 1.0)]
+    pub minutes: f64,
 }
 
 #[derive(Args, Debug, Clone)]
@@ -38,6 +49,11 @@ pub struct ErrorArgs {
     /// Reference image (EXR). Without it, one is rendered with the path tracer.
     #[arg(long)]
     pub reference: Option<PathBuf>,
+    /// A second reference rendered like --reference with another seed: the bench compares
+    /// against their mean and reports the reference's own noise (estimated per pixel from
+    /// their difference) and the relMSE less that noise, which it plots.
+    #[arg(long, requires = "reference")]
+    pub reference_twin: Option<PathBuf>,
     /// Samples per pixel of the path-traced reference made when no --reference is given.
     #[arg(long, default_value_t = 1024)]
     pub reference_spp: u32,
@@ -75,6 +91,7 @@ pub fn run(cmd: &BenchCommand) -> Result<(), String> {
     match cmd {
         BenchCommand::Error(args) => run_error(args),
         BenchCommand::Edit(args) => run_edit(args),
+        BenchCommand::Stress(args) => run_stress(args),
     }
 }
 
@@ -87,6 +104,14 @@ struct Row {
     rel_mse: f64,
     rmse: f64,
     mape: f64,
+    reference_noise: f64,
+}
+
+impl Row {
+    /// relMSE less the reference's own noise: the error against the noiseless image.
+    fn excess(&self) -> f64 {
+        self.rel_mse - self.reference_noise
+    }
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -136,18 +161,30 @@ fn run_error(args: &ErrorArgs) -> Result<(), String> {
     if args.times.iter().any(|t| !(t.is_finite() && *t > 0.0)) {
         return Err("--times must be positive numbers of seconds".into());
     }
+    let read_reference = |path: &Path| -> Result<Vec<glam::Vec3>, String> {
+        let (w, h, px) = read_linear_image(path)?;
+        if (w, h) != (scene.camera.width, scene.camera.height) {
+            return Err(format!(
+                "reference {} is {w}x{h}, the scene renders {}x{}",
+                path.display(),
+                scene.camera.width,
+                scene.camera.height
+            ));
+        }
+        Ok(px)
+    };
+    let mut noise = None;
     let reference = match &args.reference {
         Some(path) => {
-            let (w, h, px) = read_linear_image(path)?;
-            if (w, h) != (scene.camera.width, scene.camera.height) {
-                return Err(format!(
-                    "reference {} is {w}x{h}, the scene renders {}x{}",
-                    path.display(),
-                    scene.camera.width,
-                    scene.camera.height
-                ));
+            let px = read_reference(path)?;
+            match &args.reference_twin {
+                Some(twin) => {
+                    let (mean, var) = twin_reference(&px, &read_reference(twin)?)?;
+                    noise = Some(var);
+                    mean
+                }
+                None => px,
             }
-            px
         }
         None => {
             let kind = IntegratorKind::parse(&args.reference_integrator).ok_or_else(|| {
@@ -186,7 +223,7 @@ fn run_error(args: &ErrorArgs) -> Result<(), String> {
                     Session::from_compiled(seeded.clone(), scene_r, base.clone(), options);
                 let film = session.wait()?;
                 let seconds = start.elapsed().as_secs_f64();
-                let m = compare(&film.image(), &reference)?;
+                let m = compare_with_noise(&film.image(), &reference, noise.as_deref())?;
                 rows.push(Row {
                     integrator: kind.name(),
                     budget: t,
@@ -195,39 +232,56 @@ fn run_error(args: &ErrorArgs) -> Result<(), String> {
                     rel_mse: m.rel_mse,
                     rmse: m.rmse,
                     mape: m.mape,
+                    reference_noise: m.reference_noise,
                 });
                 eprintln!(
-                    "{name}: {} {t} s seed {seed}: {} spp in {seconds:.2} s, relMSE {:.4e}",
+                    "{name}: {} {t} s seed {seed}: {} spp in {seconds:.2} s, relMSE {:.4e} (reference noise {:.2e})",
                     kind.name(),
                     rows.last().unwrap().spp,
-                    m.rel_mse
+                    m.rel_mse,
+                    m.reference_noise
                 );
             }
         }
     }
 
-    let mut csv = String::from("integrator,budget,seconds,samples,relMSE,RMSE,MAPE\n");
+    let mut csv = String::from(
+        "integrator,budget,seconds,samples,relMSE,RMSE,MAPE,reference_noise,relMSE_less_noise\n",
+    );
     for r in &rows {
         let _ = writeln!(
             csv,
-            "{},{},{:.4},{},{:.6e},{:.6e},{:.6e}",
-            r.integrator, r.budget, r.seconds, r.spp, r.rel_mse, r.rmse, r.mape
+            "{},{},{:.4},{},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}",
+            r.integrator,
+            r.budget,
+            r.seconds,
+            r.spp,
+            r.rel_mse,
+            r.rmse,
+            r.mape,
+            r.reference_noise,
+            r.excess()
         );
     }
+    // With a noise estimate the figure of merit is the relMSE less the reference's noise.
+    let twin = noise.is_some();
+    let merit: fn(&Row) -> f64 = if twin { Row::excess } else { |r| r.rel_mse };
+    let merit_name = if twin { "relMSE-noise" } else { "relMSE" };
     let csv_path = dir.join("error_vs_time.csv");
     std::fs::write(&csv_path, csv)
         .map_err(|e| format!("cannot write {}: {e}", csv_path.display()))?;
 
     say!("{name}: median of {} renders per cell", args.repeats);
     say!(
-        "{:<10} {:>8} {:>9} {:>7} {:>12} {:>12} {:>12}",
+        "{:<10} {:>8} {:>9} {:>7} {:>12} {:>12} {:>12} {:>12}",
         "integrator",
         "budget",
         "seconds",
         "spp",
         "relMSE",
         "RMSE",
-        "MAPE"
+        "MAPE",
+        merit_name
     );
     let mut series = Vec::new();
     for &kind in &kinds {
@@ -238,23 +292,28 @@ fn run_error(args: &ErrorArgs) -> Result<(), String> {
                 .filter(|r| r.integrator == kind.name() && r.budget == t)
                 .collect();
             let med = |f: fn(&Row) -> f64| median(cell.iter().map(|r| f(r)).collect());
-            let (secs, rel) = (med(|r| r.seconds), med(|r| r.rel_mse));
+            let secs = med(|r| r.seconds);
+            let score = median(cell.iter().map(|r| merit(r)).collect());
             say!(
-                "{:<10} {:>8} {:>9.3} {:>7} {:>12.4e} {:>12.4e} {:>12.4e}",
+                "{:<10} {:>8} {:>9.3} {:>7} {:>12.4e} {:>12.4e} {:>12.4e} {:>12.4e}",
                 kind.name(),
                 t,
                 secs,
                 med(|r| r.spp as f64) as u32,
-                rel,
+                med(|r| r.rel_mse),
                 med(|r| r.rmse),
-                med(|r| r.mape)
+                med(|r| r.mape),
+                score
             );
-            points.push((secs, rel));
+            // A log axis cannot show an excess at or below zero (within the noise estimate).
+            if score > 0.0 {
+                points.push((secs, score));
+            }
         }
         if let [(x0, y0), .., (x1, y1)] = points[..] {
             let slope = (y1.ln() - y0.ln()) / (x1.ln() - x0.ln());
             say!(
-                "{:<10} log-log slope of relMSE against time: {slope:.2}",
+                "{:<10} log-log slope of {merit_name} against time: {slope:.2}",
                 kind.name()
             );
         }
@@ -266,8 +325,12 @@ fn run_error(args: &ErrorArgs) -> Result<(), String> {
     let plot = dir.join("error_vs_time.png");
     error_vs_time(
         &plot,
-        &format!("{name}: relMSE against render time"),
-        "relMSE (median)",
+        &format!("{name}: {merit_name} against render time"),
+        if twin {
+            "relMSE less the reference's noise (median)"
+        } else {
+            "relMSE (median)"
+        },
         &series,
     )?;
     say!("wrote {} and {}", csv_path.display(), plot.display());
@@ -360,5 +423,56 @@ fn run_edit(args: &EditArgs) -> Result<(), String> {
         median(full.clone()),
         fmt(&full)
     );
+    Ok(())
+}
+
+fn run_stress(args: &StressArgs) -> Result<(), String> {
+    use crate::core::stress::{rays::PrimitiveKind, soak};
+    if !(args.minutes.is_finite() && args.minutes > 0.0) {
+        return Err("--minutes must be a positive number".into());
+    }
+    let duration = Duration::from_secs_f64(args.minutes * 60.0);
+    let mut last = std::time::Instant::now();
+    let report = soak(duration, &crate::core::scene::default_scene_dir(), |r| {
+        if last.elapsed() >= Duration::from_secs(10) {
+            last = std::time::Instant::now();
+            eprintln!(
+                "{:.0} s: {} rounds, {} failures so far",
+                r.elapsed.as_secs_f64(),
+                r.rounds,
+                r.failure_count()
+            );
+        }
+    })?;
+    say!(
+        "stress: {} rounds in {:.1} s",
+        report.rounds,
+        report.elapsed.as_secs_f64()
+    );
+    say!(
+        "  random scenes: {} rendered by whitted, path, photon and sppm, {} samples, {} non-finite",
+        report.scenes.scenes,
+        report.scenes.samples,
+        report.scenes.non_finite
+    );
+    for (kind, c) in PrimitiveKind::ALL.iter().zip(&report.self_hits) {
+        say!(
+            "  self-intersection, {:<8}: {} spawned rays, {} self-hits",
+            format!("{kind:?}").to_lowercase(),
+            c.rays,
+            c.failures
+        );
+    }
+    say!(
+        "  watertightness (icosphere, cube, torus): {} rays at vertices and edges, {} leaks",
+        report.leaks.rays,
+        report.leaks.failures
+    );
+    for f in &report.failures {
+        say!("  failure: {f}");
+    }
+    if report.failure_count() > 0 {
+        return Err(format!("{} failures", report.failure_count()));
+    }
     Ok(())
 }

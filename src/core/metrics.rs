@@ -1,6 +1,8 @@
 //! Image error metrics against a reference: relMSE (with the top 0.1% of per-pixel errors
 //! discarded, as is usual for Monte Carlo images with fireflies), RMSE, MAPE, and a
-//! false-colour per-pixel error map.
+//! false-colour per-pixel error map. A reference is itself noisy: given two independent
+//! references the noise of their mean is estimated per pixel and reported, so that what
+//! is left (relMSE less that noise) measures the error against the true image.
 
 use glam::Vec3;
 
@@ -21,6 +23,29 @@ pub struct ErrorMetrics {
     pub mape: f64,
     /// Pixels of the image that are NaN or infinite (left out of the other figures).
     pub non_finite: usize,
+    /// The part of `rel_mse` that the reference's own noise accounts for, over the same
+    /// pixels (0 when no noise estimate was given): `rel_mse - reference_noise` estimates
+    /// the relMSE against the noiseless image.
+    pub reference_noise: f64,
+}
+
+/// The mean of two independent references of equal sample counts and the per-pixel
+/// variance of that mean, ((a - b) / 2)^2 (unbiased, per channel).
+pub fn twin_reference(a: &[Vec3], b: &[Vec3]) -> Result<(Vec<Vec3>, Vec<Vec3>), String> {
+    if a.len() != b.len() {
+        return Err(format!(
+            "the two references differ in size: {} pixels against {}",
+            a.len(),
+            b.len()
+        ));
+    }
+    Ok(a.iter()
+        .zip(b)
+        .map(|(&x, &y)| {
+            let h = 0.5 * (x - y);
+            (0.5 * (x + y), h * h)
+        })
+        .unzip())
 }
 
 /// Per-pixel relMSE (mean over the three channels).
@@ -32,6 +57,18 @@ pub fn pixel_rel_mse(x: Vec3, r: Vec3) -> f32 {
 
 /// Compares `image` with `reference` (same size, linear RGB).
 pub fn compare(image: &[Vec3], reference: &[Vec3]) -> Result<ErrorMetrics, String> {
+    compare_with_noise(image, reference, None)
+}
+
+/// Compares `image` with a noisy `reference` whose per-pixel variance is `noise`.
+pub fn compare_with_noise(
+    image: &[Vec3],
+    reference: &[Vec3],
+    noise: Option<&[Vec3]>,
+) -> Result<ErrorMetrics, String> {
+    if noise.is_some_and(|v| v.len() != reference.len()) {
+        return Err("the noise estimate and the reference differ in size".into());
+    }
     if image.len() != reference.len() {
         return Err(format!(
             "images differ in size: {} pixels against {}",
@@ -42,16 +79,21 @@ pub fn compare(image: &[Vec3], reference: &[Vec3]) -> Result<ErrorMetrics, Strin
     if image.is_empty() {
         return Err("images are empty".into());
     }
-    let mut rel: Vec<f32> = Vec::with_capacity(image.len());
+    // (pixel relMSE, the reference noise's share of it)
+    let mut rel: Vec<(f32, f32)> = Vec::with_capacity(image.len());
     let (mut se, mut ape, mut n) = (0.0f64, 0.0f64, 0usize);
     let mut non_finite = 0;
-    for (&x, &r) in image.iter().zip(reference) {
+    for (i, (&x, &r)) in image.iter().zip(reference).enumerate() {
         if !x.is_finite() {
             non_finite += 1;
             continue;
         }
         let r = if r.is_finite() { r } else { Vec3::ZERO };
-        rel.push(pixel_rel_mse(x, r));
+        let share = noise.map_or(0.0, |v| {
+            let e = v[i] / (r * r + Vec3::splat(RELATIVE_EPSILON));
+            (e.x + e.y + e.z) / 3.0
+        });
+        rel.push((pixel_rel_mse(x, r), share));
         let d = x - r;
         se += d.length_squared() as f64;
         let a = d.abs() / (r.abs() + Vec3::splat(RELATIVE_EPSILON));
@@ -64,16 +106,20 @@ pub fn compare(image: &[Vec3], reference: &[Vec3]) -> Result<ErrorMetrics, Strin
             rmse: f64::INFINITY,
             mape: f64::INFINITY,
             non_finite,
+            reference_noise: 0.0,
         });
     }
     let keep = rel.len() - ((rel.len() as f64 * DISCARD_FRACTION).floor() as usize);
-    rel.select_nth_unstable_by(keep.saturating_sub(1), |a, b| a.total_cmp(b));
-    let rel_mse = rel[..keep].iter().map(|&e| e as f64).sum::<f64>() / keep as f64;
+    rel.select_nth_unstable_by(keep.saturating_sub(1), |a, b| a.0.total_cmp(&b.0));
+    let mean = |f: fn(&(f32, f32)) -> f32| {
+        rel[..keep].iter().map(|e| f(e) as f64).sum::<f64>() / keep as f64
+    };
     Ok(ErrorMetrics {
-        rel_mse,
+        rel_mse: mean(|e| e.0),
         rmse: (se / (3 * n) as f64).sqrt(),
         mape: ape / (3 * n) as f64,
         non_finite,
+        reference_noise: mean(|e| e.1),
     })
 }
 
@@ -122,6 +168,33 @@ mod tests {
             (m.rel_mse, m.rmse, m.mape, m.non_finite),
             (0.0, 0.0, 0.0, 0)
         );
+    }
+
+    /// Noisy references of a flat image: the relMSE of the exact image against their mean
+    /// is all reference noise, and the twin estimate accounts for it.
+    #[test]
+    fn twin_references_account_for_their_own_noise() {
+        let mut rng = crate::core::math::Pcg32::new(1, 2);
+        let truth = vec![Vec3::ONE; 20_000];
+        let mut noisy = || -> Vec<Vec3> {
+            truth
+                .iter()
+                .map(|&t| t + Vec3::splat(0.2 * (rng.next_f32() - 0.5)))
+                .collect()
+        };
+        let (a, b) = (noisy(), noisy());
+        let (mean, var) = twin_reference(&a, &b).unwrap();
+        let m = compare_with_noise(&truth, &mean, Some(&var)).unwrap();
+        // Each reference has variance 0.04/12 per channel; their mean half that.
+        let expected = 0.02 / 12.0 / 1.01;
+        assert!((m.rel_mse / expected - 1.0).abs() < 0.05, "{}", m.rel_mse);
+        assert!(
+            (m.rel_mse - m.reference_noise).abs() < 0.05 * expected,
+            "{} against noise {}",
+            m.rel_mse,
+            m.reference_noise
+        );
+        assert_eq!(compare(&truth, &mean).unwrap().reference_noise, 0.0);
     }
 
     #[test]

@@ -15,3 +15,4 @@ pub mod metrics;
 pub mod render;
 pub mod scene;
 pub mod session;
+pub mod stress;

@@ -3,10 +3,10 @@
 //! vertex (direct light there by next-event estimation; specular bounces followed) and keeps
 //! that visible point; then traces a batch of photons, stored at every diffuse hit but the
 //! first bounce, and gathers them into each visible point within the pixel's radius (a
-//! kd-tree over the batch). Where the scene has specular objects the batch is split as the
-//! photon mapper splits its maps: caustic photons aimed at those objects carry the
-//! light -> specular+ -> diffuse paths, global photons the rest (stored only after a diffuse
-//! bounce), so focused caustics get photons in proportion to `caustic_photons`. The per-pixel update with gamma = 2/3 shrinks the radius so the
+//! kd-tree over the batch). Where the scene has specular objects the batch is split in
+//! half, as the photon mapper splits its maps: caustic photons aimed at those objects carry
+//! the light -> specular+ -> diffuse paths, global photons the rest (stored only after a
+//! diffuse bounce), so focused caustics get dense photons from the first iteration. The per-pixel update with gamma = 2/3 shrinks the radius so the
 //! estimate converges: N' = N + gamma M, r' = r sqrt(N' / (N + M)), tau' = (tau + Phi) r'^2 / r^2,
 //! L = Ld / iterations + tau / (iterations pi r^2), each photon's power divided by the size of
 //! its batch (pbrt's tau / (N_emitted pi r^2) when batches are equal). Memory is per pixel; photons of a batch are
@@ -29,6 +29,9 @@ use std::f32::consts::PI;
 
 /// The radius-reduction parameter of progressive photon mapping.
 pub const GAMMA: f32 = 2.0 / 3.0;
+
+/// The most photons an iteration traces per pixel of the image.
+pub const PHOTONS_PER_PIXEL: u64 = 16;
 
 #[derive(Clone, Copy, Debug, Default)]
 struct SppmPixel {
@@ -58,8 +61,10 @@ pub struct Sppm {
     pub caustic_per_iteration: u64,
     pub photons_emitted: u64,
     targets: CausticTargets,
-    /// Fixed initial radius (metres); 0 chooses it per pixel from the pixel footprint.
+    /// Fixed initial radius (metres); 0 chooses it per pixel: the radius of the first
+    /// batch's `initial_photons` nearest photons, at most twice the pixel footprint.
     pub initial_radius: f32,
+    pub initial_photons: usize,
     direct: PathTracer,
 }
 
@@ -68,13 +73,21 @@ impl Sppm {
         let (w, h) = (scene.camera.width, scene.camera.height);
         let s = &scene.settings;
         let targets = CausticTargets::of(scene);
-        let total = s.photons.max(1);
-        // The split of the photon mapper's two maps, scaled to `photons` per iteration.
-        let caustic = if targets.is_empty() {
+        // `photons` per iteration, but no more than PHOTONS_PER_PIXEL per pixel: on a small
+        // image a big batch would spend the time on photons its few pixels cannot use,
+        // where more iterations (camera samples, radius reduction) pay more.
+        let total = s
+            .photons
+            .min(PHOTONS_PER_PIXEL * u64::from(w) * u64::from(h))
+            .max(1);
+        // Half the batch aimed at the specular objects (none when there are none, or when
+        // `caustic_photons = 0` asks for no caustic photons). Measured on caustic_glass.toml
+        // at 64x48, 64 s: relMSE less the reference's noise 3.5e-5 with half, 9.7e-5 with
+        // the photon mapper's 5:1 split (its global photons too few for indirect light).
+        let caustic = if targets.is_empty() || s.caustic_photons == 0 {
             0
         } else {
-            let share = s.caustic_photons as f64 / (s.photons + s.caustic_photons).max(1) as f64;
-            ((total as f64 * share).round() as u64).min(total - 1)
+            total / 2
         };
         Sppm {
             width: w,
@@ -86,6 +99,7 @@ impl Sppm {
             photons_emitted: 0,
             targets,
             initial_radius: scene.settings.sppm_radius,
+            initial_photons: scene.settings.k_nearest.max(1) as usize,
             direct: PathTracer {
                 max_depth: scene.settings.max_depth,
                 strategy: LightStrategy::LightSamplingOnly,
@@ -195,20 +209,25 @@ impl Sppm {
             .iter()
             .map(|c| self.footprint_radius(scene, c.2.max(1e-3)))
             .collect();
-        let gathered: Vec<(Vec3, u32)> = camera
+        let k = self.initial_photons;
+        let gathered: Vec<(Vec3, u32, f32)> = camera
             .par_iter()
             .zip(self.pixels.par_iter())
             .zip(footprints.par_iter())
             .map_init(Vec::new, |scratch, ((cam, px), &fp)| {
                 let Some(vp) = &cam.0 else {
-                    return (Vec3::ZERO, 0);
+                    return (Vec3::ZERO, 0, px.radius);
                 };
-                let r = if first {
-                    if initial > 0.0 { initial } else { fp }
+                let r = if first && initial <= 0.0 {
+                    // The radius holding the first batch's k nearest photons, at most the
+                    // footprint radius: small where photons crowd (a caustic), so the
+                    // estimate is sharp from the first iteration.
+                    map.nearest(vp.hit.p, k, fp, scratch).sqrt()
                 } else {
-                    px.radius
+                    let r = if first { initial } else { px.radius };
+                    map.within(vp.hit.p, r, scratch);
+                    r
                 };
-                map.within(vp.hit.p, r, scratch);
                 let m = scene.material(vp.hit.material);
                 let sh = Shading::new(&vp.hit, vp.wo);
                 let mut phi = Vec3::ZERO;
@@ -216,20 +235,22 @@ impl Sppm {
                     let ph = &map.photons[i as usize];
                     phi += m.eval_bsdf(&sh, vp.wo, ph.incoming).0 * ph.power;
                 }
-                (vp.beta * phi, scratch.len() as u32)
+                (vp.beta * phi, scratch.len() as u32, r)
             })
             .collect();
         for (i, px) in self.pixels.iter_mut().enumerate() {
             counter.add(&camera[i].3);
             px.ld += camera[i].1;
+            let (phi, m, r) = gathered[i];
             if first {
-                px.radius = if initial > 0.0 {
+                px.radius = if camera[i].0.is_some() {
+                    r
+                } else if initial > 0.0 {
                     initial
                 } else {
                     footprints[i]
                 };
             }
-            let (phi, m) = gathered[i];
             if m > 0 {
                 let n_new = px.n + GAMMA * m as f32;
                 let r_new = px.radius * (n_new / (px.n + m as f32)).sqrt();

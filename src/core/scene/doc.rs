@@ -98,7 +98,7 @@ impl Default for RenderSettings {
             background: [0.0; 3],
             seed: 1,
             kernel: Kernel::Gaussian,
-            final_gather: 0,
+            final_gather: 1,
             shadow_photons: false,
             sppm_radius: 0.0,
         }

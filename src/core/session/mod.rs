@@ -61,8 +61,9 @@ pub struct SessionOptions {
 pub enum PhotonRetrace {
     /// One photon pass per image: passes differ only in their camera samples.
     Never,
-    /// When the refinement passes since the last photon pass took as long as it did: about
-    /// half of the time goes to photons, whatever the image size.
+    /// When the refinement passes since the last photon pass took as long as it did (four
+    /// times as long with final gathering): about half of the time (a fifth) goes to
+    /// photons, whatever the image size.
     Balanced,
     /// Before every refinement pass (for tests).
     EveryPass,
@@ -714,7 +715,16 @@ impl Worker {
         let scene = self.scene.as_ref().expect("compiled");
         let due = match self.options.retrace {
             PhotonRetrace::Never => false,
-            PhotonRetrace::Balanced => self.camera_cost >= self.trace_cost,
+            PhotonRetrace::Balanced => {
+                // Read directly, the maps' noise is the image's; behind a final gather it is
+                // one bounce away and matters less than camera samples.
+                let camera_share = if scene.settings.final_gather > 0 {
+                    4
+                } else {
+                    1
+                };
+                self.camera_cost >= self.trace_cost * camera_share
+            }
             PhotonRetrace::EveryPass => true,
         };
         if !due || self.maps.is_none() || scene.settings.integrator != IntegratorKind::Photon {
