@@ -52,7 +52,7 @@ fn bad_input_exits_non_zero_with_one_line() {
     for args in [
         vec![
             "render".to_string(),
-            format!("{ROOT}/tests/bad_scenes/negative_radius.toml"),
+            format!("{ROOT}/tests/bad_input/negative_radius.toml"),
             "-o".into(),
         ],
         vec![
@@ -123,4 +123,28 @@ fn a_closed_stdout_is_not_a_panic() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!err.contains("panicked"), "{err}");
     assert!(out.status.success());
+}
+
+#[test]
+fn stress_soak_prints_its_counts() {
+    let res = caustic()
+        .args(["bench", "stress", "--minutes", "0.001"])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&res.stdout);
+    assert!(
+        res.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&res.stderr)
+    );
+    for what in [
+        "random scenes:",
+        "self-intersection, sphere",
+        "self-intersection, triangle",
+        "leaks",
+    ] {
+        assert!(stdout.contains(what), "{what} missing from\n{stdout}");
+    }
+    assert!(stdout.contains(", 0 self-hits"), "{stdout}");
+    assert!(stdout.contains(", 0 leaks"), "{stdout}");
 }

@@ -72,7 +72,7 @@ fn ior_widget_edits_the_model_and_the_session_and_undo_restores_it() {
 fn a_malformed_scene_shows_its_error_and_the_old_scene_stays() {
     let mut h = harness();
     let before = h.state().editor.doc.clone();
-    let bad = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad_scenes/negative_radius.toml");
+    let bad = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad_input/negative_radius.toml");
     h.state_mut().open(&bad);
     h.step();
     h.step();

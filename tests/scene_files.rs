@@ -1,4 +1,4 @@
-//! Scene files: every malformed file in `tests/bad_scenes` is rejected with the line, key and
+//! Scene files: every malformed file in `tests/bad_input` is rejected with the line, key and
 //! message its first line expects; every scene in `scenes/` loads; documents round-trip.
 
 use caustic::core::material::Material;
@@ -57,7 +57,7 @@ fn files_in(dir: &str, ext: &str) -> Vec<PathBuf> {
 
 #[test]
 fn every_bad_scene_is_rejected_with_line_key_and_message() {
-    let files = files_in("tests/bad_scenes", "toml");
+    let files = files_in("tests/bad_input", "toml");
     assert!(
         files.len() >= 10,
         "the corpus must hold at least ten malformed scenes"

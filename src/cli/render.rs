@@ -180,7 +180,8 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
         write_density(path, &d)?;
         say!("  photon density written to {}", path.display());
     }
-    for line in &stats.report {
+    // The report's skips are among `stats.skipped`, printed below.
+    for line in stats.report.iter().filter(|l| !l.starts_with("skipped:")) {
         say!("  {line}");
     }
     if stats.runs.photon_retrace > 0 {

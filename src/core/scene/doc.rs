@@ -8,6 +8,8 @@ use crate::core::integrator::photon::kernel::Kernel;
 use glam::{DAffine3, DQuat, DVec3, Vec3};
 use std::collections::BTreeMap;
 
+/// The deepest recursion a scene may ask for (`max_depth`).
+pub const MAX_DEPTH_LIMIT: u32 = 1024;
 #[derive(Clone, Debug, PartialEq)]
 pub struct SceneDoc {
     pub camera: CameraDoc,
@@ -770,6 +772,14 @@ impl SceneDoc {
         let r = &self.render;
         if r.max_depth == 0 {
             return Err(KeyError::new(rp.key("max_depth"), "must be at least 1"));
+        }
+        if r.max_depth > MAX_DEPTH_LIMIT {
+            // Whitted recurses once per bounce: an unbounded depth between two perfect
+            // mirrors would overflow the stack.
+            return Err(KeyError::new(
+                rp.key("max_depth"),
+                format!("must be at most {MAX_DEPTH_LIMIT}, got {}", r.max_depth),
+            ));
         }
         if r.samples == 0 {
             return Err(KeyError::new(rp.key("samples"), "must be at least 1"));

@@ -7,6 +7,7 @@ pub mod error;
 pub mod features;
 pub mod locate;
 pub mod obj;
+mod obj_lines;
 pub mod raw;
 pub mod textures;
 

@@ -16,7 +16,8 @@ pub enum MeshMaterials {
 }
 
 /// Loads `path`, transforms it to world space by `to_world`, and returns the mesh. With
-/// [`MeshMaterials::FromMtl`], MTL materials are converted and pushed to `materials`.
+/// [`MeshMaterials::FromMtl`], MTL materials are converted and pushed to `materials`. An
+/// error names the OBJ's offending line where one line is to blame.
 pub fn load_obj(
     path: &Path,
     to_world: &DAffine3,
@@ -25,121 +26,130 @@ pub fn load_obj(
     materials: &mut Vec<(String, Material)>,
     textures: &mut TextureCache,
 ) -> Result<Mesh, String> {
-    let opts = tobj::LoadOptions {
-        triangulate: true,
-        single_index: true,
-        ignore_points: true,
-        ignore_lines: true,
-    };
-    let (models, mtl) = tobj::load_obj(path, &opts)
-        .map_err(|e| format!("cannot load OBJ {}: {e}", path.display()))?;
+    let mut read = || -> Result<Mesh, String> {
+        let opts = tobj::LoadOptions {
+            triangulate: true,
+            single_index: true,
+            ignore_points: true,
+            ignore_lines: true,
+        };
+        let (models, mtl) = tobj::load_obj(path, &opts)
+            .map_err(|e| format!("cannot load OBJ {}: {e}", path.display()))?;
 
-    let mtl_base = materials.len() as u32;
-    let mtl_count = match (&which, mtl) {
-        (MeshMaterials::Fixed(_), _) => 0,
-        (MeshMaterials::FromMtl, Ok(list)) if !list.is_empty() => {
-            let dir = path.parent().unwrap_or(Path::new("."));
-            for m in &list {
-                let name = format!(
-                    "{}:{}",
-                    path.file_name().unwrap_or_default().to_string_lossy(),
-                    m.name
-                );
-                materials.push((name, convert_mtl(m, dir, textures)?));
+        let mtl_base = materials.len() as u32;
+        let mtl_count = match (&which, mtl) {
+            (MeshMaterials::Fixed(_), _) => 0,
+            (MeshMaterials::FromMtl, Ok(list)) if !list.is_empty() => {
+                let dir = path.parent().unwrap_or(Path::new("."));
+                for m in &list {
+                    let name = format!(
+                        "{}:{}",
+                        path.file_name().unwrap_or_default().to_string_lossy(),
+                        m.name
+                    );
+                    materials.push((name, convert_mtl(m, dir, textures)?));
+                }
+                list.len() as u32
             }
-            list.len() as u32
-        }
-        (MeshMaterials::FromMtl, Ok(_)) => {
-            return Err(format!(
-                "OBJ {} has no MTL materials: give the object a material",
-                path.display()
-            ));
-        }
-        (MeshMaterials::FromMtl, Err(e)) => {
-            return Err(format!(
-                "OBJ {} has no usable MTL materials ({e}): give the object a material",
-                path.display()
-            ));
-        }
-    };
-
-    let normal_matrix = to_world.matrix3.inverse().transpose();
-    let flips = to_world.matrix3.determinant() < 0.0;
-    let mut mesh = Mesh {
-        smooth,
-        ..Default::default()
-    };
-    let mut all_have_normals = true;
-    let mut all_have_uvs = true;
-    for model in &models {
-        let m = &model.mesh;
-        all_have_normals &= !m.normals.is_empty() || m.positions.is_empty();
-        all_have_uvs &= !m.texcoords.is_empty() || m.positions.is_empty();
-    }
-    for model in &models {
-        let m = &model.mesh;
-        let base = mesh.positions.len() as u32;
-        let nverts = m.positions.len() / 3;
-        if m.positions.iter().any(|x| !x.is_finite()) {
-            return Err(format!(
-                "OBJ {}: a vertex position is not a finite number",
-                path.display()
-            ));
-        }
-        for v in m.positions.chunks_exact(3) {
-            let p = to_world.transform_point3(DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64));
-            mesh.positions.push(p.as_vec3());
-        }
-        if all_have_normals {
-            if m.normals.len() != m.positions.len() {
+            (MeshMaterials::FromMtl, Ok(_)) => {
                 return Err(format!(
-                    "OBJ {}: normal count does not match vertex count",
+                    "OBJ {} has no MTL materials: give the object a material",
                     path.display()
                 ));
             }
-            for n in m.normals.chunks_exact(3) {
-                let w = normal_matrix * DVec3::new(n[0] as f64, n[1] as f64, n[2] as f64);
-                mesh.normals.push(w.normalize_or_zero().as_vec3());
-            }
-        }
-        if all_have_uvs {
-            if m.texcoords.len() / 2 != nverts {
+            (MeshMaterials::FromMtl, Err(e)) => {
                 return Err(format!(
-                    "OBJ {}: texture coordinate count does not match vertex count",
+                    "OBJ {} has no usable MTL materials ({e}): give the object a material",
                     path.display()
-                ));
-            }
-            for t in m.texcoords.chunks_exact(2) {
-                mesh.uvs.push(Vec2::new(t[0], t[1]));
-            }
-        }
-        let face_material = match (&which, m.material_id) {
-            (MeshMaterials::Fixed(id), _) => *id,
-            (MeshMaterials::FromMtl, Some(id)) if (id as u32) < mtl_count => mtl_base + id as u32,
-            (MeshMaterials::FromMtl, _) => {
-                return Err(format!(
-                    "OBJ {}: group {:?} uses no MTL material: give the object a material",
-                    path.display(),
-                    model.name
                 ));
             }
         };
-        for tri in m.indices.chunks_exact(3) {
-            if tri.iter().any(|&i| i as usize >= nverts) {
+
+        let normal_matrix = to_world.matrix3.inverse().transpose();
+        let flips = to_world.matrix3.determinant() < 0.0;
+        let mut mesh = Mesh {
+            smooth,
+            ..Default::default()
+        };
+        let mut all_have_normals = true;
+        let mut all_have_uvs = true;
+        for model in &models {
+            let m = &model.mesh;
+            all_have_normals &= !m.normals.is_empty() || m.positions.is_empty();
+            all_have_uvs &= !m.texcoords.is_empty() || m.positions.is_empty();
+        }
+        for model in &models {
+            let m = &model.mesh;
+            let base = mesh.positions.len() as u32;
+            let nverts = m.positions.len() / 3;
+            if m.positions.iter().any(|x| !x.is_finite()) {
                 return Err(format!(
-                    "OBJ {}: a face refers to a vertex that does not exist",
+                    "OBJ {}: a vertex position is not a finite number",
                     path.display()
                 ));
             }
-            let [a, b, c] = [tri[0] + base, tri[1] + base, tri[2] + base];
-            mesh.indices.push(if flips { [a, c, b] } else { [a, b, c] });
-            mesh.face_materials.push(face_material);
+            for v in m.positions.chunks_exact(3) {
+                let p =
+                    to_world.transform_point3(DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64));
+                mesh.positions.push(p.as_vec3());
+            }
+            if all_have_normals {
+                if m.normals.len() != m.positions.len() {
+                    return Err(format!(
+                        "OBJ {}: normal count does not match vertex count",
+                        path.display()
+                    ));
+                }
+                for n in m.normals.chunks_exact(3) {
+                    let w = normal_matrix * DVec3::new(n[0] as f64, n[1] as f64, n[2] as f64);
+                    mesh.normals.push(w.normalize_or_zero().as_vec3());
+                }
+            }
+            if all_have_uvs {
+                if m.texcoords.len() / 2 != nverts {
+                    return Err(format!(
+                        "OBJ {}: texture coordinate count does not match vertex count",
+                        path.display()
+                    ));
+                }
+                for t in m.texcoords.chunks_exact(2) {
+                    mesh.uvs.push(Vec2::new(t[0], t[1]));
+                }
+            }
+            let face_material = match (&which, m.material_id) {
+                (MeshMaterials::Fixed(id), _) => *id,
+                (MeshMaterials::FromMtl, Some(id)) if (id as u32) < mtl_count => {
+                    mtl_base + id as u32
+                }
+                (MeshMaterials::FromMtl, _) => {
+                    return Err(format!(
+                        "OBJ {}: group {:?} uses no MTL material: give the object a material",
+                        path.display(),
+                        model.name
+                    ));
+                }
+            };
+            for tri in m.indices.chunks_exact(3) {
+                if tri.iter().any(|&i| i as usize >= nverts) {
+                    return Err(format!(
+                        "OBJ {}: a face refers to a vertex that does not exist",
+                        path.display()
+                    ));
+                }
+                let [a, b, c] = [tri[0] + base, tri[1] + base, tri[2] + base];
+                mesh.indices.push(if flips { [a, c, b] } else { [a, b, c] });
+                mesh.face_materials.push(face_material);
+            }
         }
-    }
-    if mesh.indices.is_empty() {
-        return Err(format!("OBJ {} has no faces", path.display()));
-    }
-    Ok(mesh)
+        if mesh.indices.is_empty() {
+            return Err(format!("OBJ {} has no faces", path.display()));
+        }
+        Ok(mesh)
+    };
+    read().map_err(|e| match super::obj_lines::first_bad_line(path) {
+        Some((line, what)) => format!("OBJ {}:{line}: {what}", path.display()),
+        None => e,
+    })
 }
 
 fn convert_mtl(
