@@ -68,20 +68,35 @@ fn window_stats(
 /// --height 48 --seed 77 -o tests/references/caustic_glass_64x48_path_32768spp.exr`
 /// (a caustic from a small light needs that many paths; 2048 spp still overshoots the
 /// peak by 25% with fireflies).
-const CAUSTIC_REFERENCE: &str = "tests/references/caustic_glass_64x48_path_32768spp.exr";
+const CAUSTIC_REFERENCES: [&str; 2] = [
+    "tests/references/caustic_glass_64x48_path_262144spp_seed7.exr",
+    "tests/references/caustic_glass_64x48_path_262144spp_seed23.exr",
+];
 
 #[test]
 fn lifted_glass_sphere_caustic_matches_the_path_tracer() {
     let scene = scene_file("caustic_glass.toml", 64, |_| {});
     let (w, h) = (scene.camera.width, scene.camera.height);
-    let reference = Path::new(env!("CARGO_MANIFEST_DIR")).join(CAUSTIC_REFERENCE);
-    let (rw, rh, path) = caustic::core::image_io::read_linear_image(&reference).unwrap();
-    assert_eq!((rw, rh), (w, h));
+    // The mean of two independent 262144-spp path-traced renders.
+    let read = |name: &str| {
+        let file = Path::new(env!("CARGO_MANIFEST_DIR")).join(name);
+        let (rw, rh, px) = caustic::core::image_io::read_linear_image(&file).unwrap();
+        assert_eq!((rw, rh), (w, h));
+        px
+    };
+    let (path, _) = caustic::core::metrics::twin_reference(
+        &read(CAUSTIC_REFERENCES[0]),
+        &read(CAUSTIC_REFERENCES[1]),
+    )
+    .unwrap();
     let (photon, _) = image(&scene, IntegratorKind::Photon, 16);
     // The spot lies under the lifted sphere, in the lower left of the frame.
     let win = ((0.12, 0.5), (0.55, 0.92));
     let (ps, pp, pat) = window_stats(&path, w, h, win.0, win.1);
     let (ms, mp, mat) = window_stats(&photon, w, h, win.0, win.1);
+    println!(
+        "caustic window power: photon {ms} vs path {ps}; 3x3 peak {mp} at {mat:?} vs {pp} at {pat:?}"
+    );
     assert!(
         (ms / ps - 1.0).abs() < 0.10,
         "caustic power: photon {ms} vs path {ps}"

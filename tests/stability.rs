@@ -89,3 +89,37 @@ fn nested_spheres_and_a_camera_inside_glass_stay_in_the_furnace() {
         "camera inside glass, Whitted: {w}"
     );
 }
+
+/// Rays that graze a glass sphere (impact parameter 1 - 1e-2 .. 1 - 1e-7 of the radius,
+/// where Fresnel reflection tends to one and refraction to the critical angle) in the
+/// white furnace: every sample is finite and the mean stays at the furnace's radiance.
+#[test]
+fn grazing_rays_on_glass_keep_energy() {
+    use caustic::core::integrator::RayCounter;
+    use caustic::core::math::{Pcg32, Ray};
+    for ior in [1.5f32, 4.0] {
+        let scene = furnace_with(&format!(
+            "[materials.glass]\nkind = \"dielectric\"\nior = {ior}\n\
+             [[objects]]\nkind = \"sphere\"\ncenter = [0.0, 0.0, 0.0]\nradius = 0.8\nmaterial = \"glass\"\n"
+        ));
+        let integ = integrator::create(IntegratorKind::Path, &scene).unwrap();
+        for k in 2..=7 {
+            let b = 0.8 * (1.0 - 10f32.powi(-k));
+            let ray = Ray::new(Vec3::new(b, 0.0, 3.0), Vec3::new(0.0, 0.0, -1.0));
+            let mut counter = RayCounter::default();
+            let mut sum = 0.0f64;
+            let n = 4000;
+            for i in 0..n {
+                let mut rng = Pcg32::new(k as u64, i);
+                let l = integ.radiance(&scene, &ray, &mut rng, &mut counter);
+                assert!(l.is_finite(), "IOR {ior}, b = {b}: sample {l}");
+                sum += l.x as f64;
+            }
+            let mean = sum / n as f64;
+            assert!(
+                (mean - 1.0).abs() < 0.02,
+                "IOR {ior}, impact parameter 1 - 1e-{k}: mean radiance {mean}"
+            );
+        }
+    }
+}
