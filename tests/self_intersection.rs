@@ -1,16 +1,20 @@
 //! Rays spawned from a hit point with the error-bound offset never find the surface they
-//! left: for spheres, planes, quadrics and triangles, from many camera rays, at several
-//! scales and distances from the origin.
+//! left: for spheres, planes, quadrics and triangles, from many camera rays, at sizes from
+//! 1e-4 to 1e5 and distances up to 1e5 from the origin.
 
 use caustic::core::math::Pcg32;
 use caustic::core::stress::rays::{PrimitiveKind, self_hits};
 use glam::Vec3;
 
+/// Sizes from 1e-4 to 1e5 at distances up to 1e5 from the origin, leaving out shapes
+/// smaller than 1e-7 of their distance (f32 cannot place points on them apart).
 fn cases() -> Vec<(f32, Vec3)> {
     let mut v = Vec::new();
-    for scale in [1e-3f32, 1.0, 1e3] {
-        for dist in [0.0f32, 1e2, 1e4] {
-            v.push((scale, Vec3::new(dist, -0.5 * dist, 0.3 * dist)));
+    for scale in [1e-4f32, 1e-2, 1.0, 1e3, 1e5] {
+        for dist in [0.0f32, 1e2, 1e4, 1e5] {
+            if scale >= 1e-7 * dist {
+                v.push((scale, Vec3::new(dist, -0.5 * dist, 0.3 * dist)));
+            }
         }
     }
     v

@@ -239,8 +239,12 @@ impl TransformDoc {
     }
 }
 
-/// Photon counts above this would not fit in memory (about 40 bytes a photon).
-pub const MAX_PHOTONS: u64 = 250_000_000;
+/// Bytes a stored photon takes: position, incoming direction, power and normal (48), and
+/// its share of the kd-tree.
+pub const PHOTON_BYTES: u64 = 64;
+/// Photon counts above this would not fit in memory (6.4 GB of photons, twice that with the
+/// final-gather map, on a 24 GB machine).
+pub const MAX_PHOTONS: u64 = 100_000_000;
 /// Largest image side accepted.
 pub const MAX_IMAGE_SIDE: u32 = 16384;
 
@@ -797,7 +801,11 @@ impl SceneDoc {
             if v > MAX_PHOTONS {
                 return Err(KeyError::new(
                     rp.key(key),
-                    format!("{v} photons would not fit in memory (at most {MAX_PHOTONS})"),
+                    format!(
+                        "{v} photons would not fit in memory: they would need about {:.1} GB \
+                         ({PHOTON_BYTES} bytes each with their kd-tree); at most {MAX_PHOTONS}",
+                        v as f64 * PHOTON_BYTES as f64 / 1e9
+                    ),
                 ));
             }
         }
