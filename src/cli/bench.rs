@@ -24,6 +24,8 @@ pub enum BenchCommand {
     /// spawned from every primitive kind at random scales and distances (self-hits), rays
     /// at the vertices and edges of closed meshes (leaks), until the time is up.
     Stress(StressArgs),
+    /// Ray-casting throughput on a mesh with the Embree yardstick's camera rule.
+    Raycast(super::raycast::RaycastArgs),
 }
 
 #[derive(Args, Debug, Clone)]
@@ -92,6 +94,7 @@ pub fn run(cmd: &BenchCommand) -> Result<(), String> {
         BenchCommand::Error(args) => run_error(args),
         BenchCommand::Edit(args) => run_edit(args),
         BenchCommand::Stress(args) => run_stress(args),
+        BenchCommand::Raycast(args) => super::raycast::run(args),
     }
 }
 

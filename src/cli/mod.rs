@@ -12,6 +12,7 @@ macro_rules! say {
 pub mod bench;
 pub mod compare;
 pub mod plot;
+pub mod raycast;
 pub mod render;
 
 use clap::{Parser, Subcommand};
