@@ -226,19 +226,7 @@ fn sphere() -> QuadricCoefficients {
 }
 
 fn scaled(c: QuadricCoefficients, k: f64) -> QuadricCoefficients {
-    let [a, b, cc, d, e, f, g, h, i, j] = c.as_array().map(|x| x * k);
-    QuadricCoefficients {
-        a,
-        b,
-        c: cc,
-        d,
-        e,
-        f,
-        g,
-        h,
-        i,
-        j,
-    }
+    QuadricCoefficients::from_array(c.as_array().map(|x| x * k))
 }
 
 #[test]

@@ -40,7 +40,11 @@ impl QuadricCoefficients {
         if !(largest > 0.0 && largest.is_finite()) {
             return *self;
         }
-        let [a, b, c, d, e, f, g, h, i, j] = self.as_array().map(|x| x / largest);
+        QuadricCoefficients::from_array(self.as_array().map(|x| x / largest))
+    }
+
+    /// The coefficients from A..J in the order of the scene format (`as_array`'s inverse).
+    pub fn from_array([a, b, c, d, e, f, g, h, i, j]: [f64; 10]) -> QuadricCoefficients {
         QuadricCoefficients {
             a,
             b,
