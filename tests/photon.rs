@@ -7,7 +7,6 @@ mod common;
 use caustic::core::integrator::photon::density::photon_density;
 use caustic::core::integrator::{self, Integrator};
 use caustic::core::math::luminance;
-use caustic::core::render::{RenderOptions, render};
 use caustic::core::scene::{IntegratorKind, Scene, SceneDoc};
 use glam::Vec3;
 use std::path::Path;
@@ -17,16 +16,7 @@ fn scene_file(name: &str, width: u32, edit: impl FnOnce(&mut SceneDoc)) -> Scene
 }
 
 fn image(scene: &Scene, kind: IntegratorKind, spp: u32) -> (Vec<Vec3>, Box<dyn Integrator>) {
-    let integ = integrator::create(kind, scene).unwrap();
-    let (film, _) = render(
-        scene,
-        integ.as_ref(),
-        &RenderOptions {
-            spp,
-            seed: 3,
-            ..Default::default()
-        },
-    );
+    let (film, _, integ) = common::render_with(scene, kind, spp, 3);
     (film.image(), integ)
 }
 
@@ -228,17 +218,7 @@ fn shadow_photons_skip_shadow_rays_and_keep_the_image() {
         })
     };
     let (off, _) = image(&with(false), IntegratorKind::Photon, 64);
-    let scene_on = with(true);
-    let integ = integrator::create(IntegratorKind::Photon, &scene_on).unwrap();
-    let (film, stats) = render(
-        &scene_on,
-        integ.as_ref(),
-        &RenderOptions {
-            spp: 64,
-            seed: 3,
-            ..Default::default()
-        },
-    );
+    let (film, stats, _) = common::render_with(&with(true), IntegratorKind::Photon, 64, 3);
     let on = film.image();
     let diff = caustic::core::metrics::compare(&on, &off).unwrap().rel_mse;
     assert!(stats.shadow_rays_avoided > 0);

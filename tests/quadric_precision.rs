@@ -215,16 +215,6 @@ fn rays_around(rng: &mut Pcg32, centre: DVec3, scale: f64, n: usize) -> (Vec<Ray
     (rays, tangent)
 }
 
-fn sphere() -> QuadricCoefficients {
-    QuadricCoefficients {
-        a: 1.0,
-        e: 1.0,
-        h: 1.0,
-        j: -1.0,
-        ..Default::default()
-    }
-}
-
 fn scaled(c: QuadricCoefficients, k: f64) -> QuadricCoefficients {
     QuadricCoefficients::from_array(c.as_array().map(|x| x * k))
 }
@@ -239,7 +229,7 @@ fn quadric_roots_agree_with_exact_arithmetic() {
             let (rays, near_tangent) = rays_around(&mut rng, translate, scale, 400);
             cases.push(Case {
                 name: format!("sphere at {offset:e} scale {scale}"),
-                coefficients: sphere(),
+                coefficients: QuadricCoefficients::unit_sphere(),
                 translate,
                 scale,
                 rays,
@@ -251,7 +241,7 @@ fn quadric_roots_agree_with_exact_arithmetic() {
         let (rays, near_tangent) = rays_around(&mut rng, DVec3::ZERO, 1.0, 400);
         cases.push(Case {
             name: format!("sphere with coefficients times {k:e}"),
-            coefficients: scaled(sphere(), k),
+            coefficients: scaled(QuadricCoefficients::unit_sphere(), k),
             translate: DVec3::ZERO,
             scale: 1.0,
             rays,

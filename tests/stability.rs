@@ -5,7 +5,6 @@
 mod common;
 
 use caustic::core::integrator::{self};
-use caustic::core::render::{RenderOptions, render};
 use caustic::core::scene::{IntegratorKind, Scene};
 use caustic::core::stress::random_scene::render_random_scene;
 use glam::Vec3;
@@ -26,16 +25,7 @@ fn random_scenes_never_produce_a_non_finite_sample() {
 }
 
 fn mean(scene: &Scene, kind: IntegratorKind, spp: u32) -> Vec3 {
-    let integ = integrator::create(kind, scene).unwrap();
-    let (film, stats) = render(
-        scene,
-        integ.as_ref(),
-        &RenderOptions {
-            spp,
-            seed: 3,
-            ..Default::default()
-        },
-    );
+    let (film, stats, _) = common::render_with(scene, kind, spp, 3);
     assert_eq!(stats.non_finite, 0);
     let img = film.image();
     img.iter().fold(Vec3::ZERO, |a, &b| a + b) / img.len() as f32

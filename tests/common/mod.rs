@@ -2,9 +2,9 @@
 #![allow(dead_code)]
 
 use caustic::core::film::Film;
-use caustic::core::integrator;
-use caustic::core::render::{RenderOptions, render};
-use caustic::core::scene::{Scene, parse_scene};
+use caustic::core::integrator::{self, Integrator};
+use caustic::core::render::{RenderOptions, RenderStats, render};
+use caustic::core::scene::{IntegratorKind, Scene, parse_scene};
 use std::path::Path;
 
 /// Compiles scene text; relative paths resolve against the crate's `scenes/` folder.
@@ -14,15 +14,27 @@ pub fn scene_from_str(src: &str) -> Scene {
     Scene::compile(&doc, &base).unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// Renders with the scene's integrator; panics if any sample came out NaN or infinite.
-pub fn render_scene(scene: &Scene, spp: u32, seed: u64) -> Film {
-    let integrator = integrator::create(scene.settings.integrator, scene).unwrap();
+/// Renders `spp` samples per pixel with integrator `kind`; returns the film, the render's
+/// counts and the integrator (for its report).
+pub fn render_with(
+    scene: &Scene,
+    kind: IntegratorKind,
+    spp: u32,
+    seed: u64,
+) -> (Film, RenderStats, Box<dyn Integrator>) {
+    let integ = integrator::create(kind, scene).unwrap();
     let opts = RenderOptions {
         spp,
         seed,
         ..Default::default()
     };
-    let (film, stats) = render(scene, integrator.as_ref(), &opts);
+    let (film, stats) = render(scene, integ.as_ref(), &opts);
+    (film, stats, integ)
+}
+
+/// Renders with the scene's integrator; panics if any sample came out NaN or infinite.
+pub fn render_scene(scene: &Scene, spp: u32, seed: u64) -> Film {
+    let (film, stats, _) = render_with(scene, scene.settings.integrator, spp, seed);
     assert_eq!(stats.non_finite, 0, "non-finite samples");
     film
 }

@@ -34,6 +34,17 @@ impl QuadricCoefficients {
         )
     }
 
+    /// x^2 + y^2 + z^2 - 1 = 0: the unit sphere (an ellipsoid once transformed).
+    pub fn unit_sphere() -> QuadricCoefficients {
+        QuadricCoefficients {
+            a: 1.0,
+            e: 1.0,
+            h: 1.0,
+            j: -1.0,
+            ..Default::default()
+        }
+    }
+
     /// The same quadric with every coefficient divided by the largest magnitude.
     pub fn normalised(&self) -> QuadricCoefficients {
         let largest = self.as_array().iter().fold(0.0f64, |m, x| m.max(x.abs()));
@@ -234,20 +245,10 @@ mod tests {
     use super::*;
     use glam::DQuat;
 
-    fn unit_sphere() -> QuadricCoefficients {
-        QuadricCoefficients {
-            a: 1.0,
-            e: 1.0,
-            h: 1.0,
-            j: -1.0,
-            ..Default::default()
-        }
-    }
-
     #[test]
     fn scaled_unit_sphere_is_the_ellipsoid() {
         let q = Quadric::new(
-            &unit_sphere(),
+            &QuadricCoefficients::unit_sphere(),
             DAffine3::from_scale(DVec3::new(2.0, 1.0, 1.0)),
             None,
             0,
@@ -271,7 +272,7 @@ mod tests {
     #[test]
     fn normal_is_normalised_gradient() {
         let q = Quadric::new(
-            &unit_sphere(),
+            &QuadricCoefficients::unit_sphere(),
             DAffine3::from_scale(DVec3::new(2.0, 1.0, 1.0)),
             None,
             0,

@@ -282,13 +282,7 @@ fn add_sphere(
             material,
         });
     } else {
-        let unit = QuadricCoefficients {
-            a: 1.0,
-            e: 1.0,
-            h: 1.0,
-            j: -1.0,
-            ..Default::default()
-        };
+        let unit = QuadricCoefficients::unit_sphere();
         let to_world = m * DAffine3::from_scale_rotation_translation(
             DVec3::splat(radius as f64),
             glam::DQuat::IDENTITY,

@@ -57,13 +57,7 @@ impl PrimitiveKind {
                 }
             }
             PrimitiveKind::Quadric => {
-                let ellipsoid = QuadricCoefficients {
-                    a: 1.0,
-                    e: 1.0,
-                    h: 1.0,
-                    j: -1.0,
-                    ..Default::default()
-                };
+                let ellipsoid = QuadricCoefficients::unit_sphere();
                 let m = DAffine3::from_scale_rotation_translation(
                     DVec3::new(1.0, 0.5, 0.7) * size as f64,
                     glam::DQuat::from_rotation_z(0.4),
