@@ -134,7 +134,7 @@ pub fn run(args: &RaycastArgs) -> Result<(), String> {
     shapes.add_mesh(mesh);
     let agg = pool.install(|| Aggregate::new(shapes));
     let build = t1.elapsed();
-    let bvh_bytes = agg.bvh().memory_bytes();
+    let bvh_bytes = agg.memory_bytes();
     // Positions, indices and per-face materials.
     let mesh_bytes = verts * 12 + tris * 16;
     let (hits, best) = pool.install(|| cast(&agg, &rays, args.reps));
@@ -148,9 +148,11 @@ pub fn run(args: &RaycastArgs) -> Result<(), String> {
         r = args.res
     );
     say!(
-        "memory: BVH {:.1} bytes/triangle ({} nodes), mesh {:.1} bytes/triangle",
+        "memory: BVH {:.1} bytes/triangle ({} nodes, {} leaves, {:.2} triangles/leaf), mesh {:.1} bytes/triangle",
         bvh_bytes as f64 / tris as f64,
         agg.bvh().node_count(),
+        agg.bvh().leaves().len(),
+        tris as f64 / agg.bvh().leaves().len().max(1) as f64,
         mesh_bytes as f64 / tris as f64
     );
     say!("hits={:.3}", hits as f64 / n as f64);

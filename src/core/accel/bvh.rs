@@ -1,8 +1,8 @@
-//! A bounding volume hierarchy built with the binned surface area heuristic, stored as a
-//! flat depth-first array of 32-byte nodes and traversed front to back.
+//! A binary bounding volume hierarchy built with the binned surface area heuristic, stored
+//! as a flat depth-first array of 32-byte nodes; [`super::wide_bvh`] collapses it four-wide
+//! for traversal.
 
 use crate::core::geometry::Aabb;
-use crate::core::math::Ray;
 use glam::Vec3;
 
 /// One node: a box, and either two children (the first right after this node, the second
@@ -13,8 +13,7 @@ pub struct Node {
     min: Vec3,
     offset: u32,
     max: Vec3,
-    count: u16,
-    axis: u16,
+    count: u32,
 }
 
 const _: () = assert!(std::mem::size_of::<Node>() == 32);
@@ -25,13 +24,21 @@ pub struct Bvh {
 }
 
 const BINS: usize = 16;
+/// Leaves hold up to one SIMD pack of primitives.
 const MAX_LEAF: usize = 4;
-/// Cost of visiting a node relative to testing one primitive.
+/// Cost of visiting a node relative to testing one pack of `MAX_LEAF` primitives.
 const TRAVERSAL_COST: f32 = 0.5;
+
+/// SIMD packs needed for `n` primitives: the cost of a leaf of `n`.
+#[inline]
+fn packs(n: u32) -> f32 {
+    n.div_ceil(MAX_LEAF as u32) as f32
+}
 /// Below this depth SAH chooses splits; deeper, ranges are halved, so the depth never exceeds
 /// `MAX_SAH_DEPTH + 32` and the traversal stack cannot overflow.
 const MAX_SAH_DEPTH: usize = 64;
-const STACK_SIZE: usize = MAX_SAH_DEPTH + 40;
+/// A bound on the depth of the tree.
+pub const MAX_DEPTH: usize = MAX_SAH_DEPTH + 40;
 
 struct Builder<'a> {
     boxes: &'a [Aabb],
@@ -72,92 +79,28 @@ impl Bvh {
         self.nodes.len() * std::mem::size_of::<Node>() + self.order.len() * 4
     }
 
-    /// Front-to-back closest-hit traversal. `leaf(slot, t_max)` tests the primitive in leaf
-    /// slot `slot` and returns its hit distance if it is closer than `t_max`.
-    #[inline]
-    pub fn intersect<F: FnMut(u32, f32) -> Option<f32>>(
-        &self,
-        ray: &Ray,
-        mut t_max: f32,
-        mut leaf: F,
-    ) {
-        if self.nodes.is_empty() {
-            return;
-        }
-        let inv_d = Vec3::ONE / ray.d;
-        let neg = [ray.d.x < 0.0, ray.d.y < 0.0, ray.d.z < 0.0];
-        let mut stack = [0u32; STACK_SIZE];
-        let mut sp = 0usize;
-        let mut current = 0u32;
-        loop {
-            let node = &self.nodes[current as usize];
-            let b = Aabb {
-                min: node.min,
-                max: node.max,
-            };
-            if b.hit(ray.o, inv_d, t_max).is_some() {
-                if node.count > 0 {
-                    let first = node.offset;
-                    for slot in first..first + node.count as u32 {
-                        if let Some(t) = leaf(slot, t_max) {
-                            t_max = t;
-                        }
-                    }
-                } else {
-                    let (near, far) = if neg[node.axis as usize] {
-                        (node.offset, current + 1)
-                    } else {
-                        (current + 1, node.offset)
-                    };
-                    stack[sp] = far;
-                    sp += 1;
-                    current = near;
-                    continue;
-                }
-            }
-            if sp == 0 {
-                return;
-            }
-            sp -= 1;
-            current = stack[sp];
+    /// Children (first, second) of an inner node, or None for a leaf.
+    pub fn children(&self, index: usize) -> Option<(usize, usize)> {
+        let node = &self.nodes[index];
+        (node.count == 0).then_some((index + 1, node.offset as usize))
+    }
+
+    /// The run of leaf slots (first, count) of a leaf, or None for an inner node.
+    pub fn leaf_range(&self, index: usize) -> Option<(u32, u32)> {
+        let node = &self.nodes[index];
+        (node.count > 0).then_some((node.offset, node.count))
+    }
+
+    pub fn bounds(&self, index: usize) -> Aabb {
+        let node = &self.nodes[index];
+        Aabb {
+            min: node.min,
+            max: node.max,
         }
     }
 
-    /// Any-hit traversal: returns true as soon as `leaf(slot)` reports a hit.
-    #[inline]
-    pub fn any_hit<F: FnMut(u32) -> bool>(&self, ray: &Ray, t_max: f32, mut leaf: F) -> bool {
-        if self.nodes.is_empty() {
-            return false;
-        }
-        let inv_d = Vec3::ONE / ray.d;
-        let mut stack = [0u32; STACK_SIZE];
-        let mut sp = 0usize;
-        let mut current = 0u32;
-        loop {
-            let node = &self.nodes[current as usize];
-            let b = Aabb {
-                min: node.min,
-                max: node.max,
-            };
-            if b.hit(ray.o, inv_d, t_max).is_some() {
-                if node.count > 0 {
-                    let first = node.offset;
-                    if (first..first + node.count as u32).any(&mut leaf) {
-                        return true;
-                    }
-                } else {
-                    stack[sp] = node.offset;
-                    sp += 1;
-                    current += 1;
-                    continue;
-                }
-            }
-            if sp == 0 {
-                return false;
-            }
-            sp -= 1;
-            current = stack[sp];
-        }
+    pub fn into_order(self) -> Vec<u32> {
+        self.order
     }
 }
 
@@ -177,8 +120,7 @@ impl Builder<'_> {
             min: bounds.min,
             offset: start as u32,
             max: bounds.max,
-            count: (end - start) as u16,
-            axis: 0,
+            count: (end - start) as u32,
         };
     }
 
@@ -190,7 +132,6 @@ impl Builder<'_> {
             offset: 0,
             max: Vec3::ZERO,
             count: 0,
-            axis: 0,
         });
         let (bounds, cbounds) = self.range_bounds(start, end);
         let n = end - start;
@@ -203,18 +144,15 @@ impl Builder<'_> {
         } else {
             None
         };
-        let (axis, mid) = match sah {
-            Some(split) => split,
+        let mid = match sah {
+            Some((_, mid)) => mid,
             None if n <= MAX_LEAF => {
                 self.push_leaf(index, bounds, start, end);
                 return index;
             }
-            None => {
-                // No useful split (all centroids coincide, or the tree is already deep)
-                // but too many to keep together: halve by index, which bounds the depth.
-                let axis = cbounds.extent().max_position();
-                (axis, start + n / 2)
-            }
+            // No useful split (all centroids coincide, or the tree is already deep) but
+            // too many to keep together: halve by index, which bounds the depth.
+            None => start + n / 2,
         };
         self.build_node(start, mid, depth + 1);
         let right = self.build_node(mid, end, depth + 1);
@@ -223,7 +161,6 @@ impl Builder<'_> {
             offset: right as u32,
             max: bounds.max,
             count: 0,
-            axis: axis as u16,
         };
         index
     }
@@ -272,7 +209,7 @@ impl Builder<'_> {
                 if cnt == 0 || right_count[b + 1] == 0 {
                     continue;
                 }
-                let cost = acc.area() * cnt as f32 + right_area[b + 1] * right_count[b + 1] as f32;
+                let cost = acc.area() * packs(cnt) + right_area[b + 1] * packs(right_count[b + 1]);
                 if best.is_none_or(|(c, _, _)| cost < c) {
                     best = Some((cost, axis, b));
                 }
@@ -280,8 +217,9 @@ impl Builder<'_> {
         }
         let (cost, axis, bin) = best?;
         let area = bounds.area();
-        let split_cost = TRAVERSAL_COST + if area > 0.0 { cost / area } else { n as f32 };
-        if n <= MAX_LEAF && split_cost >= n as f32 {
+        let leaf_cost = packs(n as u32);
+        let split_cost = TRAVERSAL_COST + if area > 0.0 { cost / area } else { leaf_cost };
+        if n <= MAX_LEAF && split_cost >= leaf_cost {
             return None;
         }
         let scale = BINS as f32 / extent[axis];

@@ -2,15 +2,28 @@
 //! ones (planes, unclipped quadrics) tested beside it.
 
 pub mod bvh;
+pub mod wide_bvh;
 
 pub use bvh::Bvh;
+pub use wide_bvh::WideBvh;
 
+use crate::core::geometry::triangle_pack::{TrianglePack, TriangleRay};
 use crate::core::geometry::{Aabb, PrimHit, PrimRef, Shapes, SurfaceHit};
 use crate::core::math::Ray;
 
+/// What a BVH leaf holds: up to four triangles packed for the SIMD test, or any other run
+/// of primitives (spheres, quadrics, or a mix), tested one by one.
+#[derive(Clone, Copy, Debug)]
+enum LeafPrims {
+    Triangles(TrianglePack),
+    Mixed { first: u32, count: u32 },
+}
+
 pub struct Aggregate {
     pub shapes: Shapes,
-    bvh: Bvh,
+    bvh: WideBvh,
+    /// What each leaf of `bvh` holds.
+    leaves: Vec<LeafPrims>,
     /// Bounded primitives in BVH leaf order.
     bounded: Vec<PrimRef>,
     unbounded: Vec<PrimRef>,
@@ -20,12 +33,36 @@ pub struct Aggregate {
 impl Aggregate {
     pub fn new(shapes: Shapes) -> Aggregate {
         let (bounded, boxes, unbounded) = shapes.partition();
-        let bvh = Bvh::build(&boxes);
-        let bounded = bvh.order().iter().map(|&i| bounded[i as usize]).collect();
+        let bvh = WideBvh::build(&boxes);
+        let bounded: Vec<PrimRef> = bvh.order().iter().map(|&i| bounded[i as usize]).collect();
+        let leaves = bvh
+            .leaves()
+            .iter()
+            .map(|r| {
+                let prims = &bounded[r.first as usize..(r.first + r.count) as usize];
+                let ids: Vec<u32> = prims
+                    .iter()
+                    .map_while(|p| match p {
+                        PrimRef::Triangle(i) => Some(*i),
+                        _ => None,
+                    })
+                    .collect();
+                if ids.len() == prims.len() && ids.len() <= 4 {
+                    let tris: Vec<_> = ids.iter().map(|&i| shapes.triangles[i as usize]).collect();
+                    LeafPrims::Triangles(TrianglePack::new(&tris, &ids))
+                } else {
+                    LeafPrims::Mixed {
+                        first: r.first,
+                        count: r.count,
+                    }
+                }
+            })
+            .collect();
         let bounds = boxes.iter().fold(Aabb::EMPTY, |b, x| b.union(*x));
         Aggregate {
             shapes,
             bvh,
+            leaves,
             bounded,
             unbounded,
             bounds,
@@ -37,8 +74,15 @@ impl Aggregate {
         self.bounds
     }
 
-    pub fn bvh(&self) -> &Bvh {
+    pub fn bvh(&self) -> &WideBvh {
         &self.bvh
+    }
+
+    /// Bytes of the BVH and of its leaves' primitive records (the triangle packs).
+    pub fn memory_bytes(&self) -> usize {
+        self.bvh.memory_bytes()
+            + self.leaves.len() * std::mem::size_of::<LeafPrims>()
+            + self.bounded.len() * std::mem::size_of::<PrimRef>()
     }
 
     pub fn has_unbounded(&self) -> bool {
@@ -56,12 +100,27 @@ impl Aggregate {
                 best = Some((prim, h));
             }
         }
-        self.bvh.intersect(ray, t_best, |i, t| {
-            let prim = self.bounded[i as usize];
-            let h = self.shapes.intersect(prim, ray, t)?;
-            best = Some((prim, h));
-            Some(h.t)
-        });
+        let tri_ray = TriangleRay::new(ray);
+        self.bvh
+            .intersect(ray, t_best, |leaf, t| match &self.leaves[leaf as usize] {
+                LeafPrims::Triangles(pack) => {
+                    let (lane, h) = pack.intersect(&tri_ray, t)?;
+                    best = Some((PrimRef::Triangle(pack.ids[lane]), h));
+                    Some(h.t)
+                }
+                LeafPrims::Mixed { first, count } => {
+                    let mut t_leaf = t;
+                    let mut found = false;
+                    for &prim in &self.bounded[*first as usize..(*first + *count) as usize] {
+                        if let Some(h) = self.shapes.intersect(prim, ray, t_leaf) {
+                            t_leaf = h.t;
+                            found = true;
+                            best = Some((prim, h));
+                        }
+                    }
+                    found.then_some(t_leaf)
+                }
+            });
         best
     }
 
@@ -82,11 +141,15 @@ impl Aggregate {
         {
             return true;
         }
-        self.bvh.any_hit(ray, t_max, |i| {
-            self.shapes
-                .intersect(self.bounded[i as usize], ray, t_max)
-                .is_some()
-        })
+        let tri_ray = TriangleRay::new(ray);
+        self.bvh
+            .any_hit(ray, t_max, |leaf| match &self.leaves[leaf as usize] {
+                LeafPrims::Triangles(pack) => pack.hits_any(&tri_ray, t_max),
+                LeafPrims::Mixed { first, count } => self.bounded
+                    [*first as usize..(*first + *count) as usize]
+                    .iter()
+                    .any(|&p| self.shapes.intersect(p, ray, t_max).is_some()),
+            })
     }
 
     /// Closest hit by testing every primitive: the reference the BVH is tested against.

@@ -9,6 +9,7 @@ pub mod shapes;
 pub mod sphere;
 pub mod spherical_uv;
 pub mod triangle;
+pub mod triangle_pack;
 
 pub use aabb::Aabb;
 pub use mesh::Mesh;

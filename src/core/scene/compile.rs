@@ -197,7 +197,7 @@ impl Scene {
                 load_time,
                 bvh_time,
                 bvh_nodes: geometry.bvh().node_count(),
-                bvh_bytes: geometry.bvh().memory_bytes(),
+                bvh_bytes: geometry.memory_bytes(),
                 skipped_invisible,
             },
             objects,
