@@ -23,7 +23,7 @@ pub struct Bvh {
     order: Vec<u32>,
 }
 
-const BINS: usize = 16;
+const BINS: usize = 32;
 /// Leaves hold up to one SIMD pack of primitives.
 const MAX_LEAF: usize = 4;
 /// Cost of visiting a node relative to testing one pack of `MAX_LEAF` primitives.
