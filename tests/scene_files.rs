@@ -101,6 +101,20 @@ fn every_example_scene_loads() {
     }
 }
 
+/// The full Stanford dragon, a gzipped ASCII PLY, loads with every vertex and face of its
+/// header (`element vertex 437645`, `element face 871414`), and its lowest vertex is the
+/// file's (0.0527295, found with awk on the decompressed text).
+#[test]
+fn full_dragon_ply_loads_every_triangle() {
+    let (_, scene) = load_scene(Path::new("scenes/dragon_full.toml")).unwrap();
+    assert_eq!(scene.stats.triangles, 871_414);
+    let mesh = caustic::core::scene::ply::load_ply(Path::new("assets/dragon_vrip.ply.gz")).unwrap();
+    assert_eq!(mesh.positions.len(), 437_645);
+    assert_eq!(mesh.triangles.len(), 871_414);
+    let b = mesh.positions.iter().fold(f32::INFINITY, |m, p| m.min(p.y));
+    assert_eq!(b, 0.0527295, "lowest y");
+}
+
 #[test]
 fn documents_round_trip_through_toml() {
     for path in files_in("scenes", "toml") {

@@ -11,6 +11,7 @@ use crate::core::geometry::{Mesh, Shapes};
 use crate::core::math::offset::offset_ray_origin;
 use crate::core::math::sampling::uniform_sphere;
 use crate::core::math::{Pcg32, Ray};
+use crate::core::scene::ply::{is_ply, load_ply};
 use clap::Args;
 use glam::Vec3;
 use rayon::prelude::*;
@@ -19,7 +20,7 @@ use std::time::{Duration, Instant};
 
 #[derive(Args, Debug, Clone)]
 pub struct RaycastArgs {
-    /// Triangle mesh (OBJ).
+    /// Triangle mesh (OBJ, or PLY / .ply.gz).
     pub mesh: PathBuf,
     /// Image side: res x res primary rays.
     #[arg(long, default_value_t = 1024)]
@@ -32,8 +33,11 @@ pub struct RaycastArgs {
     pub threads: usize,
 }
 
-/// Positions and triangles of every model in the OBJ, as the file lists them.
+/// Positions and triangles of every model in the OBJ (or the PLY), as the file lists them.
 fn load(path: &PathBuf) -> Result<Mesh, String> {
+    if is_ply(path) {
+        return Ok(load_ply(path)?.into_world(&glam::DAffine3::IDENTITY, false, 0));
+    }
     let opts = tobj::LoadOptions {
         triangulate: true,
         single_index: false,

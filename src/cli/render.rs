@@ -1,11 +1,13 @@
 //! `caustic render`: loads a scene, renders it headlessly, writes PNG or EXR, prints figures.
 
 use crate::core::image_io::write_image;
-use crate::core::scene::{IntegratorKind, load_default_scene, load_scene};
+use crate::core::scene::{
+    DEFAULT_SCENE, IntegratorKind, Scene, load_scene_doc, locate_error, parse_scene,
+};
 use crate::core::session::{Session, SessionBudget, SessionOptions};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 #[derive(Args, Debug, Clone)]
@@ -70,11 +72,24 @@ impl RenderArgs {
 pub fn run(args: &RenderArgs) -> Result<(), String> {
     check_output_path(&args.output)?;
     let t_load = Instant::now();
-    let (mut doc, _) = match &args.scene {
-        Some(path) => load_scene(path),
-        None => load_default_scene(),
-    }
-    .map_err(|e| e.to_string())?;
+    // Parse only: the scene is compiled once, below, with the command line's overrides.
+    let default_name = Path::new("<built-in default scene>");
+    let (mut doc, src, name) = match &args.scene {
+        Some(path) => {
+            let (doc, src) = load_scene_doc(path).map_err(|e| e.to_string())?;
+            (doc, src, path.as_path())
+        }
+        None => (
+            parse_scene(DEFAULT_SCENE, Some(default_name)).map_err(|e| e.to_string())?,
+            DEFAULT_SCENE.to_string(),
+            default_name,
+        ),
+    };
+    let overridden = args.width.is_some()
+        || args.height.is_some()
+        || args.integrator.is_some()
+        || args.seed.is_some()
+        || args.spp.is_some();
     if let Some(w) = args.width {
         doc.camera.width = w;
     }
@@ -94,14 +109,20 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
     if let Some(spp) = args.spp {
         doc.render.samples = spp;
     }
-    // Recompile with the overrides so they are validated like the file's own values.
+    // Compiled with the overrides, so they are validated like the file's own values.
     let base = args
         .scene
         .as_ref()
         .and_then(|p| p.parent().map(PathBuf::from))
         .unwrap_or_else(crate::core::scene::default_scene_dir);
-    let scene = crate::core::scene::Scene::compile(&doc, &base)
-        .map_err(|e| format!("command line: {e}"))?;
+    let scene = Scene::compile(&doc, &base).map_err(|e| {
+        let located = locate_error(e, &src, Some(name));
+        if overridden {
+            format!("command line: {located}")
+        } else {
+            located.to_string()
+        }
+    })?;
     let load_time = t_load.elapsed();
 
     let budget = match args.time {

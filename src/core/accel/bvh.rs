@@ -3,7 +3,7 @@
 //! for traversal.
 
 use crate::core::geometry::Aabb;
-use glam::Vec3;
+use glam::{UVec3, Vec3, Vec3A};
 
 /// One node: a box, and either two children (the first right after this node, the second
 /// at `offset`) or a run of `count` primitives starting at `offset`.
@@ -40,30 +40,35 @@ const MAX_SAH_DEPTH: usize = 64;
 /// A bound on the depth of the tree.
 pub const MAX_DEPTH: usize = MAX_SAH_DEPTH + 40;
 
-struct Builder<'a> {
-    boxes: &'a [Aabb],
-    centroids: Vec<Vec3>,
-    order: Vec<u32>,
-    nodes: Vec<Node>,
+/// Subtrees over more primitives than this are built on another thread (rayon).
+const PARALLEL_MIN: usize = 16 * 1024;
+
+struct Builder {
+    boxes: Vec<BoxA>,
+    centroids: Vec<Vec3A>,
 }
 
 impl Bvh {
     /// Builds a BVH over primitives given by their boxes. Primitive `i` of the input is
     /// `order()[j]` for the leaf slot `j` that holds it.
     pub fn build(boxes: &[Aabb]) -> Bvh {
-        let mut b = Builder {
-            boxes,
-            centroids: boxes.iter().map(|b| b.centroid()).collect(),
-            order: (0..boxes.len() as u32).collect(),
-            nodes: Vec::with_capacity(boxes.len().max(1) * 2 / MAX_LEAF.max(1) + 1),
+        let b = Builder {
+            boxes: boxes
+                .iter()
+                .map(|b| BoxA {
+                    min: b.min.into(),
+                    max: b.max.into(),
+                })
+                .collect(),
+            centroids: boxes.iter().map(|b| b.centroid().into()).collect(),
         };
-        if !boxes.is_empty() {
-            b.build_node(0, boxes.len(), 0);
-        }
-        Bvh {
-            nodes: b.nodes,
-            order: b.order,
-        }
+        let mut order: Vec<u32> = (0..boxes.len() as u32).collect();
+        let nodes = if boxes.is_empty() {
+            Vec::new()
+        } else {
+            b.build_subtree(&mut order, 0, 0)
+        };
+        Bvh { nodes, order }
     }
 
     pub fn order(&self) -> &[u32] {
@@ -104,106 +109,132 @@ impl Bvh {
     }
 }
 
-impl Builder<'_> {
-    fn range_bounds(&self, start: usize, end: usize) -> (Aabb, Aabb) {
-        let mut bounds = Aabb::EMPTY;
-        let mut cbounds = Aabb::EMPTY;
-        for &i in &self.order[start..end] {
+impl Builder {
+    /// Bounds of the primitives' boxes and of their centroids.
+    fn range_bounds(&self, order: &[u32]) -> (Aabb, Aabb) {
+        let mut bounds = BoxA::EMPTY;
+        let mut cbounds = BoxA::EMPTY;
+        for &i in order {
             bounds = bounds.union(self.boxes[i as usize]);
-            cbounds = cbounds.grow(self.centroids[i as usize]);
+            let c = self.centroids[i as usize];
+            cbounds = cbounds.union(BoxA { min: c, max: c });
         }
-        (bounds, cbounds)
+        let to_aabb = |b: BoxA| Aabb {
+            min: b.min.into(),
+            max: b.max.into(),
+        };
+        (to_aabb(bounds), to_aabb(cbounds))
     }
 
-    fn push_leaf(&mut self, index: usize, bounds: Aabb, start: usize, end: usize) {
-        self.nodes[index] = Node {
+    /// The nodes of the subtree over `order` (leaf slots `start..start + order.len()`),
+    /// its root first, child links relative to the returned vector.
+    fn build_subtree(&self, order: &mut [u32], start: usize, depth: usize) -> Vec<Node> {
+        let mut nodes = Vec::with_capacity(order.len() / 2 + 1);
+        self.build_node(order, start, depth, &mut nodes);
+        nodes
+    }
+
+    /// Appends the subtree over `order` to `nodes` and returns its root's index.
+    fn build_node(
+        &self,
+        order: &mut [u32],
+        start: usize,
+        depth: usize,
+        nodes: &mut Vec<Node>,
+    ) -> usize {
+        let (bounds, cbounds) = self.range_bounds(order);
+        let index = nodes.len();
+        let n = order.len();
+        let leaf = Node {
             min: bounds.min,
             offset: start as u32,
             max: bounds.max,
-            count: (end - start) as u32,
+            count: n as u32,
         };
-    }
-
-    /// Builds the subtree over `order[start..end]` and returns its node index.
-    fn build_node(&mut self, start: usize, end: usize, depth: usize) -> usize {
-        let index = self.nodes.len();
-        self.nodes.push(Node {
-            min: Vec3::ZERO,
-            offset: 0,
-            max: Vec3::ZERO,
-            count: 0,
-        });
-        let (bounds, cbounds) = self.range_bounds(start, end);
-        let n = end - start;
+        nodes.push(leaf);
         if n <= 1 {
-            self.push_leaf(index, bounds, start, end);
             return index;
         }
         let sah = if depth < MAX_SAH_DEPTH {
-            self.sah_split(start, end, &bounds, &cbounds)
+            self.sah_split(order, &bounds, &cbounds)
         } else {
             None
         };
         let mid = match sah {
-            Some((_, mid)) => mid,
-            None if n <= MAX_LEAF => {
-                self.push_leaf(index, bounds, start, end);
-                return index;
-            }
+            Some(mid) => mid,
+            None if n <= MAX_LEAF => return index,
             // No useful split (all centroids coincide, or the tree is already deep) but
             // too many to keep together: halve by index, which bounds the depth.
-            None => start + n / 2,
+            None => n / 2,
         };
-        self.build_node(start, mid, depth + 1);
-        let right = self.build_node(mid, end, depth + 1);
-        self.nodes[index] = Node {
-            min: bounds.min,
-            offset: right as u32,
-            max: bounds.max,
+        let (lo, hi) = order.split_at_mut(mid);
+        let right = if n >= PARALLEL_MIN {
+            let (left, right) = rayon::join(
+                || self.build_subtree(lo, start, depth + 1),
+                || self.build_subtree(hi, start + mid, depth + 1),
+            );
+            append_shifted(nodes, left);
+            let right_index = nodes.len();
+            append_shifted(nodes, right);
+            right_index
+        } else {
+            self.build_node(lo, start, depth + 1, nodes);
+            self.build_node(hi, start + mid, depth + 1, nodes)
+        };
+        nodes[index] = Node {
             count: 0,
+            offset: right as u32,
+            ..leaf
         };
         index
     }
 
-    /// The best binned-SAH split of the range: (axis, partition point), or None if keeping
-    /// a leaf is cheaper (only when the range is small) or the centroids cannot be split.
-    fn sah_split(
-        &mut self,
-        start: usize,
-        end: usize,
-        bounds: &Aabb,
-        cbounds: &Aabb,
-    ) -> Option<(usize, usize)> {
-        let n = end - start;
-        let extent = cbounds.extent();
-        let mut best: Option<(f32, usize, usize)> = None; // (cost, axis, bin)
+    /// The best binned-SAH split of the range: the partition point of `order` after
+    /// partitioning it, or None if keeping a leaf is cheaper (only when the range is small)
+    /// or the centroids cannot be split. One pass bins all three axes at once; a range of
+    /// `n < BINS` primitives gets `n` bins.
+    fn sah_split(&self, order: &mut [u32], bounds: &Aabb, cbounds: &Aabb) -> Option<usize> {
+        let n = order.len();
+        let bins = n.clamp(2, BINS);
+        let extent = Vec3A::from(cbounds.extent());
+        let lo = Vec3A::from(cbounds.min);
+        // Axes of zero extent get scale 0: every centroid in bin 0, no split found there.
+        let scale = Vec3A::select(
+            extent.cmpgt(Vec3A::ZERO),
+            Vec3A::splat(bins as f32) / extent,
+            Vec3A::ZERO,
+        );
+        let last = bins as u32 - 1;
+        let bin_of = |c: Vec3A| ((c - lo) * scale).as_uvec3().min(UVec3::splat(last));
+        let mut counts = [[0u32; BINS]; 3];
+        let mut boxes = [[BoxA::EMPTY; BINS]; 3];
+        for &i in order.iter() {
+            let b = bin_of(self.centroids[i as usize]);
+            let prim = self.boxes[i as usize];
+            for axis in 0..3 {
+                let k = b[axis] as usize;
+                counts[axis][k] += 1;
+                boxes[axis][k] = boxes[axis][k].union(prim);
+            }
+        }
+        let mut best: Option<(f32, usize, usize)> = None; // (cost, axis, last bin on the left)
         for axis in 0..3 {
-            if extent[axis] <= 0.0 {
+            if scale[axis] == 0.0 {
                 continue;
             }
-            let scale = BINS as f32 / extent[axis];
-            let lo = cbounds.min[axis];
-            let mut counts = [0u32; BINS];
-            let mut boxes = [Aabb::EMPTY; BINS];
-            for &i in &self.order[start..end] {
-                let b = (((self.centroids[i as usize][axis] - lo) * scale) as usize).min(BINS - 1);
-                counts[b] += 1;
-                boxes[b] = boxes[b].union(self.boxes[i as usize]);
-            }
-            // Sweep from the right to get suffix areas, then from the left.
+            let (counts, boxes) = (&counts[axis][..bins], &boxes[axis][..bins]);
+            // Sweep from the right for suffix areas and counts, then from the left.
             let mut right_area = [0.0f32; BINS];
             let mut right_count = [0u32; BINS];
-            let mut acc = Aabb::EMPTY;
-            let mut cnt = 0;
-            for b in (1..BINS).rev() {
+            let (mut acc, mut cnt) = (BoxA::EMPTY, 0);
+            for b in (1..bins).rev() {
                 acc = acc.union(boxes[b]);
                 cnt += counts[b];
                 right_area[b] = acc.area();
                 right_count[b] = cnt;
             }
-            let mut acc = Aabb::EMPTY;
-            let mut cnt = 0;
-            for b in 0..BINS - 1 {
+            let (mut acc, mut cnt) = (BoxA::EMPTY, 0);
+            for b in 0..bins - 1 {
                 acc = acc.union(boxes[b]);
                 cnt += counts[b];
                 if cnt == 0 || right_count[b + 1] == 0 {
@@ -222,24 +253,57 @@ impl Builder<'_> {
         if n <= MAX_LEAF && split_cost >= leaf_cost {
             return None;
         }
-        let scale = BINS as f32 / extent[axis];
-        let lo = cbounds.min[axis];
-        let centroids = &self.centroids;
-        let slice = &mut self.order[start..end];
         let mut left = 0;
-        for k in 0..slice.len() {
-            let i = slice[k] as usize;
-            let b = (((centroids[i][axis] - lo) * scale) as usize).min(BINS - 1);
-            if b <= bin {
-                slice.swap(left, k);
+        for k in 0..n {
+            if bin_of(self.centroids[order[k] as usize])[axis] as usize <= bin {
+                order.swap(left, k);
                 left += 1;
             }
         }
         if left == 0 || left == n {
             return None;
         }
-        Some((axis, start + left))
+        Some(left)
     }
+}
+
+/// A box in SIMD registers, for binning.
+#[derive(Clone, Copy, Debug)]
+struct BoxA {
+    min: Vec3A,
+    max: Vec3A,
+}
+
+impl BoxA {
+    const EMPTY: BoxA = BoxA {
+        min: Vec3A::INFINITY,
+        max: Vec3A::NEG_INFINITY,
+    };
+
+    #[inline(always)]
+    fn union(self, o: BoxA) -> BoxA {
+        BoxA {
+            min: self.min.min(o.min),
+            max: self.max.max(o.max),
+        }
+    }
+
+    #[inline(always)]
+    fn area(self) -> f32 {
+        let e = (self.max - self.min).max(Vec3A::ZERO);
+        2.0 * (e.x * e.y + e.y * e.z + e.z * e.x)
+    }
+}
+
+/// Appends a subtree built apart, moving its child links by where it now starts.
+fn append_shifted(nodes: &mut Vec<Node>, subtree: Vec<Node>) {
+    let base = nodes.len() as u32;
+    nodes.extend(subtree.into_iter().map(|mut node| {
+        if node.count == 0 {
+            node.offset += base;
+        }
+        node
+    }));
 }
 
 #[cfg(test)]

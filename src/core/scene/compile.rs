@@ -4,6 +4,7 @@
 use super::doc::{LightDoc, MaterialDoc, RenderSettings, SceneDoc, ShapeDoc};
 use super::error::{KeyError, KeyPath};
 use super::obj::{MeshMaterials, load_obj};
+use super::ply::{is_ply, load_ply};
 use super::textures::TextureCache;
 use crate::core::accel::Aggregate;
 use crate::core::camera::Camera;
@@ -148,13 +149,25 @@ impl Scene {
                         .push(Quadric::new(coefficients, m, clip, material));
                 }
                 ShapeDoc::Mesh { file, smooth } => {
-                    let which = match material {
-                        Some(id) => MeshMaterials::Fixed(id),
-                        None => MeshMaterials::FromMtl,
-                    };
                     let path = base_dir.join(file);
-                    let mesh = load_obj(&path, &m, *smooth, which, &mut materials, &mut textures)
-                        .map_err(|e| KeyError::new(op.key("file"), e))?;
+                    let mesh = if is_ply(&path) {
+                        let material = material.ok_or_else(|| {
+                            format!(
+                                "PLY {} has no materials of its own: give the object a material",
+                                path.display()
+                            )
+                        });
+                        material
+                            .and_then(|id| Ok(load_ply(&path)?.into_world(&m, *smooth, id)))
+                            .map_err(|e| KeyError::new(op.key("file"), e))?
+                    } else {
+                        let which = match material {
+                            Some(id) => MeshMaterials::Fixed(id),
+                            None => MeshMaterials::FromMtl,
+                        };
+                        load_obj(&path, &m, *smooth, which, &mut materials, &mut textures)
+                            .map_err(|e| KeyError::new(op.key("file"), e))?
+                    };
                     shapes.add_mesh(mesh);
                 }
             }

@@ -8,6 +8,7 @@ pub mod features;
 pub mod locate;
 pub mod obj;
 mod obj_lines;
+pub mod ply;
 pub mod raw;
 pub mod textures;
 

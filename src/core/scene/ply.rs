@@ -1,0 +1,582 @@
+//! Stanford PLY meshes (ASCII and binary, either byte order, optionally gzip-compressed
+//! as `.ply.gz`): vertex positions, normals (`nx ny nz`) and texture coordinates (`u v`,
+//! `s t` or `texture_u texture_v`) when present, and polygon faces, fan-triangulated.
+//! Elements other than `vertex` and `face` are read past. Errors name the file and, for
+//! ASCII files, the line.
+
+use crate::core::geometry::Mesh;
+use glam::{DAffine3, Vec2, Vec3};
+use std::io::Read;
+use std::path::Path;
+
+/// A PLY mesh in its own (object) space.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PlyMesh {
+    pub positions: Vec<Vec3>,
+    /// One per vertex, or empty.
+    pub normals: Vec<Vec3>,
+    /// One per vertex, or empty.
+    pub uvs: Vec<Vec2>,
+    pub triangles: Vec<[u32; 3]>,
+}
+
+impl PlyMesh {
+    /// The mesh in world space: positions through `to_world`, normals through its inverse
+    /// transpose, winding reversed when `to_world` mirrors; every face gets `material`.
+    pub fn into_world(self, to_world: &DAffine3, smooth: bool, material: u32) -> Mesh {
+        let normal_matrix = to_world.matrix3.inverse().transpose();
+        let flips = to_world.matrix3.determinant() < 0.0;
+        Mesh {
+            positions: self
+                .positions
+                .iter()
+                .map(|p| to_world.transform_point3(p.as_dvec3()).as_vec3())
+                .collect(),
+            normals: self
+                .normals
+                .iter()
+                .map(|n| (normal_matrix * n.as_dvec3()).normalize_or_zero().as_vec3())
+                .collect(),
+            uvs: self.uvs,
+            face_materials: vec![material; self.triangles.len()],
+            indices: self
+                .triangles
+                .into_iter()
+                .map(|[a, b, c]| if flips { [a, c, b] } else { [a, b, c] })
+                .collect(),
+            smooth,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Format {
+    Ascii,
+    BinaryLittleEndian,
+    BinaryBigEndian,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Scalar {
+    I8,
+    U8,
+    I16,
+    U16,
+    I32,
+    U32,
+    F32,
+    F64,
+}
+
+impl Scalar {
+    fn parse(name: &str) -> Option<Scalar> {
+        Some(match name {
+            "char" | "int8" => Scalar::I8,
+            "uchar" | "uint8" => Scalar::U8,
+            "short" | "int16" => Scalar::I16,
+            "ushort" | "uint16" => Scalar::U16,
+            "int" | "int32" => Scalar::I32,
+            "uint" | "uint32" => Scalar::U32,
+            "float" | "float32" => Scalar::F32,
+            "double" | "float64" => Scalar::F64,
+            _ => return None,
+        })
+    }
+
+    fn size(self) -> usize {
+        match self {
+            Scalar::I8 | Scalar::U8 => 1,
+            Scalar::I16 | Scalar::U16 => 2,
+            Scalar::I32 | Scalar::U32 | Scalar::F32 => 4,
+            Scalar::F64 => 8,
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+struct Property {
+    name: String,
+    /// `Some(count type)` for a list property.
+    list: Option<Scalar>,
+    value: Scalar,
+}
+
+#[derive(Clone, Debug)]
+struct Element {
+    name: String,
+    count: usize,
+    properties: Vec<Property>,
+}
+
+/// Whether a mesh file is PLY (`.ply` or `.ply.gz`, any case); everything else is OBJ.
+pub fn is_ply(path: &Path) -> bool {
+    let name = path
+        .file_name()
+        .unwrap_or_default()
+        .to_string_lossy()
+        .to_ascii_lowercase();
+    name.ends_with(".ply") || name.ends_with(".ply.gz")
+}
+
+/// Reads `path` (gunzipping it when it starts with the gzip magic bytes).
+pub fn load_ply(path: &Path) -> Result<PlyMesh, String> {
+    let raw =
+        std::fs::read(path).map_err(|e| format!("cannot read PLY {}: {e}", path.display()))?;
+    let bytes = if raw.starts_with(&[0x1f, 0x8b]) {
+        let mut out = Vec::with_capacity(raw.len() * 4);
+        flate2::read::MultiGzDecoder::new(&raw[..])
+            .read_to_end(&mut out)
+            .map_err(|e| format!("PLY {}: cannot decompress: {e}", path.display()))?;
+        out
+    } else {
+        raw
+    };
+    parse_ply(&bytes).map_err(|e| format!("PLY {}{e}", path.display()))
+}
+
+/// Parses a whole PLY file. Errors start with ":LINE: " where a line is to blame, else ": ".
+pub fn parse_ply(bytes: &[u8]) -> Result<PlyMesh, String> {
+    let header = parse_header(bytes)?;
+    let mut reader = match header.format {
+        Format::Ascii => Body::Ascii(AsciiBody::new(header.body, header.lines)?),
+        format => Body::Binary {
+            bytes: header.body,
+            at: 0,
+            little: format == Format::BinaryLittleEndian,
+        },
+    };
+    let elements = header.elements;
+    let mut mesh = PlyMesh::default();
+    let mut vertex_count = None;
+    for element in &elements {
+        match element.name.as_str() {
+            "vertex" => {
+                read_vertices(&mut reader, element, &mut mesh)?;
+                vertex_count = Some(element.count);
+            }
+            "face" => {
+                let n = vertex_count.ok_or(": the face element comes before the vertices")?;
+                read_faces(&mut reader, element, n, &mut mesh)?;
+            }
+            _ => {
+                for _ in 0..element.count {
+                    for p in &element.properties {
+                        reader.skip(p)?;
+                    }
+                    reader.end_item()?;
+                }
+            }
+        }
+    }
+    if mesh.triangles.is_empty() {
+        return Err(": no faces".into());
+    }
+    Ok(mesh)
+}
+
+/// What the header says, and where the body starts.
+struct Header<'a> {
+    format: Format,
+    elements: Vec<Element>,
+    body: &'a [u8],
+    /// Lines before the body (for line numbers in errors).
+    lines: usize,
+}
+
+fn parse_header(bytes: &[u8]) -> Result<Header<'_>, String> {
+    let mut format = None;
+    let mut elements: Vec<Element> = Vec::new();
+    let mut at = 0;
+    let mut line_no = 0;
+    loop {
+        let Some(len) = bytes[at..].iter().position(|&b| b == b'\n') else {
+            return Err(": no end_header line".into());
+        };
+        line_no += 1;
+        let line = std::str::from_utf8(&bytes[at..at + len])
+            .map_err(|_| format!(":{line_no}: the header is not text"))?
+            .trim_end_matches('\r');
+        at += len + 1;
+        let err = |what: &str| Err(format!(":{line_no}: {what}"));
+        let words: Vec<&str> = line.split_ascii_whitespace().collect();
+        match words.as_slice() {
+            ["ply"] if line_no == 1 => {}
+            _ if line_no == 1 => return err("not a PLY file (the first line must be `ply`)"),
+            ["format", kind, "1.0"] => {
+                format = Some(match *kind {
+                    "ascii" => Format::Ascii,
+                    "binary_little_endian" => Format::BinaryLittleEndian,
+                    "binary_big_endian" => Format::BinaryBigEndian,
+                    _ => return err(&format!("unknown format {kind:?}")),
+                })
+            }
+            ["comment", ..] | ["obj_info", ..] | [] => {}
+            ["element", name, count] => {
+                let Ok(count) = count.parse::<usize>() else {
+                    return err(&format!("element {name}: count {count:?} is not a number"));
+                };
+                elements.push(Element {
+                    name: name.to_string(),
+                    count,
+                    properties: Vec::new(),
+                });
+            }
+            ["property", "list", count_ty, value_ty, name] => {
+                let (Some(list), Some(value)) = (Scalar::parse(count_ty), Scalar::parse(value_ty))
+                else {
+                    return err(&format!("property {name}: unknown type"));
+                };
+                let Some(e) = elements.last_mut() else {
+                    return err("a property before any element");
+                };
+                e.properties.push(Property {
+                    name: name.to_string(),
+                    list: Some(list),
+                    value,
+                });
+            }
+            ["property", ty, name] => {
+                let Some(value) = Scalar::parse(ty) else {
+                    return err(&format!("property {name}: unknown type {ty:?}"));
+                };
+                let Some(e) = elements.last_mut() else {
+                    return err("a property before any element");
+                };
+                e.properties.push(Property {
+                    name: name.to_string(),
+                    list: None,
+                    value,
+                });
+            }
+            ["end_header"] => break,
+            _ => return err(&format!("cannot read header line {line:?}")),
+        }
+    }
+    let format = format.ok_or(": the header has no format line")?;
+    Ok(Header {
+        format,
+        elements,
+        body: &bytes[at..],
+        lines: line_no,
+    })
+}
+
+/// The body, read value by value.
+enum Body<'a> {
+    Ascii(AsciiBody<'a>),
+    Binary {
+        bytes: &'a [u8],
+        at: usize,
+        little: bool,
+    },
+}
+
+/// ASCII body: one element item per line.
+struct AsciiBody<'a> {
+    lines: std::str::Lines<'a>,
+    words: std::str::SplitAsciiWhitespace<'a>,
+    line_no: usize,
+}
+
+impl<'a> AsciiBody<'a> {
+    fn new(body: &'a [u8], header_lines: usize) -> Result<Self, String> {
+        let text = std::str::from_utf8(body).map_err(|e| {
+            format!(
+                ": the ASCII body is not text (byte {} of the body)",
+                e.valid_up_to()
+            )
+        })?;
+        Ok(AsciiBody {
+            lines: text.lines(),
+            words: "".split_ascii_whitespace(),
+            line_no: header_lines,
+        })
+    }
+
+    fn word(&mut self) -> Result<&'a str, String> {
+        loop {
+            if let Some(w) = self.words.next() {
+                return Ok(w);
+            }
+            let line = self
+                .lines
+                .next()
+                .ok_or_else(|| format!(":{}: the file ends early", self.line_no))?;
+            self.line_no += 1;
+            self.words = line.split_ascii_whitespace();
+        }
+    }
+}
+
+impl Body<'_> {
+    fn where_(&self) -> String {
+        match self {
+            Body::Ascii(a) => format!(":{}: ", a.line_no),
+            Body::Binary { at, .. } => format!(": at byte {at} of the body: "),
+        }
+    }
+
+    fn value(&mut self, ty: Scalar) -> Result<f64, String> {
+        match self {
+            Body::Ascii(a) => {
+                let w = a.word()?;
+                let v = match ty {
+                    Scalar::F32 | Scalar::F64 => w.parse::<f64>().ok(),
+                    _ => w.parse::<i64>().ok().map(|i| i as f64),
+                };
+                v.ok_or_else(|| format!(":{}: {w:?} is not a {ty:?} number", a.line_no))
+            }
+            Body::Binary { bytes, at, little } => {
+                let n = ty.size();
+                let Some(b) = bytes.get(*at..*at + n) else {
+                    return Err(format!(": the file ends early (byte {at} of the body)"));
+                };
+                *at += n;
+                let mut buf = [0u8; 8];
+                buf[..n].copy_from_slice(b);
+                if !*little {
+                    buf[..n].reverse();
+                }
+                Ok(match ty {
+                    Scalar::I8 => buf[0] as i8 as f64,
+                    Scalar::U8 => buf[0] as f64,
+                    Scalar::I16 => i16::from_le_bytes([buf[0], buf[1]]) as f64,
+                    Scalar::U16 => u16::from_le_bytes([buf[0], buf[1]]) as f64,
+                    Scalar::I32 => i32::from_le_bytes([buf[0], buf[1], buf[2], buf[3]]) as f64,
+                    Scalar::U32 => u32::from_le_bytes([buf[0], buf[1], buf[2], buf[3]]) as f64,
+                    Scalar::F32 => f32::from_le_bytes([buf[0], buf[1], buf[2], buf[3]]) as f64,
+                    Scalar::F64 => f64::from_le_bytes(buf),
+                })
+            }
+        }
+    }
+
+    /// A list's length.
+    fn count(&mut self, ty: Scalar) -> Result<usize, String> {
+        let v = self.value(ty)?;
+        if v < 0.0 || v.fract() != 0.0 {
+            return Err(format!("{}a list length of {v}", self.where_()));
+        }
+        Ok(v as usize)
+    }
+
+    fn skip(&mut self, p: &Property) -> Result<(), String> {
+        let n = match p.list {
+            Some(ty) => self.count(ty)?,
+            None => 1,
+        };
+        for _ in 0..n {
+            self.value(p.value)?;
+        }
+        Ok(())
+    }
+
+    /// End of one element item: in ASCII, the rest of its line must be empty.
+    fn end_item(&mut self) -> Result<(), String> {
+        if let Body::Ascii(a) = self
+            && let Some(w) = a.words.next()
+        {
+            return Err(format!(":{}: unexpected {w:?} after the item", a.line_no));
+        }
+        Ok(())
+    }
+}
+
+fn read_vertices(body: &mut Body, e: &Element, mesh: &mut PlyMesh) -> Result<(), String> {
+    let find = |names: &[&str]| {
+        e.properties
+            .iter()
+            .position(|p| names.contains(&p.name.as_str()))
+    };
+    let xyz = [find(&["x"]), find(&["y"]), find(&["z"])];
+    let [Some(x), Some(y), Some(z)] = xyz else {
+        return Err(": the vertex element lacks x, y or z".into());
+    };
+    let normal = [find(&["nx"]), find(&["ny"]), find(&["nz"])];
+    let uv = [
+        find(&["u", "s", "texture_u", "texture_s"]),
+        find(&["v", "t", "texture_v", "texture_t"]),
+    ];
+    let normal = if let [Some(a), Some(b), Some(c)] = normal {
+        Some([a, b, c])
+    } else {
+        None
+    };
+    let uv = if let [Some(a), Some(b)] = uv {
+        Some([a, b])
+    } else {
+        None
+    };
+    mesh.positions.reserve(e.count);
+    let mut values = vec![0.0f64; e.properties.len()];
+    for _ in 0..e.count {
+        for (k, p) in e.properties.iter().enumerate() {
+            if p.list.is_some() {
+                body.skip(p)?;
+            } else {
+                values[k] = body.value(p.value)?;
+            }
+        }
+        let at = body.where_();
+        body.end_item()?;
+        let p = Vec3::new(values[x] as f32, values[y] as f32, values[z] as f32);
+        if !p.is_finite() {
+            return Err(format!("{at}a vertex position is not a finite number"));
+        }
+        mesh.positions.push(p);
+        if let Some([a, b, c]) = normal {
+            mesh.normals.push(Vec3::new(
+                values[a] as f32,
+                values[b] as f32,
+                values[c] as f32,
+            ));
+        }
+        if let Some([u, v]) = uv {
+            mesh.uvs.push(Vec2::new(values[u] as f32, values[v] as f32));
+        }
+    }
+    Ok(())
+}
+
+fn read_faces(
+    body: &mut Body,
+    e: &Element,
+    vertex_count: usize,
+    mesh: &mut PlyMesh,
+) -> Result<(), String> {
+    let index_list = e
+        .properties
+        .iter()
+        .position(|p| {
+            p.list.is_some() && matches!(p.name.as_str(), "vertex_indices" | "vertex_index")
+        })
+        .ok_or(": the face element has no vertex_indices list")?;
+    mesh.triangles.reserve(e.count);
+    let mut polygon = Vec::new();
+    for _ in 0..e.count {
+        for (k, p) in e.properties.iter().enumerate() {
+            if k != index_list {
+                body.skip(p)?;
+                continue;
+            }
+            let n = body.count(p.list.expect("found as a list"))?;
+            let at = body.where_();
+            polygon.clear();
+            for _ in 0..n {
+                let i = body.value(p.value)?;
+                if i < 0.0 || i >= vertex_count as f64 || i.fract() != 0.0 {
+                    return Err(format!(
+                        "{at}vertex index {i} is not one of the {vertex_count} vertices"
+                    ));
+                }
+                polygon.push(i as u32);
+            }
+            if n < 3 {
+                return Err(format!("{at}a face with {n} vertices"));
+            }
+            for k in 1..n - 1 {
+                mesh.triangles
+                    .push([polygon[0], polygon[k], polygon[k + 1]]);
+            }
+        }
+        body.end_item()?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const QUAD: &str = "ply\nformat ascii 1.0\ncomment a unit quad\nelement vertex 4\n\
+        property float x\nproperty float y\nproperty float z\nproperty float u\nproperty float v\n\
+        element face 1\nproperty list uchar int vertex_indices\nend_header\n\
+        0 0 0 0 0\n1 0 0 1 0\n1 1 0 1 1\n0 1 0 0 1\n4 0 1 2 3\n";
+
+    #[test]
+    fn ascii_quad_is_fan_triangulated_with_uvs() {
+        let m = parse_ply(QUAD.as_bytes()).unwrap();
+        assert_eq!(m.positions.len(), 4);
+        assert_eq!(m.triangles, vec![[0, 1, 2], [0, 2, 3]]);
+        assert_eq!(m.uvs[2], Vec2::new(1.0, 1.0));
+        assert!(m.normals.is_empty());
+    }
+
+    /// The same quad written as binary in both byte orders, with an extra element and a
+    /// double-precision property, reads back identically.
+    #[test]
+    fn binary_both_byte_orders_match_ascii() {
+        let ascii = parse_ply(QUAD.as_bytes()).unwrap();
+        for little in [true, false] {
+            let mut b: Vec<u8> = format!(
+                "ply\nformat {} 1.0\nelement vertex 4\nproperty float x\nproperty float y\n\
+                 property double z\nproperty float u\nproperty float v\nelement face 1\n\
+                 property list uchar uint vertex_indices\nelement edge 1\nproperty int a\nend_header\n",
+                if little { "binary_little_endian" } else { "binary_big_endian" }
+            )
+            .into_bytes();
+            let f32b = |v: f32| {
+                if little {
+                    v.to_le_bytes()
+                } else {
+                    v.to_be_bytes()
+                }
+            };
+            for (p, uv) in ascii.positions.iter().zip(&ascii.uvs) {
+                b.extend(f32b(p.x));
+                b.extend(f32b(p.y));
+                b.extend(if little {
+                    (p.z as f64).to_le_bytes()
+                } else {
+                    (p.z as f64).to_be_bytes()
+                });
+                b.extend(f32b(uv.x));
+                b.extend(f32b(uv.y));
+            }
+            b.push(4);
+            for i in 0u32..4 {
+                b.extend(if little {
+                    i.to_le_bytes()
+                } else {
+                    i.to_be_bytes()
+                });
+            }
+            b.extend(7i32.to_le_bytes());
+            assert_eq!(parse_ply(&b).unwrap(), ascii, "little endian: {little}");
+        }
+    }
+
+    #[test]
+    fn bad_files_name_the_line() {
+        let cases = [
+            (
+                QUAD.replace("4 0 1 2 3", "4 0 1 2 9"),
+                ":17: vertex index 9",
+            ),
+            (
+                QUAD.replace("1 1 0 1 1", "1 1 zero 1 1"),
+                ":15: \"zero\" is not",
+            ),
+            (
+                QUAD.replace("4 0 1 2 3", "4 0 1 2 3 5"),
+                ":17: unexpected \"5\"",
+            ),
+            (QUAD.replace("property float y\n", ""), "lacks x, y or z"),
+            (
+                QUAD.replace("format ascii 1.0", "format jpeg 1.0"),
+                ":2: unknown format",
+            ),
+            (QUAD.replace("4 0 1 2 3", "2 0 1"), "a face with 2 vertices"),
+            (QUAD.replace("0 1 0 0 1\n", ""), "the file ends early"),
+            (
+                QUAD.replace("1 1 0 1 1", "1 1 nan 1 1"),
+                ":15: a vertex position is not a finite",
+            ),
+            ("solid cube\n".to_string(), ":1: not a PLY file"),
+        ];
+        for (text, want) in cases {
+            let e = parse_ply(text.as_bytes()).unwrap_err();
+            assert!(e.contains(want), "{e:?} should contain {want:?}");
+        }
+    }
+}
