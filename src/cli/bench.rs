@@ -26,6 +26,9 @@ pub enum BenchCommand {
     Stress(StressArgs),
     /// Ray-casting throughput on a mesh with the Embree yardstick's camera rule.
     Raycast(super::raycast::RaycastArgs),
+    /// The photon mapper's parts timed apart: photon pass, kd-trees, irradiance
+    /// precompute, k-nearest estimates per second.
+    Photons(super::photon_bench::PhotonBenchArgs),
 }
 
 #[derive(Args, Debug, Clone)]
@@ -95,6 +98,7 @@ pub fn run(cmd: &BenchCommand) -> Result<(), String> {
         BenchCommand::Edit(args) => run_edit(args),
         BenchCommand::Stress(args) => run_stress(args),
         BenchCommand::Raycast(args) => super::raycast::run(args),
+        BenchCommand::Photons(args) => super::photon_bench::run(args),
     }
 }
 

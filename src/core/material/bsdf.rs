@@ -64,6 +64,18 @@ impl Material {
 
     /// BSDF value times nothing (no cosine) and the pdf `sample_bsdf` would give `wi`, for
     /// the non-delta materials; zero for delta ones and for directions below the surface.
+    /// The BSDF value of a purely Lambertian material (the same for every pair of
+    /// directions in the upper hemisphere, where [`Material::eval_bsdf`] gives it), or None.
+    pub fn lambertian(&self, sh: &Shading) -> Option<Vec3> {
+        match self {
+            Material::Diffuse { albedo } => Some(albedo.eval(sh.uv) * FRAC_1_PI),
+            Material::Emissive { albedo, .. } if albedo.max_element() > 0.0 => {
+                Some(*albedo * FRAC_1_PI)
+            }
+            _ => None,
+        }
+    }
+
     pub fn eval_bsdf(&self, sh: &Shading, wo: Vec3, wi: Vec3) -> (Vec3, f32) {
         if wi.dot(sh.ng) <= 0.0 || wi.dot(sh.n) <= 0.0 {
             return (Vec3::ZERO, 0.0);

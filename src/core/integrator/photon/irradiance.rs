@@ -5,8 +5,9 @@
 
 use super::kernel::Kernel;
 use super::map::PhotonMap;
+use super::map::PhotonTree;
 use glam::Vec3;
-use kiddo::{ImmutableKdTree, SquaredEuclidean};
+use kiddo::SquaredEuclidean;
 use rayon::prelude::*;
 use std::f32::consts::PI;
 use std::num::NonZeroUsize;
@@ -30,7 +31,7 @@ struct CachedIrradiance {
 #[derive(Default)]
 pub struct IrradianceCache {
     points: Vec<CachedIrradiance>,
-    tree: Option<ImmutableKdTree<f32, 3>>,
+    tree: Option<PhotonTree>,
     max_radius: f32,
 }
 
@@ -63,7 +64,7 @@ impl IrradianceCache {
         let tree = if positions.is_empty() {
             None
         } else {
-            ImmutableKdTree::new_from_slice(&positions).ok()
+            PhotonTree::new_from_slice(&positions).ok()
         };
         IrradianceCache {
             points,

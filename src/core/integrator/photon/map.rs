@@ -2,8 +2,22 @@
 //! per photon pass and queried for the k nearest photons within a maximum radius.
 
 use glam::Vec3;
-use kiddo::{ImmutableKdTree, SquaredEuclidean};
+use kiddo::SquaredEuclidean;
 use std::num::NonZeroUsize;
+
+/// kiddo's immutable kd-tree with leaves of 8 photons instead of its default 32: measured
+/// with `caustic bench photons scenes/caustic_glass.toml` (k = 64), caustic-map estimates
+/// 0.18 -> 0.23 M/s and global-map 1.05 -> 1.20 M/s per thread (16: 0.20 / 1.21, 4: 0.21 /
+/// 1.18). The irradiance cache and the shadow-photon map use it too.
+pub type PhotonTree = kiddo::kd_tree::KdTree<
+    f32,
+    u32,
+    kiddo::Eytzinger,
+    kiddo::VecOfArenas<f32, u32, 3, LEAF_PHOTONS>,
+    3,
+    LEAF_PHOTONS,
+>;
+const LEAF_PHOTONS: usize = 8;
 
 /// A photon stored on a diffuse surface.
 #[derive(Clone, Copy, Debug)]
@@ -19,7 +33,7 @@ pub struct Photon {
 
 pub struct PhotonMap {
     pub photons: Vec<Photon>,
-    tree: Option<ImmutableKdTree<f32, 3>>,
+    tree: Option<PhotonTree>,
 }
 
 impl PhotonMap {
@@ -28,7 +42,7 @@ impl PhotonMap {
         let tree = if points.is_empty() {
             None
         } else {
-            ImmutableKdTree::new_from_slice(&points).ok()
+            PhotonTree::new_from_slice(&points).ok()
         };
         PhotonMap { photons, tree }
     }
@@ -74,6 +88,7 @@ impl PhotonMap {
             .query(&p.to_array())
             .nearest_n::<SquaredEuclidean<f32>>(k_nz)
             .within(max_r2)
+            .unsorted()
             .execute();
         out.extend(found.iter().map(|r| (r.item, r.distance)));
         if out.len() >= k {

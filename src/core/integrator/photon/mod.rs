@@ -200,13 +200,25 @@ impl PhotonMaps {
         if scratch.is_empty() || r2 <= 0.0 {
             return Vec3::ZERO;
         }
+        let norm = s.kernel.normalisation() * PI * r2;
+        if let Some(f) = material.lambertian(sh) {
+            // A constant BSDF: sum the weighted power of the photons from above, scale once.
+            let mut sum = Vec3::ZERO;
+            for &(i, d2) in scratch.iter() {
+                let ph = &map.photons[i as usize];
+                if ph.incoming.dot(sh.ng) > 0.0 && ph.incoming.dot(sh.n) > 0.0 {
+                    sum += ph.power * s.kernel.weight(d2, r2);
+                }
+            }
+            return f * sum / norm;
+        }
         let mut sum = Vec3::ZERO;
         for &(i, d2) in scratch.iter() {
             let ph = &map.photons[i as usize];
             let f = material.eval_bsdf(sh, wo, ph.incoming).0;
             sum += f * ph.power * s.kernel.weight(d2, r2);
         }
-        sum / (s.kernel.normalisation() * PI * r2)
+        sum / norm
     }
 }
 

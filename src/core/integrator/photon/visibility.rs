@@ -2,9 +2,10 @@
 //! "lit", the shadow ray to it is skipped as visible; where every mark says "shadowed", as
 //! blocked; anywhere mixed or unmarked (shadow edges), the shadow ray is cast.
 
+use super::map::PhotonTree;
 use super::trace::ShadowMark;
 use glam::Vec3;
-use kiddo::{ImmutableKdTree, SquaredEuclidean};
+use kiddo::SquaredEuclidean;
 use std::num::NonZeroUsize;
 
 /// Marks looked at per query, and how many of the light's own must agree.
@@ -13,14 +14,14 @@ const AGREEING: usize = 6;
 
 pub struct VisibilityMap {
     marks: Vec<ShadowMark>,
-    tree: ImmutableKdTree<f32, 3>,
+    tree: PhotonTree,
     radius2: f32,
 }
 
 impl VisibilityMap {
     pub fn new(marks: Vec<ShadowMark>, radius: f32) -> Option<VisibilityMap> {
         let points: Vec<[f32; 3]> = marks.iter().map(|m| m.position.to_array()).collect();
-        let tree = ImmutableKdTree::new_from_slice(&points).ok()?;
+        let tree = PhotonTree::new_from_slice(&points).ok()?;
         Some(VisibilityMap {
             marks,
             tree,
