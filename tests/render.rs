@@ -157,3 +157,22 @@ fn object_at_a_pixel_is_the_document_object_seen_there() {
         Some(0)
     );
 }
+
+/// Spherical texture coordinates are skipped where no material reads a texture, and that
+/// changes no pixel; where a texture reads them the sphere still gets them.
+#[test]
+fn spherical_uvs_only_where_a_texture_reads_them() {
+    let (_, mut plain) = common::example_scene("caustic_glass.toml", 48, |_| {});
+    assert!(plain.geometry.shapes.skip_spherical_uvs);
+    let skipped = render_scene(&plain, 2, 5);
+    plain.geometry.shapes.skip_spherical_uvs = false;
+    let computed = render_scene(&plain, 2, 5);
+    assert_eq!(skipped.image(), computed.image());
+
+    let (_, textured) = common::example_scene("textures.toml", 48, |_| {});
+    assert!(!textured.geometry.shapes.skip_spherical_uvs);
+    let sphere = &textured.geometry.shapes.spheres[0];
+    let ray = caustic::core::math::Ray::new(sphere.center + Vec3::new(0.1, 0.2, 5.0), -Vec3::Z);
+    let hit = textured.geometry.intersect(&ray, f32::INFINITY).unwrap();
+    assert!(hit.uv.x > 0.0 && hit.uv.y > 0.0, "uv {:?}", hit.uv);
+}

@@ -6,7 +6,7 @@
 
 use super::{Aabb, PrimHit, PrimRef, SurfaceHit, spherical_uv::spherical_uv};
 use crate::core::math::{Ray, gamma};
-use glam::{DAffine3, DMat4, DVec3, DVec4, Vec3};
+use glam::{DAffine3, DMat4, DVec3, DVec4, Vec2, Vec3};
 
 /// The ten coefficients A..J of a quadric, in the order of the scene format.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -221,7 +221,8 @@ impl Quadric {
         (self.world_to_object.matrix3.transpose() * g).normalize_or_zero()
     }
 
-    pub fn surface(&self, ray: &Ray, hit: &PrimHit, prim: PrimRef) -> SurfaceHit {
+    /// The surface at a hit; texture coordinates only `with_uv` (else zero).
+    pub fn surface(&self, ray: &Ray, hit: &PrimHit, prim: PrimRef, with_uv: bool) -> SurfaceHit {
         let t = hit.t as f64 + hit.b1 as f64;
         let p64 = ray.o.as_dvec3() + ray.d.as_dvec3() * t;
         let n = self.normal_at(p64).as_vec3();
@@ -233,7 +234,11 @@ impl Quadric {
             p_err: gamma(3) * p.abs(),
             n,
             ns: n,
-            uv: spherical_uv(self.world_to_object.transform_point3(p64).as_vec3()),
+            uv: if with_uv {
+                spherical_uv(self.world_to_object.transform_point3(p64).as_vec3())
+            } else {
+                Vec2::ZERO
+            },
             material: self.material,
             prim,
         }

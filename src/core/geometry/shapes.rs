@@ -27,6 +27,9 @@ pub struct Shapes {
     pub triangles: Vec<[Vec3; 3]>,
     /// (mesh index, face index) of each entry of `triangles`.
     pub triangle_faces: Vec<(u32, u32)>,
+    /// Leave the texture coordinates of spheres and quadrics at zero (no material reads
+    /// them): spares an atan2 and an acos per hit.
+    pub skip_spherical_uvs: bool,
 }
 
 impl Shapes {
@@ -87,8 +90,12 @@ impl Shapes {
                 let (mesh, face) = self.triangle_faces[i as usize];
                 self.meshes[mesh as usize].surface(face as usize, hit, prim)
             }
-            PrimRef::Sphere(i) => self.spheres[i as usize].surface(ray, hit, prim),
-            PrimRef::Quadric(i) => self.quadrics[i as usize].surface(ray, hit, prim),
+            PrimRef::Sphere(i) => {
+                self.spheres[i as usize].surface(ray, hit, prim, !self.skip_spherical_uvs)
+            }
+            PrimRef::Quadric(i) => {
+                self.quadrics[i as usize].surface(ray, hit, prim, !self.skip_spherical_uvs)
+            }
             PrimRef::Plane(i) => self.planes[i as usize].surface(ray, hit, prim),
         }
     }

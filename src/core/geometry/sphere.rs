@@ -2,7 +2,7 @@
 
 use super::{Aabb, PrimHit, PrimRef, SurfaceHit, spherical_uv::spherical_uv};
 use crate::core::math::{Ray, gamma};
-use glam::{Mat3, Vec3};
+use glam::{Mat3, Vec2, Vec3};
 
 #[derive(Clone, Debug)]
 pub struct Sphere {
@@ -63,7 +63,8 @@ impl Sphere {
         }
     }
 
-    pub fn surface(&self, ray: &Ray, hit: &PrimHit, prim: PrimRef) -> SurfaceHit {
+    /// The surface at a hit; texture coordinates only `with_uv` (else zero).
+    pub fn surface(&self, ray: &Ray, hit: &PrimHit, prim: PrimRef, with_uv: bool) -> SurfaceHit {
         let raw = ray.at(hit.t) - self.center;
         let n = raw.normalize_or_zero();
         let n = if n == Vec3::ZERO { Vec3::Y } else { n };
@@ -77,7 +78,11 @@ impl Sphere {
             p_err,
             n,
             ns: n,
-            uv: spherical_uv(self.world_to_local * n),
+            uv: if with_uv {
+                spherical_uv(self.world_to_local * n)
+            } else {
+                Vec2::ZERO
+            },
             material: self.material,
             prim,
         }
@@ -108,6 +113,7 @@ mod tests {
             &Ray::new(Vec3::new(0.0, 0.0, -3.0), Vec3::Z),
             &h,
             PrimRef::Sphere(0),
+            true,
         );
         assert!((sh.n - Vec3::new(0.0, 0.0, -1.0)).length() < 1e-6);
     }

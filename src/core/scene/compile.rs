@@ -192,6 +192,8 @@ impl Scene {
             .collect();
 
         let triangles = shapes.triangles.len();
+        // Spherical texture coordinates (atan2 and acos per hit) only where a texture reads them.
+        shapes.skip_spherical_uvs = !materials.iter().any(|(_, m)| m.is_textured());
         let t1 = Instant::now();
         let geometry = Aggregate::new(shapes);
         let bvh_time = t1.elapsed();
