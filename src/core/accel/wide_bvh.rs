@@ -450,6 +450,49 @@ mod tests {
         }
     }
 
+    /// Axis-parallel rays lying exactly in the boxes' face planes (0 * inf = NaN in the slab
+    /// test) and directions with -0 components still find the boxes they touch.
+    #[test]
+    fn rays_in_face_planes_and_signed_zero_directions_are_not_culled() {
+        let boxes = grid_boxes(1000);
+        let bvh = WideBvh::build(&boxes);
+        for d in [
+            Vec3::Z,
+            -Vec3::Z,
+            Vec3::new(-0.0, 0.0, 1.0),
+            Vec3::new(0.0, -0.0, -1.0),
+        ] {
+            for (x, y) in [
+                (3.0, 4.25),
+                (3.5, 4.25),
+                (3.25, 4.0),
+                (3.0, 4.0),
+                (3.5, 4.5),
+            ] {
+                let o = Vec3::new(x, y, if d.z > 0.0 { -5.0 } else { 20.0 });
+                let ray = Ray::new(o, d);
+                let mut hits = 0;
+                let mut best = None::<f32>;
+                bvh.intersect(&ray, f32::INFINITY, |leaf, t_max| {
+                    hits += 1;
+                    let r = bvh.leaves()[leaf as usize];
+                    let inv = Vec3::ONE / ray.d;
+                    let t = (r.first..r.first + r.count)
+                        .filter_map(|s| boxes[bvh.order()[s as usize] as usize].hit(o, inv, t_max))
+                        .min_by(f32::total_cmp)?;
+                    best = Some(t);
+                    Some(t)
+                });
+                let near = if d.z > 0.0 { 5.0 } else { 20.0 - 9.5 };
+                assert_eq!(best, Some(near), "o {o:?} d {d:?} ({hits} leaves)");
+                assert!(
+                    bvh.any_hit(&ray, f32::INFINITY, |_| true),
+                    "o {o:?} d {d:?}"
+                );
+            }
+        }
+    }
+
     #[test]
     fn no_boxes_and_one_box() {
         let ray = Ray::new(Vec3::new(0.25, 0.25, -5.0), Vec3::Z);

@@ -66,15 +66,25 @@ impl Aabb {
 
     /// Slab test against a ray given by origin and reciprocal direction; returns the entry
     /// distance if the box overlaps `[0, t_max]`. The exit distance is widened by
-    /// `1 + 2 gamma(3)` so rounding never culls a box the ray touches (pbrt-v4).
+    /// `1 + 2 gamma(3)` so rounding never culls a box the ray touches (pbrt-v4). The near
+    /// plane of each slab is chosen by the sign of 1/d (so d = -0 works), and a distance
+    /// that is NaN (0 * inf: the ray lies in that face plane) is skipped, not culled: the
+    /// scalar twin of the wide BVH's test, and the reference its tests compare with.
     #[inline]
     pub fn hit(&self, o: Vec3, inv_d: Vec3, t_max: f32) -> Option<f32> {
-        let t1 = (self.min - o) * inv_d;
-        let t2 = (self.max - o) * inv_d;
-        let near = t1.min(t2);
-        let far = t1.max(t2);
-        let t_near = near.x.max(near.y).max(near.z).max(0.0);
-        let t_far = far.x.min(far.y).min(far.z).min(t_max) * ROBUST_FAR;
+        let mut t_near = 0.0f32;
+        let mut t_far = t_max;
+        for a in 0..3 {
+            let (near, far) = if inv_d[a].is_sign_negative() {
+                (self.max[a], self.min[a])
+            } else {
+                (self.min[a], self.max[a])
+            };
+            // f32::max and min return the other operand when one is NaN.
+            t_near = ((near - o[a]) * inv_d[a]).max(t_near);
+            t_far = ((far - o[a]) * inv_d[a]).min(t_far);
+        }
+        let t_far = t_far * ROBUST_FAR;
         if t_near <= t_far { Some(t_near) } else { None }
     }
 }
@@ -104,5 +114,12 @@ mod tests {
                 .is_some()
         );
         assert_eq!(b.hit(Vec3::ZERO, inv(Vec3::X), 100.0), Some(0.0));
+        // ... and in the min face plane too (the old test kept only the max face), and
+        // with -0 direction components.
+        for o in [Vec3::new(-1.0, 0.0, -5.0), Vec3::new(0.0, -1.0, -5.0)] {
+            for d in [Vec3::Z, Vec3::new(-0.0, -0.0, 1.0)] {
+                assert_eq!(b.hit(o, inv(d), 100.0), Some(4.0), "o {o:?} d {d:?}");
+            }
+        }
     }
 }
