@@ -3,6 +3,7 @@
 
 use glam::Vec3;
 use kiddo::SquaredEuclidean;
+use rayon::slice::ParallelSliceMut;
 use std::num::NonZeroUsize;
 
 /// kiddo's immutable kd-tree with leaves of 8 photons instead of its default 32: measured
@@ -37,7 +38,10 @@ pub struct PhotonMap {
 }
 
 impl PhotonMap {
-    pub fn new(photons: Vec<Photon>) -> PhotonMap {
+    /// Stores the photons in Morton (Z-curve) order of their positions, so the neighbours a
+    /// k-nearest query returns lie close together in memory, and builds the tree.
+    pub fn new(mut photons: Vec<Photon>) -> PhotonMap {
+        sort_by_morton_code(&mut photons);
         let points: Vec<[f32; 3]> = photons.iter().map(|p| p.position.to_array()).collect();
         let tree = if points.is_empty() {
             None
@@ -96,5 +100,56 @@ impl PhotonMap {
         } else {
             max_r2
         }
+    }
+}
+
+/// Sorts photons along the Z-order curve through their bounding box (21 bits per axis).
+fn sort_by_morton_code(photons: &mut Vec<Photon>) {
+    let (lo, hi) = photons
+        .iter()
+        .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p.position), hi.max(p.position))
+        });
+    let scale =
+        Vec3::splat((1u32 << 21) as f32 - 1.0) / (hi - lo).max(Vec3::splat(f32::MIN_POSITIVE));
+    let mut keys: Vec<(u64, u32)> = photons
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let q = ((p.position - lo) * scale).as_uvec3();
+            let code = spread_bits(q.x) | spread_bits(q.y) << 1 | spread_bits(q.z) << 2;
+            (code, i as u32)
+        })
+        .collect();
+    // (code, index) pairs are all distinct: the order does not depend on the sort.
+    keys.par_sort_unstable();
+    *photons = keys.iter().map(|&(_, i)| photons[i as usize]).collect();
+}
+
+/// The low 21 bits of `v` spread to every third bit of a u64.
+fn spread_bits(v: u32) -> u64 {
+    let mut x = (v & 0x1f_ffff) as u64;
+    x = (x | x << 32) & 0x001f_0000_0000_ffff;
+    x = (x | x << 16) & 0x001f_0000_ff00_00ff;
+    x = (x | x << 8) & 0x100f_00f0_0f00_f00f;
+    x = (x | x << 4) & 0x10c3_0c30_c30c_30c3;
+    x = (x | x << 2) & 0x1249_2492_4924_9249;
+    x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spread_bits_interleaves() {
+        assert_eq!(spread_bits(0b1), 0b1);
+        assert_eq!(spread_bits(0b11), 0b1001);
+        assert_eq!(spread_bits(0x1f_ffff), 0x1249_2492_4924_9249);
+        let code = |x, y, z| spread_bits(x) | spread_bits(y) << 1 | spread_bits(z) << 2;
+        assert_eq!(code(1, 0, 0), 1);
+        assert_eq!(code(0, 1, 0), 2);
+        assert_eq!(code(0, 0, 1), 4);
+        assert_eq!(code(2, 0, 0), 8);
     }
 }
