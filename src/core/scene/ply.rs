@@ -158,6 +158,8 @@ pub fn parse_ply(bytes: &[u8]) -> Result<PlyMesh, String> {
                 let n = vertex_count.ok_or(": the face element comes before the vertices")?;
                 read_faces(&mut reader, element, n, &mut mesh)?;
             }
+            // An element without properties takes no bytes, however many it claims.
+            _ if element.properties.is_empty() => {}
             _ => {
                 for _ in 0..element.count {
                     for p in &element.properties {
@@ -273,6 +275,8 @@ enum Body<'a> {
 
 /// ASCII body: one element item per line.
 struct AsciiBody<'a> {
+    /// Bytes of the whole ASCII body.
+    len: usize,
     lines: std::str::Lines<'a>,
     words: std::str::SplitAsciiWhitespace<'a>,
     line_no: usize,
@@ -287,6 +291,7 @@ impl<'a> AsciiBody<'a> {
             )
         })?;
         Ok(AsciiBody {
+            len: text.len(),
             lines: text.lines(),
             words: "".split_ascii_whitespace(),
             line_no: header_lines,
@@ -309,6 +314,18 @@ impl<'a> AsciiBody<'a> {
 }
 
 impl Body<'_> {
+    /// How many items of `e` the body could hold at most (each needs at least a byte per
+    /// binary value left or two characters per ASCII value in the whole text): what it is
+    /// safe to reserve room for, whatever count the header claims.
+    fn room_for(&self, e: &Element) -> usize {
+        let (left, per_value) = match self {
+            Body::Ascii(a) => (a.len, 2),
+            Body::Binary { bytes, at, .. } => (bytes.len().saturating_sub(*at), 1),
+        };
+        let min_item = (e.properties.len() * per_value).max(1);
+        e.count.min(left / min_item)
+    }
+
     fn where_(&self) -> String {
         match self {
             Body::Ascii(a) => format!(":{}: ", a.line_no),
@@ -407,7 +424,7 @@ fn read_vertices(body: &mut Body, e: &Element, mesh: &mut PlyMesh) -> Result<(),
     } else {
         None
     };
-    mesh.positions.reserve(e.count);
+    mesh.positions.reserve(body.room_for(e));
     let mut values = vec![0.0f64; e.properties.len()];
     for _ in 0..e.count {
         for (k, p) in e.properties.iter().enumerate() {
@@ -451,7 +468,7 @@ fn read_faces(
             p.list.is_some() && matches!(p.name.as_str(), "vertex_indices" | "vertex_index")
         })
         .ok_or(": the face element has no vertex_indices list")?;
-    mesh.triangles.reserve(e.count);
+    mesh.triangles.reserve(body.room_for(e));
     let mut polygon = Vec::new();
     for _ in 0..e.count {
         for (k, p) in e.properties.iter().enumerate() {
@@ -543,6 +560,20 @@ mod tests {
             }
             b.extend(7i32.to_le_bytes());
             assert_eq!(parse_ply(&b).unwrap(), ascii, "little endian: {little}");
+        }
+    }
+
+    /// A header that claims far more items than the body holds (found by the fuzzer: 300
+    /// million faces made the reader reserve 3.6 GB and abort; 10^18 overflows the
+    /// capacity) is an error, not an allocation.
+    #[test]
+    fn huge_counts_in_the_header_allocate_nothing() {
+        for (from, to) in [
+            ("element face 1", "element face 1000000000000000000"),
+            ("element vertex 4", "element vertex 1000000000000000000"),
+        ] {
+            let e = parse_ply(QUAD.replace(from, to).as_bytes()).unwrap_err();
+            assert!(e.contains("the file ends early"), "{e}");
         }
     }
 
