@@ -178,6 +178,33 @@ fn density_view_shows_the_caustic_spot() {
     assert!(d.global.iter().any(|&v| v > 0.0));
 }
 
+/// With final gathering on (the default) the indirect-only global map is not read, so its
+/// kd-tree is left unbuilt after the photon pass; the density overlay still reads it (the
+/// tree is built then), and with final gathering off it is built with the others.
+#[test]
+fn unread_global_map_tree_waits_until_something_reads_it() {
+    let scene = scene_file("cornell.toml", 24, |_| {});
+    let integ = integrator::create(IntegratorKind::Photon, &scene).unwrap();
+    let pm = integ.photon_mapper().unwrap();
+    assert!(pm.settings.final_gather > 0);
+    assert!(!pm.maps.global.is_empty() && !pm.maps.global.has_tree());
+    assert!(pm.maps.global_all.has_tree());
+    // Rendering with these maps reads the caustic and gather maps only.
+    let opts = caustic::core::render::RenderOptions {
+        spp: 2,
+        ..Default::default()
+    };
+    let _ = caustic::core::render::render(&scene, integ.as_ref(), &opts);
+    assert!(!pm.maps.global.has_tree());
+    let d = photon_density(&scene, &pm.maps, 16, 0.1);
+    assert!(d.global.iter().any(|&v| v > 0.0));
+    assert!(pm.maps.global.has_tree());
+
+    let scene = scene_file("cornell.toml", 24, |doc| doc.render.final_gather = 0);
+    let integ = integrator::create(IntegratorKind::Photon, &scene).unwrap();
+    assert!(integ.photon_mapper().unwrap().maps.global.has_tree());
+}
+
 /// Final gathering through precomputed irradiance moves the global map's blur one bounce
 /// away from the eye: at many samples per pixel (where the gather rays' noise has gone) the
 /// error against the path tracer is the bias left, and it falls.

@@ -5,6 +5,7 @@ use glam::Vec3;
 use kiddo::SquaredEuclidean;
 use rayon::slice::ParallelSliceMut;
 use std::num::NonZeroUsize;
+use std::sync::OnceLock;
 
 /// kiddo's immutable kd-tree with leaves of 8 photons instead of its default 32: measured
 /// with `caustic bench photons scenes/caustic_glass.toml` (k = 64), caustic-map estimates
@@ -34,21 +35,54 @@ pub struct Photon {
 
 pub struct PhotonMap {
     pub photons: Vec<Photon>,
-    tree: Option<PhotonTree>,
+    /// Built by `new`, or on the first query for a map made by `new_lazy`.
+    tree: OnceLock<Option<PhotonTree>>,
 }
 
 impl PhotonMap {
-    /// Stores the photons in Morton (Z-curve) order of their positions, so the neighbours a
-    /// k-nearest query returns lie close together in memory, and builds the tree.
-    pub fn new(mut photons: Vec<Photon>) -> PhotonMap {
+    /// Builds the tree over the photons as given.
+    pub fn new(photons: Vec<Photon>) -> PhotonMap {
+        let map = PhotonMap::new_lazy(photons);
+        map.tree();
+        map
+    }
+
+    /// Stores the photons in Morton (Z-curve) order of their positions first, so that a
+    /// run of them is a neighbourhood: for the map whose every few photons get an
+    /// irradiance estimate, which then query the tree in spatial order (cornell's precompute
+    /// 550 -> 315 ms; the sort costs 10-20 ms, and gained nothing on maps queried in pixel
+    /// order).
+    pub fn new_spatially_sorted(mut photons: Vec<Photon>) -> PhotonMap {
         sort_by_morton_code(&mut photons);
-        let points: Vec<[f32; 3]> = photons.iter().map(|p| p.position.to_array()).collect();
-        let tree = if points.is_empty() {
-            None
-        } else {
-            PhotonTree::new_from_slice(&points).ok()
-        };
-        PhotonMap { photons, tree }
+        PhotonMap::new(photons)
+    }
+
+    /// A map whose tree is built only if it is ever queried (a map the current settings do
+    /// not read, kept for an edit that may): no sort, no tree until then.
+    pub fn new_lazy(photons: Vec<Photon>) -> PhotonMap {
+        PhotonMap {
+            photons,
+            tree: OnceLock::new(),
+        }
+    }
+
+    /// Whether the tree has been built.
+    pub fn has_tree(&self) -> bool {
+        self.tree.get().is_some()
+    }
+
+    fn tree(&self) -> Option<&PhotonTree> {
+        self.tree
+            .get_or_init(|| {
+                let points: Vec<[f32; 3]> =
+                    self.photons.iter().map(|p| p.position.to_array()).collect();
+                if points.is_empty() {
+                    None
+                } else {
+                    PhotonTree::new_from_slice(&points).ok()
+                }
+            })
+            .as_ref()
     }
 
     pub fn len(&self) -> usize {
@@ -67,7 +101,7 @@ impl PhotonMap {
     /// Every photon within `radius` of `p`, unsorted, as (index, squared distance).
     pub fn within(&self, p: Vec3, radius: f32, out: &mut Vec<(u32, f32)>) {
         out.clear();
-        let Some(tree) = &self.tree else { return };
+        let Some(tree) = self.tree() else { return };
         let found = tree
             .query(&p.to_array())
             .within::<SquaredEuclidean<f32>>(radius * radius)
@@ -82,7 +116,7 @@ impl PhotonMap {
     pub fn nearest(&self, p: Vec3, k: usize, max_radius: f32, out: &mut Vec<(u32, f32)>) -> f32 {
         out.clear();
         let max_r2 = max_radius * max_radius;
-        let Some(tree) = &self.tree else {
+        let Some(tree) = self.tree() else {
             return max_r2;
         };
         let Some(k_nz) = NonZeroUsize::new(k) else {

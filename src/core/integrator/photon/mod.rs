@@ -140,10 +140,18 @@ impl PhotonMaps {
         }
         let shadow = global.shadow;
         let (global_map, (all_map, (caustic_map, visibility))) = rayon::join(
-            || PhotonMap::new(global.indirect),
+            || {
+                // With final gathering the indirect-only map is read only by the density
+                // overlay, or after an edit to final_gather = 0: its tree waits until then.
+                if s.final_gather > 0 {
+                    PhotonMap::new_lazy(global.indirect)
+                } else {
+                    PhotonMap::new(global.indirect)
+                }
+            },
             || {
                 rayon::join(
-                    || PhotonMap::new(all),
+                    || PhotonMap::new_spatially_sorted(all),
                     || {
                         rayon::join(
                             || PhotonMap::new(caustic.caustic),
