@@ -48,7 +48,7 @@ impl Aggregate {
                     })
                     .collect();
                 if ids.len() == prims.len() && ids.len() <= 4 {
-                    let tris: Vec<_> = ids.iter().map(|&i| shapes.triangles[i as usize]).collect();
+                    let tris: Vec<_> = ids.iter().map(|&i| shapes.triangle(i)).collect();
                     LeafPrims::Triangles(TrianglePack::new(&tris, &ids))
                 } else {
                     LeafPrims::Mixed {

@@ -15,17 +15,17 @@ pub enum PrimRef {
     Plane(u32),
 }
 
-/// All shapes of a scene. Triangles of every mesh are kept in one array of world-space
-/// vertex triples (so the BVH leaf test touches one cache line per triangle), with the
-/// mesh and face they came from beside it for shading.
+/// All shapes of a scene. Triangles of every mesh are numbered in one sequence, each
+/// naming the mesh and face it came from; their vertices stay in the meshes (the BVH keeps
+/// its own packed copy for the hot path, so a second world-space array would only cost
+/// 36 bytes per triangle).
 #[derive(Clone, Debug, Default)]
 pub struct Shapes {
     pub spheres: Vec<Sphere>,
     pub planes: Vec<Plane>,
     pub quadrics: Vec<Quadric>,
     pub meshes: Vec<Mesh>,
-    pub triangles: Vec<[Vec3; 3]>,
-    /// (mesh index, face index) of each entry of `triangles`.
+    /// (mesh index, face index) of each triangle.
     pub triangle_faces: Vec<(u32, u32)>,
     /// Leave the texture coordinates of spheres and quadrics at zero (no material reads
     /// them): spares an atan2 and an acos per hit.
@@ -33,24 +33,33 @@ pub struct Shapes {
 }
 
 impl Shapes {
-    /// Appends a mesh and its faces to the triangle array.
+    /// Appends a mesh and numbers its faces as triangles.
     pub fn add_mesh(&mut self, mesh: Mesh) {
         let mesh_index = self.meshes.len() as u32;
-        for face in 0..mesh.indices.len() {
-            self.triangles.push(mesh.vertices(face));
-            self.triangle_faces.push((mesh_index, face as u32));
-        }
+        self.triangle_faces
+            .extend((0..mesh.indices.len() as u32).map(|face| (mesh_index, face)));
         self.meshes.push(mesh);
+    }
+
+    pub fn triangle_count(&self) -> usize {
+        self.triangle_faces.len()
+    }
+
+    /// World-space vertices of triangle `i`.
+    #[inline]
+    pub fn triangle(&self, i: u32) -> [Vec3; 3] {
+        let (mesh, face) = self.triangle_faces[i as usize];
+        self.meshes[mesh as usize].vertices(face as usize)
     }
 
     /// Bounded primitives with their boxes, and the unbounded ones.
     pub fn partition(&self) -> (Vec<PrimRef>, Vec<Aabb>, Vec<PrimRef>) {
-        let mut bounded = Vec::with_capacity(self.triangles.len() + self.spheres.len());
+        let mut bounded = Vec::with_capacity(self.triangle_count() + self.spheres.len());
         let mut boxes = Vec::with_capacity(bounded.capacity());
         let mut unbounded = Vec::new();
-        for (i, t) in self.triangles.iter().enumerate() {
-            bounded.push(PrimRef::Triangle(i as u32));
-            boxes.push(Aabb::from_points(t));
+        for i in 0..self.triangle_count() as u32 {
+            bounded.push(PrimRef::Triangle(i));
+            boxes.push(Aabb::from_points(&self.triangle(i)));
         }
         for (i, s) in self.spheres.iter().enumerate() {
             bounded.push(PrimRef::Sphere(i as u32));
@@ -75,7 +84,7 @@ impl Shapes {
     pub fn intersect(&self, prim: PrimRef, ray: &Ray, t_max: f32) -> Option<PrimHit> {
         match prim {
             PrimRef::Triangle(i) => {
-                let [a, b, c] = self.triangles[i as usize];
+                let [a, b, c] = self.triangle(i);
                 intersect_triangle(ray, t_max, a, b, c)
             }
             PrimRef::Sphere(i) => self.spheres[i as usize].intersect(ray, t_max),

@@ -99,11 +99,11 @@ impl Lights {
                 });
             }
         }
-        let mut triangle_light = vec![NONE; shapes.triangles.len()];
+        let mut triangle_light = vec![NONE; shapes.triangle_count()];
         for (i, &(mesh, face)) in shapes.triangle_faces.iter().enumerate() {
             let m = &shapes.meshes[mesh as usize];
             if let Some(radiance) = emission(m.face_materials[face as usize]) {
-                let p = shapes.triangles[i];
+                let p = shapes.triangle(i as u32);
                 let c = (p[1] - p[0]).cross(p[2] - p[0]);
                 let area = 0.5 * c.length();
                 if area > 0.0 {

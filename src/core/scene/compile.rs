@@ -191,7 +191,7 @@ impl Scene {
             })
             .collect();
 
-        let triangles = shapes.triangles.len();
+        let triangles = shapes.triangle_count();
         // Spherical texture coordinates (atan2 and acos per hit) only where a texture reads them.
         shapes.skip_spherical_uvs = !materials.iter().any(|(_, m)| m.is_textured());
         let t1 = Instant::now();
