@@ -31,11 +31,11 @@ fn owns_edge(from: Vec3, to: Vec3, det: f32) -> bool {
     ey > 0.0 || (ey == 0.0 && ex < 0.0)
 }
 
-/// Intersects `ray` with triangle (p0, p1, p2) in `(0, t_max)`. On a hit, `b1` and `b2` are
-/// the barycentric weights of p1 and p2.
+/// The axis permutation of the watertight test: z the direction's largest component, x and
+/// y the next two in cyclic order (so the permutation keeps the handedness).
 #[inline]
-pub fn intersect_triangle(ray: &Ray, t_max: f32, p0: Vec3, p1: Vec3, p2: Vec3) -> Option<PrimHit> {
-    let d_abs = ray.d.abs();
+pub fn ray_space_axes(d: Vec3) -> [usize; 3] {
+    let d_abs = d.abs();
     let kz = if d_abs.x > d_abs.y {
         if d_abs.x > d_abs.z { 0 } else { 2 }
     } else if d_abs.y > d_abs.z {
@@ -45,6 +45,14 @@ pub fn intersect_triangle(ray: &Ray, t_max: f32, p0: Vec3, p1: Vec3, p2: Vec3) -
     };
     let kx = if kz == 2 { 0 } else { kz + 1 };
     let ky = if kx == 2 { 0 } else { kx + 1 };
+    [kx, ky, kz]
+}
+
+/// Intersects `ray` with triangle (p0, p1, p2) in `(0, t_max)`. On a hit, `b1` and `b2` are
+/// the barycentric weights of p1 and p2.
+#[inline]
+pub fn intersect_triangle(ray: &Ray, t_max: f32, p0: Vec3, p1: Vec3, p2: Vec3) -> Option<PrimHit> {
+    let [kx, ky, kz] = ray_space_axes(ray.d);
     let d = permute(ray.d, kx, ky, kz);
     let mut p0t = permute(p0 - ray.o, kx, ky, kz);
     let mut p1t = permute(p1 - ray.o, kx, ky, kz);

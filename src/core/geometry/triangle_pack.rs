@@ -6,7 +6,7 @@
 //! scalar test.
 
 use super::PrimHit;
-use super::triangle::intersect_triangle;
+use super::triangle::{intersect_triangle, ray_space_axes};
 use crate::core::math::{Ray, gamma};
 use glam::Vec3;
 use wide::f32x4;
@@ -37,16 +37,7 @@ pub struct TriangleRay {
 impl TriangleRay {
     #[inline]
     pub fn new(ray: &Ray) -> TriangleRay {
-        let d_abs = ray.d.abs();
-        let kz = if d_abs.x > d_abs.y {
-            if d_abs.x > d_abs.z { 0 } else { 2 }
-        } else if d_abs.y > d_abs.z {
-            1
-        } else {
-            2
-        };
-        let kx = if kz == 2 { 0 } else { kz + 1 };
-        let ky = if kx == 2 { 0 } else { kx + 1 };
+        let [kx, ky, kz] = ray_space_axes(ray.d);
         let (dx, dy, dz) = (ray.d[kx], ray.d[ky], ray.d[kz]);
         TriangleRay {
             ray: *ray,
