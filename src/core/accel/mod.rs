@@ -40,16 +40,20 @@ impl Aggregate {
             .iter()
             .map(|r| {
                 let prims = &bounded[r.first as usize..(r.first + r.count) as usize];
-                let ids: Vec<u32> = prims
-                    .iter()
-                    .map_while(|p| match p {
-                        PrimRef::Triangle(i) => Some(*i),
-                        _ => None,
-                    })
-                    .collect();
-                if ids.len() == prims.len() && ids.len() <= 4 {
-                    let tris: Vec<_> = ids.iter().map(|&i| shapes.triangle(i)).collect();
-                    LeafPrims::Triangles(TrianglePack::new(&tris, &ids))
+                let mut ids = [0u32; 4];
+                let mut tris = [[glam::Vec3::ZERO; 3]; 4];
+                let all_triangles = prims.len() <= 4
+                    && prims.iter().enumerate().all(|(k, p)| match *p {
+                        PrimRef::Triangle(i) => {
+                            ids[k] = i;
+                            tris[k] = shapes.triangle(i);
+                            true
+                        }
+                        _ => false,
+                    });
+                if all_triangles {
+                    let n = prims.len();
+                    LeafPrims::Triangles(TrianglePack::new(&tris[..n], &ids[..n]))
                 } else {
                     LeafPrims::Mixed {
                         first: r.first,
