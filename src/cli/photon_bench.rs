@@ -3,11 +3,13 @@
 //! and k-nearest radiance estimates per second from each map at the first surface hit of
 //! every camera ray (one thread, so the figure is per core). Medians of the repeats.
 
+use crate::core::geometry::SurfaceHit;
 use crate::core::integrator::photon::map::PhotonMap;
 use crate::core::integrator::photon::{PhotonMaps, PhotonSettings};
 use crate::core::material::bsdf::Shading;
 use crate::core::scene::{Scene, load_scene};
 use clap::Args;
+use glam::Vec3;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
@@ -28,9 +30,11 @@ fn median(mut v: Vec<Duration>) -> Duration {
     v[v.len() / 2]
 }
 
-/// First surface hits of the camera rays through the pixel centres, with the direction
-/// back to the camera.
-fn query_points(scene: &Scene) -> Vec<(crate::core::geometry::SurfaceHit, glam::Vec3)> {
+/// A surface hit and the direction back along the ray that found it.
+type QueryPoint = (SurfaceHit, Vec3);
+
+/// First surface hits of the camera rays through the pixel centres.
+fn query_points(scene: &Scene) -> Vec<QueryPoint> {
     let (w, h) = (scene.camera.width, scene.camera.height);
     (0..h)
         .flat_map(|y| (0..w).map(move |x| (x, y)))
@@ -47,7 +51,7 @@ fn time_estimates(
     scene: &Scene,
     map: &PhotonMap,
     s: &PhotonSettings,
-    points: &[(crate::core::geometry::SurfaceHit, glam::Vec3)],
+    points: &[QueryPoint],
 ) -> (Duration, f32) {
     let mut scratch = Vec::with_capacity(s.k_nearest);
     let t0 = Instant::now();
