@@ -13,7 +13,7 @@ use glam::Vec3;
 use std::fmt::Write as _;
 use std::path::Path;
 
-fn mean_image(scene: &Scene, integ: &dyn Integrator, spp: u32) -> Vec3 {
+fn mean_image(scene: &Scene, integ: &mut dyn Integrator, spp: u32) -> Vec3 {
     let (film, _) = render(
         scene,
         integ,
@@ -54,16 +54,16 @@ fn white_furnace_converges_to_le_over_one_minus_albedo() {
         obj.display()
     );
     let scene = scene_from_str(&src);
-    let integ = integrator::create(IntegratorKind::Path, &scene).unwrap();
-    let mean = mean_image(&scene, integ.as_ref(), 256);
+    let mut integ = integrator::create(IntegratorKind::Path, &scene);
+    let mean = mean_image(&scene, integ.as_mut(), 256);
     let want = 1.0 / (1.0 - 0.8);
     assert!(
         (mean.x - want).abs() < 0.01 * want,
         "furnace radiance {mean} vs {want}"
     );
     // Whitted sees only the emission of the wall (no light sampling of area lights).
-    let whitted = integrator::create(IntegratorKind::Whitted, &scene).unwrap();
-    assert!((mean_image(&scene, whitted.as_ref(), 1).x - 1.0).abs() < 1e-5);
+    let mut whitted = integrator::create(IntegratorKind::Whitted, &scene);
+    assert!((mean_image(&scene, whitted.as_mut(), 1).x - 1.0).abs() < 1e-5);
 }
 
 #[test]
@@ -86,11 +86,11 @@ fn sphere_light_irradiance_by_each_strategy() {
         (LightStrategy::LightSamplingOnly, 64, 0.01),
         (LightStrategy::BsdfSamplingOnly, 4096, 0.03),
     ] {
-        let pt = PathTracer {
+        let mut pt = PathTracer {
             max_depth: 1,
             strategy,
         };
-        let got = mean_image(&scene, &pt, spp).x;
+        let got = mean_image(&scene, &mut pt, spp).x;
         assert!(
             (got - want).abs() < tol * want,
             "{strategy:?}: {got} vs {want}"
@@ -108,16 +108,12 @@ fn path_tracer_matches_whitted_on_direct_point_light() {
     let scene = scene_from_str(&src);
     let w = mean_image(
         &scene,
-        integrator::create(IntegratorKind::Whitted, &scene)
-            .unwrap()
-            .as_ref(),
+        integrator::create(IntegratorKind::Whitted, &scene).as_mut(),
         4,
     );
     let p = mean_image(
         &scene,
-        integrator::create(IntegratorKind::Path, &scene)
-            .unwrap()
-            .as_ref(),
+        integrator::create(IntegratorKind::Path, &scene).as_mut(),
         4,
     );
     assert!(
@@ -140,10 +136,10 @@ fn no_example_scene_produces_a_non_finite_pixel() {
         doc.camera.height = 36;
         let scene = Scene::compile(&doc, &dir).unwrap();
         for kind in [IntegratorKind::Whitted, IntegratorKind::Path] {
-            let integ = integrator::create(kind, &scene).unwrap();
+            let mut integ = integrator::create(kind, &scene);
             let (film, stats) = render(
                 &scene,
-                integ.as_ref(),
+                integ.as_mut(),
                 &RenderOptions {
                     spp: 4,
                     seed: 2,

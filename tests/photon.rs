@@ -5,7 +5,7 @@
 mod common;
 
 use caustic::core::integrator::photon::density::photon_density;
-use caustic::core::integrator::{self, Integrator};
+use caustic::core::integrator::{Integrator, PhotonMapper};
 use caustic::core::math::luminance;
 use caustic::core::scene::{IntegratorKind, Scene, SceneDoc};
 use glam::Vec3;
@@ -122,7 +122,7 @@ fn diffuse_scene_agrees_with_the_path_tracer() {
         ((b - a).abs() / a).max_element() < 0.05,
         "photon {b} vs path {a}"
     );
-    let report = integ.report().join("\n");
+    let report = integ.report().lines().join("\n");
     assert!(
         report.contains("skipped: caustic map (no specular surfaces)"),
         "{report}"
@@ -157,8 +157,7 @@ fn photon_render_is_identical_on_one_and_two_threads() {
 #[test]
 fn density_view_shows_the_caustic_spot() {
     let scene = scene_file("caustic_glass.toml", 64, |_| {});
-    let integ = integrator::create(IntegratorKind::Photon, &scene).unwrap();
-    let pm = integ.photon_mapper().unwrap();
+    let pm = PhotonMapper::new(&scene);
     let d = photon_density(
         &scene,
         &pm.maps,
@@ -184,8 +183,7 @@ fn density_view_shows_the_caustic_spot() {
 #[test]
 fn unread_global_map_tree_waits_until_something_reads_it() {
     let scene = scene_file("cornell.toml", 24, |_| {});
-    let integ = integrator::create(IntegratorKind::Photon, &scene).unwrap();
-    let pm = integ.photon_mapper().unwrap();
+    let mut pm = PhotonMapper::new(&scene);
     assert!(pm.settings.final_gather > 0);
     assert!(!pm.maps.global.is_empty() && !pm.maps.global.has_tree());
     assert!(pm.maps.global_all.has_tree());
@@ -194,15 +192,14 @@ fn unread_global_map_tree_waits_until_something_reads_it() {
         spp: 2,
         ..Default::default()
     };
-    let _ = caustic::core::render::render(&scene, integ.as_ref(), &opts);
+    let _ = caustic::core::render::render(&scene, &mut pm, &opts);
     assert!(!pm.maps.global.has_tree());
     let d = photon_density(&scene, &pm.maps, 16, 0.1);
     assert!(d.global.iter().any(|&v| v > 0.0));
     assert!(pm.maps.global.has_tree());
 
     let scene = scene_file("cornell.toml", 24, |doc| doc.render.final_gather = 0);
-    let integ = integrator::create(IntegratorKind::Photon, &scene).unwrap();
-    assert!(integ.photon_mapper().unwrap().maps.global.has_tree());
+    assert!(PhotonMapper::new(&scene).maps.global.has_tree());
 }
 
 /// Final gathering through precomputed irradiance moves the global map's blur one bounce
@@ -229,7 +226,7 @@ fn final_gather_through_precomputed_irradiance_lowers_the_error() {
         e_gathered < 0.6 * e_direct,
         "relMSE with final gather {e_gathered:.3e}, reading the map directly {e_direct:.3e}"
     );
-    let report = integ.report().join("\n");
+    let report = integ.report().lines().join("\n");
     assert!(report.contains("irradiance precomputed at"), "{report}");
 }
 

@@ -2,11 +2,12 @@
 //! it should be, skips change no pixel, cancelling stops within a few tiles, and the session
 //! renders what the plain renderer renders.
 
+use caustic::core::integrator::RefreshSchedule;
 use caustic::core::integrator::photon::{PhotonMapper, PhotonSettings};
 use caustic::core::integrator::{self, Integrator};
 use caustic::core::render::{RenderOptions, render};
 use caustic::core::scene::{IntegratorKind, Scene, SceneDoc, load_scene, parse_scene};
-use caustic::core::session::{PhotonRetrace, Session, SessionBudget, SessionOptions};
+use caustic::core::session::{Budget, Session, SessionOptions};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -24,7 +25,7 @@ fn doc(name: &str, width: u32) -> SceneDoc {
 
 fn options(spp: u32) -> SessionOptions {
     SessionOptions {
-        budget: SessionBudget::Samples(spp),
+        budget: Budget::Samples(spp),
         threads: Some(2),
         previews: true,
         ..Default::default()
@@ -39,7 +40,7 @@ fn camera_edit_keeps_the_photons_and_matches_a_fresh_render() {
     d.render.caustic_photons = 60_000;
     // One pair of maps per image, so that the two sessions render with the same maps.
     let one_map = SessionOptions {
-        retrace: PhotonRetrace::Never,
+        refresh: RefreshSchedule::Never,
         ..options(2)
     };
     let s = Session::new(d.clone(), scenes(), one_map.clone());
@@ -49,7 +50,7 @@ fn camera_edit_keeps_the_photons_and_matches_a_fresh_render() {
     s.update(moved.clone());
     let after = s.wait().unwrap();
     let runs = s.stats().runs;
-    assert_eq!((runs.photon_trace, runs.photon_retrace), (1, 0), "{runs:?}");
+    assert_eq!((runs.prepare, runs.refresh), (1, 0), "{runs:?}");
     assert_eq!(runs.compile, 1);
     assert_eq!(runs.camera, 1);
     let fresh = Session::new(moved, scenes(), one_map).wait().unwrap();
@@ -73,16 +74,16 @@ fn fresh_photon_maps_per_pass_average_the_map_noise_away() {
         let mut p = d.clone();
         p.render.integrator = IntegratorKind::Path;
         let scene = Scene::compile(&p, &scenes()).unwrap();
-        let integ = integrator::create(IntegratorKind::Path, &scene).unwrap();
+        let mut integ = integrator::create(IntegratorKind::Path, &scene);
         let opts = RenderOptions {
             spp: 4096,
             ..Default::default()
         };
-        render(&scene, integ.as_ref(), &opts).0.image()
+        render(&scene, integ.as_mut(), &opts).0.image()
     };
-    let run = |retrace| {
+    let run = |refresh| {
         let o = SessionOptions {
-            retrace,
+            refresh,
             ..options(24)
         };
         let s = Session::new(d.clone(), scenes(), o);
@@ -90,10 +91,10 @@ fn fresh_photon_maps_per_pass_average_the_map_noise_away() {
         let error = caustic::core::metrics::compare(&image, &reference).unwrap();
         (error.rel_mse, s.stats().runs)
     };
-    let (one, runs_one) = run(PhotonRetrace::Never);
-    let (fresh, runs_fresh) = run(PhotonRetrace::EveryPass);
-    assert_eq!(runs_one.photon_retrace, 0);
-    assert_eq!(runs_fresh.photon_retrace, 23, "{runs_fresh:?}");
+    let (one, runs_one) = run(RefreshSchedule::Never);
+    let (fresh, runs_fresh) = run(RefreshSchedule::EveryPass);
+    assert_eq!(runs_one.refresh, 0);
+    assert_eq!(runs_fresh.refresh, 23, "{runs_fresh:?}");
     assert!(
         fresh < 0.5 * one,
         "relMSE with fresh maps {fresh:.3e}, with one map {one:.3e}"
@@ -111,7 +112,7 @@ fn estimate_edit_keeps_the_photons_material_edit_retraces() {
     d.render.k_nearest = 16;
     s.update(d.clone());
     s.wait().unwrap();
-    assert_eq!(s.stats().runs.photon_trace, 1);
+    assert_eq!(s.stats().runs.prepare, 1);
     assert_eq!(s.stats().runs.estimator, 2);
     if let Some(m) = d.materials.get_mut("floor") {
         *m = caustic::core::scene::doc::MaterialDoc::Diffuse {
@@ -122,7 +123,7 @@ fn estimate_edit_keeps_the_photons_material_edit_retraces() {
     s.update(d);
     s.wait().unwrap();
     let runs = s.stats().runs;
-    assert_eq!((runs.compile, runs.photon_trace), (2, 2), "{runs:?}");
+    assert_eq!((runs.compile, runs.prepare), (2, 2), "{runs:?}");
 }
 
 #[test]
@@ -171,7 +172,7 @@ fn aa_threshold_edit_redoes_only_the_mask_and_the_mask_is_the_silhouette_ring() 
         after
             .skipped
             .iter()
-            .any(|s| s.starts_with("anti-aliasing pass"))
+            .any(|s| s.stage == "anti-aliasing pass")
     );
 }
 
@@ -181,24 +182,31 @@ fn skipping_the_caustic_map_changes_no_pixel() {
     // aimed everywhere) must give the very same image.
     let d = doc("cornell.toml", 24);
     let scene = Scene::compile(&d, &scenes()).unwrap();
-    let skipped = PhotonMapper::new(&scene);
+    let mut skipped = PhotonMapper::new(&scene);
     assert!(
         skipped
             .report()
+            .lines()
             .iter()
             .any(|l| l.contains("skipped: caustic map (no specular surfaces)"))
     );
     let mut forced = PhotonSettings::of(&scene);
     forced.force_caustic_map = true;
-    let forced = PhotonMapper::with_settings(&scene, forced);
-    assert!(!forced.report().iter().any(|l| l.contains("caustic map")));
+    let mut forced = PhotonMapper::with_settings(&scene, forced);
+    assert!(
+        !forced
+            .report()
+            .lines()
+            .iter()
+            .any(|l| l.contains("caustic map"))
+    );
     let opts = RenderOptions {
         spp: 2,
         seed: 4,
         ..Default::default()
     };
-    let (a, _) = render(&scene, &skipped, &opts);
-    let (b, _) = render(&scene, &forced, &opts);
+    let (a, _) = render(&scene, &mut skipped, &opts);
+    let (b, _) = render(&scene, &mut forced, &opts);
     assert!(a == b);
 }
 
@@ -216,13 +224,13 @@ fn skipping_the_aa_pass_changes_no_pixel() {
         s.stats()
             .skipped
             .iter()
-            .any(|l| l.starts_with("anti-aliasing pass"))
+            .any(|l| l.stage == "anti-aliasing pass")
     );
     let scene = Scene::compile(&d, &scenes()).unwrap();
-    let integ = integrator::create(IntegratorKind::Whitted, &scene).unwrap();
+    let mut integ = integrator::create(IntegratorKind::Whitted, &scene);
     let (plain, _) = render(
         &scene,
-        integ.as_ref(),
+        integ.as_mut(),
         &RenderOptions {
             spp: 3,
             seed: d.render.seed,
@@ -237,7 +245,7 @@ fn cancelling_stops_within_a_few_tiles() {
     let mut d = doc("caustic_glass.toml", 320);
     d.render.integrator = IntegratorKind::Path;
     let mut o = options(1);
-    o.budget = SessionBudget::Unlimited;
+    o.budget = Budget::Unlimited;
     o.previews = false;
     o.tile_size = 16;
     let s = Session::new(d, scenes(), o);

@@ -5,8 +5,9 @@ mod common;
 
 use caustic::core::integrator::sppm::Sppm;
 use caustic::core::metrics::compare;
+use caustic::core::render::never;
 use caustic::core::scene::IntegratorKind;
-use caustic::core::session::{Session, SessionBudget, SessionOptions};
+use caustic::core::session::{Budget, Session, SessionOptions};
 use std::path::Path;
 
 use common::example_scene as scene;
@@ -24,7 +25,7 @@ fn sppm_error_keeps_falling_and_radii_shrink() {
     let mut errors = Vec::new();
     let mut radius0 = 0.0;
     for it in 1..=64 {
-        sppm.iterate(&scene);
+        sppm.iterate_once(&scene, &never);
         if it == 1 {
             radius0 = sppm.radii().iter().sum::<f32>();
         }
@@ -54,7 +55,7 @@ fn sppm_runs_in_the_session_as_passes() {
         doc,
         Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes"),
         SessionOptions {
-            budget: SessionBudget::Samples(5),
+            budget: Budget::Samples(5),
             threads: Some(2),
             previews: true,
             ..Default::default()

@@ -86,13 +86,14 @@ fn nested_spheres_and_a_camera_inside_glass_stay_in_the_furnace() {
 #[test]
 fn grazing_rays_on_glass_keep_energy() {
     use caustic::core::integrator::RayCounter;
-    use caustic::core::math::{Pcg32, Ray};
+    use caustic::core::math::Ray;
+    use caustic::core::sampler::{AnySampler, PixelSampler};
     for ior in [1.5f32, 4.0] {
         let scene = furnace_with(&format!(
             "[materials.glass]\nkind = \"dielectric\"\nior = {ior}\n\
              [[objects]]\nkind = \"sphere\"\ncenter = [0.0, 0.0, 0.0]\nradius = 0.8\nmaterial = \"glass\"\n"
         ));
-        let integ = integrator::create(IntegratorKind::Path, &scene).unwrap();
+        let integ = integrator::create(IntegratorKind::Path, &scene);
         for k in 2..=7 {
             let b = 0.8 * (1.0 - 10f32.powi(-k));
             let ray = Ray::new(Vec3::new(b, 0.0, 3.0), Vec3::new(0.0, 0.0, -1.0));
@@ -100,8 +101,9 @@ fn grazing_rays_on_glass_keep_energy() {
             let mut sum = 0.0f64;
             let n = 4000;
             for i in 0..n {
-                let mut rng = Pcg32::new(k as u64, i);
-                let l = integ.radiance(&scene, &ray, &mut rng, &mut counter);
+                let mut sampler = AnySampler::independent(k as u64);
+                sampler.start_pixel_sample(i, 0);
+                let l = integ.radiance(&scene, &ray, &mut sampler, &mut counter);
                 assert!(l.is_finite(), "IOR {ior}, b = {b}: sample {l}");
                 sum += l.x as f64;
             }

@@ -2,7 +2,7 @@
 //! it drives, and the messages shown to the user. No egui here, so it is tested directly.
 
 use crate::core::scene::{SceneDoc, load_scene_doc, parse_scene};
-use crate::core::session::{Session, SessionBudget, SessionOptions};
+use crate::core::session::{Budget, Session, SessionOptions};
 use std::path::{Path, PathBuf};
 
 /// Most undo steps kept.
@@ -37,7 +37,7 @@ impl Editor {
             doc.clone(),
             base_dir.clone(),
             SessionOptions {
-                budget: SessionBudget::Samples(doc.render.samples.max(1)),
+                budget: Budget::Samples(doc.render.samples.max(1)),
                 previews: true,
                 photon_density: true,
                 ..Default::default()

@@ -311,8 +311,9 @@ impl CausticApp {
                 st.edge_pixels
             ));
             if !st.skipped.is_empty() {
-                ui.label(format!("| skipped: {}", st.skipped.join("; ")))
-                    .on_hover_text(st.report.join("\n"));
+                let skipped: Vec<String> = st.skipped.iter().map(|s| s.to_string()).collect();
+                ui.label(format!("| skipped: {}", skipped.join("; ")))
+                    .on_hover_text(st.report.lines().join("\n"));
             }
             if let Some((lo, hi)) = self.viewport.legend {
                 ui.label(format!("| density {lo:.0e} .. {hi:.0e} photons/m^2 (log)"));

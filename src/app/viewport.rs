@@ -2,7 +2,7 @@
 //! overlay (edge mask or photon density) blended over it, and the camera orbit and zoom.
 
 use super::editor::Editor;
-use crate::core::integrator::photon::density::false_colour_log;
+use crate::core::integrator::density_image::false_colour_log;
 use glam::Vec3;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

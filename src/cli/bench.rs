@@ -5,9 +5,10 @@ use super::plot::{Series, error_vs_time};
 use crate::core::image_io::{read_linear_image, write_image};
 use crate::core::integrator;
 use crate::core::metrics::{compare_with_noise, twin_reference};
-use crate::core::render::{Budget, render_to_budget};
+use crate::core::render::{Budget, RenderOptions, render_to_budget};
+use crate::core::sampler::streams;
 use crate::core::scene::{IntegratorKind, Scene, load_scene};
-use crate::core::session::{Session, SessionBudget, SessionOptions};
+use crate::core::session::{Session, SessionOptions};
 use clap::{Args, Subcommand};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -221,7 +222,7 @@ fn run_error(args: &ErrorArgs) -> Result<(), String> {
                 let scene_r = Scene::compile(&seeded, &base).map_err(|e| e.to_string())?;
                 let start = std::time::Instant::now();
                 let options = SessionOptions {
-                    budget: SessionBudget::Time(Duration::from_secs_f64(t)),
+                    budget: Budget::Time(Duration::from_secs_f64(t)),
                     threads: args.threads,
                     previews: false,
                     ..Default::default()
@@ -362,13 +363,17 @@ fn make_reference(
         kind.name(),
         path.display()
     );
-    let integ = integrator::create(kind, scene)?;
+    let mut integ = integrator::create(kind, scene);
+    let opts = RenderOptions {
+        seed: streams::BENCH_REFERENCE,
+        ..Default::default()
+    };
     let (film, _) = render_to_budget(
         scene,
-        integ.as_ref(),
+        integ.as_mut(),
         Budget::Samples(spp),
-        0x5eed_0f7e57,
-        |_, _| {},
+        &opts,
+        |_, _| true,
     );
     let img = film.image();
     write_image(&path, film.width, film.height, &img, 0.0)?;

@@ -4,7 +4,7 @@ use crate::core::image_io::write_image;
 use crate::core::scene::{
     DEFAULT_SCENE, IntegratorKind, Scene, load_scene_doc, locate_error, parse_scene,
 };
-use crate::core::session::{Session, SessionBudget, SessionOptions};
+use crate::core::session::{Budget, Session, SessionOptions};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -126,13 +126,13 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
     let load_time = t_load.elapsed();
 
     let budget = match args.time {
-        Some(t) if t.is_finite() && t > 0.0 => SessionBudget::Time(Duration::from_secs_f64(t)),
+        Some(t) if t.is_finite() && t > 0.0 => Budget::Time(Duration::from_secs_f64(t)),
         Some(t) => {
             return Err(format!(
                 "--time must be a positive number of seconds, got {t}"
             ));
         }
-        None => SessionBudget::Samples(doc.render.samples),
+        None => Budget::Samples(doc.render.samples),
     };
     let threads = args
         .threads
@@ -151,7 +151,7 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
     loop {
         let p = session.progress();
         match budget {
-            SessionBudget::Time(_) => bar.set_position(p.elapsed.as_millis() as u64),
+            Budget::Time(_) => bar.set_position(p.elapsed.as_millis() as u64),
             _ => bar.set_position(p.spp as u64),
         }
         if p.done || p.error.is_some() {
@@ -202,13 +202,13 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
         say!("  photon density written to {}", path.display());
     }
     // The report's skips are among `stats.skipped`, printed below.
-    for line in stats.report.iter().filter(|l| !l.starts_with("skipped:")) {
+    for line in &stats.report.figures {
         say!("  {line}");
     }
-    if stats.runs.photon_retrace > 0 {
+    if stats.runs.refresh > 0 {
         say!(
             "  {} more photon passes between refinement passes (fresh maps, averaged)",
-            stats.runs.photon_retrace
+            stats.runs.refresh
         );
     }
     if stats.estimates > 0 {
@@ -257,17 +257,17 @@ fn check_output_path(path: &std::path::Path) -> Result<(), String> {
 }
 
 /// A progress bar on stderr; indicatif draws nothing when stderr is not a terminal.
-fn progress_bar(budget: SessionBudget) -> ProgressBar {
+fn progress_bar(budget: Budget) -> ProgressBar {
     let (len, template) = match budget {
-        SessionBudget::Time(t) => (
+        Budget::Time(t) => (
             t.as_millis() as u64,
             "{bar:40} {elapsed} of the time budget",
         ),
-        SessionBudget::Samples(n) => (
+        Budget::Samples(n) => (
             n as u64,
             "{bar:40} {pos}/{len} spp, {elapsed} elapsed, {eta} left",
         ),
-        SessionBudget::Unlimited => (0, "{spinner} {pos} spp"),
+        Budget::Unlimited => (0, "{spinner} {pos} spp"),
     };
     let bar = ProgressBar::new(len);
     if let Ok(style) = ProgressStyle::with_template(template) {
@@ -278,9 +278,9 @@ fn progress_bar(budget: SessionBudget) -> ProgressBar {
 
 fn write_density(
     path: &std::path::Path,
-    d: &crate::core::integrator::photon::density::DensityImage,
+    d: &crate::core::integrator::DensityImage,
 ) -> Result<(), String> {
-    use crate::core::integrator::photon::density::false_colour_log;
+    use crate::core::integrator::density_image::false_colour_log;
     let max = d
         .caustic
         .iter()

@@ -13,6 +13,7 @@ pub mod material;
 pub mod math;
 pub mod metrics;
 pub mod render;
+pub mod sampler;
 pub mod scene;
 pub mod session;
 pub mod stress;

@@ -1,16 +1,20 @@
-//! Renders a whole image in tiles on the rayon pool. Each sample of each pixel draws from
-//! its own random stream, so the image is the same whatever the number of threads.
+//! Rendering tile by tile on the rayon pool: the one tile loop under the CLI, the benchmarks
+//! and the session, the camera sample, and whole renders to a budget. Each sample of each
+//! pixel draws from its own sampler stream, so an image is the same whatever the number of
+//! threads and whether it is rendered in one call or pass by pass.
 
 use crate::core::film::{Film, PixelSum};
-use crate::core::integrator::{Integrator, RayCounter};
-use crate::core::math::Pcg32;
+use crate::core::integrator::{Integrator, PassStyle, RayCounter};
+use crate::core::sampler::{AnySampler, PixelSampler, streams};
 use crate::core::scene::Scene;
+use glam::{Vec2, Vec3};
 use rayon::prelude::*;
+use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 #[derive(Clone, Debug)]
 pub struct RenderOptions {
-    /// Samples per pixel.
+    /// Samples per pixel (iterations, for integrators that own their image).
     pub spp: u32,
     pub seed: u64,
     pub tile_size: u32,
@@ -41,6 +45,45 @@ impl RenderStats {
     pub fn rays_per_second(&self) -> f64 {
         self.rays as f64 / self.elapsed.as_secs_f64().max(1e-9)
     }
+
+    fn merge(&mut self, o: &RenderStats) {
+        self.rays += o.rays;
+        self.non_finite += o.non_finite;
+        self.estimates += o.estimates;
+        self.shadow_rays_avoided += o.shadow_rays_avoided;
+        self.samples += o.samples;
+    }
+
+    fn add(&mut self, c: &RayCounter, samples: u64) {
+        self.rays += c.rays;
+        self.non_finite += c.non_finite;
+        self.estimates += c.estimates;
+        self.shadow_rays_avoided += c.shadow_rays_avoided;
+        self.samples += samples;
+    }
+}
+
+/// How long a render runs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Budget {
+    /// This many uniform samples per pixel (iterations, for integrators that own their
+    /// image); at least one.
+    Samples(u32),
+    /// Whole passes until this much time has passed (at least one pass).
+    Time(Duration),
+    /// Until stopped.
+    Unlimited,
+}
+
+impl Budget {
+    /// Whether a render that has finished `passes` passes in `elapsed` is done.
+    pub fn met(&self, passes: u32, elapsed: Duration) -> bool {
+        match *self {
+            Budget::Samples(n) => passes >= n.max(1),
+            Budget::Time(t) => passes > 0 && elapsed >= t,
+            Budget::Unlimited => false,
+        }
+    }
 }
 
 /// A rectangle of pixels `[x0, x1) x [y0, y1)`.
@@ -52,48 +95,14 @@ pub struct Tile {
     pub y1: u32,
 }
 
-/// Samples of one pixel are stratified over a 4x4 grid of its area, in a random order per
-/// pixel and per group of 16 samples.
-const STRATA: u64 = 16;
-
-/// The jitter inside the pixel for sample `k` of pixel `pixel`, and the random stream the
-/// sample continues with.
-pub fn stratified_sample(seed: u64, pixel: u64, k: u64) -> (glam::Vec2, Pcg32) {
-    let mut order = Pcg32::for_sample(seed ^ 0x57a7_1f1e_d000, pixel, k / STRATA);
-    let mut perm: [u8; STRATA as usize] = std::array::from_fn(|i| i as u8);
-    for i in (1..perm.len()).rev() {
-        let j = (order.next_u32() as usize) % (i + 1);
-        perm.swap(i, j);
+impl Tile {
+    /// The tile's pixels in row-major order.
+    pub fn pixels(&self) -> impl Iterator<Item = (u32, u32)> + '_ {
+        (self.y0..self.y1).flat_map(move |y| (self.x0..self.x1).map(move |x| (x, y)))
     }
-    let s = perm[(k % STRATA) as usize] as f32;
-    let mut rng = Pcg32::for_sample(seed, pixel, k);
-    let u = rng.next_2d();
-    (
-        glam::Vec2::new(((s % 4.0) + u.x) / 4.0, ((s / 4.0).floor() + u.y) / 4.0),
-        rng,
-    )
-}
 
-/// The radiance of one camera sample through film position (x, y) + jitter.
-#[inline]
-pub fn sample_pixel(
-    scene: &Scene,
-    integrator: &dyn Integrator,
-    x: u32,
-    y: u32,
-    jitter: glam::Vec2,
-    rng: &mut Pcg32,
-    counter: &mut RayCounter,
-) -> glam::Vec3 {
-    let ray = scene.camera.ray(x as f32 + jitter.x, y as f32 + jitter.y);
-    let l = integrator.radiance(scene, &ray, rng, counter);
-    // A non-finite sample is a bug: count it (the tests require zero) and keep it out of
-    // the film, so one bad path cannot blank a pixel for the rest of the render.
-    if l.is_finite() {
-        l
-    } else {
-        counter.non_finite += 1;
-        glam::Vec3::ZERO
+    pub fn area(&self) -> usize {
+        ((self.x1 - self.x0) * (self.y1 - self.y0)) as usize
     }
 }
 
@@ -114,7 +123,89 @@ pub fn tiles(width: u32, height: u32, size: u32) -> Vec<Tile> {
     v
 }
 
-/// Adds `spp` samples, numbered from `first_sample`, to every pixel of `film`.
+/// The one tile loop: `shade` runs on every tile in parallel and `store` receives each
+/// result with the tile's work counts as soon as it is done. Once `cancelled()` is true,
+/// tiles not yet started are skipped and results that finish after are dropped.
+pub fn for_each_tile<T: Send>(
+    tiles: &[Tile],
+    cancelled: &(dyn Fn() -> bool + Sync),
+    shade: impl Fn(&Tile, &mut RayCounter) -> T + Sync,
+    store: impl Fn(&Tile, T, &RayCounter) + Sync,
+) {
+    tiles.par_iter().for_each(|tile| {
+        if cancelled() {
+            return;
+        }
+        let mut counter = RayCounter::default();
+        let out = shade(tile, &mut counter);
+        if cancelled() {
+            return;
+        }
+        store(tile, out, &counter);
+    });
+}
+
+/// Never cancelled.
+pub fn never() -> bool {
+    false
+}
+
+/// The radiance of one camera sample through film position (x, y) + `jitter`; a
+/// non-finite sample is counted and comes back as zero.
+#[inline]
+#[allow(clippy::too_many_arguments)]
+pub fn sample_at(
+    scene: &Scene,
+    integrator: &dyn Integrator,
+    x: u32,
+    y: u32,
+    jitter: Vec2,
+    sampler: &mut AnySampler,
+    counter: &mut RayCounter,
+) -> Vec3 {
+    let ray = scene.camera.ray(x as f32 + jitter.x, y as f32 + jitter.y);
+    let l = integrator.radiance(scene, &ray, sampler, counter);
+    counter.finite_or_counted(l)
+}
+
+/// The sums of uniform samples `first..first + spp` of every pixel of `tile` (row-major),
+/// each sample stratified in its pixel.
+#[allow(clippy::too_many_arguments)]
+pub fn shade_tile(
+    scene: &Scene,
+    integrator: &dyn Integrator,
+    tile: &Tile,
+    first: u32,
+    spp: u32,
+    seed: u64,
+    counter: &mut RayCounter,
+) -> Vec<PixelSum> {
+    let w = scene.camera.width as u64;
+    let mut sampler = AnySampler::independent(seed ^ streams::CAMERA);
+    tile.pixels()
+        .map(|(x, y)| {
+            let mut px = PixelSum::default();
+            for s in first..first + spp {
+                sampler.start_pixel_sample(y as u64 * w + x as u64, s as u64);
+                let j = sampler.get_pixel_2d();
+                px.add(sample_at(scene, integrator, x, y, j, &mut sampler, counter));
+            }
+            px
+        })
+        .collect()
+}
+
+/// Adds the sums of one tile (row-major, as `shade_tile` makes them) to `film`.
+pub fn add_tile(film: &mut Film, tile: &Tile, sums: &[PixelSum]) {
+    for ((x, y), s) in tile.pixels().zip(sums) {
+        let p = film.pixel_mut(x, y);
+        p.sum += s.sum;
+        p.sum_sq += s.sum_sq;
+        p.count += s.count;
+    }
+}
+
+/// Adds `spp` uniform samples, numbered from `first_sample`, to every pixel of `film`.
 pub fn render_samples(
     scene: &Scene,
     integrator: &dyn Integrator,
@@ -123,108 +214,93 @@ pub fn render_samples(
     opts: &RenderOptions,
 ) -> RenderStats {
     let start = Instant::now();
-    let (w, h) = (film.width, film.height);
-    let results: Vec<(Tile, Vec<PixelSum>, RayCounter)> = tiles(w, h, opts.tile_size)
-        .into_par_iter()
-        .map(|tile| {
-            let mut counter = RayCounter::default();
-            let mut out = Vec::with_capacity(((tile.x1 - tile.x0) * (tile.y1 - tile.y0)) as usize);
-            for y in tile.y0..tile.y1 {
-                for x in tile.x0..tile.x1 {
-                    let mut px = film.pixels[(y * w + x) as usize];
-                    let pixel_index = (y as u64) * w as u64 + x as u64;
-                    for s in first_sample..first_sample + opts.spp {
-                        let (j, mut rng) = stratified_sample(opts.seed, pixel_index, s as u64);
-                        px.add(sample_pixel(
-                            scene,
-                            integrator,
-                            x,
-                            y,
-                            j,
-                            &mut rng,
-                            &mut counter,
-                        ));
-                    }
-                    out.push(px);
-                }
-            }
-            (tile, out, counter)
-        })
-        .collect();
-    let mut counter = RayCounter::default();
-    for (tile, out, c) in results {
-        counter.add(&c);
-        let mut k = 0;
-        for y in tile.y0..tile.y1 {
-            for x in tile.x0..tile.x1 {
-                film.pixels[(y * w + x) as usize] = out[k];
-                k += 1;
-            }
-        }
-    }
-    RenderStats {
-        rays: counter.rays,
-        non_finite: counter.non_finite,
-        estimates: counter.estimates,
-        shadow_rays_avoided: counter.shadow_rays_avoided,
-        samples: w as u64 * h as u64 * opts.spp as u64,
-        elapsed: start.elapsed(),
-    }
+    let list = tiles(film.width, film.height, opts.tile_size);
+    let shared = Mutex::new((film, RenderStats::default()));
+    for_each_tile(
+        &list,
+        &never,
+        |tile, counter| {
+            shade_tile(
+                scene,
+                integrator,
+                tile,
+                first_sample,
+                opts.spp,
+                opts.seed,
+                counter,
+            )
+        },
+        |tile, sums, counter| {
+            let mut guard = shared.lock().unwrap_or_else(|p| p.into_inner());
+            let (film, stats) = &mut *guard;
+            add_tile(film, tile, &sums);
+            stats.add(counter, tile.area() as u64 * opts.spp as u64);
+        },
+    );
+    let (_, mut stats) = shared.into_inner().unwrap_or_else(|p| p.into_inner());
+    stats.elapsed = start.elapsed();
+    stats
 }
 
-/// Renders a fresh image at the scene camera's resolution.
+/// Renders a fresh image at the scene camera's resolution: `opts.spp` samples per pixel, or
+/// as many iterations of an integrator that owns its image (which seeds itself from the
+/// scene).
 pub fn render(
     scene: &Scene,
-    integrator: &dyn Integrator,
+    integrator: &mut dyn Integrator,
     opts: &RenderOptions,
 ) -> (Film, RenderStats) {
-    let mut film = Film::new(scene.camera.width, scene.camera.height);
-    let stats = render_samples(scene, integrator, &mut film, 0, opts);
-    (film, stats)
+    render_to_budget(
+        scene,
+        integrator,
+        Budget::Samples(opts.spp),
+        opts,
+        |_, _| true,
+    )
 }
 
-/// How long a render runs.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Budget {
-    /// This many samples per pixel.
-    Samples(u32),
-    /// Whole one-sample passes until this much time has passed (at least one pass).
-    Time(Duration),
-}
-
-/// Renders one-sample passes until `budget` is met; `on_pass(passes_done, elapsed)` is
-/// called after each pass (the CLI drives its progress bar from it). Sample `k` of every
-/// pixel is the same whether the image is rendered in one call or pass by pass.
+/// Renders passes until `budget` is met or `on_pass(passes_done, elapsed)` returns false;
+/// the CLI drives its progress bar from it. Sample `k` of every pixel is the same whether
+/// the image is rendered in one call or pass by pass.
 pub fn render_to_budget(
     scene: &Scene,
-    integrator: &dyn Integrator,
+    integrator: &mut dyn Integrator,
     budget: Budget,
-    seed: u64,
-    mut on_pass: impl FnMut(u32, Duration),
+    opts: &RenderOptions,
+    mut on_pass: impl FnMut(u32, Duration) -> bool,
 ) -> (Film, RenderStats) {
     let mut film = Film::new(scene.camera.width, scene.camera.height);
-    let opts = RenderOptions {
-        spp: 1,
-        seed,
-        ..Default::default()
-    };
     let start = Instant::now();
     let mut total = RenderStats::default();
     let mut pass = 0u32;
-    loop {
-        match budget {
-            Budget::Samples(n) if pass >= n => break,
-            Budget::Time(t) if pass > 0 && start.elapsed() >= t => break,
-            _ => {}
+    // With a sample budget, one call renders every sample of a tile at once.
+    let per_pass = match (budget, integrator.pass_style()) {
+        (Budget::Samples(n), PassStyle::Samples) => n.max(1),
+        _ => 1,
+    };
+    while !budget.met(pass, start.elapsed()) {
+        match integrator.pass_style() {
+            PassStyle::Samples => {
+                let o = RenderOptions {
+                    spp: per_pass,
+                    ..opts.clone()
+                };
+                let s = render_samples(scene, &*integrator, &mut film, pass, &o);
+                total.merge(&s);
+                pass += per_pass;
+            }
+            PassStyle::Iterations => {
+                let Some((f, c)) = integrator.iterate(scene, &never) else {
+                    break;
+                };
+                film = f;
+                total.add(&c, film.pixels.len() as u64);
+                pass += 1;
+            }
         }
-        let s = render_samples(scene, integrator, &mut film, pass, &opts);
-        total.rays += s.rays;
-        total.non_finite += s.non_finite;
-        total.estimates += s.estimates;
-        total.shadow_rays_avoided += s.shadow_rays_avoided;
-        total.samples += s.samples;
-        pass += 1;
-        on_pass(pass, start.elapsed());
+        if !on_pass(pass, start.elapsed()) {
+            break;
+        }
     }
     total.elapsed = start.elapsed();
     (film, total)

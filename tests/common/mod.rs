@@ -22,13 +22,13 @@ pub fn render_with(
     spp: u32,
     seed: u64,
 ) -> (Film, RenderStats, Box<dyn Integrator>) {
-    let integ = integrator::create(kind, scene).unwrap();
+    let mut integ = integrator::create(kind, scene);
     let opts = RenderOptions {
         spp,
         seed,
         ..Default::default()
     };
-    let (film, stats) = render(scene, integ.as_ref(), &opts);
+    let (film, stats) = render(scene, integ.as_mut(), &opts);
     (film, stats, integ)
 }
 

@@ -6,6 +6,7 @@ pub mod mesh;
 pub mod plane;
 pub mod quadric;
 pub mod shapes;
+pub mod spawn;
 pub mod sphere;
 pub mod spherical_uv;
 pub mod triangle;

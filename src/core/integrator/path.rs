@@ -2,24 +2,18 @@
 //! combined with BSDF sampling by multiple importance sampling (power heuristic); Russian
 //! roulette after three bounces; `max_depth` counts scattering events (1 = direct light).
 
-use super::{Integrator, RayCounter};
-use crate::core::geometry::SurfaceHit;
+use super::counters::RayCounter;
+use super::interface::Integrator;
+pub use super::nee::LightStrategy;
+use super::nee::NextEvent;
+use super::report::Report;
 use crate::core::material::Material;
 use crate::core::material::bsdf::Shading;
-use crate::core::math::offset::offset_ray_origin;
+use crate::core::math::Ray;
 use crate::core::math::sampling::power_heuristic;
-use crate::core::math::{Pcg32, Ray};
+use crate::core::sampler::{AnySampler, Sampler};
 use crate::core::scene::Scene;
 use glam::Vec3;
-
-/// Which strategies estimate light from area emitters. `Mis` is the renderer; the others
-/// exist to test that each strategy alone converges to the same answer.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum LightStrategy {
-    Mis,
-    LightSamplingOnly,
-    BsdfSamplingOnly,
-}
 
 pub struct PathTracer {
     pub max_depth: u32,
@@ -36,40 +30,6 @@ impl PathTracer {
             strategy: LightStrategy::Mis,
         }
     }
-
-    /// Next-event estimate at a non-delta vertex: one light sample, MIS-weighted against
-    /// BSDF sampling for area lights.
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) fn sample_light(
-        &self,
-        scene: &Scene,
-        hit: &SurfaceHit,
-        material: &Material,
-        sh: &Shading,
-        wo: Vec3,
-        rng: &mut Pcg32,
-        counter: &mut RayCounter,
-    ) -> Vec3 {
-        let Some(ls) = scene.lights.sample(hit.p, rng.next_f32(), rng.next_2d()) else {
-            return Vec3::ZERO;
-        };
-        if ls.pdf <= 0.0 || (!ls.is_delta && self.strategy == LightStrategy::BsdfSamplingOnly) {
-            return Vec3::ZERO;
-        }
-        let (f, bsdf_pdf) = material.eval_bsdf(sh, wo, ls.wi);
-        if f == Vec3::ZERO {
-            return Vec3::ZERO;
-        }
-        if !super::unoccluded(scene, hit, sh.ng, ls.wi, ls.point, counter) {
-            return Vec3::ZERO;
-        }
-        let weight = if ls.is_delta || self.strategy == LightStrategy::LightSamplingOnly {
-            1.0
-        } else {
-            power_heuristic(ls.pdf, bsdf_pdf)
-        };
-        f * ls.radiance * (ls.wi.dot(sh.n).abs() * weight / ls.pdf)
-    }
 }
 
 impl Integrator for PathTracer {
@@ -77,9 +37,13 @@ impl Integrator for PathTracer {
         &self,
         scene: &Scene,
         camera_ray: &Ray,
-        rng: &mut Pcg32,
+        sampler: &mut AnySampler,
         counter: &mut RayCounter,
     ) -> Vec3 {
+        let nee = NextEvent {
+            strategy: self.strategy,
+            shadow_photons: None,
+        };
         let mut l = Vec3::ZERO;
         let mut beta = Vec3::ONE;
         let mut ray = *camera_ray;
@@ -125,9 +89,9 @@ impl Integrator for PathTracer {
             }
             let sh = Shading::new(&hit, wo);
             if material.is_diffuse_like() {
-                l += beta * self.sample_light(scene, &hit, material, &sh, wo, rng, counter);
+                l += beta * nee.estimate(scene, &hit, material, &sh, wo, sampler, counter);
             }
-            let Some(bs) = material.sample_bsdf(&sh, wo, rng.next_f32(), rng.next_2d()) else {
+            let Some(bs) = material.sample_bsdf(&sh, wo, sampler.get_1d(), sampler.get_2d()) else {
                 break;
             };
             beta *= bs.weight;
@@ -138,8 +102,7 @@ impl Integrator for PathTracer {
             prev_delta = bs.is_delta;
             prev_pdf = bs.pdf;
             prev_p = hit.p;
-            let side = if bs.transmitted { -sh.ng } else { sh.ng };
-            ray = Ray::new(offset_ray_origin(hit.p, hit.p_err, side, bs.wi), bs.wi);
+            ray = hit.spawn_ray(sh.ng, bs.wi);
 
             let rr = (beta * eta_scale).max_element();
             if rr <= 0.0 || !rr.is_finite() {
@@ -147,12 +110,20 @@ impl Integrator for PathTracer {
             }
             if scatterings >= ROULETTE_AFTER && rr < 1.0 {
                 let q = (1.0 - rr).max(0.0);
-                if rng.next_f32() < q {
+                if sampler.get_1d() < q {
                     break;
                 }
                 beta /= 1.0 - q;
             }
         }
         l
+    }
+
+    fn reestimate(&mut self, scene: &Scene) {
+        self.max_depth = scene.settings.max_depth;
+    }
+
+    fn report(&self) -> Report {
+        Report::without_photons("path")
     }
 }

@@ -12,17 +12,20 @@
 //! its batch (pbrt's tau / (N_emitted pi r^2) when batches are equal). Memory is per pixel; photons of a batch are
 //! dropped after it.
 
-use super::RayCounter;
-use super::path::{LightStrategy, PathTracer};
+use super::counters::RayCounter;
+use super::interface::{Integrator, PassStyle, Redo};
+use super::nee::NextEvent;
 use super::photon::map::PhotonMap;
 use super::photon::trace::{CausticTargets, MapKind, TraceOptions, trace_photons};
+use super::report::{Report, Skip};
+use super::walk::walk_to_diffuse;
+use super::whitted::Whitted;
 use crate::core::film::{Film, PixelSum};
-use crate::core::material::Material;
 use crate::core::material::bsdf::Shading;
 use crate::core::math::Ray;
-use crate::core::math::offset::offset_ray_origin;
-use crate::core::render::stratified_sample;
+use crate::core::sampler::{AnySampler, PixelSampler, streams};
 use crate::core::scene::Scene;
+use crate::core::scene::edit::Invalidation;
 use glam::Vec3;
 use rayon::prelude::*;
 use std::f32::consts::PI;
@@ -65,7 +68,8 @@ pub struct Sppm {
     /// batch's `initial_photons` nearest photons, at most twice the pixel footprint.
     pub initial_radius: f32,
     pub initial_photons: usize,
-    direct: PathTracer,
+    /// Quick Whitted rays for the coarse previews before the first iteration.
+    preview: Whitted,
 }
 
 impl Sppm {
@@ -100,10 +104,7 @@ impl Sppm {
             targets,
             initial_radius: scene.settings.sppm_radius,
             initial_photons: scene.settings.k_nearest.max(1) as usize,
-            direct: PathTracer {
-                max_depth: scene.settings.max_depth,
-                strategy: LightStrategy::LightSamplingOnly,
-            },
+            preview: Whitted::new(scene.settings.max_depth),
         }
     }
 
@@ -113,61 +114,69 @@ impl Sppm {
         2.0 * scene.camera.pixel_footprint(distance)
     }
 
-    /// One camera pass, one photon pass, one update. Returns the work counters.
-    pub fn iterate(&mut self, scene: &Scene) -> RayCounter {
+    /// One camera pass, one photon pass, one update. Returns the work counters, or None
+    /// (and no change to the estimate) if `cancelled` said to stop part-way.
+    pub fn iterate_once(
+        &mut self,
+        scene: &Scene,
+        cancelled: &(dyn Fn() -> bool + Sync),
+    ) -> Option<RayCounter> {
         let seed = scene.settings.seed;
         let k = self.iterations as u64;
         let (w, h) = (self.width, self.height);
-        let direct = &self.direct;
         // 1. Camera paths to visible points.
         let camera: Vec<(Option<VisiblePoint>, Vec3, f32, RayCounter)> = (0..w * h)
             .into_par_iter()
-            .map(|i| {
-                let mut counter = RayCounter::default();
-                let (x, y) = (i % w, i / w);
-                let (j, mut rng) = stratified_sample(seed ^ 0x5bb3, i as u64, k);
-                let mut ray = scene.camera.ray(x as f32 + j.x, y as f32 + j.y);
-                let mut beta = Vec3::ONE;
-                let mut ld = Vec3::ZERO;
-                let mut travelled = 0.0;
-                for _ in 0..=scene.settings.max_depth {
-                    counter.rays += 1;
-                    let Some(hit) = scene.geometry.intersect(&ray, f32::INFINITY) else {
-                        ld += beta * scene.background;
-                        break;
-                    };
-                    travelled += hit.t;
-                    let wo = -ray.d;
-                    let m = scene.material(hit.material);
-                    if let Material::Emissive { radiance, .. } = m
-                        && hit.n.dot(wo) > 0.0
-                    {
-                        ld += beta * *radiance;
-                    }
-                    let sh = Shading::new(&hit, wo);
-                    if m.is_diffuse_like() {
-                        ld += beta
-                            * direct.sample_light(scene, &hit, m, &sh, wo, &mut rng, &mut counter);
-                        return (Some(VisiblePoint { hit, wo, beta }), ld, travelled, counter);
-                    }
-                    if !m.is_specular() {
-                        break;
-                    }
-                    let Some(bs) = m.sample_bsdf(&sh, wo, rng.next_f32(), rng.next_2d()) else {
-                        break;
-                    };
-                    beta *= bs.weight;
-                    let side = if bs.transmitted { -sh.ng } else { sh.ng };
-                    ray = Ray::new(offset_ray_origin(hit.p, hit.p_err, side, bs.wi), bs.wi);
-                }
-                (None, ld, travelled, counter)
-            })
+            .map_init(
+                || AnySampler::independent(seed ^ streams::SPPM_CAMERA),
+                |sampler, i| {
+                    let mut counter = RayCounter::default();
+                    let (x, y) = (i % w, i / w);
+                    sampler.start_pixel_sample(i as u64, k);
+                    let j = sampler.get_pixel_2d();
+                    let ray = scene.camera.ray(x as f32 + j.x, y as f32 + j.y);
+                    let mut ld = Vec3::ZERO;
+                    let depth = scene.settings.max_depth + 1;
+                    let end = walk_to_diffuse(
+                        scene,
+                        ray,
+                        Vec3::ONE,
+                        depth,
+                        sampler,
+                        &mut counter,
+                        Some(&mut ld),
+                    );
+                    let vp = end.vertex.map(|v| {
+                        let m = scene.material(v.hit.material);
+                        ld += v.beta
+                            * NextEvent::LIGHT_ONLY.estimate(
+                                scene,
+                                &v.hit,
+                                m,
+                                &v.sh,
+                                v.wo,
+                                sampler,
+                                &mut counter,
+                            );
+                        VisiblePoint {
+                            hit: v.hit,
+                            wo: v.wo,
+                            beta: v.beta,
+                        }
+                    });
+                    let ld = counter.finite_or_counted(ld);
+                    (vp, ld, end.distance, counter)
+                },
+            )
             .collect();
+        if cancelled() {
+            return None;
+        }
 
         // 2. A batch of photons, not stored at the first bounce.
         let opts = TraceOptions {
             max_depth: scene.settings.max_depth,
-            seed: seed.wrapping_add(0x9e37_79b9_7f4a_7c15u64.wrapping_mul(k + 1)),
+            seed: seed.wrapping_add(streams::SPPM_PHOTON_STEP.wrapping_mul(k + 1)),
             keep_first_hits: false,
             shadow_photons: false,
         };
@@ -201,6 +210,9 @@ impl Sppm {
             ..Default::default()
         };
         let map = PhotonMap::new(photons);
+        if cancelled() {
+            return None;
+        }
 
         // 3. Gather into visible points and update.
         let first = self.iterations == 0;
@@ -262,7 +274,7 @@ impl Sppm {
         counter.estimates += (w * h) as u64;
         self.iterations += 1;
         self.photons_emitted += self.photons_per_iteration;
-        counter
+        Some(counter)
     }
 
     /// The current estimate as a film (one "sample" per pixel holding the estimate).
@@ -288,5 +300,84 @@ impl Sppm {
     /// Per-pixel radii (metres), for the density overlay.
     pub fn radii(&self) -> Vec<f32> {
         self.pixels.iter().map(|p| p.radius).collect()
+    }
+}
+
+impl Integrator for Sppm {
+    fn radiance(
+        &self,
+        scene: &Scene,
+        ray: &Ray,
+        sampler: &mut AnySampler,
+        counter: &mut RayCounter,
+    ) -> Vec3 {
+        self.preview.radiance(scene, ray, sampler, counter)
+    }
+
+    fn prepare(&mut self, scene: &Scene) -> bool {
+        *self = Sppm::new(scene);
+        true
+    }
+
+    /// The per-pixel statistics are the image: anything that restarts the image starts
+    /// them again.
+    fn redo(&self, edit: &Invalidation) -> Redo {
+        if edit.restart_image {
+            Redo::Prepare
+        } else {
+            Redo::Nothing
+        }
+    }
+
+    fn pass_style(&self) -> PassStyle {
+        PassStyle::Iterations
+    }
+
+    fn iterate(
+        &mut self,
+        scene: &Scene,
+        cancelled: &(dyn Fn() -> bool + Sync),
+    ) -> Option<(Film, RayCounter)> {
+        let counter = self.iterate_once(scene, cancelled)?;
+        Some((self.film(), counter))
+    }
+
+    fn report(&self) -> Report {
+        Report {
+            figures: vec![format!(
+                "sppm: {} photons per iteration, {} of them aimed at specular objects",
+                self.photons_per_iteration, self.caustic_per_iteration
+            )],
+            skipped: vec![Skip::new(
+                "anti-aliasing pass",
+                "SPPM jitters every iteration",
+            )],
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::render::never;
+    use crate::core::scene::{DEFAULT_SCENE, parse_scene};
+
+    /// A camera path that escapes to a non-finite background is counted and kept out of
+    /// the estimate, as the film's samples are.
+    #[test]
+    fn non_finite_camera_samples_are_counted_and_dropped() {
+        let mut doc = parse_scene(DEFAULT_SCENE, None).unwrap();
+        doc.camera.width = 16;
+        doc.camera.height = 12;
+        doc.render.photons = 2_000;
+        let mut scene = Scene::compile(&doc, &crate::core::scene::default_scene_dir()).unwrap();
+        let mut sppm = Sppm::new(&scene);
+        let clean = sppm.iterate_once(&scene, &never).unwrap();
+        assert_eq!(clean.non_finite, 0);
+        scene.background = Vec3::NAN;
+        let mut sppm = Sppm::new(&scene);
+        let counted = sppm.iterate_once(&scene, &never).unwrap();
+        assert!(counted.non_finite > 0, "{counted:?}");
+        assert_eq!(sppm.film().non_finite_count(), 0);
     }
 }

@@ -2,14 +2,17 @@
 //! surfaces; mirrors and dielectrics followed recursively, blended as
 //! `Kr * reflected + Kt * refracted` with the exact Fresnel Kr.
 
-use super::{Integrator, RayCounter};
+use super::counters::RayCounter;
+use super::interface::Integrator;
+use super::nee::unoccluded;
+use super::report::Report;
 use crate::core::geometry::SurfaceHit;
 use crate::core::light::Light;
 use crate::core::material::Material;
 use crate::core::material::bsdf::Shading;
 use crate::core::material::fresnel::{fresnel_dielectric, reflect, refract};
-use crate::core::math::offset::offset_ray_origin;
-use crate::core::math::{Pcg32, Ray};
+use crate::core::math::Ray;
+use crate::core::sampler::AnySampler;
 use crate::core::scene::Scene;
 use glam::Vec3;
 
@@ -121,10 +124,9 @@ impl Whitted {
         if throughput.max_element() < NEGLIGIBLE_THROUGHPUT {
             return Vec3::ZERO;
         }
-        let origin = offset_ray_origin(hit.p, hit.p_err, n, dir);
         self.trace(
             scene,
-            &Ray::new(origin, dir),
+            &hit.spawn_ray(n, dir),
             scatterings + 1,
             throughput,
             counter,
@@ -156,7 +158,7 @@ pub fn direct_point_lights(
         if wi.dot(sh.ng) <= 0.0 || cos <= 0.0 {
             continue;
         }
-        if !super::unoccluded(scene, hit, sh.ng, wi, light.position, counter) {
+        if !unoccluded(scene, hit, sh.ng, wi, light.position, counter) {
             continue;
         }
         l += material.eval_bsdf(sh, wo, wi).0 * light.intensity * (cos / dist2);
@@ -169,9 +171,17 @@ impl Integrator for Whitted {
         &self,
         scene: &Scene,
         ray: &Ray,
-        _rng: &mut Pcg32,
+        _sampler: &mut AnySampler,
         counter: &mut RayCounter,
     ) -> Vec3 {
         self.trace(scene, ray, 0, Vec3::ONE, counter)
+    }
+
+    fn reestimate(&mut self, scene: &Scene) {
+        self.max_depth = scene.settings.max_depth;
+    }
+
+    fn report(&self) -> Report {
+        Report::without_photons("whitted")
     }
 }

@@ -1,7 +1,24 @@
 //! Warping uniform random numbers to the distributions the integrators need.
 
+use super::Pcg32;
 use glam::{Vec2, Vec3};
 use std::f32::consts::{FRAC_1_PI, PI};
+
+/// Strata per pixel of [`stratified_jitter`]: a 4 x 4 grid.
+pub const PIXEL_STRATA: u64 = 16;
+
+/// The position inside the pixel of sample `k`: samples are stratified over a 4 x 4 grid
+/// of the pixel's area, visiting the strata of each group of 16 samples in a random order
+/// (a permutation drawn from `order`, a stream of that group's own), jittered by `u`.
+pub fn stratified_jitter(order: &mut Pcg32, k: u64, u: Vec2) -> Vec2 {
+    let mut perm: [u8; PIXEL_STRATA as usize] = std::array::from_fn(|i| i as u8);
+    for i in (1..perm.len()).rev() {
+        let j = (order.next_u32() as usize) % (i + 1);
+        perm.swap(i, j);
+    }
+    let s = perm[(k % PIXEL_STRATA) as usize] as f32;
+    Vec2::new(((s % 4.0) + u.x) / 4.0, ((s / 4.0).floor() + u.y) / 4.0)
+}
 
 /// Cosine-weighted direction on the hemisphere around +z; pdf = cos(theta) / pi.
 pub fn cosine_hemisphere(u: Vec2) -> Vec3 {

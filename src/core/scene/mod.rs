@@ -3,6 +3,7 @@
 
 pub mod compile;
 pub mod doc;
+pub mod edit;
 pub mod error;
 pub mod features;
 pub mod locate;

@@ -2,7 +2,7 @@
 //! random materials (every kind, IOR 1 to 3, Phong exponents to 2000), point lights, a
 //! random camera and background. Relative paths resolve against the crate's `scenes/`.
 
-use crate::core::integrator::{self, sppm::Sppm};
+use crate::core::integrator;
 use crate::core::math::Pcg32;
 use crate::core::render::{RenderOptions, render};
 use crate::core::scene::{IntegratorKind, Scene, parse_scene};
@@ -145,46 +145,25 @@ pub fn render_random_scene(seed: u64, base: &Path) -> Option<Result<SceneCounts,
         scenes: 1,
         ..Default::default()
     };
-    for kind in [
-        IntegratorKind::Whitted,
-        IntegratorKind::Path,
-        IntegratorKind::Photon,
-    ] {
-        let integ = match integrator::create(kind, &scene) {
-            Ok(i) => i,
-            Err(e) => return Some(Err(format!("seed {seed}, {}: {e}", kind.name()))),
-        };
+    // Every integrator, SPPM's iterations included, through the one render loop.
+    for kind in IntegratorKind::ALL {
+        let mut integ = integrator::create(kind, &scene);
         let opts = RenderOptions {
             spp: 3,
             seed,
             ..Default::default()
         };
-        let (film, stats) = render(&scene, integ.as_ref(), &opts);
+        let (film, stats) = render(&scene, integ.as_mut(), &opts);
         counts.samples += 3 * pixels;
         counts.non_finite += stats.non_finite;
         if film.non_finite_count() > 0 || stats.non_finite > 0 {
             return Some(Err(format!(
-                "seed {seed}, {}: {} non-finite samples\n{src}",
+                "seed {seed}, {}: {} non-finite samples, {} non-finite pixels\n{src}",
                 kind.name(),
-                stats.non_finite
+                stats.non_finite,
+                film.non_finite_count()
             )));
         }
-    }
-    let mut sppm = Sppm::new(&scene);
-    for _ in 0..2 {
-        sppm.iterate(&scene);
-    }
-    counts.samples += 2 * pixels;
-    let bad = sppm
-        .film()
-        .image()
-        .iter()
-        .filter(|p| !p.is_finite())
-        .count() as u64;
-    if bad > 0 {
-        return Some(Err(format!(
-            "seed {seed}, sppm: {bad} non-finite pixels\n{src}"
-        )));
     }
     Some(Ok(counts))
 }

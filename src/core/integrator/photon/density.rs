@@ -1,55 +1,32 @@
-//! The photon-density view: for each pixel, the density of stored photons (photons per
-//! m^2) around the first diffuse surface its camera ray reaches, for the caustic map and the
-//! global map. The CLI writes it as a false-colour PNG; the GUI overlays it.
+//! The photon-density view computed: for each pixel, the density of stored photons around the
+//! first diffuse surface its pixel-centre camera ray reaches, in the caustic and global maps.
 
 use super::PhotonMaps;
 use super::map::PhotonMap;
-use crate::core::material::Material;
-use crate::core::material::bsdf::Shading;
-use crate::core::material::fresnel::{fresnel_dielectric, reflect, refract};
+use crate::core::integrator::counters::RayCounter;
+use crate::core::integrator::density_image::DensityImage;
+use crate::core::integrator::walk::walk_to_diffuse;
 use crate::core::math::Ray;
-use crate::core::math::offset::offset_ray_origin;
+use crate::core::sampler::MostLikely;
 use crate::core::scene::Scene;
 use glam::Vec3;
 use rayon::prelude::*;
 use std::f32::consts::PI;
 
-#[derive(Clone, Debug)]
-pub struct DensityImage {
-    pub width: u32,
-    pub height: u32,
-    /// Photons per m^2 of the caustic map seen by each pixel (0: no diffuse surface).
-    pub caustic: Vec<f32>,
-    /// The same for the global map.
-    pub global: Vec<f32>,
-}
-
 /// The first diffuse hit along the pixel-centre camera ray, following mirrors and the more
 /// likely branch (reflection or refraction) of dielectrics.
-fn first_diffuse(scene: &Scene, mut ray: Ray) -> Option<Vec3> {
-    for _ in 0..scene.settings.max_depth.max(1) {
-        let hit = scene.geometry.intersect(&ray, f32::INFINITY)?;
-        let m = scene.material(hit.material);
-        let wo = -ray.d;
-        if m.is_diffuse_like() {
-            return Some(hit.p);
-        }
-        let sh = Shading::new(&hit, wo);
-        let (dir, through) = match m {
-            Material::Mirror { .. } => (reflect(wo, sh.n), false),
-            Material::Dielectric { ior, .. } => {
-                let kr = fresnel_dielectric(wo.dot(sh.n_outward), *ior);
-                match refract(wo, sh.n_outward, *ior) {
-                    Some((t, _)) if kr < 0.5 => (t, true),
-                    _ => (reflect(wo, sh.n), false),
-                }
-            }
-            _ => return None,
-        };
-        let side = if through { -sh.ng } else { sh.ng };
-        ray = Ray::new(offset_ray_origin(hit.p, hit.p_err, side, dir), dir);
-    }
-    None
+fn first_diffuse(scene: &Scene, ray: Ray) -> Option<Vec3> {
+    let mut counter = RayCounter::default();
+    let end = walk_to_diffuse(
+        scene,
+        ray,
+        Vec3::ONE,
+        scene.settings.max_depth.max(1),
+        &mut MostLikely,
+        &mut counter,
+        None,
+    );
+    end.vertex.map(|v| v.hit.p)
 }
 
 fn density_at(
@@ -92,19 +69,4 @@ pub fn photon_density(scene: &Scene, maps: &PhotonMaps, k: usize, max_radius: f3
         caustic: values.iter().map(|v| v.0).collect(),
         global: values.iter().map(|v| v.1).collect(),
     }
-}
-
-/// Log-scale false colour of densities between `lo` and `hi` (RGB8); zero is black.
-pub fn false_colour_log(values: &[f32], lo: f32, hi: f32) -> Vec<u8> {
-    let (l0, l1) = (lo.max(1e-12).log10(), hi.max(lo * 10.0).log10());
-    values
-        .iter()
-        .flat_map(|&v| {
-            if v <= 0.0 {
-                [0, 0, 0]
-            } else {
-                crate::core::metrics::false_colour((v.log10() - l0) / (l1 - l0))
-            }
-        })
-        .collect()
 }

@@ -14,6 +14,7 @@ use crate::core::math::sampling::{
     cosine_hemisphere, uniform_cone, uniform_sphere, uniform_triangle,
 };
 use crate::core::math::{Frame, Pcg32, Ray, gamma};
+use crate::core::sampler::streams;
 use crate::core::scene::Scene;
 use glam::Vec3;
 use rayon::prelude::*;
@@ -203,9 +204,9 @@ pub fn trace_photons(
             let stream = mix64(
                 opts.seed
                     ^ if kind == MapKind::Caustic {
-                        0xca05_71c0
+                        streams::CAUSTIC_PHOTONS
                     } else {
-                        0x610b_a100
+                        streams::GLOBAL_PHOTONS
                     },
             );
             let mut rng = Pcg32::new(stream, c);
@@ -415,7 +416,6 @@ fn trace_one(
             return;
         }
         power *= weight / survive;
-        let side = if bs.transmitted { -sh.ng } else { sh.ng };
-        ray = Ray::new(offset_ray_origin(hit.p, hit.p_err, side, bs.wi), bs.wi);
+        ray = hit.spawn_ray(sh.ng, bs.wi);
     }
 }

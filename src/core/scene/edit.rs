@@ -1,15 +1,15 @@
-//! Works out which stages an edit of the scene document invalidates: each stage is keyed by
-//! the inputs it reads.
+//! Works out what an edit of the scene document invalidates: each stage of a render is keyed
+//! by the inputs it reads. Integrators read the result to say what they must redo.
 
 use crate::core::scene::SceneDoc;
-use crate::core::scene::doc::IntegratorKind;
 
 /// What an edit requires, from the most to the least expensive.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Invalidation {
     /// Objects, materials or lights changed: recompile the scene (meshes, textures, BVH).
     pub recompile: bool,
-    /// Photon paths change: trace the photons again.
+    /// Light paths change (depth, seed, photon counts, shadow photons): integrators that
+    /// trace photons trace them again.
     pub retrace: bool,
     /// Only the estimate settings changed (k, radius, kernel, final gather count): keep the
     /// photons, make a new estimator.
@@ -41,7 +41,6 @@ pub fn classify(old: &SceneDoc, new: &SceneDoc) -> Invalidation {
         inv.restart_image = true;
     }
     let (a, b) = (&old.render, &new.render);
-    let photon = b.integrator == IntegratorKind::Photon;
     if a.integrator != b.integrator
         || a.max_depth != b.max_depth
         || a.seed != b.seed
@@ -50,7 +49,7 @@ pub fn classify(old: &SceneDoc, new: &SceneDoc) -> Invalidation {
         || a.shadow_photons != b.shadow_photons
         || (a.final_gather == 0) != (b.final_gather == 0)
     {
-        inv.retrace |= photon;
+        inv.retrace = true;
         inv.reestimate = true;
         inv.restart_image = true;
     }
@@ -74,6 +73,7 @@ pub fn classify(old: &SceneDoc, new: &SceneDoc) -> Invalidation {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::core::scene::doc::IntegratorKind;
     use crate::core::scene::parse_scene;
 
     fn doc() -> SceneDoc {

@@ -1,0 +1,114 @@
+//! Next-event estimation, written once for every integrator: one light sample at a
+//! non-delta vertex, its shadow test (by ray, or by the shadow photons around when they
+//! agree), and its multiple-importance weight against BSDF sampling for area lights.
+
+use super::counters::RayCounter;
+use super::photon::visibility::VisibilityMap;
+use crate::core::geometry::SurfaceHit;
+use crate::core::material::Material;
+use crate::core::material::bsdf::Shading;
+use crate::core::math::Ray;
+use crate::core::math::offset::SHADOW_EPSILON;
+use crate::core::math::sampling::power_heuristic;
+use crate::core::sampler::Sampler;
+use crate::core::scene::Scene;
+use glam::Vec3;
+
+/// Which strategies estimate light from area emitters. `Mis` combines light sampling here
+/// with BSDF sampling (the path tracer's emission hits); `LightSamplingOnly` is for
+/// integrators that never count emission found by BSDF sampling at non-delta vertices
+/// (photon mapping, SPPM); `BsdfSamplingOnly` exists to test that each strategy alone
+/// converges to the same answer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LightStrategy {
+    Mis,
+    LightSamplingOnly,
+    BsdfSamplingOnly,
+}
+
+/// How a next-event estimate is made.
+#[derive(Clone, Copy)]
+pub struct NextEvent<'a> {
+    pub strategy: LightStrategy,
+    /// Shadow photons: where those around the point agree, no shadow ray is traced.
+    pub shadow_photons: Option<&'a VisibilityMap>,
+}
+
+impl NextEvent<'_> {
+    /// The path tracer's estimate: MIS against BSDF sampling, shadow rays always.
+    pub const MIS: NextEvent<'static> = NextEvent {
+        strategy: LightStrategy::Mis,
+        shadow_photons: None,
+    };
+
+    /// Light sampling alone (weight 1), shadow rays always.
+    pub const LIGHT_ONLY: NextEvent<'static> = NextEvent {
+        strategy: LightStrategy::LightSamplingOnly,
+        shadow_photons: None,
+    };
+
+    /// Direct light reflected towards `wo` at a non-delta vertex `hit`: one light sample
+    /// (a light choice and a point on it, from `sampler`).
+    #[allow(clippy::too_many_arguments)]
+    pub fn estimate(
+        &self,
+        scene: &Scene,
+        hit: &SurfaceHit,
+        material: &Material,
+        sh: &Shading,
+        wo: Vec3,
+        sampler: &mut impl Sampler,
+        counter: &mut RayCounter,
+    ) -> Vec3 {
+        let Some(ls) = scene
+            .lights
+            .sample(hit.p, sampler.get_1d(), sampler.get_2d())
+        else {
+            return Vec3::ZERO;
+        };
+        if ls.pdf <= 0.0 || (!ls.is_delta && self.strategy == LightStrategy::BsdfSamplingOnly) {
+            return Vec3::ZERO;
+        }
+        let (f, bsdf_pdf) = material.eval_bsdf(sh, wo, ls.wi);
+        if f == Vec3::ZERO {
+            return Vec3::ZERO;
+        }
+        let cached = self.shadow_photons.and_then(|v| v.visible(hit.p, ls.light));
+        let visible = match cached {
+            Some(v) => {
+                counter.shadow_rays_avoided += 1;
+                v
+            }
+            None => unoccluded(scene, hit, sh.ng, ls.wi, ls.point, counter),
+        };
+        if !visible {
+            return Vec3::ZERO;
+        }
+        let weight = if ls.is_delta || self.strategy == LightStrategy::LightSamplingOnly {
+            1.0
+        } else {
+            power_heuristic(ls.pdf, bsdf_pdf)
+        };
+        f * ls.radiance * (ls.wi.dot(sh.n).abs() * weight / ls.pdf)
+    }
+}
+
+/// Whether `target` is visible from `hit`: a shadow ray from the hit point, offset to the
+/// side of the geometric normal `ng` that faces `dir`, stopping just short of the target.
+pub fn unoccluded(
+    scene: &Scene,
+    hit: &SurfaceHit,
+    ng: Vec3,
+    dir: Vec3,
+    target: Vec3,
+    counter: &mut RayCounter,
+) -> bool {
+    let origin = hit.spawn_ray(ng, dir).o;
+    let seg = target - origin;
+    let len = seg.length();
+    counter.rays += 1;
+    len > 0.0
+        && !scene
+            .geometry
+            .occluded(&Ray::new(origin, seg / len), len * (1.0 - SHADOW_EPSILON))
+}

@@ -1,0 +1,199 @@
+//! The maps of one photon pass (pass 1 of Jensen's method): a caustic map of photons aimed
+//! at the specular objects, a global map, shadow photons, and for final gathering the full
+//! global map with irradiance precomputed at every few of its photons; and the k-nearest
+//! radiance estimate that reads a map.
+
+use super::irradiance::IrradianceCache;
+use super::map::PhotonMap;
+use super::settings::PhotonSettings;
+use super::trace::{CausticTargets, MapKind, TraceOptions, trace_photons};
+use super::visibility::VisibilityMap;
+use crate::core::geometry::SurfaceHit;
+use crate::core::integrator::report::Skip;
+use crate::core::material::Material;
+use crate::core::material::bsdf::Shading;
+use crate::core::scene::Scene;
+use glam::Vec3;
+use std::f32::consts::PI;
+use std::time::{Duration, Instant};
+
+#[derive(Clone, Debug, Default)]
+pub struct PhotonStats {
+    pub global_emitted: u64,
+    pub caustic_emitted: u64,
+    pub photon_rays: u64,
+    pub trace_time: Duration,
+    pub build_time: Duration,
+    /// Time spent precomputing irradiance for final gathering.
+    pub irradiance_time: Duration,
+    pub skipped: Vec<Skip>,
+}
+
+/// The maps of one photon pass.
+pub struct PhotonMaps {
+    /// Diffuse hits after the first diffuse bounce: indirect light.
+    pub global: PhotonMap,
+    /// Every diffuse hit of the global photons, for final gathering (else empty).
+    pub global_all: PhotonMap,
+    /// Irradiance precomputed at every few photons of `global_all` (final gathering only).
+    pub irradiance: IrradianceCache,
+    pub caustic: PhotonMap,
+    pub visibility: Option<VisibilityMap>,
+    pub stats: PhotonStats,
+}
+
+impl Default for PhotonMaps {
+    /// No photons: the state before the first photon pass.
+    fn default() -> PhotonMaps {
+        PhotonMaps {
+            global: PhotonMap::new(Vec::new()),
+            global_all: PhotonMap::new(Vec::new()),
+            irradiance: IrradianceCache::default(),
+            caustic: PhotonMap::new(Vec::new()),
+            visibility: None,
+            stats: PhotonStats::default(),
+        }
+    }
+}
+
+impl PhotonMaps {
+    pub fn build(scene: &Scene, s: &PhotonSettings) -> PhotonMaps {
+        let mut stats = PhotonStats::default();
+        let mut targets = CausticTargets::of(scene);
+        if s.force_caustic_map && targets.is_empty() {
+            targets.everywhere = true;
+        }
+        let opts = TraceOptions {
+            max_depth: s.max_depth,
+            seed: s.seed,
+            keep_first_hits: s.final_gather > 0,
+            shadow_photons: s.shadow_photons,
+        };
+        let t0 = Instant::now();
+        let lights = !scene.lights.is_empty();
+        if !lights {
+            stats.skipped.push(Skip::new("photon tracing", "no lights"));
+        }
+        let global = if lights && s.photons > 0 {
+            stats.global_emitted = s.photons;
+            trace_photons(scene, MapKind::Global, s.photons, &targets, &opts)
+        } else {
+            if lights {
+                stats.skipped.push(Skip::new("global map", "photons = 0"));
+            }
+            Default::default()
+        };
+        let caustic = if !lights {
+            Default::default()
+        } else if targets.is_empty() {
+            stats
+                .skipped
+                .push(Skip::new("caustic map", "no specular surfaces"));
+            Default::default()
+        } else if s.caustic_photons == 0 {
+            stats
+                .skipped
+                .push(Skip::new("caustic map", "caustic_photons = 0"));
+            Default::default()
+        } else {
+            stats.caustic_emitted = s.caustic_photons;
+            trace_photons(scene, MapKind::Caustic, s.caustic_photons, &targets, &opts)
+        };
+        stats.photon_rays = global.rays + caustic.rays;
+        stats.trace_time = t0.elapsed();
+        let t1 = Instant::now();
+        let mut all = global.first_hits;
+        if s.final_gather > 0 {
+            all.extend(global.indirect.iter().copied());
+        }
+        let shadow = global.shadow;
+        let (global_map, (all_map, (caustic_map, visibility))) = rayon::join(
+            || {
+                // With final gathering the indirect-only map is read only by the density
+                // overlay, or after an edit to final_gather = 0: its tree waits until then.
+                if s.final_gather > 0 {
+                    PhotonMap::new_lazy(global.indirect)
+                } else {
+                    PhotonMap::new(global.indirect)
+                }
+            },
+            || {
+                rayon::join(
+                    || PhotonMap::new_spatially_sorted(all),
+                    || {
+                        rayon::join(
+                            || PhotonMap::new(caustic.caustic),
+                            || {
+                                if shadow.is_empty() {
+                                    None
+                                } else {
+                                    VisibilityMap::new(shadow, s.max_radius * 0.25)
+                                }
+                            },
+                        )
+                    },
+                )
+            },
+        );
+        stats.build_time = t1.elapsed();
+        let t2 = Instant::now();
+        let irradiance = if s.final_gather > 0 {
+            IrradianceCache::build(&all_map, s.k_nearest, s.max_radius, s.kernel)
+        } else {
+            IrradianceCache::default()
+        };
+        stats.irradiance_time = t2.elapsed();
+        if !s.shadow_photons {
+            stats
+                .skipped
+                .push(Skip::new("shadow photons", "shadow_photons = false"));
+        }
+        PhotonMaps {
+            global: global_map,
+            global_all: all_map,
+            irradiance,
+            caustic: caustic_map,
+            visibility,
+            stats,
+        }
+    }
+
+    /// Radiance towards `wo` at `hit` from the photons of `map` near it.
+    #[allow(clippy::too_many_arguments)]
+    pub fn estimate(
+        map: &PhotonMap,
+        s: &PhotonSettings,
+        hit: &SurfaceHit,
+        material: &Material,
+        sh: &Shading,
+        wo: Vec3,
+        scratch: &mut Vec<(u32, f32)>,
+    ) -> Vec3 {
+        if map.is_empty() {
+            return Vec3::ZERO;
+        }
+        let r2 = map.nearest(hit.p, s.k_nearest, s.max_radius, scratch);
+        if scratch.is_empty() || r2 <= 0.0 {
+            return Vec3::ZERO;
+        }
+        let norm = s.kernel.normalisation() * PI * r2;
+        if let Some(f) = material.lambertian(sh) {
+            // A constant BSDF: sum the weighted power of the photons from above, scale once.
+            let mut sum = Vec3::ZERO;
+            for &(i, d2) in scratch.iter() {
+                let ph = &map.photons[i as usize];
+                if ph.incoming.dot(sh.ng) > 0.0 && ph.incoming.dot(sh.n) > 0.0 {
+                    sum += ph.power * s.kernel.weight(d2, r2);
+                }
+            }
+            return f * sum / norm;
+        }
+        let mut sum = Vec3::ZERO;
+        for &(i, d2) in scratch.iter() {
+            let ph = &map.photons[i as usize];
+            let f = material.eval_bsdf(sh, wo, ph.incoming).0;
+            sum += f * ph.power * s.kernel.weight(d2, r2);
+        }
+        sum / norm
+    }
+}

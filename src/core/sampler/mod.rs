@@ -1,0 +1,89 @@
+//! Samplers: where every integrator draws its random numbers, per pixel and sample index,
+//! one dimension at a time along a path (after pbrt-v4's `Sampler`). A camera sample starts
+//! with `start_pixel_sample`; its first draw may be the position in the pixel
+//! (`get_pixel_2d`); then each decision draws what it needs, in path order: a light choice
+//! (`get_1d`) and a point on the light (`get_2d`), a BSDF lobe (`get_1d`) and a direction
+//! (`get_2d`), a roulette test (`get_1d`). A low-discrepancy sampler (Owen-scrambled Sobol)
+//! joins as one more variant of [`AnySampler`].
+
+pub mod independent;
+pub mod streams;
+
+pub use independent::IndependentSampler;
+
+use glam::Vec2;
+
+/// Uniform numbers in [0, 1), one decision at a time.
+pub trait Sampler {
+    fn get_1d(&mut self) -> f32;
+    fn get_2d(&mut self) -> Vec2;
+}
+
+/// A sampler of camera samples: each (pixel, sample index) is a sample of its own, the same
+/// whatever the order or the thread it is drawn in.
+pub trait PixelSampler: Sampler {
+    /// Starts sample `index` of pixel `pixel` (row-major index in the image).
+    fn start_pixel_sample(&mut self, pixel: u64, index: u64);
+    /// The sample's position inside its pixel, in [0, 1)^2; the first draw of a sample.
+    fn get_pixel_2d(&mut self) -> Vec2;
+}
+
+/// The sampler the integrators are handed: one enum rather than a trait object, so that
+/// each draw is a direct call the compiler can inline.
+#[derive(Clone, Debug)]
+pub enum AnySampler {
+    Independent(IndependentSampler),
+}
+
+impl AnySampler {
+    /// The independent sampler over the stream `seed`.
+    pub fn independent(seed: u64) -> AnySampler {
+        AnySampler::Independent(IndependentSampler::new(seed))
+    }
+}
+
+impl Sampler for AnySampler {
+    #[inline]
+    fn get_1d(&mut self) -> f32 {
+        match self {
+            AnySampler::Independent(s) => s.get_1d(),
+        }
+    }
+
+    #[inline]
+    fn get_2d(&mut self) -> Vec2 {
+        match self {
+            AnySampler::Independent(s) => s.get_2d(),
+        }
+    }
+}
+
+impl PixelSampler for AnySampler {
+    #[inline]
+    fn start_pixel_sample(&mut self, pixel: u64, index: u64) {
+        match self {
+            AnySampler::Independent(s) => s.start_pixel_sample(pixel, index),
+        }
+    }
+
+    #[inline]
+    fn get_pixel_2d(&mut self) -> Vec2 {
+        match self {
+            AnySampler::Independent(s) => s.get_pixel_2d(),
+        }
+    }
+}
+
+/// Always one half: the pixel centre, and at a dielectric the more likely of reflection and
+/// refraction. For deterministic walks (the photon-density view).
+pub struct MostLikely;
+
+impl Sampler for MostLikely {
+    fn get_1d(&mut self) -> f32 {
+        0.5
+    }
+
+    fn get_2d(&mut self) -> Vec2 {
+        Vec2::splat(0.5)
+    }
+}

@@ -1,0 +1,217 @@
+//! The session handle the GUI and the CLI hold: it starts the render thread, hands it edits,
+//! cancels, and reads progress, stats and images without stopping the workers.
+
+use super::options::SessionOptions;
+use super::progress::{Progress, SessionStats, Snapshot};
+use super::state::{Shared, State};
+use super::worker::Worker;
+use crate::core::film::Film;
+use crate::core::image_io::to_srgb8;
+use crate::core::integrator::DensityImage;
+use crate::core::scene::{Scene, SceneDoc};
+use glam::Vec3;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Condvar, Mutex};
+use std::thread::JoinHandle;
+
+pub struct Session {
+    shared: Arc<Shared>,
+    worker: Option<JoinHandle<()>>,
+}
+
+impl Session {
+    /// Starts refining `doc` (relative paths against `base_dir`) on a worker thread.
+    pub fn new(doc: SceneDoc, base_dir: PathBuf, options: SessionOptions) -> Session {
+        Session::start(doc, None, base_dir, options)
+    }
+
+    /// Like `new`, for a scene the caller has already compiled from `doc`.
+    pub fn from_compiled(
+        doc: SceneDoc,
+        scene: Scene,
+        base_dir: PathBuf,
+        options: SessionOptions,
+    ) -> Session {
+        Session::start(doc, Some(scene), base_dir, options)
+    }
+
+    fn start(
+        doc: SceneDoc,
+        scene: Option<Scene>,
+        base_dir: PathBuf,
+        options: SessionOptions,
+    ) -> Session {
+        let shared = Arc::new(Shared {
+            state: Mutex::new(State::new(doc.clone())),
+            wake: Condvar::new(),
+            generation: AtomicU64::new(1),
+        });
+        let worker_shared = shared.clone();
+        let worker = std::thread::Builder::new()
+            .name("caustic-render".into())
+            .spawn(move || {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(options.threads.unwrap_or(0))
+                    .thread_name(|i| format!("caustic-worker-{i}"))
+                    .start_handler(|_| lower_priority())
+                    .build();
+                let run =
+                    || Worker::new(worker_shared.clone(), doc, scene, base_dir, options).run();
+                let outcome = match pool {
+                    Ok(pool) => {
+                        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| pool.install(run)))
+                    }
+                    Err(e) => {
+                        let mut st = worker_shared.lock();
+                        st.progress.error = Some(format!("cannot start worker threads: {e}"));
+                        st.progress.done = true;
+                        st.idle = true;
+                        Ok(())
+                    }
+                };
+                if let Err(panic) = outcome {
+                    let msg = panic
+                        .downcast_ref::<String>()
+                        .cloned()
+                        .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+                        .unwrap_or_else(|| "unknown panic".into());
+                    let mut st = worker_shared.lock();
+                    st.progress.error = Some(format!("the render thread failed: {msg}"));
+                    st.progress.done = true;
+                    st.idle = true;
+                    worker_shared.wake.notify_all();
+                }
+            })
+            .expect("spawn the render thread");
+        Session {
+            shared,
+            worker: Some(worker),
+        }
+    }
+
+    /// Hands the worker a new document; stale work stops within one tile.
+    pub fn update(&self, doc: SceneDoc) {
+        let mut st = self.shared.lock();
+        self.shared.generation.fetch_add(1, Ordering::SeqCst);
+        st.pending = Some(doc);
+        st.idle = false;
+        st.progress.done = false;
+        self.shared.wake.notify_all();
+    }
+
+    /// Stops the current work (the image so far stays) until the next `update`.
+    pub fn cancel(&self) {
+        let mut st = self.shared.lock();
+        self.shared.generation.fetch_add(1, Ordering::SeqCst);
+        st.pending = None;
+        self.shared.wake.notify_all();
+    }
+
+    pub fn progress(&self) -> Progress {
+        self.shared.lock().progress.clone()
+    }
+
+    pub fn stats(&self) -> SessionStats {
+        self.shared.lock().stats.clone()
+    }
+
+    /// The document the session is rendering (after any pending edit).
+    pub fn doc(&self) -> SceneDoc {
+        let st = self.shared.lock();
+        st.pending.clone().unwrap_or_else(|| st.doc.clone())
+    }
+
+    /// The film so far: uniform samples and anti-aliasing samples together.
+    pub fn film(&self) -> Film {
+        self.shared.lock().combined()
+    }
+
+    /// The photon-density view of the current image (with `SessionOptions::photon_density`
+    /// and an integrator with photon maps), once the photon pass has run.
+    pub fn photon_density(&self) -> Option<DensityImage> {
+        self.shared.lock().density.clone()
+    }
+
+    /// The current edge mask (empty before the base pass).
+    pub fn edge_mask(&self) -> Vec<bool> {
+        self.shared.lock().mask.clone()
+    }
+
+    /// A tone-mapped RGBA8 copy of the image: rendered pixels where the base pass has
+    /// reached them, the coarse preview elsewhere.
+    pub fn snapshot(&self, exposure: f32) -> Snapshot {
+        let st = self.shared.lock();
+        let film = st.combined();
+        let pixels: Vec<Vec3> = film
+            .pixels
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                if p.count > 0 {
+                    p.mean()
+                } else {
+                    st.preview.get(i).copied().unwrap_or(Vec3::ZERO)
+                }
+            })
+            .collect();
+        let rgb = to_srgb8(&pixels, exposure);
+        let mut rgba = Vec::with_capacity(pixels.len() * 4);
+        for c in rgb.chunks_exact(3) {
+            rgba.extend_from_slice(&[c[0], c[1], c[2], 255]);
+        }
+        Snapshot {
+            width: film.width,
+            height: film.height,
+            rgba,
+            progress: st.progress.clone(),
+        }
+    }
+
+    /// Blocks until the budget is met (or an error), then returns the film.
+    pub fn wait(&self) -> Result<Film, String> {
+        let st = self.wait_for_idle();
+        if let Some(e) = &st.progress.error {
+            return Err(e.clone());
+        }
+        Ok(st.combined())
+    }
+
+    /// Waits until the worker has nothing to do (budget met, cancelled, or failed).
+    pub fn wait_idle(&self) {
+        drop(self.wait_for_idle());
+    }
+
+    fn wait_for_idle(&self) -> std::sync::MutexGuard<'_, State> {
+        let mut st = self.shared.lock();
+        while !(st.idle && st.pending.is_none()) {
+            st = self.shared.wake.wait(st).unwrap_or_else(|p| p.into_inner());
+        }
+        st
+    }
+}
+
+impl Drop for Session {
+    fn drop(&mut self) {
+        {
+            let mut st = self.shared.lock();
+            st.stop = true;
+            self.shared.generation.fetch_add(1, Ordering::SeqCst);
+            self.shared.wake.notify_all();
+        }
+        if let Some(w) = self.worker.take() {
+            let _ = w.join();
+        }
+    }
+}
+
+/// Render workers run at a lower scheduling priority than the thread that created the
+/// session, so a window stays responsive while every core renders (Linux nice values are
+/// per thread).
+fn lower_priority() {
+    #[cfg(target_os = "linux")]
+    // SAFETY: nice() only changes the calling thread's scheduling priority.
+    unsafe {
+        libc::nice(5);
+    }
+}

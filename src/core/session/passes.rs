@@ -1,0 +1,151 @@
+//! The passes the worker runs over the image, each through the one tile loop
+//! (`render::for_each_tile`): coarse previews, uniform passes, and the adaptive
+//! anti-aliasing pass. Finished tiles go straight into the shared image, so a viewer sees
+//! the image refine tile by tile.
+
+use super::progress::PassKind;
+use super::state::State;
+use super::worker::Worker;
+use crate::core::aa::{edge_mask, quadrant_jitter};
+use crate::core::film::PixelSum;
+use crate::core::integrator::{RayCounter, Skip};
+use crate::core::render::{Tile, add_tile, for_each_tile, sample_at, shade_tile, tiles};
+use crate::core::sampler::{AnySampler, PixelSampler, Sampler, streams};
+use glam::{Vec2, Vec3};
+
+impl Worker {
+    /// Renders `tiles` with `shade`, writing each finished tile into the shared state with
+    /// `store`; stops at the first tile of a stale generation.
+    fn run_tiles<S, F>(&self, tiles: &[Tile], shade: F, store: S)
+    where
+        F: Fn(&Tile, &mut RayCounter) -> Vec<PixelSum> + Sync,
+        S: Fn(&mut State, &Tile, &[PixelSum]) + Sync,
+    {
+        let stale = || self.stale();
+        for_each_tile(tiles, &stale, shade, |tile, out, counter| {
+            let mut st = self.shared.lock();
+            store(&mut st, tile, &out);
+            st.stats.runs.tiles += 1;
+            st.stats.rays += counter.rays;
+            st.stats.estimates += counter.estimates;
+            st.stats.non_finite += counter.non_finite;
+            st.touch();
+        });
+    }
+
+    /// One sample at the centre of each `block` x `block` block, shown over the whole block.
+    pub(super) fn preview_pass(&self, block: u32) {
+        self.set_pass(PassKind::Preview(block));
+        let scene = self.scene.as_ref().expect("compiled");
+        let integ = self.integ();
+        let (w, h) = (scene.camera.width, scene.camera.height);
+        let seed = scene.settings.seed ^ streams::PREVIEW;
+        {
+            let mut st = self.shared.lock();
+            if st.preview.len() != (w * h) as usize {
+                st.preview = vec![Vec3::ZERO; (w * h) as usize];
+            }
+        }
+        let blocks = |t: &Tile| {
+            let b = block as usize;
+            (t.y0..t.y1)
+                .step_by(b)
+                .flat_map(move |by| (t.x0..t.x1).step_by(b).map(move |bx| (bx, by)))
+                .collect::<Vec<_>>()
+        };
+        let list = tiles(w, h, self.options.tile_size.max(block) / block * block);
+        self.run_tiles(
+            &list,
+            |t, counter| {
+                let mut sampler = AnySampler::independent(seed);
+                blocks(t)
+                    .into_iter()
+                    .map(|(bx, by)| {
+                        let (cx, cy) = ((bx + block / 2).min(w - 1), (by + block / 2).min(h - 1));
+                        sampler.start_pixel_sample((cy * w + cx) as u64, block as u64);
+                        let centre = Vec2::splat(0.5);
+                        let l = sample_at(scene, integ, cx, cy, centre, &mut sampler, counter);
+                        let mut px = PixelSum::default();
+                        px.add(l);
+                        px
+                    })
+                    .collect()
+            },
+            |st, t, out| {
+                for ((bx, by), px) in blocks(t).into_iter().zip(out) {
+                    for y in by..(by + block).min(t.y1) {
+                        for x in bx..(bx + block).min(t.x1) {
+                            st.preview[(y * w + x) as usize] = px.sum;
+                        }
+                    }
+                }
+            },
+        );
+    }
+
+    /// Adds uniform (stratified) sample `k` to every pixel.
+    pub(super) fn uniform_pass(&self, k: u32, pass: PassKind) {
+        self.set_pass(pass);
+        let scene = self.scene.as_ref().expect("compiled");
+        let integ = self.integ();
+        let (w, h) = (scene.camera.width, scene.camera.height);
+        let seed = scene.settings.seed;
+        self.run_tiles(
+            &tiles(w, h, self.options.tile_size),
+            |t, counter| shade_tile(scene, integ, t, k, 1, seed, counter),
+            |st, t, out| add_tile(&mut st.film, t, out),
+        );
+    }
+
+    /// The edge mask from the one-sample image, then four quadrant samples per edge pixel.
+    pub(super) fn aa_pass(&self) {
+        self.set_pass(PassKind::AntiAlias);
+        let scene = self.scene.as_ref().expect("compiled");
+        let integ = self.integ();
+        let (w, h) = (scene.camera.width, scene.camera.height);
+        let mask = {
+            let mut st = self.shared.lock();
+            let mask = edge_mask(&st.base, w, h, scene.settings.aa_threshold);
+            st.stats.edge_pixels = mask.iter().filter(|&&m| m).count();
+            st.stats.runs.edge_mask += 1;
+            st.mask = mask.clone();
+            st.stats.skipped.retain(|s| s.stage != "anti-aliasing pass");
+            if st.stats.edge_pixels == 0 {
+                st.stats
+                    .skipped
+                    .push(Skip::new("anti-aliasing pass", "the edge mask is empty"));
+                return;
+            }
+            mask
+        };
+        let seed = scene.settings.seed ^ streams::ANTI_ALIAS;
+        self.run_tiles(
+            &tiles(w, h, self.options.tile_size),
+            |t, counter| {
+                let mut sampler = AnySampler::independent(seed);
+                t.pixels()
+                    .map(|(x, y)| {
+                        let i = (y * w + x) as usize;
+                        let mut px = PixelSum::default();
+                        if mask[i] {
+                            for q in 0..4 {
+                                sampler.start_pixel_sample(i as u64, q as u64);
+                                let j = quadrant_jitter(q, sampler.get_2d());
+                                px.add(sample_at(scene, integ, x, y, j, &mut sampler, counter));
+                            }
+                        }
+                        px
+                    })
+                    .collect()
+            },
+            |st, t, out| {
+                for ((x, y), px) in t.pixels().zip(out) {
+                    *st.aa.pixel_mut(x, y) = *px;
+                }
+            },
+        );
+        if !self.stale() {
+            self.shared.lock().stats.runs.aa_pass += 1;
+        }
+    }
+}

@@ -1,0 +1,95 @@
+//! The state the render thread shares with the session handle: the image, the edge mask,
+//! the previews, progress and stats, behind one mutex, and the generation counter that
+//! tells the workers their work has gone stale.
+
+use super::progress::{Progress, SessionStats};
+use crate::core::film::Film;
+use crate::core::integrator::DensityImage;
+use crate::core::scene::SceneDoc;
+use glam::Vec3;
+use std::sync::atomic::AtomicU64;
+use std::sync::{Condvar, Mutex, MutexGuard};
+use std::time::Instant;
+
+pub(super) struct State {
+    pub doc: SceneDoc,
+    pub pending: Option<SceneDoc>,
+    pub stop: bool,
+    pub film: Film,
+    /// Sums of the anti-aliasing samples, kept apart so a new threshold can replace them.
+    pub aa: Film,
+    /// The one-sample image the edge mask is computed from.
+    pub base: Vec<Vec3>,
+    pub mask: Vec<bool>,
+    pub preview: Vec<Vec3>,
+    pub progress: Progress,
+    pub stats: SessionStats,
+    pub started: Instant,
+    pub idle: bool,
+    /// The photon density each pixel sees, when asked for and the integrator has photons.
+    pub density: Option<DensityImage>,
+}
+
+impl State {
+    pub fn new(doc: SceneDoc) -> State {
+        let (w, h) = (doc.camera.width, doc.camera.height);
+        State {
+            doc,
+            pending: None,
+            stop: false,
+            film: Film::new(w, h),
+            aa: Film::new(w, h),
+            base: Vec::new(),
+            mask: Vec::new(),
+            preview: Vec::new(),
+            progress: Progress::default(),
+            stats: SessionStats::default(),
+            started: Instant::now(),
+            idle: false,
+            density: None,
+        }
+    }
+
+    /// A fresh image of `w` x `h`: no samples, no mask, no preview, the clock restarted.
+    pub fn restart_image(&mut self, w: u32, h: u32) {
+        self.film = Film::new(w, h);
+        self.aa = Film::new(w, h);
+        self.base.clear();
+        self.mask.clear();
+        self.preview.clear();
+        self.progress.spp = 0;
+        self.started = Instant::now();
+    }
+
+    /// The uniform samples and the anti-aliasing samples together.
+    pub fn combined(&self) -> Film {
+        let mut out = self.film.clone();
+        if self.aa.pixels.len() == out.pixels.len() {
+            for (p, a) in out.pixels.iter_mut().zip(&self.aa.pixels) {
+                p.sum += a.sum;
+                p.sum_sq += a.sum_sq;
+                p.count += a.count;
+            }
+        }
+        out
+    }
+
+    /// Progress figures after more work: elapsed time and rays per second.
+    pub fn touch(&mut self) {
+        let secs = self.started.elapsed().as_secs_f64().max(1e-9);
+        self.progress.elapsed = self.started.elapsed();
+        self.progress.rays_per_second = self.stats.rays as f64 / secs;
+    }
+}
+
+pub(super) struct Shared {
+    pub state: Mutex<State>,
+    pub wake: Condvar,
+    pub generation: AtomicU64,
+}
+
+impl Shared {
+    pub fn lock(&self) -> MutexGuard<'_, State> {
+        self.state.lock().unwrap_or_else(|p| p.into_inner())
+    }
+}
