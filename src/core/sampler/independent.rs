@@ -39,6 +39,19 @@ impl Sampler for IndependentSampler {
     }
 }
 
+/// A bare stream is a sampler too: the photon passes draw each chunk of photons from one.
+impl Sampler for Pcg32 {
+    #[inline]
+    fn get_1d(&mut self) -> f32 {
+        self.next_f32()
+    }
+
+    #[inline]
+    fn get_2d(&mut self) -> Vec2 {
+        self.next_2d()
+    }
+}
+
 impl PixelSampler for IndependentSampler {
     fn start_pixel_sample(&mut self, pixel: u64, index: u64) {
         self.pixel = pixel;

@@ -14,7 +14,7 @@ use crate::core::math::sampling::{
     cosine_hemisphere, uniform_cone, uniform_sphere, uniform_triangle,
 };
 use crate::core::math::{Frame, Pcg32, Ray, gamma};
-use crate::core::sampler::streams;
+use crate::core::sampler::{Sampler, streams};
 use crate::core::scene::Scene;
 use glam::Vec3;
 use rayon::prelude::*;
@@ -120,13 +120,13 @@ impl CausticTargets {
 
     /// Samples a direction from `x` by the equal-weight mixture of the cones; returns it
     /// with the mixture's pdf (so overlapping cones are not counted twice).
-    fn sample(&self, x: Vec3, rng: &mut Pcg32) -> Option<(Vec3, f32)> {
+    fn sample(&self, x: Vec3, rng: &mut impl Sampler) -> Option<(Vec3, f32)> {
         let m = self.components();
         if m == 0 {
             return None;
         }
-        let j = ((rng.next_f32() * m as f32) as usize).min(m - 1);
-        let u = rng.next_2d();
+        let j = ((rng.get_1d() * m as f32) as usize).min(m - 1);
+        let u = rng.get_2d();
         let w = match self.cone(j, x) {
             Some((axis, cos_max, _)) => Frame::from_normal(axis).to_world(uniform_cone(u, cos_max)),
             None => uniform_sphere(u),
@@ -244,11 +244,11 @@ pub fn trace_photons(
 
 /// A point on light `l` (with the error bound of its position), its normal (zero for point
 /// lights) and the reciprocal of the area pdf (1 for point lights).
-fn point_on_light(light: &Light, rng: &mut Pcg32) -> (Vec3, Vec3, Vec3, f32) {
+fn point_on_light(light: &Light, rng: &mut impl Sampler) -> (Vec3, Vec3, Vec3, f32) {
     match light {
         Light::Point(p) => (p.position, Vec3::ZERO, Vec3::ZERO, 1.0),
         Light::Sphere { center, radius, .. } => {
-            let n = uniform_sphere(rng.next_2d());
+            let n = uniform_sphere(rng.get_2d());
             let p = *center + n * *radius;
             (
                 p,
@@ -260,7 +260,7 @@ fn point_on_light(light: &Light, rng: &mut Pcg32) -> (Vec3, Vec3, Vec3, f32) {
         Light::Triangle {
             p, normal, area, ..
         } => {
-            let (b0, b1) = uniform_triangle(rng.next_2d());
+            let (b0, b1) = uniform_triangle(rng.get_2d());
             let x = p[0] * b0 + p[1] * b1 + p[2] * (1.0 - b0 - b1);
             let err =
                 gamma(7) * ((p[0] * b0).abs() + (p[1] * b1).abs() + (p[2] * (1.0 - b0 - b1)).abs());
@@ -280,15 +280,15 @@ fn emission_ray(x: Vec3, err: Vec3, n: Vec3, w: Vec3) -> Ray {
 
 /// A global photon: a light chosen by power, a point on it, a direction by its emission
 /// distribution (uniform for points, cosine for area lights). Returns flux / p_light.
-fn emit_global(scene: &Scene, rng: &mut Pcg32) -> Option<(Ray, Vec3, u32)> {
-    let l = scene.lights.choose(rng.next_f32());
+fn emit_global(scene: &Scene, rng: &mut impl Sampler) -> Option<(Ray, Vec3, u32)> {
+    let l = scene.lights.choose(rng.get_1d());
     let p_light = scene.lights.probability(l);
     let light = &scene.lights.lights[l];
     let (x, err, n, inv_pdf_area) = point_on_light(light, rng);
     let (w, power) = match light {
-        Light::Point(p) => (uniform_sphere(rng.next_2d()), p.intensity * (4.0 * PI)),
+        Light::Point(p) => (uniform_sphere(rng.get_2d()), p.intensity * (4.0 * PI)),
         Light::Sphere { radiance, .. } | Light::Triangle { radiance, .. } => {
-            let w = Frame::from_normal(n).to_world(cosine_hemisphere(rng.next_2d()));
+            let w = Frame::from_normal(n).to_world(cosine_hemisphere(rng.get_2d()));
             (w, *radiance * (PI * inv_pdf_area))
         }
     };
@@ -303,9 +303,9 @@ fn emit_global(scene: &Scene, rng: &mut Pcg32) -> Option<(Ray, Vec3, u32)> {
 fn emit_caustic(
     scene: &Scene,
     targets: &CausticTargets,
-    rng: &mut Pcg32,
+    rng: &mut impl Sampler,
 ) -> Option<(Ray, Vec3, u32)> {
-    let l = scene.lights.choose(rng.next_f32());
+    let l = scene.lights.choose(rng.get_1d());
     let p_light = scene.lights.probability(l);
     let light = &scene.lights.lights[l];
     let (x, err, n, inv_pdf_area) = point_on_light(light, rng);
@@ -354,7 +354,7 @@ fn trace_one(
     mut ray: Ray,
     mut power: Vec3,
     light: u32,
-    rng: &mut Pcg32,
+    rng: &mut impl Sampler,
     opts: &TraceOptions,
     out: &mut Traced,
 ) {
@@ -402,7 +402,7 @@ fn trace_one(
             return; // an emitter that reflects nothing absorbs the photon
         }
         let sh = Shading::new(&hit, wo);
-        let Some(bs) = material.sample_bsdf(&sh, wo, rng.next_f32(), rng.next_2d()) else {
+        let Some(bs) = material.sample_bsdf(&sh, wo, rng.get_1d(), rng.get_2d()) else {
             return;
         };
         // Importance transport: undo the radiance compression of refraction.
@@ -412,7 +412,7 @@ fn trace_one(
             bs.weight
         };
         let survive = weight.max_element().min(1.0);
-        if survive <= 0.0 || rng.next_f32() >= survive {
+        if survive <= 0.0 || rng.get_1d() >= survive {
             return;
         }
         power *= weight / survive;
