@@ -4,7 +4,7 @@
 
 use super::editor::Editor;
 use crate::core::geometry::quadric::QuadricCoefficients;
-use crate::core::integrator::photon::kernel::Kernel;
+use crate::core::scene::kernel::Kernel;
 use crate::core::scene::SceneDoc;
 use crate::core::scene::doc::{
     ClipBox, IntegratorKind, LightDoc, MaterialDoc, ObjectDoc, ShapeDoc, TransformDoc,

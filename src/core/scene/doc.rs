@@ -2,9 +2,9 @@
 //! from and to the file schema, and the checks that make it renderable.
 
 use super::error::{KeyError, KeyPath};
+pub use super::kernel::Kernel;
 use super::raw::*;
 use crate::core::geometry::quadric::QuadricCoefficients;
-use crate::core::integrator::photon::kernel::Kernel;
 use glam::{DAffine3, DQuat, DVec3, Vec3};
 use std::collections::BTreeMap;
 

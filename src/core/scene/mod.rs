@@ -5,6 +5,7 @@ pub mod compile;
 pub mod doc;
 pub mod error;
 pub mod features;
+pub mod kernel;
 pub mod locate;
 pub mod obj;
 mod obj_lines;

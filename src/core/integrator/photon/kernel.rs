@@ -1,36 +1,17 @@
 //! Density-estimation kernels over the gather disk, each normalised to integrate to one
-//! over the disk of radius r, so a uniform photon disk of density rho gives back rho.
+//! over the disk of radius r, so a uniform photon disk of density rho gives back rho. The
+//! [`Kernel`] choice itself is part of the scene (`scene::kernel`), re-exported here.
+
+pub use crate::core::scene::kernel::Kernel;
 
 /// Jensen's Gaussian filter constants (Jensen, "Realistic Image Synthesis Using Photon
 /// Mapping", 2001; the original project's seed).
 pub const GAUSS_ALPHA: f32 = 0.918;
 pub const GAUSS_BETA: f32 = 1.953;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Kernel {
-    /// Every photon in the disk counts the same.
-    Uniform,
-    /// Jensen's cone filter, w = 1 - d / r.
-    Cone,
-    /// Jensen's Gaussian, w = alpha (1 - (1 - exp(-beta d^2 / 2r^2)) / (1 - exp(-beta))).
-    Gaussian,
-}
-
+/// The weights of the kernels the scene layer names (inherent methods: the enum is this
+/// crate's own).
 impl Kernel {
-    pub const ALL: [Kernel; 3] = [Kernel::Uniform, Kernel::Cone, Kernel::Gaussian];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Kernel::Uniform => "uniform",
-            Kernel::Cone => "cone",
-            Kernel::Gaussian => "gaussian",
-        }
-    }
-
-    pub fn parse(s: &str) -> Option<Kernel> {
-        Kernel::ALL.into_iter().find(|k| k.name() == s)
-    }
-
     /// Unnormalised weight of a photon at squared distance `d2` in a disk of squared radius
     /// `r2`.
     #[inline]
