@@ -4,11 +4,11 @@
 
 use super::editor::Editor;
 use crate::core::geometry::quadric::QuadricCoefficients;
-use crate::core::scene::kernel::Kernel;
 use crate::core::scene::SceneDoc;
 use crate::core::scene::doc::{
     ClipBox, IntegratorKind, LightDoc, MaterialDoc, ObjectDoc, ShapeDoc, TransformDoc,
 };
+use crate::core::scene::kernel::Kernel;
 
 /// A texture file the user asked to pick for a material (the dialog runs off the UI thread).
 pub struct TextureRequest(pub String);
