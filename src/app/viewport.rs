@@ -121,8 +121,7 @@ impl Viewport {
             }
         }
         if let Some((_, _, scene)) = &mut self.picker {
-            let c = &doc.camera;
-            scene.camera = crate::core::camera::Camera::from_doc(c);
+            scene.camera = crate::core::scene::compile::camera_from_doc(&doc.camera);
             editor.selected_object = scene.object_at(x, y);
         }
     }

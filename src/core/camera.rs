@@ -40,18 +40,6 @@ impl Camera {
         }
     }
 
-    /// The camera a scene document describes (already validated).
-    pub fn from_doc(c: &crate::core::scene::doc::CameraDoc) -> Camera {
-        Camera::look_at(
-            Vec3::from(c.position),
-            Vec3::from(c.look_at),
-            Vec3::from(c.up),
-            c.fov_y,
-            c.width,
-            c.height,
-        )
-    }
-
     /// The primary ray through film position (x, y) in pixels, y growing downwards.
     #[inline]
     pub fn ray(&self, x: f32, y: f32) -> Ray {

@@ -1,7 +1,7 @@
 //! Turns a validated [`SceneDoc`] into a renderable [`Scene`]: loads meshes and textures,
 //! applies transforms, flattens materials and builds the BVH.
 
-use super::doc::{LightDoc, MaterialDoc, RenderSettings, SceneDoc, ShapeDoc};
+use super::doc::{CameraDoc, LightDoc, MaterialDoc, RenderSettings, SceneDoc, ShapeDoc};
 use super::error::{KeyError, KeyPath};
 use super::obj::{MeshMaterials, load_obj};
 use super::ply::{is_ply, load_ply};
@@ -175,8 +175,7 @@ impl Scene {
         }
         let load_time = t0.elapsed();
 
-        let c = &doc.camera;
-        let camera = Camera::from_doc(c);
+        let camera = camera_from_doc(&doc.camera);
         let point_lights: Vec<PointLight> = doc
             .lights
             .iter()
@@ -230,6 +229,18 @@ impl Scene {
         let (prim, _) = self.geometry.intersect_prim(&ray, f32::INFINITY)?;
         self.objects.object_of(prim, &self.geometry.shapes)
     }
+}
+
+/// The camera a scene document describes (already validated).
+pub fn camera_from_doc(doc: &CameraDoc) -> Camera {
+    Camera::look_at(
+        Vec3::from(doc.position),
+        Vec3::from(doc.look_at),
+        Vec3::from(doc.up),
+        doc.fov_y,
+        doc.width,
+        doc.height,
+    )
 }
 
 fn compile_material(

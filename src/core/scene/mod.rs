@@ -13,7 +13,7 @@ pub mod ply;
 pub mod raw;
 pub mod textures;
 
-pub use compile::Scene;
+pub use compile::{Scene, camera_from_doc};
 pub use doc::{IntegratorKind, RenderSettings, SceneDoc};
 pub use error::{KeyError, KeyPath, SceneError};
 

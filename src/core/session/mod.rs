@@ -539,7 +539,7 @@ impl Worker {
             if inv.camera {
                 if let Some(scene) = &mut self.scene {
                     let c = &doc.camera;
-                    scene.camera = crate::core::camera::Camera::from_doc(c);
+                    scene.camera = crate::core::scene::compile::camera_from_doc(c);
                 }
                 st.stats.runs.camera += 1;
             }
