@@ -218,7 +218,7 @@ fn legend(ui: &egui::Ui, rect: egui::Rect, lo: f32, hi: f32) {
     let steps = 64;
     for k in 0..steps {
         let t = 1.0 - k as f32 / (steps - 1) as f32;
-        let [r, g, b] = crate::core::metrics::false_colour(t);
+        let [r, g, b] = crate::core::color::false_colour(t);
         let y = y0 + h * k as f32 / steps as f32;
         painter.rect_filled(
             egui::Rect::from_min_size(egui::pos2(x0, y), egui::vec2(w, h / steps as f32 + 1.0)),

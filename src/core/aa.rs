@@ -3,19 +3,12 @@
 //! threshold form the edge mask and get four more samples, one jittered in each quadrant.
 //! Colours are compared as displayed: sRGB-encoded and clamped to [0, 1].
 
-use crate::core::image_io::linear_to_srgb;
+use crate::core::color::display_srgb;
 use glam::{Vec2, Vec3};
 
 /// The displayed colour of a linear radiance value.
 fn display(c: Vec3) -> Vec3 {
-    let f = |v: f32| {
-        if v.is_finite() {
-            linear_to_srgb(v.clamp(0.0, 1.0))
-        } else {
-            0.0
-        }
-    };
-    Vec3::new(f(c.x), f(c.y), f(c.z))
+    Vec3::new(display_srgb(c.x), display_srgb(c.y), display_srgb(c.z))
 }
 
 /// The edge mask of a row-major `width` x `height` image.

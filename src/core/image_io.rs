@@ -1,35 +1,11 @@
-//! Writing and reading images: linear float EXR, and sRGB-encoded 8-bit PNG with exposure.
+//! Writing and reading images: linear float EXR, and sRGB-encoded 8-bit PNG with exposure
+//! (the encoding is [`crate::core::color::to_srgb8`]).
 
 use glam::Vec3;
 use std::path::Path;
 
-/// The sRGB opto-electronic transfer function.
-pub fn linear_to_srgb(v: f32) -> f32 {
-    if v <= 0.003_130_8 {
-        v * 12.92
-    } else {
-        1.055 * v.powf(1.0 / 2.4) - 0.055
-    }
-}
-
-/// Tone maps linear radiance to 8-bit sRGB: scale by 2^exposure, clamp to [0, 1], encode.
-pub fn to_srgb8(pixels: &[Vec3], exposure: f32) -> Vec<u8> {
-    let scale = 2f32.powf(exposure);
-    pixels
-        .iter()
-        .flat_map(|p| {
-            let c = *p * scale;
-            [c.x, c.y, c.z].map(|v| {
-                let v = if v.is_finite() {
-                    v.clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
-                (linear_to_srgb(v) * 255.0 + 0.5) as u8
-            })
-        })
-        .collect()
-}
+/// Re-exported for the callers that name it here.
+pub use crate::core::color::to_srgb8;
 
 /// Writes `pixels` (linear radiance, row-major from the top) to `path`: EXR keeps the linear
 /// floats, PNG gets the sRGB-encoded, clamped image. The format follows the extension.
@@ -87,19 +63,6 @@ mod tests {
         let (w, h, back) = read_linear_image(&path).unwrap();
         assert_eq!((w, h), (2, 1));
         assert_eq!(back, px);
-    }
-
-    #[test]
-    fn png_is_srgb_encoded_and_clamped() {
-        let v = to_srgb8(
-            &[Vec3::new(0.0, 0.2158605, 7.0), Vec3::splat(f32::NAN)],
-            0.0,
-        );
-        assert_eq!(&v[..3], &[0, 128, 255]);
-        assert_eq!(&v[3..], &[0, 0, 0]);
-        // One stop of exposure doubles the linear value.
-        let w = to_srgb8(&[Vec3::splat(0.2158605 / 2.0)], 1.0);
-        assert_eq!(w[0], 128);
     }
 
     #[test]

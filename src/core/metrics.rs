@@ -6,6 +6,9 @@
 
 use glam::Vec3;
 
+/// Re-exported for the callers that name it here.
+pub use crate::core::color::false_colour;
+
 /// Added to r^2 (relMSE) and |r| (MAPE) so that black reference pixels do not divide by
 /// zero.
 pub const RELATIVE_EPSILON: f32 = 0.01;
@@ -138,22 +141,6 @@ pub fn heatmap(image: &[Vec3], reference: &[Vec3]) -> Vec<u8> {
             false_colour(t)
         })
         .collect()
-}
-
-/// A perceptually ordered colour ramp (dark blue, purple, orange, pale yellow) for t in [0, 1].
-pub fn false_colour(t: f32) -> [u8; 3] {
-    const STOPS: [[f32; 3]; 5] = [
-        [0.05, 0.03, 0.25],
-        [0.45, 0.10, 0.55],
-        [0.85, 0.30, 0.30],
-        [0.98, 0.65, 0.10],
-        [0.99, 0.98, 0.70],
-    ];
-    let x = t.clamp(0.0, 1.0) * (STOPS.len() - 1) as f32;
-    let i = (x.floor() as usize).min(STOPS.len() - 2);
-    let f = x - i as f32;
-    let c = Vec3::from(STOPS[i]).lerp(Vec3::from(STOPS[i + 1]), f);
-    [c.x, c.y, c.z].map(|v| (v * 255.0 + 0.5) as u8)
 }
 
 #[cfg(test)]

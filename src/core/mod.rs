@@ -4,6 +4,7 @@
 pub mod aa;
 pub mod accel;
 pub mod camera;
+pub mod color;
 pub mod film;
 pub mod geometry;
 pub mod image_io;

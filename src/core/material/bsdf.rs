@@ -4,11 +4,12 @@
 
 use super::Material;
 use super::fresnel::{fresnel_dielectric, reflect, refract};
+use crate::core::color::luminance;
 use crate::core::geometry::SurfaceHit;
+use crate::core::math::Frame;
 use crate::core::math::sampling::{
     cosine_hemisphere, cosine_hemisphere_pdf, power_cosine, power_cosine_pdf,
 };
-use crate::core::math::{Frame, luminance};
 use glam::{Vec2, Vec3};
 use std::f32::consts::FRAC_1_PI;
 

@@ -1,6 +1,7 @@
 //! Image textures: JPEG or PNG through `image`, decoded from sRGB to linear, sampled
 //! bilinearly with repeat wrapping.
 
+use crate::core::color::srgb_to_linear;
 use glam::{Vec2, Vec3};
 use std::path::Path;
 
@@ -11,15 +12,6 @@ pub struct Texture {
     /// Linear RGB texels, row 0 at the top of the image.
     texels: Vec<Vec3>,
     average: Vec3,
-}
-
-/// The sRGB electro-optical transfer function.
-pub fn srgb_to_linear(v: f32) -> f32 {
-    if v <= 0.04045 {
-        v / 12.92
-    } else {
-        ((v + 0.055) / 1.055).powf(2.4)
-    }
 }
 
 /// A JPEG must end with its end-of-image marker: the decoder would otherwise fill the
@@ -141,12 +133,5 @@ mod tests {
         assert!((t.sample(Vec2::new(-2.7, -0.4)) - a).length() < 1e-5);
         // Wrapping blends across the seam: u = 0 is halfway between the last and first texel.
         assert!((t.sample(Vec2::new(0.0, 0.75)) - Vec3::new(0.5, 0.5, 0.0)).length() < 1e-6);
-    }
-
-    #[test]
-    fn srgb_decoding() {
-        assert_eq!(srgb_to_linear(0.0), 0.0);
-        assert!((srgb_to_linear(1.0) - 1.0).abs() < 1e-6);
-        assert!((srgb_to_linear(0.5) - 0.214).abs() < 1e-3);
     }
 }

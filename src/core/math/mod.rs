@@ -11,6 +11,9 @@ pub use frame::Frame;
 pub use ray::Ray;
 pub use rng::Pcg32;
 
+/// Re-exported for the callers that name it here (it lives with the colour helpers).
+pub use crate::core::color::luminance;
+
 /// Half an ulp of 1.0 in f32: the unit roundoff used by the error bounds.
 pub const MACHINE_EPSILON: f32 = f32::EPSILON * 0.5;
 
@@ -19,10 +22,4 @@ pub const MACHINE_EPSILON: f32 = f32::EPSILON * 0.5;
 pub fn gamma(n: i32) -> f32 {
     let nu = n as f32 * MACHINE_EPSILON;
     nu / (1.0 - nu)
-}
-
-/// Rec. 709 luminance of a linear RGB colour.
-#[inline]
-pub fn luminance(c: glam::Vec3) -> f32 {
-    0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z
 }
