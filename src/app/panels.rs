@@ -3,12 +3,13 @@
 //! copy of the document; a change becomes one edit of the editor (a drag, one undo step).
 
 use super::editor::Editor;
-use crate::core::geometry::quadric::QuadricCoefficients;
 use crate::core::scene::SceneDoc;
+use crate::core::scene::doc::limits::{MAX_DEPTH_LIMIT, MAX_IMAGE_SIDE, MAX_PHOTONS};
 use crate::core::scene::doc::{
     ClipBox, IntegratorKind, LightDoc, MaterialDoc, ObjectDoc, ShapeDoc, TransformDoc,
 };
 use crate::core::scene::kernel::Kernel;
+use crate::core::scene::presets::QUADRIC_PRESETS;
 
 /// A texture file the user asked to pick for a material (the dialog runs off the UI thread).
 pub struct TextureRequest(pub String);
@@ -109,7 +110,7 @@ fn objects_tree(ui: &mut egui::Ui, doc: &mut SceneDoc, selected: &mut Option<usi
                 if ui.button(format!("Quadric: {name}")).clicked() {
                     add(
                         ShapeDoc::Quadric {
-                            coefficients: c(),
+                            coefficients: c,
                             clip: Some(ClipBox {
                                 min: [-0.5; 3],
                                 max: [0.5; 3],
@@ -134,58 +135,6 @@ fn objects_tree(ui: &mut egui::Ui, doc: &mut SceneDoc, selected: &mut Option<usi
         }
     });
 }
-
-type Preset = (&'static str, fn() -> QuadricCoefficients);
-
-/// Quadric presets, unit size in object space (scale them with the transform).
-pub const QUADRIC_PRESETS: [Preset; 7] = [
-    ("sphere", || QuadricCoefficients {
-        a: 1.0,
-        e: 1.0,
-        h: 1.0,
-        j: -0.25,
-        ..Default::default()
-    }),
-    ("ellipsoid", || QuadricCoefficients {
-        a: 4.0,
-        e: 1.0,
-        h: 1.0,
-        j: -0.25,
-        ..Default::default()
-    }),
-    ("cylinder", || QuadricCoefficients {
-        a: 1.0,
-        h: 1.0,
-        j: -0.04,
-        ..Default::default()
-    }),
-    ("cone", || QuadricCoefficients {
-        a: 1.0,
-        e: -0.25,
-        h: 1.0,
-        ..Default::default()
-    }),
-    ("paraboloid", || QuadricCoefficients {
-        a: 1.0,
-        h: 1.0,
-        g: -0.5,
-        ..Default::default()
-    }),
-    ("hyperboloid, one sheet", || QuadricCoefficients {
-        a: 1.0,
-        e: -1.0,
-        h: 1.0,
-        j: -0.02,
-        ..Default::default()
-    }),
-    ("hyperboloid, two sheets", || QuadricCoefficients {
-        a: -1.0,
-        e: 1.0,
-        h: -1.0,
-        j: -0.02,
-        ..Default::default()
-    }),
-];
 
 fn vec3(ui: &mut egui::Ui, label: &str, v: &mut [f32; 3], speed: f64) {
     ui.horizontal(|ui| {
@@ -256,7 +205,7 @@ fn object_editor(ui: &mut egui::Ui, doc: &mut SceneDoc, i: usize) {
                     .show_ui(ui, |ui| {
                         for (name, c) in QUADRIC_PRESETS {
                             if ui.selectable_label(false, name).clicked() {
-                                *coefficients = c();
+                                *coefficients = c;
                             }
                         }
                     });
@@ -336,37 +285,18 @@ fn material_editor(ui: &mut egui::Ui, doc: &mut SceneDoc, name: &str) -> Option<
     let mut request = None;
     let m = doc.materials.get_mut(name)?;
     ui.label(egui::RichText::new(format!("Material \"{name}\"")).strong());
-    let kinds = ["diffuse", "phong", "mirror", "dielectric", "emissive"];
     let mut kind = m.kind_name();
     egui::ComboBox::new(("kind", name), "Kind")
         .selected_text(kind)
         .show_ui(ui, |ui| {
-            for k in kinds {
+            for k in MaterialDoc::KINDS {
                 ui.selectable_value(&mut kind, k, k);
             }
         });
-    if kind != m.kind_name() {
-        *m = match kind {
-            "diffuse" => MaterialDoc::Diffuse {
-                color: [0.6; 3],
-                texture: None,
-            },
-            "phong" => MaterialDoc::Phong {
-                color: [0.5; 3],
-                specular: [0.2; 3],
-                shininess: 50.0,
-                texture: None,
-            },
-            "mirror" => MaterialDoc::Mirror { color: [0.95; 3] },
-            "dielectric" => MaterialDoc::Dielectric {
-                ior: 1.5,
-                color: [1.0; 3],
-            },
-            _ => MaterialDoc::Emissive {
-                radiance: [5.0; 3],
-                albedo: [0.0; 3],
-            },
-        };
+    if kind != m.kind_name()
+        && let Some(fresh) = MaterialDoc::default_for(kind)
+    {
+        *m = fresh;
     }
     let colour = |ui: &mut egui::Ui, label: &str, c: &mut [f32; 3]| {
         ui.horizontal(|ui| {
@@ -448,9 +378,9 @@ fn camera_editor(ui: &mut egui::Ui, doc: &mut SceneDoc) {
     number(ui, "Field of view", &mut c.fov_y, 0.2, 1.0..=170.0);
     ui.horizontal(|ui| {
         let l = ui.label("Size");
-        ui.add(egui::DragValue::new(&mut c.width).range(16..=8192))
+        ui.add(egui::DragValue::new(&mut c.width).range(16..=MAX_IMAGE_SIDE))
             .labelled_by(l.id);
-        ui.add(egui::DragValue::new(&mut c.height).range(16..=8192))
+        ui.add(egui::DragValue::new(&mut c.height).range(16..=MAX_IMAGE_SIDE))
             .labelled_by(l.id);
     });
 }
@@ -475,26 +405,17 @@ fn render_editor(ui: &mut egui::Ui, doc: &mut SceneDoc) {
             });
         };
     int(ui, "Samples", &mut r.samples, 1..=100_000);
-    int(ui, "Max depth", &mut r.max_depth, 1..=1000);
+    int(ui, "Max depth", &mut r.max_depth, 1..=MAX_DEPTH_LIMIT);
     number(ui, "AA threshold", &mut r.aa_threshold, 0.01, 0.0..=2.0);
-    ui.horizontal(|ui| {
-        let l = ui.label("Photons");
-        ui.add(
-            egui::DragValue::new(&mut r.photons)
-                .speed(1000.0)
-                .range(0..=50_000_000),
-        )
-        .labelled_by(l.id);
-    });
-    ui.horizontal(|ui| {
-        let l = ui.label("Caustic photons");
-        ui.add(
-            egui::DragValue::new(&mut r.caustic_photons)
-                .speed(1000.0)
-                .range(0..=50_000_000),
-        )
-        .labelled_by(l.id);
-    });
+    let photons = |ui: &mut egui::Ui, label: &str, v: &mut u64| {
+        ui.horizontal(|ui| {
+            let l = ui.label(label);
+            ui.add(egui::DragValue::new(v).speed(1000.0).range(0..=MAX_PHOTONS))
+                .labelled_by(l.id);
+        });
+    };
+    photons(ui, "Photons", &mut r.photons);
+    photons(ui, "Caustic photons", &mut r.caustic_photons);
     int(ui, "k nearest", &mut r.k_nearest, 1..=4096);
     number(ui, "Max radius", &mut r.max_radius, 0.001, 1e-4..=10.0);
     int(ui, "Final gather", &mut r.final_gather, 0..=256);

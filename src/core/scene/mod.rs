@@ -10,6 +10,7 @@ pub mod locate;
 pub mod obj;
 mod obj_lines;
 pub mod ply;
+pub mod presets;
 pub mod raw;
 pub mod textures;
 

@@ -137,6 +137,9 @@ pub enum MaterialDoc {
 }
 
 impl MaterialDoc {
+    /// The kinds' names in the scene format, as [`MaterialDoc::kind_name`] gives them.
+    pub const KINDS: [&'static str; 5] = ["diffuse", "phong", "mirror", "dielectric", "emissive"];
+
     pub fn kind_name(&self) -> &'static str {
         match self {
             MaterialDoc::Diffuse { .. } => "diffuse",
