@@ -1,5 +1,7 @@
-//! The scene model the GUI edits: the document, its file, undo and redo, the render session
-//! it drives, and the messages shown to the user. No egui here, so it is tested directly.
+//! The scene model the GUI edits: the document and its file, undo and redo (a drag merged
+//! into one step), the render session it drives, the recovery file, and the last error to
+//! show. No egui here: the panels, menus and viewport change it through `edit` and
+//! `edit_merging`.
 
 use crate::core::scene::{SceneDoc, load_scene_doc, parse_scene};
 use crate::core::session::{Session, SessionBudget, SessionOptions};

@@ -1,5 +1,5 @@
 //! A binary bounding volume hierarchy built with the binned surface area heuristic, stored
-//! as a flat depth-first array of 32-byte nodes; [`super::wide_bvh`] collapses it four-wide
+//! as a flat depth-first array of 32-byte nodes; [`super::wide_bvh`] collapses it eight-wide
 //! for traversal.
 
 use crate::core::geometry::Aabb;

@@ -89,10 +89,6 @@ impl Aggregate {
             + self.bounded.len() * std::mem::size_of::<PrimRef>()
     }
 
-    pub fn has_unbounded(&self) -> bool {
-        !self.unbounded.is_empty()
-    }
-
     /// The closest primitive hit in `(0, t_max)`.
     #[inline]
     pub fn intersect_prim(&self, ray: &Ray, t_max: f32) -> Option<(PrimRef, PrimHit)> {

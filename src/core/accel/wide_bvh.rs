@@ -28,8 +28,9 @@ const _: () = assert!(std::mem::size_of::<Node>() == 256);
 
 const LEAF: u32 = 1 << 31;
 const EMPTY: u32 = u32::MAX;
-/// Depth of the binary tree is bounded (see `bvh::MAX_DEPTH`); each level of the wide tree
-/// pushes at most three entries.
+/// Depth of the binary tree is bounded (see `bvh::MAX_DEPTH`) and the wide tree is no deeper;
+/// a node visit pushes its hit children, at most `WIDTH`, and pops one at once, so each
+/// level leaves at most `WIDTH - 1` entries on the stack.
 const STACK_SIZE: usize = (WIDTH - 1) * super::bvh::MAX_DEPTH + WIDTH;
 
 /// `1 + 2 gamma(3)`: the far slab distance is scaled by it so rounding never culls a box

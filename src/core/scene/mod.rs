@@ -1,4 +1,4 @@
-//! Scenes: the TOML scene format (SCENE_FORMAT.md) read into a typed [`SceneDoc`], checked,
+//! Scenes: the TOML scene format (docs/scene-format.md) read into a typed [`SceneDoc`], checked,
 //! and compiled with its meshes and textures into a renderable [`Scene`].
 
 pub mod compile;

@@ -1,4 +1,4 @@
-//! The scene file's serde schema, field for field as in SCENE_FORMAT.md. Kind-specific
+//! The scene file's serde schema, field for field as in docs/scene-format.md. Kind-specific
 //! fields are optional here and checked per kind when converting to the typed
 //! [`SceneDoc`](super::SceneDoc), so that TOML errors keep exact positions.
 
