@@ -72,6 +72,11 @@ impl Mesh {
 mod tests {
     use super::*;
 
+    /// A hit one unit along the ray at barycentrics (b1, b2).
+    fn hit_at(b1: f32, b2: f32) -> PrimHit {
+        PrimHit { t: 1.0, b1, b2 }
+    }
+
     fn one_triangle(smooth: bool) -> Mesh {
         Mesh {
             positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
@@ -90,15 +95,7 @@ mod tests {
     #[test]
     fn uv_and_position_are_barycentric_interpolations() {
         let m = one_triangle(true);
-        let s = m.surface(
-            0,
-            &PrimHit {
-                t: 1.0,
-                b1: 0.2,
-                b2: 0.3,
-            },
-            PrimRef::Triangle(0),
-        );
+        let s = m.surface(0, &hit_at(0.2, 0.3), PrimRef::Triangle(0));
         assert!((s.p - Vec3::new(0.2, 0.3, 0.0)).length() < 1e-6);
         // uv = 0.5 * (0,0) + 0.2 * (1,0) + 0.3 * (0.5,1)
         assert!((s.uv - Vec2::new(0.35, 0.3)).length() < 1e-6, "{:?}", s.uv);
@@ -108,25 +105,9 @@ mod tests {
 
     #[test]
     fn smooth_shading_interpolates_normals_flat_does_not() {
-        let s = one_triangle(true).surface(
-            0,
-            &PrimHit {
-                t: 1.0,
-                b1: 1.0,
-                b2: 0.0,
-            },
-            PrimRef::Triangle(0),
-        );
+        let s = one_triangle(true).surface(0, &hit_at(1.0, 0.0), PrimRef::Triangle(0));
         assert!((s.ns - Vec3::new(0.0, 0.6, 0.8)).length() < 1e-6);
-        let f = one_triangle(false).surface(
-            0,
-            &PrimHit {
-                t: 1.0,
-                b1: 1.0,
-                b2: 0.0,
-            },
-            PrimRef::Triangle(0),
-        );
+        let f = one_triangle(false).surface(0, &hit_at(1.0, 0.0), PrimRef::Triangle(0));
         assert!((f.ns - Vec3::Z).length() < 1e-6);
     }
 }

@@ -30,6 +30,23 @@ pub struct PrimHit {
     pub b2: f32,
 }
 
+impl PrimHit {
+    /// The hit at distance `t` of a shape that needs nothing more (a sphere, a plane), if
+    /// `t` lies in `(0, t_max)`.
+    #[inline]
+    pub fn within(t: f32, t_max: f32) -> Option<PrimHit> {
+        if t > 0.0 && t < t_max {
+            Some(PrimHit {
+                t,
+                b1: 0.0,
+                b2: 0.0,
+            })
+        } else {
+            None
+        }
+    }
+}
+
 /// A full description of the surface at a ray hit.
 #[derive(Clone, Copy, Debug)]
 pub struct SurfaceHit {

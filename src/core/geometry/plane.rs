@@ -38,15 +38,7 @@ impl Plane {
             return None;
         }
         let t = (self.point - ray.o).dot(self.normal) / denom;
-        if t > 0.0 && t < t_max {
-            Some(PrimHit {
-                t,
-                b1: 0.0,
-                b2: 0.0,
-            })
-        } else {
-            None
-        }
+        PrimHit::within(t, t_max)
     }
 
     pub fn surface(&self, ray: &Ray, hit: &PrimHit, prim: PrimRef) -> SurfaceHit {

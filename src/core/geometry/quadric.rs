@@ -4,9 +4,9 @@
 //! M^-1, so a large translation cancels once, exactly, instead of inside every term of a
 //! world-space quadric) with the cancellation-free quadratic formula.
 
-use super::{Aabb, PrimHit, PrimRef, SurfaceHit, spherical_uv::spherical_uv};
+use super::{Aabb, PrimHit, PrimRef, SurfaceHit, spherical_uv::spherical_uv_if};
 use crate::core::math::{Ray, gamma};
-use glam::{DAffine3, DMat4, DVec3, DVec4, Vec2, Vec3};
+use glam::{DAffine3, DMat4, DVec3, DVec4, Vec3};
 
 /// The ten coefficients A..J of a quadric, in the order of the scene format.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -234,11 +234,9 @@ impl Quadric {
             p_err: gamma(3) * p.abs(),
             n,
             ns: n,
-            uv: if with_uv {
-                spherical_uv(self.world_to_object.transform_point3(p64).as_vec3())
-            } else {
-                Vec2::ZERO
-            },
+            uv: spherical_uv_if(with_uv, || {
+                self.world_to_object.transform_point3(p64).as_vec3()
+            }),
             material: self.material,
             prim,
         }
@@ -250,14 +248,29 @@ mod tests {
     use super::*;
     use glam::DQuat;
 
-    #[test]
-    fn scaled_unit_sphere_is_the_ellipsoid() {
-        let q = Quadric::new(
+    /// The cylinder x^2 + z^2 = r2 about the y axis.
+    fn y_cylinder(r2: f64) -> QuadricCoefficients {
+        QuadricCoefficients {
+            a: 1.0,
+            h: 1.0,
+            j: -r2,
+            ..Default::default()
+        }
+    }
+
+    /// The unit sphere stretched twice as long in x: x^2/4 + y^2 + z^2 = 1.
+    fn ellipsoid() -> Quadric {
+        Quadric::new(
             &QuadricCoefficients::unit_sphere(),
             DAffine3::from_scale(DVec3::new(2.0, 1.0, 1.0)),
             None,
             0,
-        );
+        )
+    }
+
+    #[test]
+    fn scaled_unit_sphere_is_the_ellipsoid() {
+        let q = ellipsoid();
         // x^2/4 + y^2 + z^2 = 1: points on it evaluate to zero.
         for &(x, y, z) in &[
             (2.0, 0.0, 0.0),
@@ -276,12 +289,7 @@ mod tests {
 
     #[test]
     fn normal_is_normalised_gradient() {
-        let q = Quadric::new(
-            &QuadricCoefficients::unit_sphere(),
-            DAffine3::from_scale(DVec3::new(2.0, 1.0, 1.0)),
-            None,
-            0,
-        );
+        let q = ellipsoid();
         let p = DVec3::new(1.0, 0.5, 0.5f64.sqrt());
         // gradient of x^2/4 + y^2 + z^2 - 1 is (x/2, 2y, 2z)
         let g = DVec3::new(p.x / 2.0, 2.0 * p.y, 2.0 * p.z).normalize();
@@ -291,12 +299,7 @@ mod tests {
     #[test]
     fn clip_box_removes_the_cut_part() {
         // Cylinder x^2 + z^2 = 1 clipped to 0 <= y <= 1.
-        let cyl = QuadricCoefficients {
-            a: 1.0,
-            h: 1.0,
-            j: -1.0,
-            ..Default::default()
-        };
+        let cyl = y_cylinder(1.0);
         let clip = Some((DVec3::new(-1.0, 0.0, -1.0), DVec3::new(1.0, 1.0, 1.0)));
         let q = Quadric::new(&cyl, DAffine3::IDENTITY, clip, 0);
         assert!(
@@ -328,12 +331,7 @@ mod tests {
     #[test]
     fn rotated_and_translated_cylinder() {
         // A y-axis cylinder rotated 90 degrees about z becomes an x-axis cylinder.
-        let cyl = QuadricCoefficients {
-            a: 1.0,
-            h: 1.0,
-            j: -0.25,
-            ..Default::default()
-        };
+        let cyl = y_cylinder(0.25);
         let m = DAffine3::from_rotation_translation(
             DQuat::from_rotation_z(std::f64::consts::FRAC_PI_2),
             DVec3::new(0.0, 2.0, 0.0),

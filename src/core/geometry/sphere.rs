@@ -1,8 +1,8 @@
 //! Spheres, intersected with a root selection that cannot return the surface a ray starts on.
 
-use super::{Aabb, PrimHit, PrimRef, SurfaceHit, spherical_uv::spherical_uv};
+use super::{Aabb, PrimHit, PrimRef, SurfaceHit, spherical_uv::spherical_uv_if};
 use crate::core::math::{Ray, gamma};
-use glam::{Mat3, Vec2, Vec3};
+use glam::{Mat3, Vec3};
 
 #[derive(Clone, Debug)]
 pub struct Sphere {
@@ -52,15 +52,7 @@ impl Sphere {
             }
             q.max(c / q)
         };
-        if t > 0.0 && t < t_max {
-            Some(PrimHit {
-                t,
-                b1: 0.0,
-                b2: 0.0,
-            })
-        } else {
-            None
-        }
+        PrimHit::within(t, t_max)
     }
 
     /// The surface at a hit; texture coordinates only `with_uv` (else zero).
@@ -78,11 +70,7 @@ impl Sphere {
             p_err,
             n,
             ns: n,
-            uv: if with_uv {
-                spherical_uv(self.world_to_local * n)
-            } else {
-                Vec2::ZERO
-            },
+            uv: spherical_uv_if(with_uv, || self.world_to_local * n),
             material: self.material,
             prim,
         }

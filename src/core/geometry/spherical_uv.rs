@@ -12,6 +12,17 @@ pub fn spherical_uv(local: Vec3) -> Vec2 {
     Vec2::new(u, v)
 }
 
+/// [`spherical_uv`] of the direction `local()` when texture coordinates are wanted, else
+/// zero without computing the direction or the angles.
+#[inline]
+pub fn spherical_uv_if(with_uv: bool, local: impl FnOnce() -> Vec3) -> Vec2 {
+    if with_uv {
+        spherical_uv(local())
+    } else {
+        Vec2::ZERO
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
