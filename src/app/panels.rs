@@ -136,17 +136,8 @@ fn objects_tree(ui: &mut egui::Ui, doc: &mut SceneDoc, selected: &mut Option<usi
     });
 }
 
-fn vec3(ui: &mut egui::Ui, label: &str, v: &mut [f32; 3], speed: f64) {
-    ui.horizontal(|ui| {
-        let l = ui.label(label);
-        for x in v.iter_mut() {
-            ui.add(egui::DragValue::new(x).speed(speed))
-                .labelled_by(l.id);
-        }
-    });
-}
-
-fn vec3d(ui: &mut egui::Ui, label: &str, v: &mut [f64; 3], speed: f64) {
+/// Three drag values in a row (positions, colours as numbers, transforms in f64).
+fn vec3<T: egui::emath::Numeric>(ui: &mut egui::Ui, label: &str, v: &mut [T; 3], speed: f64) {
     ui.horizontal(|ui| {
         let l = ui.label(label);
         for x in v.iter_mut() {
@@ -248,8 +239,8 @@ fn object_editor(ui: &mut egui::Ui, doc: &mut SceneDoc, i: usize) {
                 });
             }
             if let Some(b) = clip {
-                vec3d(ui, "Min", &mut b.min, 0.01);
-                vec3d(ui, "Max", &mut b.max, 0.01);
+                vec3(ui, "Min", &mut b.min, 0.01);
+                vec3(ui, "Max", &mut b.max, 0.01);
             }
         }
         ShapeDoc::Mesh { file, smooth } => {
@@ -275,9 +266,9 @@ fn object_editor(ui: &mut egui::Ui, doc: &mut SceneDoc, i: usize) {
         o.transform = has.then(TransformDoc::default);
     }
     if let Some(t) = &mut o.transform {
-        vec3d(ui, "Translate", &mut t.translate, 0.01);
-        vec3d(ui, "Rotate", &mut t.rotate, 0.5);
-        vec3d(ui, "Scale", &mut t.scale, 0.01);
+        vec3(ui, "Translate", &mut t.translate, 0.01);
+        vec3(ui, "Rotate", &mut t.rotate, 0.5);
+        vec3(ui, "Scale", &mut t.scale, 0.01);
     }
 }
 
@@ -385,17 +376,34 @@ fn camera_editor(ui: &mut egui::Ui, doc: &mut SceneDoc) {
     });
 }
 
-fn render_editor(ui: &mut egui::Ui, doc: &mut SceneDoc) {
-    let r = &mut doc.render;
+/// A combo box over every value of a named choice (the integrator, the kernel).
+fn choice<T: Copy + PartialEq, const N: usize>(
+    ui: &mut egui::Ui,
+    label: &str,
+    value: &mut T,
+    all: [T; N],
+    name: fn(T) -> &'static str,
+) {
     ui.horizontal(|ui| {
-        egui::ComboBox::from_label("Integrator")
-            .selected_text(r.integrator.name())
+        egui::ComboBox::from_label(label)
+            .selected_text(name(*value))
             .show_ui(ui, |ui| {
-                for k in IntegratorKind::ALL {
-                    ui.selectable_value(&mut r.integrator, k, k.name());
+                for k in all {
+                    ui.selectable_value(value, k, name(k));
                 }
             });
     });
+}
+
+fn render_editor(ui: &mut egui::Ui, doc: &mut SceneDoc) {
+    let r = &mut doc.render;
+    choice(
+        ui,
+        "Integrator",
+        &mut r.integrator,
+        IntegratorKind::ALL,
+        IntegratorKind::name,
+    );
     let int =
         |ui: &mut egui::Ui, label: &str, v: &mut u32, range: std::ops::RangeInclusive<u32>| {
             ui.horizontal(|ui| {
@@ -419,14 +427,6 @@ fn render_editor(ui: &mut egui::Ui, doc: &mut SceneDoc) {
     int(ui, "k nearest", &mut r.k_nearest, 1..=4096);
     number(ui, "Max radius", &mut r.max_radius, 0.001, 1e-4..=10.0);
     int(ui, "Final gather", &mut r.final_gather, 0..=256);
-    ui.horizontal(|ui| {
-        egui::ComboBox::from_label("Kernel")
-            .selected_text(r.kernel.name())
-            .show_ui(ui, |ui| {
-                for k in Kernel::ALL {
-                    ui.selectable_value(&mut r.kernel, k, k.name());
-                }
-            });
-    });
+    choice(ui, "Kernel", &mut r.kernel, Kernel::ALL, Kernel::name);
     ui.checkbox(&mut r.shadow_photons, "Shadow photons");
 }

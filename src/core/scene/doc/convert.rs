@@ -12,8 +12,50 @@ use std::collections::BTreeMap;
 
 type R<T> = Result<T, KeyError>;
 
+/// Copies the ten coefficients A..J between the file schema's [`RawCoefficients`] and the
+/// geometry's [`QuadricCoefficients`], which name them alike: one field list for both
+/// directions.
+macro_rules! copy_coefficients {
+    ($from:expr => $to:ident) => {{
+        let c = $from;
+        $to {
+            a: c.a,
+            b: c.b,
+            c: c.c,
+            d: c.d,
+            e: c.e,
+            f: c.f,
+            g: c.g,
+            h: c.h,
+            i: c.i,
+            j: c.j,
+        }
+    }};
+}
+
 fn required<T>(v: Option<T>, path: &KeyPath, what: &str) -> R<T> {
     v.ok_or_else(|| KeyError::new(path.clone(), format!("missing {what}")))
+}
+
+/// The named choice that `key` of the table at `table` gives (`default` when it is absent),
+/// one of `expected`; the key names the choice in the error.
+fn choice<T>(
+    name: Option<String>,
+    default: T,
+    parse: fn(&str) -> Option<T>,
+    table: &KeyPath,
+    key: &str,
+    expected: &str,
+) -> R<T> {
+    match name {
+        None => Ok(default),
+        Some(name) => parse(&name).ok_or_else(|| {
+            KeyError::new(
+                table.key(key),
+                format!("unknown {key} {name:?} (expected {expected})"),
+            )
+        }),
+    }
 }
 
 /// Rejects keys that are present but belong to another kind.
@@ -46,17 +88,16 @@ impl SceneDoc {
 
         let d = RenderSettings::default();
         let r = raw.render.unwrap_or_default();
-        let integrator = match r.integrator {
-            None => d.integrator,
-            Some(name) => IntegratorKind::parse(&name).ok_or_else(|| {
-                KeyError::new(
-                    root.key("render").key("integrator"),
-                    format!("unknown integrator {name:?} (expected whitted, photon, sppm or path)"),
-                )
-            })?,
-        };
+        let rp = root.key("render");
         let render = RenderSettings {
-            integrator,
+            integrator: choice(
+                r.integrator,
+                d.integrator,
+                IntegratorKind::parse,
+                &rp,
+                "integrator",
+                "whitted, photon, sppm or path",
+            )?,
             max_depth: r.max_depth.unwrap_or(d.max_depth),
             samples: r.samples.unwrap_or(d.samples),
             aa_threshold: r.aa_threshold.unwrap_or(d.aa_threshold),
@@ -66,15 +107,14 @@ impl SceneDoc {
             max_radius: r.max_radius.unwrap_or(d.max_radius),
             background: r.background.unwrap_or(d.background),
             seed: r.seed.unwrap_or(d.seed),
-            kernel: match r.kernel {
-                None => d.kernel,
-                Some(name) => Kernel::parse(&name).ok_or_else(|| {
-                    KeyError::new(
-                        root.key("render").key("kernel"),
-                        format!("unknown kernel {name:?} (expected gaussian, cone or uniform)"),
-                    )
-                })?,
-            },
+            kernel: choice(
+                r.kernel,
+                d.kernel,
+                Kernel::parse,
+                &rp,
+                "kernel",
+                "gaussian, cone or uniform",
+            )?,
             final_gather: r.final_gather.unwrap_or(d.final_gather),
             shadow_photons: r.shadow_photons.unwrap_or(d.shadow_photons),
             sppm_radius: r.sppm_radius.unwrap_or(d.sppm_radius),
@@ -351,18 +391,7 @@ fn object_from_raw(o: RawObject, path: &KeyPath) -> R<ObjectDoc> {
                 "quadric coefficients",
             )?;
             ShapeDoc::Quadric {
-                coefficients: QuadricCoefficients {
-                    a: c.a,
-                    b: c.b,
-                    c: c.c,
-                    d: c.d,
-                    e: c.e,
-                    f: c.f,
-                    g: c.g,
-                    h: c.h,
-                    i: c.i,
-                    j: c.j,
-                },
+                coefficients: copy_coefficients!(c => QuadricCoefficients),
                 clip: o.clip.map(|c| ClipBox {
                     min: c.min,
                     max: c.max,
@@ -432,18 +461,7 @@ fn object_to_raw(o: &ObjectDoc) -> RawObject {
             coefficients: c,
             clip,
         } => {
-            r.coefficients = Some(RawCoefficients {
-                a: c.a,
-                b: c.b,
-                c: c.c,
-                d: c.d,
-                e: c.e,
-                f: c.f,
-                g: c.g,
-                h: c.h,
-                i: c.i,
-                j: c.j,
-            });
+            r.coefficients = Some(copy_coefficients!(c => RawCoefficients));
             r.clip = clip.map(|c| RawClip {
                 min: c.min,
                 max: c.max,
