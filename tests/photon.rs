@@ -4,9 +4,9 @@
 
 mod common;
 
+use caustic::core::color::luminance;
 use caustic::core::integrator::photon::density::photon_density;
 use caustic::core::integrator::{Integrator, PhotonMapper};
-use caustic::core::math::luminance;
 use caustic::core::scene::{IntegratorKind, Scene, SceneDoc};
 use glam::Vec3;
 use std::path::Path;

@@ -143,7 +143,7 @@ pub fn density_panels(
         let bx = (x0 + width + 10) as i32;
         for y in 0..height {
             let t = 1.0 - y as f32 / (height - 1).max(1) as f32;
-            let [r, g, b] = crate::core::metrics::false_colour(t);
+            let [r, g, b] = crate::core::color::false_colour(t);
             root.draw(&Rectangle::new(
                 [(bx, (top + y) as i32), (bx + 14, (top + y + 1) as i32)],
                 RGBColor(r, g, b).filled(),

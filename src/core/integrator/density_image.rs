@@ -22,7 +22,7 @@ pub fn false_colour_log(values: &[f32], lo: f32, hi: f32) -> Vec<u8> {
             if v <= 0.0 {
                 [0, 0, 0]
             } else {
-                crate::core::metrics::false_colour((v.log10() - l0) / (l1 - l0))
+                crate::core::color::false_colour((v.log10() - l0) / (l1 - l0))
             }
         })
         .collect()

@@ -2,10 +2,11 @@
 //! mesh triangle), chosen in proportion to their power and sampled by solid angle where
 //! that is possible (spheres: the visible cone) and by area otherwise (triangles).
 
+use crate::core::color::luminance;
 use crate::core::geometry::{PrimRef, Shapes, SurfaceHit};
 use crate::core::material::Material;
+use crate::core::math::Frame;
 use crate::core::math::sampling::uniform_triangle;
-use crate::core::math::{Frame, luminance};
 use glam::{Vec2, Vec3};
 use std::f32::consts::PI;
 

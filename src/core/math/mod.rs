@@ -20,9 +20,3 @@ pub fn gamma(n: i32) -> f32 {
     let nu = n as f32 * MACHINE_EPSILON;
     nu / (1.0 - nu)
 }
-
-/// Rec. 709 luminance of a linear RGB colour.
-#[inline]
-pub fn luminance(c: glam::Vec3) -> f32 {
-    0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z
-}

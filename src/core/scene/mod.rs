@@ -1,4 +1,4 @@
-//! Scenes: the TOML scene format (SCENE_FORMAT.md) read into a typed [`SceneDoc`], checked,
+//! Scenes: the TOML scene format (docs/scene-format.md) read into a typed [`SceneDoc`], checked,
 //! and compiled with its meshes and textures into a renderable [`Scene`].
 
 pub mod compile;
@@ -6,14 +6,16 @@ pub mod doc;
 pub mod edit;
 pub mod error;
 pub mod features;
+pub mod kernel;
 pub mod locate;
 pub mod obj;
 mod obj_lines;
 pub mod ply;
+pub mod presets;
 pub mod raw;
 pub mod textures;
 
-pub use compile::Scene;
+pub use compile::{Scene, camera_from_doc};
 pub use doc::{IntegratorKind, RenderSettings, SceneDoc};
 pub use error::{KeyError, KeyPath, SceneError};
 

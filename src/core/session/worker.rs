@@ -8,8 +8,8 @@
 use super::options::SessionOptions;
 use super::progress::PassKind;
 use super::state::{Shared, State};
-use crate::core::camera::Camera;
 use crate::core::integrator::{self, Integrator, PassStyle, Redo, Report, Skip};
+use crate::core::scene::camera_from_doc;
 use crate::core::scene::edit::{Invalidation, classify};
 use crate::core::scene::features::SceneFeatures;
 use crate::core::scene::{IntegratorKind, Scene, SceneDoc};
@@ -144,7 +144,7 @@ impl Worker {
         match &mut self.scene {
             Some(scene) if !inv.recompile => {
                 if inv.camera {
-                    scene.camera = Camera::from_doc(&doc.camera);
+                    scene.camera = camera_from_doc(&doc.camera);
                     st.stats.runs.camera += 1;
                 }
                 scene.settings = doc.render.clone();
