@@ -11,9 +11,7 @@ macro_rules! say {
 
 pub mod bench;
 pub mod compare;
-pub mod photon_bench;
 pub mod plot;
-pub mod raycast;
 pub mod render;
 
 use clap::{Parser, Subcommand};

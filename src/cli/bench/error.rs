@@ -1,51 +1,19 @@
-//! `caustic bench`: measurements. `bench error` renders a scene with each integrator at
-//! each time budget (several seeds) and records error against a reference as time grows.
+//! `caustic bench error SCENE`: renders the scene with each integrator at each time budget
+//! (several seeds, the integrator's set-up counted against the budget) and records the error
+//! against a reference as time grows: a CSV, a table of medians and a log-log plot.
 
-use super::plot::{Series, error_vs_time};
+use super::median;
+use crate::cli::plot::{Series, error_vs_time};
 use crate::core::image_io::{read_linear_image, write_image};
 use crate::core::integrator;
 use crate::core::metrics::{compare_with_noise, twin_reference};
 use crate::core::render::{Budget, render_to_budget};
 use crate::core::scene::{IntegratorKind, Scene, load_scene};
 use crate::core::session::{Session, SessionBudget, SessionOptions};
-use clap::{Args, Subcommand};
+use clap::Args;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
-
-#[derive(Subcommand, Debug, Clone)]
-pub enum BenchCommand {
-    /// Error against a reference as a function of render time, per integrator.
-    Error(ErrorArgs),
-    /// Latency of edits: time from `update` to the first coarse preview and to the full
-    /// one-sample image, for camera moves on a scene.
-    Edit(EditArgs),
-    /// A numerical soak: random scenes through every integrator (non-finite samples), rays
-    /// spawned from every primitive kind at random scales and distances (self-hits), rays
-    /// at the vertices and edges of closed meshes (leaks), until the time is up.
-    Stress(StressArgs),
-    /// Ray-casting throughput on a mesh with the Embree yardstick's camera rule.
-    Raycast(super::raycast::RaycastArgs),
-    /// The photon mapper's parts timed apart: photon pass, kd-trees, irradiance
-    /// precompute, k-nearest estimates per second.
-    Photons(super::photon_bench::PhotonBenchArgs),
-}
-
-#[derive(Args, Debug, Clone)]
-pub struct StressArgs {
-    /// Minutes to run.
-    #[arg(long, default_value_t = 1.0)]
-    pub minutes: f64,
-}
-
-#[derive(Args, Debug, Clone)]
-pub struct EditArgs {
-    /// Scene file (default: the built-in default scene).
-    pub scene: Option<PathBuf>,
-    /// Camera edits to time.
-    #[arg(long, default_value_t = 9)]
-    pub edits: u32,
-}
 
 #[derive(Args, Debug, Clone)]
 pub struct ErrorArgs {
@@ -92,16 +60,6 @@ pub struct ErrorArgs {
     pub name: Option<String>,
 }
 
-pub fn run(cmd: &BenchCommand) -> Result<(), String> {
-    match cmd {
-        BenchCommand::Error(args) => run_error(args),
-        BenchCommand::Edit(args) => run_edit(args),
-        BenchCommand::Stress(args) => run_stress(args),
-        BenchCommand::Raycast(args) => super::raycast::run(args),
-        BenchCommand::Photons(args) => super::photon_bench::run(args),
-    }
-}
-
 /// One measured render.
 struct Row {
     integrator: &'static str,
@@ -121,19 +79,7 @@ impl Row {
     }
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(|a, b| a.total_cmp(b));
-    let n = v.len();
-    if n == 0 {
-        f64::NAN
-    } else if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
-}
-
-fn run_error(args: &ErrorArgs) -> Result<(), String> {
+pub fn run(args: &ErrorArgs) -> Result<(), String> {
     let (mut doc, scene) = load_scene(&args.scene).map_err(|e| e.to_string())?;
     // Scene loading (meshes, BVH) is not timed; the integrator's own preparation is.
     let scene = match args.width {
@@ -373,113 +319,4 @@ fn make_reference(
     let img = film.image();
     write_image(&path, film.width, film.height, &img, 0.0)?;
     Ok(img)
-}
-
-fn run_edit(args: &EditArgs) -> Result<(), String> {
-    let (doc, base) = match &args.scene {
-        Some(p) => (
-            load_scene(p).map_err(|e| e.to_string())?.0,
-            p.parent().unwrap_or(Path::new(".")).to_path_buf(),
-        ),
-        None => (
-            crate::core::scene::load_default_scene()
-                .map_err(|e| e.to_string())?
-                .0,
-            crate::core::scene::default_scene_dir(),
-        ),
-    };
-    let session = Session::new(doc.clone(), base, SessionOptions::default());
-    let wait_for = |what: &dyn Fn(&crate::core::session::StageRuns) -> u32, target: u32| {
-        let t0 = std::time::Instant::now();
-        while what(&session.stats().runs) < target && t0.elapsed() < Duration::from_secs(120) {
-            std::thread::sleep(Duration::from_micros(200));
-        }
-    };
-    wait_for(&|r| r.base_pass, 1);
-    let (mut preview, mut full) = (Vec::new(), Vec::new());
-    for i in 0..args.edits {
-        let runs = session.stats().runs;
-        let mut d = doc.clone();
-        d.camera.position[0] += 0.02 * (i + 1) as f32;
-        let t0 = std::time::Instant::now();
-        session.update(d);
-        wait_for(&|r| r.preview, runs.preview + 1);
-        preview.push(t0.elapsed().as_secs_f64() * 1e3);
-        wait_for(&|r| r.base_pass, runs.base_pass + 1);
-        full.push(t0.elapsed().as_secs_f64() * 1e3);
-    }
-    let fmt = |v: &[f64]| {
-        v.iter()
-            .map(|x| format!("{x:.1}"))
-            .collect::<Vec<_>>()
-            .join(" ")
-    };
-    say!(
-        "{}x{}, {} camera edits",
-        doc.camera.width,
-        doc.camera.height,
-        args.edits
-    );
-    say!(
-        "update -> first preview (8x8 blocks), ms: median {:.1}  [{}]",
-        median(preview.clone()),
-        fmt(&preview)
-    );
-    say!(
-        "update -> full one-sample image, ms:     median {:.1}  [{}]",
-        median(full.clone()),
-        fmt(&full)
-    );
-    Ok(())
-}
-
-fn run_stress(args: &StressArgs) -> Result<(), String> {
-    use crate::core::stress::{rays::PrimitiveKind, soak};
-    if !(args.minutes.is_finite() && args.minutes > 0.0) {
-        return Err("--minutes must be a positive number".into());
-    }
-    let duration = Duration::from_secs_f64(args.minutes * 60.0);
-    let mut last = std::time::Instant::now();
-    let report = soak(duration, &crate::core::scene::default_scene_dir(), |r| {
-        if last.elapsed() >= Duration::from_secs(10) {
-            last = std::time::Instant::now();
-            eprintln!(
-                "{:.0} s: {} rounds, {} failures so far",
-                r.elapsed.as_secs_f64(),
-                r.rounds,
-                r.failure_count()
-            );
-        }
-    })?;
-    say!(
-        "stress: {} rounds in {:.1} s",
-        report.rounds,
-        report.elapsed.as_secs_f64()
-    );
-    say!(
-        "  random scenes: {} rendered by whitted, path, photon and sppm, {} samples, {} non-finite",
-        report.scenes.scenes,
-        report.scenes.samples,
-        report.scenes.non_finite
-    );
-    for (kind, c) in PrimitiveKind::ALL.iter().zip(&report.self_hits) {
-        say!(
-            "  self-intersection, {:<8}: {} spawned rays, {} self-hits",
-            format!("{kind:?}").to_lowercase(),
-            c.rays,
-            c.failures
-        );
-    }
-    say!(
-        "  watertightness (icosphere, cube, torus): {} rays at vertices and edges, {} leaks",
-        report.leaks.rays,
-        report.leaks.failures
-    );
-    for f in &report.failures {
-        say!("  failure: {f}");
-    }
-    if report.failure_count() > 0 {
-        return Err(format!("{} failures", report.failure_count()));
-    }
-    Ok(())
 }
