@@ -53,11 +53,13 @@ fn window_stats(
     (sum, peak, at)
 }
 
-/// The path-traced reference of `caustic_glass.toml` at 64x48: made by
-/// `caustic render scenes/caustic_glass.toml --integrator path --spp 32768 --width 64
-/// --height 48 --seed 77 -o tests/references/caustic_glass_64x48_path_32768spp.exr`
-/// (a caustic from a small light needs that many paths; 2048 spp still overshoots the
-/// peak by 25% with fireflies).
+/// Two independent path-traced references of `caustic_glass.toml` at 64x48, whose mean the
+/// caustic test compares against: made by `caustic render scenes/caustic_glass.toml
+/// --integrator path --width 64 --height 48 --spp 262144 --seed 7 -o
+/// tests/references/caustic_glass_64x48_path_262144spp_seed7.exr`, and the same with
+/// `--seed 23` (a caustic from a small light needs that many paths; 2048 spp still
+/// overshoots the peak by 25% with fireflies, and a 32768-spp render is itself 2.3e-3 in
+/// relMSE from a 262144-spp one: see the README, "The reference's own noise").
 const CAUSTIC_REFERENCES: [&str; 2] = [
     "tests/references/caustic_glass_64x48_path_262144spp_seed7.exr",
     "tests/references/caustic_glass_64x48_path_262144spp_seed23.exr",

@@ -1,5 +1,6 @@
-//! The command line: `caustic render`, and (until the GUI lands) a default-scene render when
-//! run without a subcommand.
+//! The command line: `caustic render`, `compare` and `bench`; without a subcommand it opens
+//! the app (on a scene file, if one is given), or, built without the `gui` feature, renders
+//! the scene (the built-in default one if none is given) to `caustic-default.png`.
 
 /// `println!` that ignores a closed stdout (`caustic render ... | head -1` must not panic).
 macro_rules! say {
@@ -36,12 +37,12 @@ pub enum Command {
     Render(render::RenderArgs),
     /// Print relMSE, RMSE, MAPE and the non-finite count of an image against a reference.
     Compare(compare::CompareArgs),
-    /// Benchmarks: `bench error` (error against render time per integrator).
+    /// Benchmarks: `bench error`, `edit`, `stress`, `raycast` and `photons`.
     #[command(subcommand)]
     Bench(bench::BenchCommand),
 }
 
-/// Runs the command line; returns the process exit code.
+/// Runs the command line; an error is the message `main` prints before exiting with status 1.
 pub fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
         Some(Command::Render(args)) => render::run(&args),
@@ -56,7 +57,8 @@ fn open_app(scene: Option<PathBuf>) -> Result<(), String> {
     crate::app::run(scene)
 }
 
-/// Without the GUI feature, no subcommand renders the default scene to a PNG.
+/// Without the GUI feature, no subcommand renders the scene given (or the built-in default
+/// one) to `caustic-default.png`.
 #[cfg(not(feature = "gui"))]
 fn open_app(scene: Option<PathBuf>) -> Result<(), String> {
     let args = render::RenderArgs {
