@@ -1,6 +1,7 @@
 //! Photon mapping against the path tracer: the lifted glass sphere's caustic lands where the
-//! path tracer puts it with the same power; diffuse scenes agree; skips are reported and
-//! change nothing; the photon pass is deterministic whatever the thread count.
+//! path tracer puts it with the same power; diffuse scenes agree; skips are reported, and
+//! `caustic_photons = 0` skips the caustic map and loses the caustic; the photon pass is
+//! deterministic whatever the thread count.
 
 mod common;
 
@@ -131,13 +132,41 @@ fn diffuse_scene_agrees_with_the_path_tracer() {
     );
 }
 
+/// `caustic_photons = 0` on a scene with specular surfaces skips the caustic map: the skip
+/// is reported, no caustic photon is stored, and the caustic under the glass sphere is gone.
+/// (That skipping a caustic map no path can read changes no pixel is proved in
+/// tests/session.rs, against a forced map.)
 #[test]
-fn skipping_the_caustic_map_changes_no_pixel() {
-    let skipped = scene_file("cornell.toml", 24, |_| {});
-    let zero = scene_file("cornell.toml", 24, |d| d.render.caustic_photons = 0);
-    let (a, _) = image(&skipped, IntegratorKind::Photon, 2);
-    let (b, _) = image(&zero, IntegratorKind::Photon, 2);
-    assert_eq!(a, b);
+fn zero_caustic_photons_skip_the_caustic_map_and_lose_the_caustic() {
+    let default = scene_file("caustic_glass.toml", 64, |_| {});
+    let zero = scene_file("caustic_glass.toml", 64, |d| d.render.caustic_photons = 0);
+    let (with_map, integ) = image(&default, IntegratorKind::Photon, 4);
+    let (without_map, zero_integ) = image(&zero, IntegratorKind::Photon, 4);
+    let report = zero_integ.report().join("\n");
+    assert!(
+        report.contains("skipped: caustic map (caustic_photons = 0)"),
+        "{report}"
+    );
+    assert!(zero_integ.photon_mapper().unwrap().maps.caustic.is_empty());
+    let default_report = integ.report().join("\n");
+    assert!(!default_report.contains("caustic map"), "{default_report}");
+    assert!(!integ.photon_mapper().unwrap().maps.caustic.is_empty());
+    // The caustic window of the caustic test, under the lifted sphere.
+    let (w, h) = (default.camera.width, default.camera.height);
+    let win = ((0.12, 0.5), (0.55, 0.92));
+    let (with_sum, with_peak, _) = window_stats(&with_map, w, h, win.0, win.1);
+    let (without_sum, without_peak, _) = window_stats(&without_map, w, h, win.0, win.1);
+    println!(
+        "caustic window power {with_sum} with the map, {without_sum} without; 3x3 peak {with_peak} vs {without_peak}"
+    );
+    assert!(
+        without_sum < 0.9 * with_sum,
+        "caustic window power {without_sum} without the caustic map, {with_sum} with it"
+    );
+    assert!(
+        without_peak < 0.5 * with_peak,
+        "caustic peak {without_peak} without the caustic map, {with_peak} with it"
+    );
 }
 
 #[test]
