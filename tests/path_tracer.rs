@@ -4,25 +4,15 @@
 
 mod common;
 
-use caustic::core::integrator::path::{LightStrategy, PathTracer};
-use caustic::core::integrator::{self, Integrator};
-use caustic::core::render::{RenderOptions, render};
+use caustic::core::integrator::Integrator;
+use caustic::core::integrator::path::LightStrategy;
 use caustic::core::scene::{IntegratorKind, Scene, load_scene};
-use common::{CAMERA, scene_from_str};
+use common::{CAMERA, integrator, scene_from_str};
 use glam::Vec3;
 use std::fmt::Write as _;
-use std::path::Path;
 
 fn mean_image(scene: &Scene, integ: &dyn Integrator, spp: u32) -> Vec3 {
-    let (film, _) = render(
-        scene,
-        integ,
-        &RenderOptions {
-            spp,
-            seed: 5,
-            ..Default::default()
-        },
-    );
+    let (film, _) = common::render_using(scene, integ, spp, 5);
     let img = film.image();
     img.iter().fold(Vec3::ZERO, |a, &b| a + b) / img.len() as f32
 }
@@ -54,7 +44,7 @@ fn white_furnace_converges_to_le_over_one_minus_albedo() {
         obj.display()
     );
     let scene = scene_from_str(&src);
-    let integ = integrator::create(IntegratorKind::Path, &scene).unwrap();
+    let integ = integrator(IntegratorKind::Path, &scene);
     let mean = mean_image(&scene, integ.as_ref(), 256);
     let want = 1.0 / (1.0 - 0.8);
     assert!(
@@ -62,7 +52,7 @@ fn white_furnace_converges_to_le_over_one_minus_albedo() {
         "furnace radiance {mean} vs {want}"
     );
     // Whitted sees only the emission of the wall (no light sampling of area lights).
-    let whitted = integrator::create(IntegratorKind::Whitted, &scene).unwrap();
+    let whitted = integrator(IntegratorKind::Whitted, &scene);
     assert!((mean_image(&scene, whitted.as_ref(), 1).x - 1.0).abs() < 1e-5);
 }
 
@@ -86,10 +76,7 @@ fn sphere_light_irradiance_by_each_strategy() {
         (LightStrategy::LightSamplingOnly, 64, 0.01),
         (LightStrategy::BsdfSamplingOnly, 4096, 0.03),
     ] {
-        let pt = PathTracer {
-            max_depth: 1,
-            strategy,
-        };
+        let pt = common::path_tracer(1, strategy);
         let got = mean_image(&scene, &pt, spp).x;
         assert!(
             (got - want).abs() < tol * want,
@@ -108,18 +95,10 @@ fn path_tracer_matches_whitted_on_direct_point_light() {
     let scene = scene_from_str(&src);
     let w = mean_image(
         &scene,
-        integrator::create(IntegratorKind::Whitted, &scene)
-            .unwrap()
-            .as_ref(),
+        integrator(IntegratorKind::Whitted, &scene).as_ref(),
         4,
     );
-    let p = mean_image(
-        &scene,
-        integrator::create(IntegratorKind::Path, &scene)
-            .unwrap()
-            .as_ref(),
-        4,
-    );
+    let p = mean_image(&scene, integrator(IntegratorKind::Path, &scene).as_ref(), 4);
     assert!(
         (w - p).abs().max_element() < 1e-4 * w.max_element(),
         "{w} vs {p}"
@@ -129,7 +108,7 @@ fn path_tracer_matches_whitted_on_direct_point_light() {
 
 #[test]
 fn no_example_scene_produces_a_non_finite_pixel() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let dir = common::scenes_dir();
     for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();
         if path.extension().is_none_or(|e| e != "toml") {
@@ -138,18 +117,9 @@ fn no_example_scene_produces_a_non_finite_pixel() {
         let (mut doc, _) = load_scene(&path).unwrap();
         doc.camera.width = 48;
         doc.camera.height = 36;
-        let scene = Scene::compile(&doc, &dir).unwrap();
+        let scene = common::compile(&doc);
         for kind in [IntegratorKind::Whitted, IntegratorKind::Path] {
-            let integ = integrator::create(kind, &scene).unwrap();
-            let (film, stats) = render(
-                &scene,
-                integ.as_ref(),
-                &RenderOptions {
-                    spp: 4,
-                    seed: 2,
-                    ..Default::default()
-                },
-            );
+            let (film, stats, _) = common::render_with(&scene, kind, 4, 2);
             assert_eq!(
                 stats.non_finite,
                 0,

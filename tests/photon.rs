@@ -5,8 +5,8 @@
 
 mod common;
 
+use caustic::core::integrator::Integrator;
 use caustic::core::integrator::photon::density::photon_density;
-use caustic::core::integrator::{self, Integrator};
 use caustic::core::math::luminance;
 use caustic::core::scene::{IntegratorKind, Scene, SceneDoc};
 use glam::Vec3;
@@ -188,7 +188,7 @@ fn photon_render_is_identical_on_one_and_two_threads() {
 #[test]
 fn density_view_shows_the_caustic_spot() {
     let scene = scene_file("caustic_glass.toml", 64, |_| {});
-    let integ = integrator::create(IntegratorKind::Photon, &scene).unwrap();
+    let integ = common::integrator(IntegratorKind::Photon, &scene);
     let pm = integ.photon_mapper().unwrap();
     let d = photon_density(
         &scene,
@@ -215,24 +215,20 @@ fn density_view_shows_the_caustic_spot() {
 #[test]
 fn unread_global_map_tree_waits_until_something_reads_it() {
     let scene = scene_file("cornell.toml", 24, |_| {});
-    let integ = integrator::create(IntegratorKind::Photon, &scene).unwrap();
+    let integ = common::integrator(IntegratorKind::Photon, &scene);
     let pm = integ.photon_mapper().unwrap();
     assert!(pm.settings.final_gather > 0);
     assert!(!pm.maps.global.is_empty() && !pm.maps.global.has_tree());
     assert!(pm.maps.global_all.has_tree());
     // Rendering with these maps reads the caustic and gather maps only.
-    let opts = caustic::core::render::RenderOptions {
-        spp: 2,
-        ..Default::default()
-    };
-    let _ = caustic::core::render::render(&scene, integ.as_ref(), &opts);
+    let _ = common::render_using(&scene, integ.as_ref(), 2, 1);
     assert!(!pm.maps.global.has_tree());
     let d = photon_density(&scene, &pm.maps, 16, 0.1);
     assert!(d.global.iter().any(|&v| v > 0.0));
     assert!(pm.maps.global.has_tree());
 
     let scene = scene_file("cornell.toml", 24, |doc| doc.render.final_gather = 0);
-    let integ = integrator::create(IntegratorKind::Photon, &scene).unwrap();
+    let integ = common::integrator(IntegratorKind::Photon, &scene);
     assert!(integ.photon_mapper().unwrap().maps.global.has_tree());
 }
 

@@ -2,24 +2,25 @@
 //! it should be, skips change no pixel, cancelling stops within a few tiles, and the session
 //! renders what the plain renderer renders.
 
-use caustic::core::integrator::photon::{PhotonMapper, PhotonSettings};
-use caustic::core::integrator::{self, Integrator};
-use caustic::core::render::{RenderOptions, render};
-use caustic::core::scene::{IntegratorKind, Scene, SceneDoc, load_scene, parse_scene};
-use caustic::core::session::{PhotonRetrace, Session, SessionBudget, SessionOptions};
-use std::path::{Path, PathBuf};
+mod common;
+
+use caustic::core::integrator::Integrator;
+use caustic::core::integrator::photon::PhotonSettings;
+use caustic::core::scene::{IntegratorKind, SceneDoc, parse_scene};
+use caustic::core::session::{PhotonRetrace, SessionBudget, SessionOptions};
+use common::{compile, session_with};
 use std::time::{Duration, Instant};
 
-fn scenes() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes")
+fn doc(name: &str, width: u32) -> SceneDoc {
+    common::example_doc(name, width, |_| {})
 }
 
-fn doc(name: &str, width: u32) -> SceneDoc {
-    let (mut d, _) = load_scene(&scenes().join(name)).unwrap();
-    let aspect = d.camera.height as f32 / d.camera.width as f32;
-    d.camera.width = width;
-    d.camera.height = (width as f32 * aspect).round() as u32;
-    d
+/// An example scene's document for the photon mapper, with `photons` global photons.
+fn photon_doc(name: &str, width: u32, photons: u64) -> SceneDoc {
+    common::example_doc(name, width, |d| {
+        d.render.integrator = IntegratorKind::Photon;
+        d.render.photons = photons;
+    })
 }
 
 fn options(spp: u32) -> SessionOptions {
@@ -33,16 +34,14 @@ fn options(spp: u32) -> SessionOptions {
 
 #[test]
 fn camera_edit_keeps_the_photons_and_matches_a_fresh_render() {
-    let mut d = doc("caustic_glass.toml", 48);
-    d.render.integrator = IntegratorKind::Photon;
-    d.render.photons = 20_000;
+    let mut d = photon_doc("caustic_glass.toml", 48, 20_000);
     d.render.caustic_photons = 60_000;
     // One pair of maps per image, so that the two sessions render with the same maps.
     let one_map = SessionOptions {
         retrace: PhotonRetrace::Never,
         ..options(2)
     };
-    let s = Session::new(d.clone(), scenes(), one_map.clone());
+    let s = session_with(d.clone(), one_map.clone());
     s.wait().unwrap();
     let mut moved = d.clone();
     moved.camera.position[0] += 0.3;
@@ -52,7 +51,7 @@ fn camera_edit_keeps_the_photons_and_matches_a_fresh_render() {
     assert_eq!((runs.photon_trace, runs.photon_retrace), (1, 0), "{runs:?}");
     assert_eq!(runs.compile, 1);
     assert_eq!(runs.camera, 1);
-    let fresh = Session::new(moved, scenes(), one_map).wait().unwrap();
+    let fresh = session_with(moved, one_map).wait().unwrap();
     assert!(
         after == fresh,
         "the edited session differs from a fresh render of the new camera"
@@ -63,29 +62,24 @@ fn camera_edit_keeps_the_photons_and_matches_a_fresh_render() {
 /// over fresh maps average them away, passes over one map do not.
 #[test]
 fn fresh_photon_maps_per_pass_average_the_map_noise_away() {
-    let mut d = doc("cornell.toml", 24);
-    d.render.integrator = IntegratorKind::Photon;
-    d.render.photons = 3_000;
+    let mut d = photon_doc("cornell.toml", 24, 3_000);
     d.render.k_nearest = 16;
     // Read directly, the map's noise is the image's (a final gather would hide it).
     d.render.final_gather = 0;
     let reference = {
         let mut p = d.clone();
         p.render.integrator = IntegratorKind::Path;
-        let scene = Scene::compile(&p, &scenes()).unwrap();
-        let integ = integrator::create(IntegratorKind::Path, &scene).unwrap();
-        let opts = RenderOptions {
-            spp: 4096,
-            ..Default::default()
-        };
-        render(&scene, integ.as_ref(), &opts).0.image()
+        let scene = compile(&p);
+        common::render_with(&scene, IntegratorKind::Path, 4096, 1)
+            .0
+            .image()
     };
     let run = |retrace| {
         let o = SessionOptions {
             retrace,
             ..options(24)
         };
-        let s = Session::new(d.clone(), scenes(), o);
+        let s = session_with(d.clone(), o);
         let image = s.wait().unwrap().image();
         let error = caustic::core::metrics::compare(&image, &reference).unwrap();
         (error.rel_mse, s.stats().runs)
@@ -102,11 +96,9 @@ fn fresh_photon_maps_per_pass_average_the_map_noise_away() {
 
 #[test]
 fn estimate_edit_keeps_the_photons_material_edit_retraces() {
-    let mut d = doc("caustic_glass.toml", 32);
-    d.render.integrator = IntegratorKind::Photon;
-    d.render.photons = 10_000;
+    let mut d = photon_doc("caustic_glass.toml", 32, 10_000);
     d.render.caustic_photons = 20_000;
-    let s = Session::new(d.clone(), scenes(), options(1));
+    let s = session_with(d.clone(), options(1));
     s.wait().unwrap();
     d.render.k_nearest = 16;
     s.update(d.clone());
@@ -133,7 +125,7 @@ fn aa_threshold_edit_redoes_only_the_mask_and_the_mask_is_the_silhouette_ring() 
                [materials.black]\nkind = \"diffuse\"\ncolor = [0.0, 0.0, 0.0]\n\
                [[objects]]\nkind = \"sphere\"\ncenter = [0.0, 0.0, 0.0]\nradius = 0.5\nmaterial = \"black\"\n";
     let d = parse_scene(src, None).unwrap();
-    let s = Session::new(d.clone(), scenes(), options(1));
+    let s = session_with(d.clone(), options(1));
     s.wait().unwrap();
     let mask = s.edge_mask();
     // The sphere's silhouette radius in pixels: tan(asin(0.5/3)) / tan(15 deg) * 32.
@@ -180,8 +172,8 @@ fn skipping_the_caustic_map_changes_no_pixel() {
     // Cornell has no specular surface: the caustic map is skipped. Forcing it on (photons
     // aimed everywhere) must give the very same image.
     let d = doc("cornell.toml", 24);
-    let scene = Scene::compile(&d, &scenes()).unwrap();
-    let skipped = PhotonMapper::new(&scene);
+    let scene = compile(&d);
+    let skipped = common::photon_mapper(&scene);
     assert!(
         skipped
             .report()
@@ -190,15 +182,10 @@ fn skipping_the_caustic_map_changes_no_pixel() {
     );
     let mut forced = PhotonSettings::of(&scene);
     forced.force_caustic_map = true;
-    let forced = PhotonMapper::with_settings(&scene, forced);
+    let forced = common::photon_mapper_with(&scene, forced);
     assert!(!forced.report().iter().any(|l| l.contains("caustic map")));
-    let opts = RenderOptions {
-        spp: 2,
-        seed: 4,
-        ..Default::default()
-    };
-    let (a, _) = render(&scene, &skipped, &opts);
-    let (b, _) = render(&scene, &forced, &opts);
+    let (a, _) = common::render_using(&scene, &skipped, 2, 4);
+    let (b, _) = common::render_using(&scene, &forced, 2, 4);
     assert!(a == b);
 }
 
@@ -210,7 +197,7 @@ fn skipping_the_aa_pass_changes_no_pixel() {
     d.render.aa_threshold = 100.0;
     let mut o = options(3);
     o.previews = false;
-    let s = Session::new(d.clone(), scenes(), o);
+    let s = session_with(d.clone(), o);
     let film = s.wait().unwrap();
     assert!(
         s.stats()
@@ -218,17 +205,8 @@ fn skipping_the_aa_pass_changes_no_pixel() {
             .iter()
             .any(|l| l.starts_with("anti-aliasing pass"))
     );
-    let scene = Scene::compile(&d, &scenes()).unwrap();
-    let integ = integrator::create(IntegratorKind::Whitted, &scene).unwrap();
-    let (plain, _) = render(
-        &scene,
-        integ.as_ref(),
-        &RenderOptions {
-            spp: 3,
-            seed: d.render.seed,
-            ..Default::default()
-        },
-    );
+    let scene = compile(&d);
+    let (plain, _, _) = common::render_with(&scene, IntegratorKind::Whitted, 3, d.render.seed);
     assert!(film == plain, "the session and the plain renderer differ");
 }
 
@@ -240,7 +218,7 @@ fn cancelling_stops_within_a_few_tiles() {
     o.budget = SessionBudget::Unlimited;
     o.previews = false;
     o.tile_size = 16;
-    let s = Session::new(d, scenes(), o);
+    let s = session_with(d, o);
     let t0 = Instant::now();
     while s.stats().runs.tiles < 20 {
         assert!(t0.elapsed() < Duration::from_secs(60));
@@ -261,7 +239,7 @@ fn cancelling_stops_within_a_few_tiles() {
 #[test]
 fn a_bad_edit_reports_an_error_and_a_good_one_recovers() {
     let d = doc("cornell.toml", 16);
-    let s = Session::new(d.clone(), scenes(), options(1));
+    let s = session_with(d.clone(), options(1));
     s.wait().unwrap();
     let mut bad = d.clone();
     if let Some(o) = bad.objects.get_mut(7) {

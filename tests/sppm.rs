@@ -3,10 +3,9 @@
 
 mod common;
 
-use caustic::core::integrator::sppm::Sppm;
 use caustic::core::metrics::compare;
 use caustic::core::scene::IntegratorKind;
-use caustic::core::session::{Session, SessionBudget, SessionOptions};
+use caustic::core::session::{SessionBudget, SessionOptions};
 use std::path::Path;
 
 use common::example_scene as scene;
@@ -20,7 +19,7 @@ fn sppm_error_keeps_falling_and_radii_shrink() {
     )
     .unwrap()
     .2;
-    let mut sppm = Sppm::new(&scene);
+    let mut sppm = common::sppm(&scene);
     let mut errors = Vec::new();
     let mut radius0 = 0.0;
     for it in 1..=64 {
@@ -50,9 +49,8 @@ fn sppm_runs_in_the_session_as_passes() {
         d.render.integrator = IntegratorKind::Sppm;
         d.render.photons = 5_000;
     });
-    let s = Session::new(
+    let s = common::session_with(
         doc,
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes"),
         SessionOptions {
             budget: SessionBudget::Samples(5),
             threads: Some(2),

@@ -4,15 +4,13 @@
 
 mod common;
 
-use caustic::core::integrator::{self};
 use caustic::core::scene::{IntegratorKind, Scene};
 use caustic::core::stress::random_scene::render_random_scene;
 use glam::Vec3;
-use std::path::Path;
 
 #[test]
 fn random_scenes_never_produce_a_non_finite_sample() {
-    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let base = common::scenes_dir();
     let mut rendered = 0;
     for seed in 0..40 {
         match render_random_scene(seed, &base) {
@@ -92,7 +90,7 @@ fn grazing_rays_on_glass_keep_energy() {
             "[materials.glass]\nkind = \"dielectric\"\nior = {ior}\n\
              [[objects]]\nkind = \"sphere\"\ncenter = [0.0, 0.0, 0.0]\nradius = 0.8\nmaterial = \"glass\"\n"
         ));
-        let integ = integrator::create(IntegratorKind::Path, &scene).unwrap();
+        let integ = common::integrator(IntegratorKind::Path, &scene);
         for k in 2..=7 {
             let b = 0.8 * (1.0 - 10f32.powi(-k));
             let ray = Ray::new(Vec3::new(b, 0.0, 3.0), Vec3::new(0.0, 0.0, -1.0));

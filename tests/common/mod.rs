@@ -1,17 +1,74 @@
-//! Helpers shared by the integration tests.
+//! Helpers shared by the integration tests. Every test that builds an integrator, renders or
+//! starts a session does it through these, so that a change of the core API touches this
+//! file only.
 #![allow(dead_code)]
 
 use caustic::core::film::Film;
+use caustic::core::integrator::path::{LightStrategy, PathTracer};
+use caustic::core::integrator::photon::{PhotonMapper, PhotonSettings};
+use caustic::core::integrator::sppm::Sppm;
 use caustic::core::integrator::{self, Integrator};
 use caustic::core::render::{RenderOptions, RenderStats, render};
-use caustic::core::scene::{IntegratorKind, Scene, parse_scene};
-use std::path::Path;
+use caustic::core::scene::{IntegratorKind, Scene, SceneDoc, parse_scene};
+use caustic::core::session::{Session, SessionOptions};
+use std::path::{Path, PathBuf};
+
+/// The crate's `scenes/` folder, against which the tests' relative paths resolve.
+pub fn scenes_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes")
+}
+
+/// Compiles a scene document, its relative paths resolved against `scenes/`.
+pub fn compile(doc: &SceneDoc) -> Scene {
+    Scene::compile(doc, &scenes_dir()).unwrap_or_else(|e| panic!("{e}"))
+}
 
 /// Compiles scene text; relative paths resolve against the crate's `scenes/` folder.
 pub fn scene_from_str(src: &str) -> Scene {
-    let doc = parse_scene(src, None).unwrap_or_else(|e| panic!("{e}"));
-    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
-    Scene::compile(&doc, &base).unwrap_or_else(|e| panic!("{e}"))
+    compile(&parse_scene(src, None).unwrap_or_else(|e| panic!("{e}")))
+}
+
+/// The integrator `kind` for `scene` (the photon mapper traces its photons here).
+pub fn integrator(kind: IntegratorKind, scene: &Scene) -> Box<dyn Integrator> {
+    integrator::create(kind, scene).unwrap()
+}
+
+/// A photon mapper with the scene's settings.
+pub fn photon_mapper(scene: &Scene) -> PhotonMapper {
+    PhotonMapper::new(scene)
+}
+
+/// A photon mapper with explicit settings.
+pub fn photon_mapper_with(scene: &Scene, settings: PhotonSettings) -> PhotonMapper {
+    PhotonMapper::with_settings(scene, settings)
+}
+
+/// A path tracer with a light-sampling strategy.
+pub fn path_tracer(max_depth: u32, strategy: LightStrategy) -> PathTracer {
+    PathTracer {
+        max_depth,
+        strategy,
+    }
+}
+
+/// The SPPM integrator, before its first iteration.
+pub fn sppm(scene: &Scene) -> Sppm {
+    Sppm::new(scene)
+}
+
+/// Renders `spp` samples per pixel of `scene` with `integ`.
+pub fn render_using(
+    scene: &Scene,
+    integ: &dyn Integrator,
+    spp: u32,
+    seed: u64,
+) -> (Film, RenderStats) {
+    let opts = RenderOptions {
+        spp,
+        seed,
+        ..Default::default()
+    };
+    render(scene, integ, &opts)
 }
 
 /// Renders `spp` samples per pixel with integrator `kind`; returns the film, the render's
@@ -22,13 +79,8 @@ pub fn render_with(
     spp: u32,
     seed: u64,
 ) -> (Film, RenderStats, Box<dyn Integrator>) {
-    let integ = integrator::create(kind, scene).unwrap();
-    let opts = RenderOptions {
-        spp,
-        seed,
-        ..Default::default()
-    };
-    let (film, stats) = render(scene, integ.as_ref(), &opts);
+    let integ = integrator(kind, scene);
+    let (film, stats) = render_using(scene, integ.as_ref(), spp, seed);
     (film, stats, integ)
 }
 
@@ -39,26 +91,35 @@ pub fn render_scene(scene: &Scene, spp: u32, seed: u64) -> Film {
     film
 }
 
+/// A progressive session on `doc`, its relative paths resolved against `scenes/`.
+pub fn session_with(doc: SceneDoc, options: SessionOptions) -> Session {
+    Session::new(doc, scenes_dir(), options)
+}
+
 /// A camera looking down -z at the origin from z = 3 with a narrow field of view.
 pub const CAMERA: &str = "[camera]\nposition = [0.0, 0.0, 3.0]\nlook_at = [0.0, 0.0, 0.0]\nfov_y = 2.0\nwidth = 8\nheight = 8\n";
 
 #[allow(unused_imports)]
 pub use caustic::core::stress::meshes::icosphere;
 
-/// An example scene from `scenes/`, resized to `width` (keeping its aspect) and edited.
-pub fn example_scene(
-    name: &str,
-    width: u32,
-    edit: impl FnOnce(&mut caustic::core::scene::SceneDoc),
-) -> (caustic::core::scene::SceneDoc, Scene) {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenes")
-        .join(name);
-    let (mut doc, _) = caustic::core::scene::load_scene(&path).unwrap();
+/// An example scene's document from `scenes/`, resized to `width` (keeping its aspect) and
+/// edited.
+pub fn example_doc(name: &str, width: u32, edit: impl FnOnce(&mut SceneDoc)) -> SceneDoc {
+    let (mut doc, _) = caustic::core::scene::load_scene(&scenes_dir().join(name)).unwrap();
     let aspect = doc.camera.height as f32 / doc.camera.width as f32;
     doc.camera.width = width;
     doc.camera.height = (width as f32 * aspect).round() as u32;
     edit(&mut doc);
-    let scene = Scene::compile(&doc, path.parent().unwrap()).unwrap();
+    doc
+}
+
+/// An example scene from `scenes/`, resized to `width` (keeping its aspect) and edited.
+pub fn example_scene(
+    name: &str,
+    width: u32,
+    edit: impl FnOnce(&mut SceneDoc),
+) -> (SceneDoc, Scene) {
+    let doc = example_doc(name, width, edit);
+    let scene = compile(&doc);
     (doc, scene)
 }
