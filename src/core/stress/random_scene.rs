@@ -9,112 +9,104 @@ use crate::core::scene::{IntegratorKind, Scene, parse_scene};
 use std::fmt::Write as _;
 use std::path::Path;
 
+/// Uniform draws for the scene text.
+struct Draw(Pcg32);
+
+impl Draw {
+    /// A number between `lo` and `hi`.
+    fn f(&mut self, lo: f32, hi: f32) -> f32 {
+        lo + (hi - lo) * self.0.next_f32()
+    }
+
+    /// `[x, y, z]`, each coordinate drawn between its bounds (x first).
+    fn vec3(&mut self, lo: [f32; 3], hi: [f32; 3]) -> String {
+        let v = [
+            self.f(lo[0], hi[0]),
+            self.f(lo[1], hi[1]),
+            self.f(lo[2], hi[2]),
+        ];
+        format!("[{}, {}, {}]", v[0], v[1], v[2])
+    }
+}
+
 /// A random scene: spheres, planes, quadrics and a mesh with random materials, lights and
 /// camera.
 pub fn random_scene(seed: u64) -> String {
-    let mut r = Pcg32::new(seed, 77);
-    let mut f = |lo: f32, hi: f32| lo + (hi - lo) * r.next_f32();
+    let mut r = Draw(Pcg32::new(seed, 77));
     let mut s = String::new();
-    let cam = [f(-3.0, 3.0), f(0.2, 3.0), f(2.0, 5.0)];
     let _ = write!(
         s,
-        "[camera]\nposition = [{}, {}, {}]\nlook_at = [{}, {}, {}]\nfov_y = {}\nwidth = 12\nheight = 9\n\
-         [render]\nmax_depth = 8\nphotons = 3000\ncaustic_photons = 6000\nk_nearest = 8\nbackground = [{}, {}, {}]\n",
-        cam[0],
-        cam[1],
-        cam[2],
-        f(-0.5, 0.5),
-        f(0.0, 1.0),
-        f(-0.5, 0.5),
-        f(10.0, 120.0),
-        f(0.0, 0.3),
-        f(0.0, 0.3),
-        f(0.0, 0.3)
+        "[camera]\nposition = {}\nlook_at = {}\nfov_y = {}\nwidth = 12\nheight = 9\n\
+         [render]\nmax_depth = 8\nphotons = 3000\ncaustic_photons = 6000\nk_nearest = 8\nbackground = {}\n",
+        r.vec3([-3.0, 0.2, 2.0], [3.0, 3.0, 5.0]),
+        r.vec3([-0.5, 0.0, -0.5], [0.5, 1.0, 0.5]),
+        r.f(10.0, 120.0),
+        r.vec3([0.0; 3], [0.3; 3])
     );
     let kinds = ["diffuse", "phong", "mirror", "dielectric", "emissive"];
     for (i, k) in kinds.iter().enumerate() {
         let _ = write!(s, "[materials.m{i}]\nkind = \"{k}\"\n");
         match *k {
             "dielectric" => {
-                let _ = writeln!(s, "ior = {}", f(1.0, 3.0));
+                let _ = writeln!(s, "ior = {}", r.f(1.0, 3.0));
             }
             "emissive" => {
-                let _ = writeln!(
-                    s,
-                    "radiance = [{}, {}, {}]",
-                    f(0.0, 50.0),
-                    f(0.0, 50.0),
-                    f(0.0, 50.0)
-                );
+                let _ = writeln!(s, "radiance = {}", r.vec3([0.0; 3], [50.0; 3]));
             }
             "phong" => {
-                let _ = writeln!(s, "shininess = {}", f(0.0, 2000.0));
+                let _ = writeln!(s, "shininess = {}", r.f(0.0, 2000.0));
             }
             _ => {}
         }
     }
-    for _ in 0..(f(0.0, 3.0) as u32) {
+    for _ in 0..(r.f(0.0, 3.0) as u32) {
         let _ = write!(
             s,
-            "[[lights]]\nkind = \"point\"\nposition = [{}, {}, {}]\nintensity = [{}, {}, {}]\n",
-            f(-2.0, 2.0),
-            f(0.0, 3.0),
-            f(-2.0, 2.0),
-            f(0.0, 20.0),
-            f(0.0, 20.0),
-            f(0.0, 20.0)
+            "[[lights]]\nkind = \"point\"\nposition = {}\nintensity = {}\n",
+            r.vec3([-2.0, 0.0, -2.0], [2.0, 3.0, 2.0]),
+            r.vec3([0.0; 3], [20.0; 3])
         );
     }
-    for _ in 0..(f(2.0, 7.0) as u32) {
-        let m = (f(0.0, 4.999)) as u32;
-        let m_opaque = (f(0.0, 3.999)) as u32; // planes and quadrics cannot be emissive
-        match f(0.0, 4.0) as u32 {
+    for _ in 0..(r.f(2.0, 7.0) as u32) {
+        let m = (r.f(0.0, 4.999)) as u32;
+        let m_opaque = (r.f(0.0, 3.999)) as u32; // planes and quadrics cannot be emissive
+        match r.f(0.0, 4.0) as u32 {
             0 => {
                 let _ = write!(
                     s,
-                    "[[objects]]\nkind = \"sphere\"\ncenter = [{}, {}, {}]\nradius = {}\nmaterial = \"m{m}\"\n",
-                    f(-1.0, 1.0),
-                    f(0.0, 1.5),
-                    f(-1.0, 1.0),
-                    f(0.01, 0.8)
+                    "[[objects]]\nkind = \"sphere\"\ncenter = {}\nradius = {}\nmaterial = \"m{m}\"\n",
+                    r.vec3([-1.0, 0.0, -1.0], [1.0, 1.5, 1.0]),
+                    r.f(0.01, 0.8)
                 );
             }
             1 => {
                 let _ = write!(
                     s,
                     "[[objects]]\nkind = \"plane\"\npoint = [0.0, {}, 0.0]\nnormal = [{}, 1.0, {}]\nmaterial = \"m{m_opaque}\"\n",
-                    f(-0.5, 0.0),
-                    f(-0.3, 0.3),
-                    f(-0.3, 0.3)
+                    r.f(-0.5, 0.0),
+                    r.f(-0.3, 0.3),
+                    r.f(-0.3, 0.3)
                 );
             }
             2 => {
                 let _ = write!(
                     s,
-                    "[[objects]]\nkind = \"quadric\"\ncoefficients = {{ a = {}, e = {}, h = {}, g = {}, j = {} }}\nclip = {{ min = [-0.5, -0.5, -0.5], max = [0.5, 0.5, 0.5] }}\nmaterial = \"m{m_opaque}\"\n[objects.transform]\ntranslate = [{}, {}, {}]\nrotate = [{}, {}, {}]\n",
-                    f(-1.0, 1.0),
-                    f(-1.0, 1.0),
-                    f(-1.0, 1.0),
-                    f(-0.5, 0.5),
-                    f(-0.3, 0.1),
-                    f(-1.0, 1.0),
-                    f(0.0, 1.0),
-                    f(-1.0, 1.0),
-                    f(0.0, 360.0),
-                    f(0.0, 360.0),
-                    f(0.0, 360.0)
+                    "[[objects]]\nkind = \"quadric\"\ncoefficients = {{ a = {}, e = {}, h = {}, g = {}, j = {} }}\nclip = {{ min = [-0.5, -0.5, -0.5], max = [0.5, 0.5, 0.5] }}\nmaterial = \"m{m_opaque}\"\n[objects.transform]\ntranslate = {}\nrotate = {}\n",
+                    r.f(-1.0, 1.0),
+                    r.f(-1.0, 1.0),
+                    r.f(-1.0, 1.0),
+                    r.f(-0.5, 0.5),
+                    r.f(-0.3, 0.1),
+                    r.vec3([-1.0, 0.0, -1.0], [1.0, 1.0, 1.0]),
+                    r.vec3([0.0; 3], [360.0; 3])
                 );
             }
             _ => {
                 let _ = write!(
                     s,
-                    "[[objects]]\nkind = \"mesh\"\nfile = \"../assets/torus.obj\"\nmaterial = \"m{m}\"\n[objects.transform]\ntranslate = [{}, {}, {}]\nscale = [{}, {}, {}]\n",
-                    f(-1.0, 1.0),
-                    f(0.0, 1.0),
-                    f(-1.0, 1.0),
-                    f(0.2, 3.0),
-                    f(0.2, 3.0),
-                    f(0.2, 3.0)
+                    "[[objects]]\nkind = \"mesh\"\nfile = \"../assets/torus.obj\"\nmaterial = \"m{m}\"\n[objects.transform]\ntranslate = {}\nscale = {}\n",
+                    r.vec3([-1.0, 0.0, -1.0], [1.0, 1.0, 1.0]),
+                    r.vec3([0.2; 3], [3.0; 3])
                 );
             }
         }
