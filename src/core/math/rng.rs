@@ -62,21 +62,28 @@ impl Pcg32 {
     }
 }
 
+/// The mean of `f` over `n` draws from one generator: for the statistical tests here and in
+/// `sampling`.
+#[cfg(test)]
+pub(crate) fn mean_of(mut r: Pcg32, n: usize, mut f: impl FnMut(&mut Pcg32) -> f64) -> f64 {
+    let mut sum = 0.0f64;
+    for _ in 0..n {
+        sum += f(&mut r);
+    }
+    sum / n as f64
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
     fn floats_are_in_unit_interval_with_mean_one_half() {
-        let mut r = Pcg32::new(42, 7);
-        let n = 100_000;
-        let mut sum = 0.0f64;
-        for _ in 0..n {
+        let mean = mean_of(Pcg32::new(42, 7), 100_000, |r| {
             let x = r.next_f32();
             assert!((0.0..1.0).contains(&x));
-            sum += x as f64;
-        }
-        let mean = sum / n as f64;
+            x as f64
+        });
         assert!((mean - 0.5).abs() < 0.005, "mean {mean}");
     }
 

@@ -90,19 +90,17 @@ pub fn power_heuristic(pdf_a: f32, pdf_b: f32) -> f32 {
 mod tests {
     use super::*;
     use crate::core::math::Pcg32;
+    use crate::core::math::rng::mean_of;
 
     #[test]
     fn cosine_hemisphere_has_unit_length_and_right_mean_cosine() {
-        let mut r = Pcg32::new(3, 3);
-        let n = 200_000;
-        let mut mean_z = 0.0f64;
-        for _ in 0..n {
+        let mean_z = mean_of(Pcg32::new(3, 3), 200_000, |r| {
             let d = cosine_hemisphere(r.next_2d());
             assert!((d.length() - 1.0).abs() < 1e-4 && d.z >= 0.0);
-            mean_z += d.z as f64;
-        }
+            d.z as f64
+        });
         // E[cos] under pdf cos/pi is 2/3.
-        assert!((mean_z / n as f64 - 2.0 / 3.0).abs() < 0.005);
+        assert!((mean_z - 2.0 / 3.0).abs() < 0.005);
     }
 
     #[test]
@@ -124,14 +122,9 @@ mod tests {
         mut sample: impl FnMut(&mut Pcg32) -> Option<(Vec3, f32)>,
         g: impl Fn(Vec3) -> f32,
     ) -> f64 {
-        let mut r = Pcg32::new(17, 4);
-        let mut sum = 0.0f64;
-        for _ in 0..n {
-            if let Some((d, pdf)) = sample(&mut r) {
-                sum += (g(d) / pdf) as f64;
-            }
-        }
-        sum / n as f64
+        mean_of(Pcg32::new(17, 4), n, |r| {
+            sample(r).map_or(0.0, |(d, pdf)| (g(d) / pdf) as f64)
+        })
     }
 
     #[test]
