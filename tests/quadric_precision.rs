@@ -69,6 +69,25 @@ struct Case {
     near_tangent: Vec<bool>,
 }
 
+impl Case {
+    /// Rays at the quadric where its coefficients put it (no translation, scale 1).
+    fn untransformed(
+        name: impl Into<String>,
+        coefficients: QuadricCoefficients,
+        rays: Vec<Ray>,
+        near_tangent: Vec<bool>,
+    ) -> Case {
+        Case {
+            name: name.into(),
+            coefficients,
+            translate: DVec3::ZERO,
+            scale: 1.0,
+            rays,
+            near_tangent,
+        }
+    }
+}
+
 #[derive(Default)]
 struct Tally {
     rays: usize,
@@ -239,14 +258,12 @@ fn quadric_roots_agree_with_exact_arithmetic() {
     }
     for &k in &[1e-200, 1e-30, 1e30, 1e200] {
         let (rays, near_tangent) = rays_around(&mut rng, DVec3::ZERO, 1.0, 400);
-        cases.push(Case {
-            name: format!("sphere with coefficients times {k:e}"),
-            coefficients: scaled(QuadricCoefficients::unit_sphere(), k),
-            translate: DVec3::ZERO,
-            scale: 1.0,
+        cases.push(Case::untransformed(
+            format!("sphere with coefficients times {k:e}"),
+            scaled(QuadricCoefficients::unit_sphere(), k),
             rays,
             near_tangent,
-        });
+        ));
     }
     // A cylinder x^2 + y^2 = 1: rays exactly along its axis (a = 0, b = 0: no root) and
     // tilted by 1e-3 .. 1e-7 (a tiny, the far root huge).
@@ -270,14 +287,12 @@ fn quadric_roots_agree_with_exact_arithmetic() {
         ));
     }
     let n = rays.len();
-    cases.push(Case {
-        name: "cylinder, rays along the axis".into(),
-        coefficients: cylinder,
-        translate: DVec3::ZERO,
-        scale: 1.0,
+    cases.push(Case::untransformed(
+        "cylinder, rays along the axis",
+        cylinder,
         rays,
-        near_tangent: vec![true; n],
-    });
+        vec![true; n],
+    ));
     // A cone x^2 + y^2 = z^2: rays parallel to a generator (the linear case).
     let cone = QuadricCoefficients {
         a: 1.0,
@@ -291,14 +306,12 @@ fn quadric_roots_agree_with_exact_arithmetic() {
         rays.push(Ray::new(o, Vec3::new(1.0, 0.0, 1.0).normalize()));
     }
     let n = rays.len();
-    cases.push(Case {
-        name: "cone, rays along a generator".into(),
-        coefficients: cone,
-        translate: DVec3::ZERO,
-        scale: 1.0,
+    cases.push(Case::untransformed(
+        "cone, rays along a generator",
+        cone,
         rays,
-        near_tangent: vec![true; n],
-    });
+        vec![true; n],
+    ));
     let mut tally = Tally::default();
     for case in &cases {
         check(case, &mut tally);
