@@ -1,12 +1,13 @@
 //! Photon mapping against the path tracer: the lifted glass sphere's caustic lands where the
-//! path tracer puts it with the same power; diffuse scenes agree; skips are reported and
-//! change nothing; the photon pass is deterministic whatever the thread count.
+//! path tracer puts it with the same power; diffuse scenes agree; skips are reported, and
+//! `caustic_photons = 0` skips the caustic map and loses the caustic; the photon pass is
+//! deterministic whatever the thread count.
 
 mod common;
 
 use caustic::core::color::luminance;
+use caustic::core::integrator::Integrator;
 use caustic::core::integrator::photon::density::photon_density;
-use caustic::core::integrator::{Integrator, PhotonMapper};
 use caustic::core::scene::{IntegratorKind, Scene, SceneDoc};
 use glam::Vec3;
 use std::path::Path;
@@ -53,11 +54,13 @@ fn window_stats(
     (sum, peak, at)
 }
 
-/// The path-traced reference of `caustic_glass.toml` at 64x48: made by
-/// `caustic render scenes/caustic_glass.toml --integrator path --spp 32768 --width 64
-/// --height 48 --seed 77 -o tests/references/caustic_glass_64x48_path_32768spp.exr`
-/// (a caustic from a small light needs that many paths; 2048 spp still overshoots the
-/// peak by 25% with fireflies).
+/// Two independent path-traced references of `caustic_glass.toml` at 64x48, whose mean the
+/// caustic test compares against: made by `caustic render scenes/caustic_glass.toml
+/// --integrator path --width 64 --height 48 --spp 262144 --seed 7 -o
+/// tests/references/caustic_glass_64x48_path_262144spp_seed7.exr`, and the same with
+/// `--seed 23` (a caustic from a small light needs that many paths; 2048 spp still
+/// overshoots the peak by 25% with fireflies, and a 32768-spp render is itself 2.3e-3 in
+/// relMSE from a 262144-spp one: see the README, "The reference's own noise").
 const CAUSTIC_REFERENCES: [&str; 2] = [
     "tests/references/caustic_glass_64x48_path_262144spp_seed7.exr",
     "tests/references/caustic_glass_64x48_path_262144spp_seed23.exr",
@@ -129,13 +132,41 @@ fn diffuse_scene_agrees_with_the_path_tracer() {
     );
 }
 
+/// `caustic_photons = 0` on a scene with specular surfaces skips the caustic map: the skip
+/// is reported, no caustic photon is stored, and the caustic under the glass sphere is gone.
+/// (That skipping a caustic map no path can read changes no pixel is proved in
+/// tests/session.rs, against a forced map.)
 #[test]
-fn skipping_the_caustic_map_changes_no_pixel() {
-    let skipped = scene_file("cornell.toml", 24, |_| {});
-    let zero = scene_file("cornell.toml", 24, |d| d.render.caustic_photons = 0);
-    let (a, _) = image(&skipped, IntegratorKind::Photon, 2);
-    let (b, _) = image(&zero, IntegratorKind::Photon, 2);
-    assert_eq!(a, b);
+fn zero_caustic_photons_skip_the_caustic_map_and_lose_the_caustic() {
+    let default = scene_file("caustic_glass.toml", 64, |_| {});
+    let zero = scene_file("caustic_glass.toml", 64, |d| d.render.caustic_photons = 0);
+    let (with_map, integ) = image(&default, IntegratorKind::Photon, 4);
+    let (without_map, zero_integ) = image(&zero, IntegratorKind::Photon, 4);
+    let report = zero_integ.report().lines().join("\n");
+    assert!(
+        report.contains("skipped: caustic map (caustic_photons = 0)"),
+        "{report}"
+    );
+    assert!(common::photon_mapper(&zero).maps.caustic.is_empty());
+    let default_report = integ.report().lines().join("\n");
+    assert!(!default_report.contains("caustic map"), "{default_report}");
+    assert!(!common::photon_mapper(&default).maps.caustic.is_empty());
+    // The caustic window of the caustic test, under the lifted sphere.
+    let (w, h) = (default.camera.width, default.camera.height);
+    let win = ((0.12, 0.5), (0.55, 0.92));
+    let (with_sum, with_peak, _) = window_stats(&with_map, w, h, win.0, win.1);
+    let (without_sum, without_peak, _) = window_stats(&without_map, w, h, win.0, win.1);
+    println!(
+        "caustic window power {with_sum} with the map, {without_sum} without; 3x3 peak {with_peak} vs {without_peak}"
+    );
+    assert!(
+        without_sum < 0.9 * with_sum,
+        "caustic window power {without_sum} without the caustic map, {with_sum} with it"
+    );
+    assert!(
+        without_peak < 0.5 * with_peak,
+        "caustic peak {without_peak} without the caustic map, {with_peak} with it"
+    );
 }
 
 #[test]
@@ -157,7 +188,7 @@ fn photon_render_is_identical_on_one_and_two_threads() {
 #[test]
 fn density_view_shows_the_caustic_spot() {
     let scene = scene_file("caustic_glass.toml", 64, |_| {});
-    let pm = PhotonMapper::new(&scene);
+    let pm = common::photon_mapper(&scene);
     let d = photon_density(
         &scene,
         &pm.maps,
@@ -183,23 +214,19 @@ fn density_view_shows_the_caustic_spot() {
 #[test]
 fn unread_global_map_tree_waits_until_something_reads_it() {
     let scene = scene_file("cornell.toml", 24, |_| {});
-    let mut pm = PhotonMapper::new(&scene);
+    let mut pm = common::photon_mapper(&scene);
     assert!(pm.settings.final_gather > 0);
     assert!(!pm.maps.global.is_empty() && !pm.maps.global.has_tree());
     assert!(pm.maps.global_all.has_tree());
     // Rendering with these maps reads the caustic and gather maps only.
-    let opts = caustic::core::render::RenderOptions {
-        spp: 2,
-        ..Default::default()
-    };
-    let _ = caustic::core::render::render(&scene, &mut pm, &opts);
+    let _ = common::render_using(&scene, &mut pm, 2, 1);
     assert!(!pm.maps.global.has_tree());
     let d = photon_density(&scene, &pm.maps, 16, 0.1);
     assert!(d.global.iter().any(|&v| v > 0.0));
     assert!(pm.maps.global.has_tree());
 
     let scene = scene_file("cornell.toml", 24, |doc| doc.render.final_gather = 0);
-    assert!(PhotonMapper::new(&scene).maps.global.has_tree());
+    assert!(common::photon_mapper(&scene).maps.global.has_tree());
 }
 
 /// Final gathering through precomputed irradiance moves the global map's blur one bounce

@@ -3,11 +3,10 @@
 
 mod common;
 
-use caustic::core::integrator::sppm::Sppm;
 use caustic::core::metrics::compare;
 use caustic::core::render::never;
 use caustic::core::scene::IntegratorKind;
-use caustic::core::session::{Budget, Session, SessionOptions};
+use caustic::core::session::{Budget, SessionOptions};
 use std::path::Path;
 
 use common::example_scene as scene;
@@ -21,11 +20,11 @@ fn sppm_error_keeps_falling_and_radii_shrink() {
     )
     .unwrap()
     .2;
-    let mut sppm = Sppm::new(&scene);
+    let mut sppm = common::sppm(&scene);
     let mut errors = Vec::new();
     let mut radius0 = 0.0;
     for it in 1..=64 {
-        sppm.iterate_once(&scene, &never);
+        sppm.iterate_once(&scene, &never).unwrap();
         if it == 1 {
             radius0 = sppm.radii().iter().sum::<f32>();
         }
@@ -51,9 +50,8 @@ fn sppm_runs_in_the_session_as_passes() {
         d.render.integrator = IntegratorKind::Sppm;
         d.render.photons = 5_000;
     });
-    let s = Session::new(
+    let s = common::session_with(
         doc,
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes"),
         SessionOptions {
             budget: Budget::Samples(5),
             threads: Some(2),
