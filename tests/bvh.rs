@@ -8,25 +8,14 @@ use glam::Vec3;
 use std::path::Path;
 
 fn load_mesh(file: &str) -> Mesh {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("assets")
-        .join(file);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets").join(file);
     let (models, _) = tobj::load_obj(&path, &tobj::GPU_LOAD_OPTIONS).unwrap();
     let mut mesh = Mesh::default();
     for m in models {
         let base = mesh.positions.len() as u32;
-        mesh.positions.extend(
-            m.mesh
-                .positions
-                .chunks(3)
-                .map(|p| Vec3::new(p[0], p[1], p[2])),
-        );
-        mesh.indices.extend(
-            m.mesh
-                .indices
-                .chunks(3)
-                .map(|t| [t[0] + base, t[1] + base, t[2] + base]),
-        );
+        mesh.positions.extend(m.mesh.positions.chunks(3).map(|p| Vec3::new(p[0], p[1], p[2])));
+        mesh.indices
+            .extend(m.mesh.indices.chunks(3).map(|t| [t[0] + base, t[1] + base, t[2] + base]));
     }
     mesh.face_materials = vec![0; mesh.indices.len()];
     mesh

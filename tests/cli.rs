@@ -30,16 +30,9 @@ fn render_writes_png_and_exr_and_prints_figures() {
             ])
             .output()
             .unwrap();
-        assert!(
-            res.status.success(),
-            "{}",
-            String::from_utf8_lossy(&res.stderr)
-        );
+        assert!(res.status.success(), "{}", String::from_utf8_lossy(&res.stderr));
         let stdout = String::from_utf8_lossy(&res.stdout);
-        assert!(
-            stdout.contains("64x48") && stdout.contains("Mrays/s"),
-            "{stdout}"
-        );
+        assert!(stdout.contains("64x48") && stdout.contains("Mrays/s"), "{stdout}");
         let img = image::open(&out).unwrap();
         assert_eq!((img.width(), img.height()), (64, 48));
     }
@@ -55,11 +48,7 @@ fn bad_input_exits_non_zero_with_one_line() {
             format!("{ROOT}/tests/bad_input/negative_radius.toml"),
             "-o".into(),
         ],
-        vec![
-            "render".to_string(),
-            format!("{ROOT}/no/such/scene.toml"),
-            "-o".into(),
-        ],
+        vec!["render".to_string(), format!("{ROOT}/no/such/scene.toml"), "-o".into()],
         vec![
             "render".to_string(),
             format!("{ROOT}/scenes/default.toml"),
@@ -127,22 +116,12 @@ fn a_closed_stdout_is_not_a_panic() {
 
 #[test]
 fn stress_soak_prints_its_counts() {
-    let res = caustic()
-        .args(["bench", "stress", "--minutes", "0.001"])
-        .output()
-        .unwrap();
+    let res = caustic().args(["bench", "stress", "--minutes", "0.001"]).output().unwrap();
     let stdout = String::from_utf8_lossy(&res.stdout);
-    assert!(
-        res.status.success(),
-        "{stdout}\n{}",
-        String::from_utf8_lossy(&res.stderr)
-    );
-    for what in [
-        "random scenes:",
-        "self-intersection, sphere",
-        "self-intersection, triangle",
-        "leaks",
-    ] {
+    assert!(res.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&res.stderr));
+    for what in
+        ["random scenes:", "self-intersection, sphere", "self-intersection, triangle", "leaks"]
+    {
         assert!(stdout.contains(what), "{what} missing from\n{stdout}");
     }
     assert!(stdout.contains(", 0 self-hits"), "{stdout}");

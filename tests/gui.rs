@@ -17,11 +17,8 @@ fn glass_ior(editor: &Editor) -> f32 {
 
 fn harness() -> Harness<'static, CausticApp> {
     let mut editor = Editor::default_scene();
-    editor.selected_object = editor
-        .doc
-        .objects
-        .iter()
-        .position(|o| o.material.as_deref() == Some("glass"));
+    editor.selected_object =
+        editor.doc.objects.iter().position(|o| o.material.as_deref() == Some("glass"));
     assert!(editor.selected_object.is_some());
     let mut h = Harness::new_ui_state(
         |ui, app: &mut CausticApp| app.show(ui),
@@ -37,16 +34,11 @@ fn ior_widget_edits_the_model_and_the_session_and_undo_restores_it() {
     let mut h = harness();
     let generation = h.state().editor.generation;
     assert_eq!(glass_ior(&h.state().editor), 1.5);
-    h.get_by_role_and_label(egui::accesskit::Role::SpinButton, "IOR")
-        .set_value_accesskit(1.7);
+    h.get_by_role_and_label(egui::accesskit::Role::SpinButton, "IOR").set_value_accesskit(1.7);
     h.step();
     h.step();
     let ed = &h.state().editor;
-    assert!(
-        (glass_ior(ed) - 1.7).abs() < 1e-6,
-        "IOR is {}",
-        glass_ior(ed)
-    );
+    assert!((glass_ior(ed) - 1.7).abs() < 1e-6, "IOR is {}", glass_ior(ed));
     assert!(ed.generation > generation, "the session was not told");
     assert!(ed.dirty);
     match ed.session.doc().materials.get("glass") {
@@ -59,10 +51,7 @@ fn ior_widget_edits_the_model_and_the_session_and_undo_restores_it() {
     h.step();
     assert_eq!(glass_ior(&h.state().editor), 1.5);
     // And redo.
-    h.key_press_modifiers(
-        egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
-        egui::Key::Z,
-    );
+    h.key_press_modifiers(egui::Modifiers::COMMAND | egui::Modifiers::SHIFT, egui::Key::Z);
     h.step();
     h.step();
     assert!((glass_ior(&h.state().editor) - 1.7).abs() < 1e-6);
@@ -78,10 +67,7 @@ fn a_malformed_scene_shows_its_error_and_the_old_scene_stays() {
     h.step();
     assert_eq!(h.state().editor.doc, before, "the old scene was replaced");
     let err = h.state().editor.error.clone().expect("an error is shown");
-    assert!(
-        err.contains("negative_radius.toml") && err.contains("radius"),
-        "{err}"
-    );
+    assert!(err.contains("negative_radius.toml") && err.contains("radius"), "{err}");
     // The error is on screen, in a window the user can dismiss.
     h.get_by_label_contains("radius must be positive");
     h.get_by_label("OK").click();
@@ -106,19 +92,10 @@ fn saving_is_atomic_and_round_trips() {
 #[test]
 fn pan_moves_camera_and_target_together_orbit_keeps_the_distance() {
     let mut doc = Editor::default_scene().doc;
-    let (p0, t0) = (
-        glam::Vec3::from(doc.camera.position),
-        glam::Vec3::from(doc.camera.look_at),
-    );
+    let (p0, t0) = (glam::Vec3::from(doc.camera.position), glam::Vec3::from(doc.camera.look_at));
     caustic::app::viewport::pan(&mut doc, 0.1, 0.05);
-    let (p1, t1) = (
-        glam::Vec3::from(doc.camera.position),
-        glam::Vec3::from(doc.camera.look_at),
-    );
-    assert!(
-        ((p1 - t1) - (p0 - t0)).length() < 1e-5,
-        "the view direction changed"
-    );
+    let (p1, t1) = (glam::Vec3::from(doc.camera.position), glam::Vec3::from(doc.camera.look_at));
+    assert!(((p1 - t1) - (p0 - t0)).length() < 1e-5, "the view direction changed");
     assert!((p1 - p0).length() > 1e-3);
     caustic::app::viewport::orbit(&mut doc, 0.3, 0.1);
     let p2 = glam::Vec3::from(doc.camera.position);

@@ -47,10 +47,7 @@ fn white_furnace_converges_to_le_over_one_minus_albedo() {
     let mut integ = integrator(IntegratorKind::Path, &scene);
     let mean = mean_image(&scene, integ.as_mut(), 256);
     let want = 1.0 / (1.0 - 0.8);
-    assert!(
-        (mean.x - want).abs() < 0.01 * want,
-        "furnace radiance {mean} vs {want}"
-    );
+    assert!((mean.x - want).abs() < 0.01 * want, "furnace radiance {mean} vs {want}");
     // Whitted sees only the emission of the wall (no light sampling of area lights).
     let mut whitted = integrator(IntegratorKind::Whitted, &scene);
     assert!((mean_image(&scene, whitted.as_mut(), 1).x - 1.0).abs() < 1e-5);
@@ -78,10 +75,7 @@ fn sphere_light_irradiance_by_each_strategy() {
     ] {
         let mut pt = common::path_tracer(1, strategy);
         let got = mean_image(&scene, &mut pt, spp).x;
-        assert!(
-            (got - want).abs() < tol * want,
-            "{strategy:?}: {got} vs {want}"
-        );
+        assert!((got - want).abs() < tol * want, "{strategy:?}: {got} vs {want}");
     }
 }
 
@@ -93,16 +87,9 @@ fn path_tracer_matches_whitted_on_direct_point_light() {
          [[objects]]\nkind = \"plane\"\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\nmaterial = \"w\"\n"
     );
     let scene = scene_from_str(&src);
-    let w = mean_image(
-        &scene,
-        integrator(IntegratorKind::Whitted, &scene).as_mut(),
-        4,
-    );
+    let w = mean_image(&scene, integrator(IntegratorKind::Whitted, &scene).as_mut(), 4);
     let p = mean_image(&scene, integrator(IntegratorKind::Path, &scene).as_mut(), 4);
-    assert!(
-        (w - p).abs().max_element() < 1e-4 * w.max_element(),
-        "{w} vs {p}"
-    );
+    assert!((w - p).abs().max_element() < 1e-4 * w.max_element(), "{w} vs {p}");
     assert!(w.max_element() > 0.05);
 }
 
@@ -120,20 +107,8 @@ fn no_example_scene_produces_a_non_finite_pixel() {
         let scene = common::compile(&doc);
         for kind in [IntegratorKind::Whitted, IntegratorKind::Path] {
             let (film, stats, _) = common::render_with(&scene, kind, 4, 2);
-            assert_eq!(
-                stats.non_finite,
-                0,
-                "{} with {}",
-                path.display(),
-                kind.name()
-            );
-            assert_eq!(
-                film.non_finite_count(),
-                0,
-                "{} with {}",
-                path.display(),
-                kind.name()
-            );
+            assert_eq!(stats.non_finite, 0, "{} with {}", path.display(), kind.name());
+            assert_eq!(film.non_finite_count(), 0, "{} with {}", path.display(), kind.name());
         }
     }
 }

@@ -90,28 +90,16 @@ fn lifted_glass_sphere_caustic_matches_the_path_tracer() {
     println!(
         "caustic window power: photon {ms} vs path {ps}; 3x3 peak {mp} at {mat:?} vs {pp} at {pat:?}"
     );
-    assert!(
-        (ms / ps - 1.0).abs() < 0.10,
-        "caustic power: photon {ms} vs path {ps}"
-    );
-    assert!(
-        (mp / pp - 1.0).abs() < 0.10,
-        "caustic peak: photon {mp} vs path {pp}"
-    );
-    assert!(
-        pat.0.abs_diff(mat.0) <= 1 && pat.1.abs_diff(mat.1) <= 1,
-        "peak at {mat:?} vs {pat:?}"
-    );
+    assert!((ms / ps - 1.0).abs() < 0.10, "caustic power: photon {ms} vs path {ps}");
+    assert!((mp / pp - 1.0).abs() < 0.10, "caustic peak: photon {mp} vs path {pp}");
+    assert!(pat.0.abs_diff(mat.0) <= 1 && pat.1.abs_diff(mat.1) <= 1, "peak at {mat:?} vs {pat:?}");
     // Focused: the peak stands far above the directly lit floor beside the shadow, whose
     // radiance is albedo / pi * pi L (r/d)^2 = 0.7 * 400 * (0.05 / 2.2)^2 = 0.145 (the lamp
     // is nearly overhead). At 64x48 a pixel averages over the spot, so 2.5x, not the 8x of
     // full resolution.
     let lit_floor = 0.7 * 400.0 * (0.05f32 / 2.2).powi(2);
     assert!(mp > 2.5 * lit_floor, "peak {mp} vs lit floor {lit_floor}");
-    assert!(
-        pp > 2.5 * lit_floor,
-        "reference peak {pp} vs lit floor {lit_floor}"
-    );
+    assert!(pp > 2.5 * lit_floor, "reference peak {pp} vs lit floor {lit_floor}");
 }
 
 #[test]
@@ -121,15 +109,9 @@ fn diffuse_scene_agrees_with_the_path_tracer() {
     let (photon, integ) = image(&scene, IntegratorKind::Photon, 8);
     let mean = |v: &[Vec3]| v.iter().fold(Vec3::ZERO, |a, &b| a + b) / v.len() as f32;
     let (a, b) = (mean(&path), mean(&photon));
-    assert!(
-        ((b - a).abs() / a).max_element() < 0.05,
-        "photon {b} vs path {a}"
-    );
+    assert!(((b - a).abs() / a).max_element() < 0.05, "photon {b} vs path {a}");
     let report = integ.report().lines().join("\n");
-    assert!(
-        report.contains("skipped: caustic map (no specular surfaces)"),
-        "{report}"
-    );
+    assert!(report.contains("skipped: caustic map (no specular surfaces)"), "{report}");
 }
 
 /// `caustic_photons = 0` on a scene with specular surfaces skips the caustic map: the skip
@@ -143,10 +125,7 @@ fn zero_caustic_photons_skip_the_caustic_map_and_lose_the_caustic() {
     let (with_map, integ) = image(&default, IntegratorKind::Photon, 4);
     let (without_map, zero_integ) = image(&zero, IntegratorKind::Photon, 4);
     let report = zero_integ.report().lines().join("\n");
-    assert!(
-        report.contains("skipped: caustic map (caustic_photons = 0)"),
-        "{report}"
-    );
+    assert!(report.contains("skipped: caustic map (caustic_photons = 0)"), "{report}");
     assert!(common::photon_mapper(&zero).maps.caustic.is_empty());
     let default_report = integ.report().lines().join("\n");
     assert!(!default_report.contains("caustic map"), "{default_report}");
@@ -189,22 +168,13 @@ fn photon_render_is_identical_on_one_and_two_threads() {
 fn density_view_shows_the_caustic_spot() {
     let scene = scene_file("caustic_glass.toml", 64, |_| {});
     let pm = common::photon_mapper(&scene);
-    let d = photon_density(
-        &scene,
-        &pm.maps,
-        pm.settings.k_nearest,
-        pm.settings.max_radius,
-    );
+    let d = photon_density(&scene, &pm.maps, pm.settings.k_nearest, pm.settings.max_radius);
     let (w, h) = (d.width as usize, d.height as usize);
     let at = |fx: f32, fy: f32| d.caustic[(fy * h as f32) as usize * w + (fx * w as f32) as usize];
     let spot = (0..w * h).map(|i| d.caustic[i]).fold(0.0f32, f32::max);
     // The brightest caustic density is under the glass sphere, and far above the floor's
     // density at the right edge of the frame.
-    assert!(
-        spot > 10.0 * at(0.95, 0.9),
-        "spot {spot} vs floor {}",
-        at(0.95, 0.9)
-    );
+    assert!(spot > 10.0 * at(0.95, 0.9), "spot {spot} vs floor {}", at(0.95, 0.9));
     assert!(d.global.iter().any(|&v| v > 0.0));
 }
 
@@ -243,11 +213,7 @@ fn final_gather_through_precomputed_irradiance_lowers_the_error() {
     let (reference, _) = image(&base(0), IntegratorKind::Path, 8192);
     let (direct, _) = image(&base(0), IntegratorKind::Photon, 1024);
     let (gathered, integ) = image(&base(1), IntegratorKind::Photon, 1024);
-    let error = |x: &[Vec3]| {
-        caustic::core::metrics::compare(x, &reference)
-            .unwrap()
-            .rel_mse
-    };
+    let error = |x: &[Vec3]| caustic::core::metrics::compare(x, &reference).unwrap().rel_mse;
     let (e_direct, e_gathered) = (error(&direct), error(&gathered));
     assert!(
         e_gathered < 0.6 * e_direct,

@@ -101,10 +101,8 @@ fn check(case: &Case, tally: &mut Tally) {
         DAffine3::from_translation(case.translate) * DAffine3::from_scale(DVec3::splat(case.scale));
     let quadric = Quadric::new(&case.coefficients, to_world, None, 0);
     let q = matrix(&case.coefficients);
-    let (t_exact, s_exact) = (
-        [case.translate.x, case.translate.y, case.translate.z].map(exact),
-        exact(case.scale),
-    );
+    let (t_exact, s_exact) =
+        ([case.translate.x, case.translate.y, case.translate.z].map(exact), exact(case.scale));
     for (ray, &tangent) in case.rays.iter().zip(&case.near_tangent) {
         tally.rays += 1;
         let o = [ray.o.x, ray.o.y, ray.o.z].map(|v| exact(v as f64));
@@ -185,11 +183,7 @@ fn check(case: &Case, tally: &mut Tally) {
                     continue;
                 }
                 // Real roots: both must be behind the origin (or the linear case's one).
-                let (af, bf, cf) = (
-                    a.to_f64().unwrap(),
-                    b.to_f64().unwrap(),
-                    c.to_f64().unwrap(),
-                );
+                let (af, bf, cf) = (a.to_f64().unwrap(), b.to_f64().unwrap(), c.to_f64().unwrap());
                 let sq = disc.to_f64().unwrap().sqrt();
                 let far = if af.abs() > 0.0 {
                     ((-bf + sq) / (2.0 * af)).max((-bf - sq) / (2.0 * af))
@@ -267,51 +261,24 @@ fn quadric_roots_agree_with_exact_arithmetic() {
     }
     // A cylinder x^2 + y^2 = 1: rays exactly along its axis (a = 0, b = 0: no root) and
     // tilted by 1e-3 .. 1e-7 (a tiny, the far root huge).
-    let cylinder = QuadricCoefficients {
-        a: 1.0,
-        e: 1.0,
-        j: -1.0,
-        ..Default::default()
-    };
+    let cylinder = QuadricCoefficients { a: 1.0, e: 1.0, j: -1.0, ..Default::default() };
     let mut rays = Vec::new();
     for i in 0..200 {
         let x = rng.next_f32() * 1.8 - 0.9;
-        let tilt = if i % 2 == 0 {
-            0.0
-        } else {
-            10f32.powi(-(3 + (i / 2) % 5))
-        };
-        rays.push(Ray::new(
-            Vec3::new(x, 0.1, -5.0),
-            Vec3::new(tilt, 0.0, 1.0).normalize(),
-        ));
+        let tilt = if i % 2 == 0 { 0.0 } else { 10f32.powi(-(3 + (i / 2) % 5)) };
+        rays.push(Ray::new(Vec3::new(x, 0.1, -5.0), Vec3::new(tilt, 0.0, 1.0).normalize()));
     }
     let n = rays.len();
-    cases.push(Case::untransformed(
-        "cylinder, rays along the axis",
-        cylinder,
-        rays,
-        vec![true; n],
-    ));
+    cases.push(Case::untransformed("cylinder, rays along the axis", cylinder, rays, vec![true; n]));
     // A cone x^2 + y^2 = z^2: rays parallel to a generator (the linear case).
-    let cone = QuadricCoefficients {
-        a: 1.0,
-        e: 1.0,
-        h: -1.0,
-        ..Default::default()
-    };
+    let cone = QuadricCoefficients { a: 1.0, e: 1.0, h: -1.0, ..Default::default() };
     let mut rays = Vec::new();
     for _ in 0..200 {
         let o = Vec3::new(rng.next_f32() * 4.0 - 2.0, rng.next_f32() * 4.0 - 2.0, -3.0);
         rays.push(Ray::new(o, Vec3::new(1.0, 0.0, 1.0).normalize()));
     }
     let n = rays.len();
-    cases.push(Case::untransformed(
-        "cone, rays along a generator",
-        cone,
-        rays,
-        vec![true; n],
-    ));
+    cases.push(Case::untransformed("cone, rays along a generator", cone, rays, vec![true; n]));
     let mut tally = Tally::default();
     for case in &cases {
         check(case, &mut tally);
@@ -320,11 +287,7 @@ fn quadric_roots_agree_with_exact_arithmetic() {
         "{} rays, {} hits; worst backward error {:.1} eps K (bound {BACKWARD}); worst forward error {:.3} of p_err (bound 1)",
         tally.rays, tally.hits, tally.worst_backward, tally.worst_forward
     );
-    assert!(
-        tally.hits > tally.rays / 2,
-        "too few hits to judge: {}",
-        tally.hits
-    );
+    assert!(tally.hits > tally.rays / 2, "too few hits to judge: {}", tally.hits);
 }
 
 /// The all-zero quadric is refused at load with the key named.
@@ -333,8 +296,6 @@ fn the_all_zero_quadric_is_refused() {
     let src = "[camera]\nposition = [0.0, 0.0, 3.0]\nlook_at = [0.0, 0.0, 0.0]\nfov_y = 40.0\n\
                [materials.m]\nkind = \"diffuse\"\n\
                [[objects]]\nkind = \"quadric\"\ncoefficients = { a = 0.0 }\nmaterial = \"m\"\n";
-    let err = caustic::core::scene::parse_scene(src, None)
-        .unwrap_err()
-        .to_string();
+    let err = caustic::core::scene::parse_scene(src, None).unwrap_err().to_string();
     assert!(err.contains("coefficients"), "{err}");
 }

@@ -24,10 +24,7 @@ fn diffuse_wall_under_a_point_light_matches_the_rendering_equation() {
     ));
     let got = centre(&scene, 4);
     let want = Vec3::new(0.5, 0.25, 1.0) / PI * (4.0 / 4.0);
-    assert!(
-        (got - want).abs().max_element() < 2e-3 * want.max_element(),
-        "{got} vs {want}"
-    );
+    assert!((got - want).abs().max_element() < 2e-3 * want.max_element(), "{got} vs {want}");
 }
 
 #[test]
@@ -102,10 +99,7 @@ fn glass_of_ior_one_is_invisible() {
     );
     let a = render_scene(&scene_from_str(&base), 2, 3);
     let b = render_scene(&scene_from_str(&with_glass), 2, 3);
-    assert!(
-        a.image().iter().any(|p| p.max_element() > 0.1),
-        "the wall is lit"
-    );
+    assert!(a.image().iter().any(|p| p.max_element() > 0.1), "the wall is lit");
     assert!(a == b, "an IOR 1 sphere changed the image");
 }
 
@@ -116,10 +110,7 @@ fn default_scene_is_finite_and_identical_on_one_and_two_threads() {
     doc.camera.height = 120;
     let scene = Scene::compile(&doc, &caustic::core::scene::default_scene_dir()).unwrap();
     let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
         pool.install(|| render_scene(&scene, 2, 9))
     };
     let one = run(1);
@@ -127,11 +118,7 @@ fn default_scene_is_finite_and_identical_on_one_and_two_threads() {
     assert_eq!(one.non_finite_count(), 0);
     assert!(one == two, "images differ between 1 and 2 threads");
     // And the image is not trivially black: most pixels see something lit.
-    let lit = one
-        .image()
-        .iter()
-        .filter(|p| p.max_element() > 0.05)
-        .count();
+    let lit = one.image().iter().filter(|p| p.max_element() > 0.05).count();
     assert!(lit > one.pixels.len() / 2, "only {lit} lit pixels");
 }
 

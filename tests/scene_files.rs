@@ -14,31 +14,17 @@ struct Expectation {
 /// Parses `# expect: line=N key=K msg=TEXT` (empty values mean "none").
 fn expectation(src: &str) -> Expectation {
     let first = src.lines().next().unwrap_or_default();
-    let rest = first
-        .strip_prefix("# expect:")
-        .expect("first line is an expectation")
-        .trim();
+    let rest = first.strip_prefix("# expect:").expect("first line is an expectation").trim();
     let field = |name: &str| -> String {
-        let start = rest
-            .find(&format!("{name}="))
-            .map(|i| i + name.len() + 1)
-            .unwrap();
+        let start = rest.find(&format!("{name}=")).map(|i| i + name.len() + 1).unwrap();
         let tail = &rest[start..];
-        let end = if name == "msg" {
-            tail.len()
-        } else {
-            tail.find(' ').unwrap_or(tail.len())
-        };
+        let end = if name == "msg" { tail.len() } else { tail.find(' ').unwrap_or(tail.len()) };
         tail[..end].trim().to_string()
     };
     let line = field("line");
     let key = field("key");
     Expectation {
-        line: if line.is_empty() {
-            None
-        } else {
-            Some(line.parse().unwrap())
-        },
+        line: if line.is_empty() { None } else { Some(line.parse().unwrap()) },
         key: if key.is_empty() { None } else { Some(key) },
         msg: field("msg"),
     }
@@ -58,10 +44,7 @@ fn files_in(dir: &str, ext: &str) -> Vec<PathBuf> {
 #[test]
 fn every_bad_scene_is_rejected_with_line_key_and_message() {
     let files = files_in("tests/bad_input", "toml");
-    assert!(
-        files.len() >= 10,
-        "the corpus must hold at least ten malformed scenes"
-    );
+    assert!(files.len() >= 10, "the corpus must hold at least ten malformed scenes");
     for path in files {
         let src = std::fs::read_to_string(&path).unwrap();
         let want = expectation(&src);
@@ -79,10 +62,7 @@ fn every_bad_scene_is_rejected_with_line_key_and_message() {
             want.msg
         );
         let text = err.to_string();
-        assert!(
-            !text.contains('\n'),
-            "{name}: error is not one line: {text}"
-        );
+        assert!(!text.contains('\n'), "{name}: error is not one line: {text}");
         assert!(
             text.contains(path.file_name().unwrap().to_str().unwrap()),
             "{name}: error does not name the file"

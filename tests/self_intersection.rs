@@ -29,22 +29,21 @@ fn never_hit_themselves(kind: PrimitiveKind) {
     }
 }
 
-#[test]
-fn spheres_never_hit_themselves() {
-    never_hit_themselves(PrimitiveKind::Sphere);
+/// One test per primitive kind, so that a failure names the kind.
+macro_rules! one_test_per_kind {
+    ($($name:ident: $kind:ident),* $(,)?) => {
+        $(
+            #[test]
+            fn $name() {
+                never_hit_themselves(PrimitiveKind::$kind);
+            }
+        )*
+    };
 }
 
-#[test]
-fn planes_never_hit_themselves() {
-    never_hit_themselves(PrimitiveKind::Plane);
-}
-
-#[test]
-fn quadrics_never_hit_themselves() {
-    never_hit_themselves(PrimitiveKind::Quadric);
-}
-
-#[test]
-fn triangles_never_hit_themselves() {
-    never_hit_themselves(PrimitiveKind::Triangle);
+one_test_per_kind! {
+    spheres_never_hit_themselves: Sphere,
+    planes_never_hit_themselves: Plane,
+    quadrics_never_hit_themselves: Quadric,
+    triangles_never_hit_themselves: Triangle,
 }

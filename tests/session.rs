@@ -38,10 +38,7 @@ fn camera_edit_keeps_the_photons_and_matches_a_fresh_render() {
     let mut d = photon_doc("caustic_glass.toml", 48, 20_000);
     d.render.caustic_photons = 60_000;
     // One pair of maps per image, so that the two sessions render with the same maps.
-    let one_map = SessionOptions {
-        refresh: RefreshSchedule::Never,
-        ..options(2)
-    };
+    let one_map = SessionOptions { refresh: RefreshSchedule::Never, ..options(2) };
     let s = session_with(d.clone(), one_map.clone());
     s.wait().unwrap();
     let mut moved = d.clone();
@@ -53,10 +50,7 @@ fn camera_edit_keeps_the_photons_and_matches_a_fresh_render() {
     assert_eq!(runs.compile, 1);
     assert_eq!(runs.camera, 1);
     let fresh = session_with(moved, one_map).wait().unwrap();
-    assert!(
-        after == fresh,
-        "the edited session differs from a fresh render of the new camera"
-    );
+    assert!(after == fresh, "the edited session differs from a fresh render of the new camera");
 }
 
 /// With few photons the global map's blotches dominate the photon mapper's error; passes
@@ -71,15 +65,10 @@ fn fresh_photon_maps_per_pass_average_the_map_noise_away() {
         let mut p = d.clone();
         p.render.integrator = IntegratorKind::Path;
         let scene = compile(&p);
-        common::render_with(&scene, IntegratorKind::Path, 4096, 1)
-            .0
-            .image()
+        common::render_with(&scene, IntegratorKind::Path, 4096, 1).0.image()
     };
     let run = |refresh| {
-        let o = SessionOptions {
-            refresh,
-            ..options(24)
-        };
+        let o = SessionOptions { refresh, ..options(24) };
         let s = session_with(d.clone(), o);
         let image = s.wait().unwrap().image();
         let error = caustic::core::metrics::compare(&image, &reference).unwrap();
@@ -89,10 +78,7 @@ fn fresh_photon_maps_per_pass_average_the_map_noise_away() {
     let (fresh, runs_fresh) = run(RefreshSchedule::EveryPass);
     assert_eq!(runs_one.refresh, 0);
     assert_eq!(runs_fresh.refresh, 23, "{runs_fresh:?}");
-    assert!(
-        fresh < 0.5 * one,
-        "relMSE with fresh maps {fresh:.3e}, with one map {one:.3e}"
-    );
+    assert!(fresh < 0.5 * one, "relMSE with fresh maps {fresh:.3e}, with one map {one:.3e}");
 }
 
 #[test]
@@ -154,18 +140,10 @@ fn aa_threshold_edit_redoes_only_the_mask_and_the_mask_is_the_silhouette_ring() 
     s.update(d2);
     s.wait().unwrap();
     let after = s.stats();
-    assert_eq!(
-        after.runs.base_pass, before.base_pass,
-        "the one-sample pass was redone"
-    );
+    assert_eq!(after.runs.base_pass, before.base_pass, "the one-sample pass was redone");
     assert_eq!(after.runs.edge_mask, before.edge_mask + 1);
     assert_eq!(after.edge_pixels, 0);
-    assert!(
-        after
-            .skipped
-            .iter()
-            .any(|s| s.stage == "anti-aliasing pass")
-    );
+    assert!(after.skipped.iter().any(|s| s.stage == "anti-aliasing pass"));
 }
 
 #[test]
@@ -185,13 +163,7 @@ fn skipping_the_caustic_map_changes_no_pixel() {
     let mut forced = PhotonSettings::of(&scene);
     forced.force_caustic_map = true;
     let mut forced = common::photon_mapper_with(&scene, forced);
-    assert!(
-        !forced
-            .report()
-            .lines()
-            .iter()
-            .any(|l| l.contains("caustic map"))
-    );
+    assert!(!forced.report().lines().iter().any(|l| l.contains("caustic map")));
     let (a, _) = common::render_using(&scene, &mut skipped, 2, 4);
     let (b, _) = common::render_using(&scene, &mut forced, 2, 4);
     assert!(a == b);
@@ -207,12 +179,7 @@ fn skipping_the_aa_pass_changes_no_pixel() {
     o.previews = false;
     let s = session_with(d.clone(), o);
     let film = s.wait().unwrap();
-    assert!(
-        s.stats()
-            .skipped
-            .iter()
-            .any(|l| l.stage == "anti-aliasing pass")
-    );
+    assert!(s.stats().skipped.iter().any(|l| l.stage == "anti-aliasing pass"));
     let scene = compile(&d);
     let (plain, _, _) = common::render_with(&scene, IntegratorKind::Whitted, 3, d.render.seed);
     assert!(film == plain, "the session and the plain renderer differ");
@@ -237,11 +204,7 @@ fn cancelling_stops_within_a_few_tiles() {
     s.wait_idle();
     let after = s.stats().runs.tiles;
     // At most the tiles already in flight (one per thread) finish.
-    assert!(
-        after - at_cancel <= 2,
-        "{} tiles after cancel",
-        after - at_cancel
-    );
+    assert!(after - at_cancel <= 2, "{} tiles after cancel", after - at_cancel);
 }
 
 #[test]
@@ -251,10 +214,7 @@ fn a_bad_edit_reports_an_error_and_a_good_one_recovers() {
     s.wait().unwrap();
     let mut bad = d.clone();
     if let Some(o) = bad.objects.get_mut(7) {
-        o.shape = caustic::core::scene::doc::ShapeDoc::Sphere {
-            center: [0.0; 3],
-            radius: -1.0,
-        };
+        o.shape = caustic::core::scene::doc::ShapeDoc::Sphere { center: [0.0; 3], radius: -1.0 };
     }
     s.update(bad);
     let err = s.wait().unwrap_err();

@@ -32,15 +32,9 @@ fn sppm_error_keeps_falling_and_radii_shrink() {
             errors.push(compare(&sppm.film().image(), &reference).unwrap().rel_mse);
         }
     }
-    assert!(
-        errors[1] < 0.7 * errors[0],
-        "relMSE after 4 and 64 iterations: {errors:?}"
-    );
+    assert!(errors[1] < 0.7 * errors[0], "relMSE after 4 and 64 iterations: {errors:?}");
     let radius = sppm.radii().iter().sum::<f32>();
-    assert!(
-        radius < 0.6 * radius0,
-        "radii did not shrink: {radius0} -> {radius}"
-    );
+    assert!(radius < 0.6 * radius0, "radii did not shrink: {radius0} -> {radius}");
     assert_eq!(sppm.photons_emitted, 64 * 20_000);
 }
 

@@ -72,10 +72,7 @@ fn nested_spheres_and_a_camera_inside_glass_stay_in_the_furnace() {
     let m = mean(&inside, IntegratorKind::Path, 64);
     assert!((m.x - 2.25).abs() < 0.03, "camera inside glass: {m}");
     let w = mean(&inside, IntegratorKind::Whitted, 1);
-    assert!(
-        (w.x - 2.25).abs() < 0.03,
-        "camera inside glass, Whitted: {w}"
-    );
+    assert!((w.x - 2.25).abs() < 0.03, "camera inside glass, Whitted: {w}");
 }
 
 /// Rays that graze a glass sphere (impact parameter 1 - 1e-2 .. 1 - 1e-7 of the radius,

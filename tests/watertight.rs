@@ -19,10 +19,7 @@ fn rays_at_vertices_and_shared_edges_never_leak() {
             c.rays
         );
     };
-    check(
-        "icosphere",
-        leaks(icosphere(3), 20, &mut rng, |_, r| jitter(r, 0.5)),
-    );
+    check("icosphere", leaks(icosphere(3), 20, &mut rng, |_, r| jitter(r, 0.5)));
     check("cube", leaks(cube(), 2000, &mut rng, |_, r| jitter(r, 0.3)));
     // The torus (major radius 0.3, tube 0.12, axis y): start near the tube's centre line
     // beside the target.

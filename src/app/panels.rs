@@ -30,18 +30,16 @@ pub fn side_panel(ui: &mut egui::Ui, editor: &mut Editor) -> Option<TextureReque
             }
         }
         ui.separator();
-        egui::CollapsingHeader::new("Materials")
-            .default_open(false)
-            .show(ui, |ui| {
-                let names: Vec<String> = doc.materials.keys().cloned().collect();
-                for name in names {
-                    ui.push_id(&name, |ui| {
-                        if let Some(r) = material_editor(ui, &mut doc, &name) {
-                            request = Some(r);
-                        }
-                    });
-                }
-            });
+        egui::CollapsingHeader::new("Materials").default_open(false).show(ui, |ui| {
+            let names: Vec<String> = doc.materials.keys().cloned().collect();
+            for name in names {
+                ui.push_id(&name, |ui| {
+                    if let Some(r) = material_editor(ui, &mut doc, &name) {
+                        request = Some(r);
+                    }
+                });
+            }
+        });
         egui::CollapsingHeader::new("Lights")
             .default_open(false)
             .show(ui, |ui| lights_editor(ui, &mut doc));
@@ -55,11 +53,8 @@ pub fn side_panel(ui: &mut egui::Ui, editor: &mut Editor) -> Option<TextureReque
     editor.selected_object = selected;
     if doc != editor.doc {
         // A widget being dragged (or typed into) merges its edits into one undo step.
-        let tag = ui
-            .ctx()
-            .dragged_id()
-            .or_else(|| ui.ctx().memory(|m| m.focused()))
-            .map(|id| id.value());
+        let tag =
+            ui.ctx().dragged_id().or_else(|| ui.ctx().memory(|m| m.focused())).map(|id| id.value());
         editor.edit_merging(tag, |d| *d = doc);
     }
     request
@@ -67,10 +62,7 @@ pub fn side_panel(ui: &mut egui::Ui, editor: &mut Editor) -> Option<TextureReque
 
 fn objects_tree(ui: &mut egui::Ui, doc: &mut SceneDoc, selected: &mut Option<usize>) {
     for (i, o) in doc.objects.iter().enumerate() {
-        let label = o
-            .name
-            .clone()
-            .unwrap_or_else(|| format!("{} {i}", o.shape.kind_name()));
+        let label = o.name.clone().unwrap_or_else(|| format!("{} {i}", o.shape.kind_name()));
         if ui.selectable_label(*selected == Some(i), label).clicked() {
             *selected = Some(i);
         }
@@ -88,21 +80,11 @@ fn objects_tree(ui: &mut egui::Ui, doc: &mut SceneDoc, selected: &mut Option<usi
                 *selected = Some(doc.objects.len() - 1);
             };
             if ui.button("Sphere").clicked() {
-                add(
-                    ShapeDoc::Sphere {
-                        center: [0.0, 0.5, 0.0],
-                        radius: 0.3,
-                    },
-                    "sphere",
-                );
+                add(ShapeDoc::Sphere { center: [0.0, 0.5, 0.0], radius: 0.3 }, "sphere");
             }
             if ui.button("Plane").clicked() {
                 add(
-                    ShapeDoc::Plane {
-                        point: [0.0; 3],
-                        normal: [0.0, 1.0, 0.0],
-                        uv_scale: 1.0,
-                    },
+                    ShapeDoc::Plane { point: [0.0; 3], normal: [0.0, 1.0, 0.0], uv_scale: 1.0 },
                     "plane",
                 );
             }
@@ -111,10 +93,7 @@ fn objects_tree(ui: &mut egui::Ui, doc: &mut SceneDoc, selected: &mut Option<usi
                     add(
                         ShapeDoc::Quadric {
                             coefficients: c,
-                            clip: Some(ClipBox {
-                                min: [-0.5; 3],
-                                max: [0.5; 3],
-                            }),
+                            clip: Some(ClipBox { min: [-0.5; 3], max: [0.5; 3] }),
                         },
                         name,
                     );
@@ -141,8 +120,7 @@ fn vec3<T: egui::emath::Numeric>(ui: &mut egui::Ui, label: &str, v: &mut [T; 3],
     ui.horizontal(|ui| {
         let l = ui.label(label);
         for x in v.iter_mut() {
-            ui.add(egui::DragValue::new(x).speed(speed))
-                .labelled_by(l.id);
+            ui.add(egui::DragValue::new(x).speed(speed)).labelled_by(l.id);
         }
     });
 }
@@ -156,8 +134,7 @@ fn number(
 ) {
     ui.horizontal(|ui| {
         let l = ui.label(label);
-        ui.add(egui::DragValue::new(v).speed(speed).range(range))
-            .labelled_by(l.id);
+        ui.add(egui::DragValue::new(v).speed(speed).range(range)).labelled_by(l.id);
     });
 }
 
@@ -167,11 +144,7 @@ fn object_editor(ui: &mut egui::Ui, doc: &mut SceneDoc, i: usize) {
     ui.horizontal(|ui| {
         let l = ui.label("Name");
         let mut name = o.name.clone().unwrap_or_default();
-        if ui
-            .text_edit_singleline(&mut name)
-            .labelled_by(l.id)
-            .changed()
-        {
+        if ui.text_edit_singleline(&mut name).labelled_by(l.id).changed() {
             o.name = (!name.is_empty()).then_some(name);
         }
     });
@@ -180,63 +153,48 @@ fn object_editor(ui: &mut egui::Ui, doc: &mut SceneDoc, i: usize) {
             vec3(ui, "Centre", center, 0.01);
             number(ui, "Radius", radius, 0.005, 1e-4..=1e4);
         }
-        ShapeDoc::Plane {
-            point,
-            normal,
-            uv_scale,
-        } => {
+        ShapeDoc::Plane { point, normal, uv_scale } => {
             vec3(ui, "Point", point, 0.01);
             vec3(ui, "Normal", normal, 0.01);
             number(ui, "UV scale", uv_scale, 0.01, 1e-3..=1e3);
         }
         ShapeDoc::Quadric { coefficients, clip } => {
             ui.horizontal(|ui| {
-                egui::ComboBox::from_label("Preset")
-                    .selected_text("choose")
-                    .show_ui(ui, |ui| {
-                        for (name, c) in QUADRIC_PRESETS {
-                            if ui.selectable_label(false, name).clicked() {
-                                *coefficients = c;
-                            }
-                        }
-                    });
-            });
-            let c = coefficients;
-            egui::Grid::new("coefficients")
-                .num_columns(4)
-                .show(ui, |ui| {
-                    for (k, (name, v)) in [
-                        ("A", &mut c.a),
-                        ("B", &mut c.b),
-                        ("C", &mut c.c),
-                        ("D", &mut c.d),
-                        ("E", &mut c.e),
-                        ("F", &mut c.f),
-                        ("G", &mut c.g),
-                        ("H", &mut c.h),
-                        ("I", &mut c.i),
-                        ("J", &mut c.j),
-                    ]
-                    .into_iter()
-                    .enumerate()
-                    {
-                        let l = ui.label(name);
-                        ui.add(egui::DragValue::new(v).speed(0.005))
-                            .labelled_by(l.id);
-                        if k % 2 == 1 {
-                            ui.end_row();
+                egui::ComboBox::from_label("Preset").selected_text("choose").show_ui(ui, |ui| {
+                    for (name, c) in QUADRIC_PRESETS {
+                        if ui.selectable_label(false, name).clicked() {
+                            *coefficients = c;
                         }
                     }
                 });
+            });
+            let c = coefficients;
+            egui::Grid::new("coefficients").num_columns(4).show(ui, |ui| {
+                for (k, (name, v)) in [
+                    ("A", &mut c.a),
+                    ("B", &mut c.b),
+                    ("C", &mut c.c),
+                    ("D", &mut c.d),
+                    ("E", &mut c.e),
+                    ("F", &mut c.f),
+                    ("G", &mut c.g),
+                    ("H", &mut c.h),
+                    ("I", &mut c.i),
+                    ("J", &mut c.j),
+                ]
+                .into_iter()
+                .enumerate()
+                {
+                    let l = ui.label(name);
+                    ui.add(egui::DragValue::new(v).speed(0.005)).labelled_by(l.id);
+                    if k % 2 == 1 {
+                        ui.end_row();
+                    }
+                }
+            });
             let mut clipped = clip.is_some();
-            if ui
-                .checkbox(&mut clipped, "Clip box (object space)")
-                .changed()
-            {
-                *clip = clipped.then_some(ClipBox {
-                    min: [-0.5; 3],
-                    max: [0.5; 3],
-                });
+            if ui.checkbox(&mut clipped, "Clip box (object space)").changed() {
+                *clip = clipped.then_some(ClipBox { min: [-0.5; 3], max: [0.5; 3] });
             }
             if let Some(b) = clip {
                 vec3(ui, "Min", &mut b.min, 0.01);
@@ -249,17 +207,12 @@ fn object_editor(ui: &mut egui::Ui, doc: &mut SceneDoc, i: usize) {
         }
     }
     ui.horizontal(|ui| {
-        let current = o
-            .material
-            .clone()
-            .unwrap_or_else(|| "(from the OBJ)".into());
-        egui::ComboBox::from_label("Material")
-            .selected_text(current)
-            .show_ui(ui, |ui| {
-                for m in &materials {
-                    ui.selectable_value(&mut o.material, Some(m.clone()), m);
-                }
-            });
+        let current = o.material.clone().unwrap_or_else(|| "(from the OBJ)".into());
+        egui::ComboBox::from_label("Material").selected_text(current).show_ui(ui, |ui| {
+            for m in &materials {
+                ui.selectable_value(&mut o.material, Some(m.clone()), m);
+            }
+        });
     });
     let mut has = o.transform.is_some();
     if ui.checkbox(&mut has, "Transform").changed() {
@@ -277,13 +230,11 @@ fn material_editor(ui: &mut egui::Ui, doc: &mut SceneDoc, name: &str) -> Option<
     let m = doc.materials.get_mut(name)?;
     ui.label(egui::RichText::new(format!("Material \"{name}\"")).strong());
     let mut kind = m.kind_name();
-    egui::ComboBox::new(("kind", name), "Kind")
-        .selected_text(kind)
-        .show_ui(ui, |ui| {
-            for k in MaterialDoc::KINDS {
-                ui.selectable_value(&mut kind, k, k);
-            }
-        });
+    egui::ComboBox::new(("kind", name), "Kind").selected_text(kind).show_ui(ui, |ui| {
+        for k in MaterialDoc::KINDS {
+            ui.selectable_value(&mut kind, k, k);
+        }
+    });
     if kind != m.kind_name()
         && let Some(fresh) = MaterialDoc::default_for(kind)
     {
@@ -311,12 +262,7 @@ fn material_editor(ui: &mut egui::Ui, doc: &mut SceneDoc, name: &str) -> Option<
             colour(ui, "Colour", color);
             texture(ui, t);
         }
-        MaterialDoc::Phong {
-            color,
-            specular,
-            shininess,
-            texture: t,
-        } => {
+        MaterialDoc::Phong { color, specular, shininess, texture: t } => {
             colour(ui, "Colour", color);
             colour(ui, "Specular", specular);
             number(ui, "Shininess", shininess, 0.5, 0.0..=10_000.0);
@@ -339,10 +285,7 @@ fn lights_editor(ui: &mut egui::Ui, doc: &mut SceneDoc) {
     let mut remove = None;
     for (i, l) in doc.lights.iter_mut().enumerate() {
         ui.push_id(i, |ui| {
-            let LightDoc::Point {
-                position,
-                intensity,
-            } = l;
+            let LightDoc::Point { position, intensity } = l;
             ui.label(format!("Point light {i}"));
             vec3(ui, "Position", position, 0.01);
             vec3(ui, "Intensity", intensity, 0.1);
@@ -355,10 +298,7 @@ fn lights_editor(ui: &mut egui::Ui, doc: &mut SceneDoc) {
         doc.lights.remove(i);
     }
     if ui.button("Add point light").clicked() {
-        doc.lights.push(LightDoc::Point {
-            position: [0.0, 2.0, 1.0],
-            intensity: [5.0; 3],
-        });
+        doc.lights.push(LightDoc::Point { position: [0.0, 2.0, 1.0], intensity: [5.0; 3] });
     }
 }
 
@@ -369,10 +309,8 @@ fn camera_editor(ui: &mut egui::Ui, doc: &mut SceneDoc) {
     number(ui, "Field of view", &mut c.fov_y, 0.2, 1.0..=170.0);
     ui.horizontal(|ui| {
         let l = ui.label("Size");
-        ui.add(egui::DragValue::new(&mut c.width).range(16..=MAX_IMAGE_SIDE))
-            .labelled_by(l.id);
-        ui.add(egui::DragValue::new(&mut c.height).range(16..=MAX_IMAGE_SIDE))
-            .labelled_by(l.id);
+        ui.add(egui::DragValue::new(&mut c.width).range(16..=MAX_IMAGE_SIDE)).labelled_by(l.id);
+        ui.add(egui::DragValue::new(&mut c.height).range(16..=MAX_IMAGE_SIDE)).labelled_by(l.id);
     });
 }
 
@@ -385,31 +323,22 @@ fn choice<T: Copy + PartialEq, const N: usize>(
     name: fn(T) -> &'static str,
 ) {
     ui.horizontal(|ui| {
-        egui::ComboBox::from_label(label)
-            .selected_text(name(*value))
-            .show_ui(ui, |ui| {
-                for k in all {
-                    ui.selectable_value(value, k, name(k));
-                }
-            });
+        egui::ComboBox::from_label(label).selected_text(name(*value)).show_ui(ui, |ui| {
+            for k in all {
+                ui.selectable_value(value, k, name(k));
+            }
+        });
     });
 }
 
 fn render_editor(ui: &mut egui::Ui, doc: &mut SceneDoc) {
     let r = &mut doc.render;
-    choice(
-        ui,
-        "Integrator",
-        &mut r.integrator,
-        IntegratorKind::ALL,
-        IntegratorKind::name,
-    );
+    choice(ui, "Integrator", &mut r.integrator, IntegratorKind::ALL, IntegratorKind::name);
     let int =
         |ui: &mut egui::Ui, label: &str, v: &mut u32, range: std::ops::RangeInclusive<u32>| {
             ui.horizontal(|ui| {
                 let l = ui.label(label);
-                ui.add(egui::DragValue::new(v).range(range))
-                    .labelled_by(l.id);
+                ui.add(egui::DragValue::new(v).range(range)).labelled_by(l.id);
             });
         };
     int(ui, "Samples", &mut r.samples, 1..=100_000);
@@ -418,8 +347,7 @@ fn render_editor(ui: &mut egui::Ui, doc: &mut SceneDoc) {
     let photons = |ui: &mut egui::Ui, label: &str, v: &mut u64| {
         ui.horizontal(|ui| {
             let l = ui.label(label);
-            ui.add(egui::DragValue::new(v).speed(1000.0).range(0..=MAX_PHOTONS))
-                .labelled_by(l.id);
+            ui.add(egui::DragValue::new(v).speed(1000.0).range(0..=MAX_PHOTONS)).labelled_by(l.id);
         });
     };
     photons(ui, "Photons", &mut r.photons);

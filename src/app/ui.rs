@@ -93,18 +93,9 @@ impl CausticApp {
         std::thread::spawn(move || {
             let d = rfd::FileDialog::new().set_directory(&dir);
             let chosen = match kind {
-                "open" => d
-                    .add_filter("scene", &["toml"])
-                    .pick_file()
-                    .map(Chosen::Open),
-                "save" => d
-                    .add_filter("scene", &["toml"])
-                    .save_file()
-                    .map(Chosen::SaveAs),
-                "export" => d
-                    .add_filter("image", &["png", "exr"])
-                    .save_file()
-                    .map(Chosen::Export),
+                "open" => d.add_filter("scene", &["toml"]).pick_file().map(Chosen::Open),
+                "save" => d.add_filter("scene", &["toml"]).save_file().map(Chosen::SaveAs),
+                "export" => d.add_filter("image", &["png", "exr"]).save_file().map(Chosen::Export),
                 _ => None,
             };
             if let Some(c) = chosen {
@@ -130,13 +121,7 @@ impl CausticApp {
     /// Writes the current image: PNG (sRGB) or EXR (linear) by extension.
     pub fn export(&mut self, path: &Path) {
         let film = self.editor.session.film();
-        match write_image(
-            path,
-            film.width,
-            film.height,
-            &film.image(),
-            self.viewport.exposure,
-        ) {
+        match write_image(path, film.width, film.height, &film.image(), self.viewport.exposure) {
             Ok(()) => self.notice = Some(format!("exported {}", path.display())),
             Err(e) => self.editor.error = Some(e),
         }
@@ -178,11 +163,7 @@ impl CausticApp {
             match c {
                 Chosen::Open(p) => self.open(&p),
                 Chosen::SaveAs(p) => {
-                    let p = if p.extension().is_none() {
-                        p.with_extension("toml")
-                    } else {
-                        p
-                    };
+                    let p = if p.extension().is_none() { p.with_extension("toml") } else { p };
                     match self.editor.save_as(&p) {
                         Ok(()) => self.notice = Some(format!("saved {}", p.display())),
                         Err(e) => self.editor.error = Some(e),
@@ -326,69 +307,57 @@ impl CausticApp {
 
     fn dialogs_windows(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
-        if let Some(err) = self
-            .editor
-            .error
-            .clone()
-            .or_else(|| self.editor.session.progress().error)
+        if let Some(err) =
+            self.editor.error.clone().or_else(|| self.editor.session.progress().error)
         {
-            egui::Window::new("Problem")
-                .collapsible(false)
-                .show(&ctx, |ui| {
-                    ui.label(&err);
-                    if ui.button("OK").clicked() {
-                        self.editor.error = None;
-                    }
-                });
+            egui::Window::new("Problem").collapsible(false).show(&ctx, |ui| {
+                ui.label(&err);
+                if ui.button("OK").clicked() {
+                    self.editor.error = None;
+                }
+            });
         }
         if let Some(action) = self.pending.clone() {
-            egui::Window::new("Unsaved changes")
-                .collapsible(false)
-                .show(&ctx, |ui| {
-                    ui.label("The scene has unsaved changes.");
-                    ui.horizontal(|ui| {
-                        if ui.button("Save").clicked() {
-                            self.save();
-                            self.pending = None;
-                            if !self.editor.dirty {
-                                self.perform(action.clone());
-                            }
-                        }
-                        if ui.button("Discard").clicked() {
-                            self.pending = None;
-                            self.editor.dirty = false;
+            egui::Window::new("Unsaved changes").collapsible(false).show(&ctx, |ui| {
+                ui.label("The scene has unsaved changes.");
+                ui.horizontal(|ui| {
+                    if ui.button("Save").clicked() {
+                        self.save();
+                        self.pending = None;
+                        if !self.editor.dirty {
                             self.perform(action.clone());
                         }
-                        if ui.button("Cancel").clicked() {
-                            self.pending = None;
-                        }
-                    });
+                    }
+                    if ui.button("Discard").clicked() {
+                        self.pending = None;
+                        self.editor.dirty = false;
+                        self.perform(action.clone());
+                    }
+                    if ui.button("Cancel").clicked() {
+                        self.pending = None;
+                    }
                 });
+            });
         }
         if let Some(r) = self.recovery_offer.clone() {
-            egui::Window::new("Recover unsaved work?")
-                .collapsible(false)
-                .show(&ctx, |ui| {
-                    ui.label(format!(
-                        "A scene with unsaved edits was kept in {}.",
-                        r.display()
-                    ));
-                    ui.horizontal(|ui| {
-                        if ui.button("Recover").clicked() {
-                            let recovery = self.editor.recovery_path.clone();
-                            self.open(&r);
-                            self.editor.base_dir = crate::core::scene::default_scene_dir();
-                            self.editor.path = None;
-                            self.editor.dirty = true;
-                            self.editor.recovery_path = recovery;
-                            self.recovery_offer = None;
-                        }
-                        if ui.button("Discard").clicked() {
-                            let _ = std::fs::remove_file(&r);
-                            self.recovery_offer = None;
-                        }
-                    });
+            egui::Window::new("Recover unsaved work?").collapsible(false).show(&ctx, |ui| {
+                ui.label(format!("A scene with unsaved edits was kept in {}.", r.display()));
+                ui.horizontal(|ui| {
+                    if ui.button("Recover").clicked() {
+                        let recovery = self.editor.recovery_path.clone();
+                        self.open(&r);
+                        self.editor.base_dir = crate::core::scene::default_scene_dir();
+                        self.editor.path = None;
+                        self.editor.dirty = true;
+                        self.editor.recovery_path = recovery;
+                        self.recovery_offer = None;
+                    }
+                    if ui.button("Discard").clicked() {
+                        let _ = std::fs::remove_file(&r);
+                        self.recovery_offer = None;
+                    }
                 });
+            });
         }
     }
 
@@ -409,28 +378,22 @@ impl CausticApp {
                 Some("toml") => self.request(Pending::Open(Some(p))),
                 Some("obj") => self.editor.add_mesh(&p),
                 _ => {
-                    self.editor.error = Some(format!(
-                        "{}: drop a .toml scene or an .obj mesh",
-                        p.display()
-                    ))
+                    self.editor.error =
+                        Some(format!("{}: drop a .toml scene or an .obj mesh", p.display()))
                 }
             }
         }
         egui::Panel::top("menu").show(ui, |ui| self.menu(ui));
         egui::Panel::bottom("status").show(ui, |ui| self.status(ui));
-        egui::Panel::left("scene")
-            .resizable(true)
-            .default_size(360.0)
-            .show(ui, |ui| {
-                if let Some(r) = side_panel(ui, &mut self.editor) {
-                    self.texture_dialog(r);
-                }
-            });
+        egui::Panel::left("scene").resizable(true).default_size(360.0).show(ui, |ui| {
+            if let Some(r) = side_panel(ui, &mut self.editor) {
+                self.texture_dialog(r);
+            }
+        });
         egui::CentralPanel::default().show(ui, |ui| self.viewport.show(ui, &mut self.editor));
         self.dialogs_windows(ui);
         if !self.editor.session.progress().done {
-            ui.ctx()
-                .request_repaint_after(std::time::Duration::from_millis(30));
+            ui.ctx().request_repaint_after(std::time::Duration::from_millis(30));
         }
     }
 }
@@ -439,8 +402,7 @@ impl eframe::App for CausticApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         if ui.ctx().input(|i| i.viewport().close_requested()) && !self.quitting && self.editor.dirty
         {
-            ui.ctx()
-                .send_viewport_cmd(egui::ViewportCommand::CancelClose);
+            ui.ctx().send_viewport_cmd(egui::ViewportCommand::CancelClose);
             self.pending = Some(Pending::Quit);
         }
         let t0 = std::time::Instant::now();

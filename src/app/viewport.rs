@@ -60,11 +60,8 @@ impl Viewport {
         match &mut self.texture {
             Some(t) if t.size() == [w, h] => t.set(image, egui::TextureOptions::LINEAR),
             _ => {
-                self.texture = Some(ui.ctx().load_texture(
-                    "render",
-                    image,
-                    egui::TextureOptions::LINEAR,
-                ))
+                self.texture =
+                    Some(ui.ctx().load_texture("render", image, egui::TextureOptions::LINEAR))
             }
         }
         let avail = ui.available_size();
@@ -132,18 +129,13 @@ impl Viewport {
             Overlay::EdgeMask => {
                 let mask = editor.session.edge_mask();
                 (mask.len() == w * h).then(|| {
-                    mask.iter()
-                        .flat_map(|&m| if m { [255, 40, 40] } else { [0, 0, 0] })
-                        .collect()
+                    mask.iter().flat_map(|&m| if m { [255, 40, 40] } else { [0, 0, 0] }).collect()
                 })
             }
             Overlay::CausticDensity | Overlay::GlobalDensity => {
                 editor.session.photon_density().and_then(|d| {
-                    let values = if self.overlay == Overlay::CausticDensity {
-                        d.caustic
-                    } else {
-                        d.global
-                    };
+                    let values =
+                        if self.overlay == Overlay::CausticDensity { d.caustic } else { d.global };
                     if values.len() != w * h {
                         return None;
                     }
@@ -179,11 +171,7 @@ pub fn orbit(doc: &mut crate::core::scene::SceneDoc, yaw: f32, pitch: f32) {
     let right = yawed.cross(up).normalize_or_zero();
     let pitched = glam::Quat::from_axis_angle(right, pitch) * yawed;
     // Keep away from the poles, where up and the view direction would become parallel.
-    let next = if pitched.normalize_or_zero().dot(up).abs() < 0.98 {
-        pitched
-    } else {
-        yawed
-    };
+    let next = if pitched.normalize_or_zero().dot(up).abs() < 0.98 { pitched } else { yawed };
     c.position = (target + next).to_array();
 }
 
@@ -208,10 +196,7 @@ fn legend(ui: &egui::Ui, rect: egui::Rect, lo: f32, hi: f32) {
     let x0 = rect.right() - w - 70.0;
     let y0 = rect.top() + 12.0;
     painter.rect_filled(
-        egui::Rect::from_min_size(
-            egui::pos2(x0 - 6.0, y0 - 6.0),
-            egui::vec2(w + 72.0, h + 28.0),
-        ),
+        egui::Rect::from_min_size(egui::pos2(x0 - 6.0, y0 - 6.0), egui::vec2(w + 72.0, h + 28.0)),
         4.0,
         egui::Color32::from_black_alpha(160),
     );

@@ -37,8 +37,7 @@ pub fn run(args: &CompareArgs) -> Result<(), String> {
     if let Some(path) = &args.heatmap {
         let rgb =
             image::RgbImage::from_raw(w, h, heatmap(&img, &reference)).ok_or("heatmap size")?;
-        rgb.save(path)
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        rgb.save(path).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     }
     Ok(())
 }

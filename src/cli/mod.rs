@@ -19,11 +19,7 @@ use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 
 #[derive(Parser, Debug)]
-#[command(
-    name = "caustic",
-    version,
-    about = "A progressive, physically based ray tracer"
-)]
+#[command(name = "caustic", version, about = "A progressive, physically based ray tracer")]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,

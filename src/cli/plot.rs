@@ -32,10 +32,7 @@ pub fn error_vs_time(
     REGISTER.call_once(|| {
         let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
     });
-    let pts = series
-        .iter()
-        .flat_map(|s| s.points.iter())
-        .filter(|(x, y)| *x > 0.0 && *y > 0.0);
+    let pts = series.iter().flat_map(|s| s.points.iter()).filter(|(x, y)| *x > 0.0 && *y > 0.0);
     let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
     for &(x, y) in pts {
         x0 = x0.min(x);
@@ -64,10 +61,7 @@ pub fn error_vs_time(
         .x_labels(12)
         .y_labels(12)
         .x_label_formatter(&|x| {
-            format!("{x:.3}")
-                .trim_end_matches('0')
-                .trim_end_matches('.')
-                .to_string()
+            format!("{x:.3}").trim_end_matches('0').trim_end_matches('.').to_string()
         })
         .y_label_formatter(&|y| format!("{y:.0e}"))
         .label_style(("sans-serif", 14))
@@ -75,12 +69,8 @@ pub fn error_vs_time(
         .map_err(|e| err(e.to_string()))?;
     for (i, s) in series.iter().enumerate() {
         let c = COLOURS[i % COLOURS.len()];
-        let pts: Vec<(f64, f64)> = s
-            .points
-            .iter()
-            .copied()
-            .filter(|(x, y)| *x > 0.0 && *y > 0.0)
-            .collect();
+        let pts: Vec<(f64, f64)> =
+            s.points.iter().copied().filter(|(x, y)| *x > 0.0 && *y > 0.0).collect();
         chart
             .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))
             .map_err(|e| err(e.to_string()))?
@@ -123,12 +113,8 @@ pub fn density_panels(
     root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
     for (k, (title, rgb)) in panels.iter().enumerate() {
         let x0 = k as u32 * pw;
-        root.draw_text(
-            title,
-            &("sans-serif", 16).into_font().color(&BLACK),
-            (x0 as i32 + 6, 6),
-        )
-        .map_err(|e| err(e.to_string()))?;
+        root.draw_text(title, &("sans-serif", 16).into_font().color(&BLACK), (x0 as i32 + 6, 6))
+            .map_err(|e| err(e.to_string()))?;
         for y in 0..height {
             for x in 0..width {
                 let i = ((y * width + x) * 3) as usize;

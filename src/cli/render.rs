@@ -117,26 +117,19 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
         .unwrap_or_else(crate::core::scene::default_scene_dir);
     let scene = Scene::compile(&doc, &base).map_err(|e| {
         let located = locate_error(e, &src, Some(name));
-        if overridden {
-            format!("command line: {located}")
-        } else {
-            located.to_string()
-        }
+        if overridden { format!("command line: {located}") } else { located.to_string() }
     })?;
     let load_time = t_load.elapsed();
 
     let budget = match args.time {
         Some(t) if t.is_finite() && t > 0.0 => Budget::Time(Duration::from_secs_f64(t)),
         Some(t) => {
-            return Err(format!(
-                "--time must be a positive number of seconds, got {t}"
-            ));
+            return Err(format!("--time must be a positive number of seconds, got {t}"));
         }
         None => Budget::Samples(doc.render.samples),
     };
-    let threads = args
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let threads =
+        args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let triangles = scene.stats.triangles;
     let bvh_time = scene.stats.bvh_time;
     let options = SessionOptions {
@@ -164,13 +157,7 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
     let progress = session.progress();
     let stats = session.stats();
     let spp = progress.spp;
-    write_image(
-        &args.output,
-        film.width,
-        film.height,
-        &film.image(),
-        args.exposure,
-    )?;
+    write_image(&args.output, film.width, film.height, &film.image(), args.exposure)?;
     say!(
         "{}: {}x{}, {} spp (+4 on {} edge pixels), {} integrator, {} threads; load {:.3} s ({} triangles, BVH {:.3} s); render {:.3} s, {:.2} Mrays/s",
         args.output.display(),
@@ -188,11 +175,7 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
     );
     if let Some(path) = &args.edge_mask {
         write_mask(path, film.width, film.height, &session.edge_mask())?;
-        say!(
-            "  edge mask ({} pixels) written to {}",
-            stats.edge_pixels,
-            path.display()
-        );
+        say!("  edge mask ({} pixels) written to {}", stats.edge_pixels, path.display());
     }
     if let Some(path) = &args.photon_density {
         let d = session
@@ -222,30 +205,19 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
         say!("  skipped: {skip}");
     }
     if stats.non_finite > 0 {
-        eprintln!(
-            "warning: {} samples were NaN or infinite and were dropped",
-            stats.non_finite
-        );
+        eprintln!("warning: {} samples were NaN or infinite and were dropped", stats.non_finite);
     }
     Ok(())
 }
 
 /// Rejects an output name that could not be written, before any time is spent rendering.
 fn check_output_path(path: &std::path::Path) -> Result<(), String> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
+    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     if !matches!(ext.as_deref(), Some("png" | "exr")) {
-        return Err(format!(
-            "{}: output must end in .png or .exr",
-            path.display()
-        ));
+        return Err(format!("{}: output must end in .png or .exr", path.display()));
     }
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(std::path::Path::new("."));
+    let dir =
+        path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
     if !dir.is_dir() {
         return Err(format!(
             "cannot write {}: folder {} does not exist",
@@ -259,14 +231,8 @@ fn check_output_path(path: &std::path::Path) -> Result<(), String> {
 /// A progress bar on stderr; indicatif draws nothing when stderr is not a terminal.
 fn progress_bar(budget: Budget) -> ProgressBar {
     let (len, template) = match budget {
-        Budget::Time(t) => (
-            t.as_millis() as u64,
-            "{bar:40} {elapsed} of the time budget",
-        ),
-        Budget::Samples(n) => (
-            n as u64,
-            "{bar:40} {pos}/{len} spp, {elapsed} elapsed, {eta} left",
-        ),
+        Budget::Time(t) => (t.as_millis() as u64, "{bar:40} {elapsed} of the time budget"),
+        Budget::Samples(n) => (n as u64, "{bar:40} {pos}/{len} spp, {elapsed} elapsed, {eta} left"),
         Budget::Unlimited => (0, "{spinner} {pos} spp"),
     };
     let bar = ProgressBar::new(len);
@@ -281,22 +247,12 @@ fn write_density(
     d: &crate::core::integrator::DensityImage,
 ) -> Result<(), String> {
     use crate::core::integrator::density_image::false_colour_log;
-    let max = d
-        .caustic
-        .iter()
-        .chain(&d.global)
-        .fold(0.0f32, |m, &v| m.max(v));
+    let max = d.caustic.iter().chain(&d.global).fold(0.0f32, |m, &v| m.max(v));
     let hi = 10f32.powf(max.max(1.0).log10().ceil());
     let lo = hi * 1e-4;
     let panels = [
-        (
-            "caustic map, photons/m^2",
-            false_colour_log(&d.caustic, lo, hi),
-        ),
-        (
-            "global map, photons/m^2",
-            false_colour_log(&d.global, lo, hi),
-        ),
+        ("caustic map, photons/m^2", false_colour_log(&d.caustic, lo, hi)),
+        ("global map, photons/m^2", false_colour_log(&d.global, lo, hi)),
     ];
     crate::cli::plot::density_panels(path, d.width, d.height, &panels, lo, hi, "photons/m^2")
 }
@@ -314,6 +270,5 @@ fn write_mask(
         mask.iter().map(|&m| if m { 255 } else { 0 }).collect()
     };
     let img = image::GrayImage::from_raw(width, height, px).ok_or("edge mask size")?;
-    img.save(path)
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))
+    img.save(path).map_err(|e| format!("cannot write {}: {e}", path.display()))
 }

@@ -49,15 +49,10 @@ mod tests {
     #[test]
     fn flat_image_has_no_edges_and_a_step_has_a_two_pixel_band() {
         let (w, h) = (8u32, 6u32);
-        assert!(
-            edge_mask(&vec![Vec3::splat(0.3); 48], w, h, 0.5)
-                .iter()
-                .all(|&m| !m)
-        );
+        assert!(edge_mask(&vec![Vec3::splat(0.3); 48], w, h, 0.5).iter().all(|&m| !m));
         // Black left half, white right half: only the columns beside the step are edges.
-        let img: Vec<Vec3> = (0..48)
-            .map(|i| if i % 8 < 4 { Vec3::ZERO } else { Vec3::ONE })
-            .collect();
+        let img: Vec<Vec3> =
+            (0..48).map(|i| if i % 8 < 4 { Vec3::ZERO } else { Vec3::ONE }).collect();
         let mask = edge_mask(&img, w, h, 0.5);
         for (i, &m) in mask.iter().enumerate() {
             let x = i % 8;

@@ -12,31 +12,19 @@ pub fn luminance(c: Vec3) -> f32 {
 
 /// The sRGB opto-electronic transfer function.
 pub fn linear_to_srgb(v: f32) -> f32 {
-    if v <= 0.003_130_8 {
-        v * 12.92
-    } else {
-        1.055 * v.powf(1.0 / 2.4) - 0.055
-    }
+    if v <= 0.003_130_8 { v * 12.92 } else { 1.055 * v.powf(1.0 / 2.4) - 0.055 }
 }
 
 /// The sRGB electro-optical transfer function.
 pub fn srgb_to_linear(v: f32) -> f32 {
-    if v <= 0.04045 {
-        v / 12.92
-    } else {
-        ((v + 0.055) / 1.055).powf(2.4)
-    }
+    if v <= 0.04045 { v / 12.92 } else { ((v + 0.055) / 1.055).powf(2.4) }
 }
 
 /// A linear channel value as displayed: clamped to [0, 1] (NaN and infinities to 0) and
 /// sRGB-encoded.
 #[inline]
 pub fn display_srgb(v: f32) -> f32 {
-    if v.is_finite() {
-        linear_to_srgb(v.clamp(0.0, 1.0))
-    } else {
-        0.0
-    }
+    if v.is_finite() { linear_to_srgb(v.clamp(0.0, 1.0)) } else { 0.0 }
 }
 
 /// Tone maps linear radiance to 8-bit sRGB: scale by 2^exposure, clamp to [0, 1], encode.
@@ -73,10 +61,7 @@ mod tests {
 
     #[test]
     fn png_is_srgb_encoded_and_clamped() {
-        let v = to_srgb8(
-            &[Vec3::new(0.0, 0.2158605, 7.0), Vec3::splat(f32::NAN)],
-            0.0,
-        );
+        let v = to_srgb8(&[Vec3::new(0.0, 0.2158605, 7.0), Vec3::splat(f32::NAN)], 0.0);
         assert_eq!(&v[..3], &[0, 128, 255]);
         assert_eq!(&v[3..], &[0, 0, 0]);
         // One stop of exposure doubles the linear value.

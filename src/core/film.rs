@@ -20,11 +20,7 @@ impl PixelSum {
 
     #[inline]
     pub fn mean(&self) -> Vec3 {
-        if self.count == 0 {
-            Vec3::ZERO
-        } else {
-            self.sum / self.count as f32
-        }
+        if self.count == 0 { Vec3::ZERO } else { self.sum / self.count as f32 }
     }
 }
 
@@ -37,11 +33,7 @@ pub struct Film {
 
 impl Film {
     pub fn new(width: u32, height: u32) -> Film {
-        Film {
-            width,
-            height,
-            pixels: vec![PixelSum::default(); width as usize * height as usize],
-        }
+        Film { width, height, pixels: vec![PixelSum::default(); width as usize * height as usize] }
     }
 
     #[inline]

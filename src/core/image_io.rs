@@ -14,10 +14,7 @@ pub fn write_image(
     pixels: &[Vec3],
     exposure: f32,
 ) -> Result<(), String> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
+    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     let result = match ext.as_deref() {
         Some("exr") => {
             let data: Vec<f32> = pixels.iter().flat_map(|p| [p.x, p.y, p.z]).collect();
@@ -31,10 +28,7 @@ pub fn write_image(
             img.save(path)
         }
         _ => {
-            return Err(format!(
-                "{}: output must end in .png or .exr",
-                path.display()
-            ));
+            return Err(format!("{}: output must end in .png or .exr", path.display()));
         }
     };
     result.map_err(|e| format!("cannot write {}: {e}", path.display()))

@@ -149,10 +149,7 @@ mod tests {
     fn identical_images_have_zero_error() {
         let a = vec![Vec3::new(0.5, 1.0, 2.0); 100];
         let m = compare(&a, &a).unwrap();
-        assert_eq!(
-            (m.rel_mse, m.rmse, m.mape, m.non_finite),
-            (0.0, 0.0, 0.0, 0)
-        );
+        assert_eq!((m.rel_mse, m.rmse, m.mape, m.non_finite), (0.0, 0.0, 0.0, 0));
     }
 
     /// Noisy references of a flat image: the relMSE of the exact image against their mean
@@ -162,10 +159,7 @@ mod tests {
         let mut rng = crate::core::math::Pcg32::new(1, 2);
         let truth = vec![Vec3::ONE; 20_000];
         let mut noisy = || -> Vec<Vec3> {
-            truth
-                .iter()
-                .map(|&t| t + Vec3::splat(0.2 * (rng.next_f32() - 0.5)))
-                .collect()
+            truth.iter().map(|&t| t + Vec3::splat(0.2 * (rng.next_f32() - 0.5))).collect()
         };
         let (a, b) = (noisy(), noisy());
         let (mean, var) = twin_reference(&a, &b).unwrap();
@@ -219,10 +213,7 @@ mod tests {
 
     #[test]
     fn heatmap_marks_non_finite_in_magenta() {
-        let h = heatmap(
-            &[Vec3::ONE, Vec3::splat(f32::INFINITY)],
-            &[Vec3::ONE, Vec3::ONE],
-        );
+        let h = heatmap(&[Vec3::ONE, Vec3::splat(f32::INFINITY)], &[Vec3::ONE, Vec3::ONE]);
         assert_eq!(&h[3..], &[255, 0, 255]);
         assert_eq!(&h[..3], &false_colour(0.0));
     }

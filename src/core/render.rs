@@ -22,11 +22,7 @@ pub struct RenderOptions {
 
 impl Default for RenderOptions {
     fn default() -> Self {
-        RenderOptions {
-            spp: 1,
-            seed: 1,
-            tile_size: 32,
-        }
+        RenderOptions { spp: 1, seed: 1, tile_size: 32 }
     }
 }
 
@@ -112,12 +108,7 @@ pub fn tiles(width: u32, height: u32, size: u32) -> Vec<Tile> {
     let mut v = Vec::new();
     for y0 in (0..height).step_by(size as usize) {
         for x0 in (0..width).step_by(size as usize) {
-            v.push(Tile {
-                x0,
-                y0,
-                x1: (x0 + size).min(width),
-                y1: (y0 + size).min(height),
-            });
+            v.push(Tile { x0, y0, x1: (x0 + size).min(width), y1: (y0 + size).min(height) });
         }
     }
     v
@@ -220,15 +211,7 @@ pub fn render_samples(
         &list,
         &never,
         |tile, counter| {
-            shade_tile(
-                scene,
-                integrator,
-                tile,
-                first_sample,
-                opts.spp,
-                opts.seed,
-                counter,
-            )
+            shade_tile(scene, integrator, tile, first_sample, opts.spp, opts.seed, counter)
         },
         |tile, sums, counter| {
             let mut guard = shared.lock().unwrap_or_else(|p| p.into_inner());
@@ -250,13 +233,7 @@ pub fn render(
     integrator: &mut dyn Integrator,
     opts: &RenderOptions,
 ) -> (Film, RenderStats) {
-    render_to_budget(
-        scene,
-        integrator,
-        Budget::Samples(opts.spp),
-        opts,
-        |_, _| true,
-    )
+    render_to_budget(scene, integrator, Budget::Samples(opts.spp), opts, |_, _| true)
 }
 
 /// Renders passes until `budget` is met or `on_pass(passes_done, elapsed)` returns false;
@@ -281,10 +258,7 @@ pub fn render_to_budget(
     while !budget.met(pass, start.elapsed()) {
         match integrator.pass_style() {
             PassStyle::Samples => {
-                let o = RenderOptions {
-                    spp: per_pass,
-                    ..opts.clone()
-                };
+                let o = RenderOptions { spp: per_pass, ..opts.clone() };
                 let s = render_samples(scene, &*integrator, &mut film, pass, &o);
                 total.merge(&s);
                 pass += per_pass;

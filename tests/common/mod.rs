@@ -45,10 +45,7 @@ pub fn photon_mapper_with(scene: &Scene, settings: PhotonSettings) -> PhotonMapp
 
 /// A path tracer with a light-sampling strategy.
 pub fn path_tracer(max_depth: u32, strategy: LightStrategy) -> PathTracer {
-    PathTracer {
-        max_depth,
-        strategy,
-    }
+    PathTracer { max_depth, strategy }
 }
 
 /// The SPPM integrator, before its first iteration.
@@ -63,11 +60,7 @@ pub fn render_using(
     spp: u32,
     seed: u64,
 ) -> (Film, RenderStats) {
-    let opts = RenderOptions {
-        spp,
-        seed,
-        ..Default::default()
-    };
+    let opts = RenderOptions { spp, seed, ..Default::default() };
     render(scene, integ, &opts)
 }
 

@@ -24,9 +24,7 @@ pub fn run(args: &EditArgs) -> Result<(), String> {
             p.parent().unwrap_or(Path::new(".")).to_path_buf(),
         ),
         None => (
-            crate::core::scene::load_default_scene()
-                .map_err(|e| e.to_string())?
-                .0,
+            crate::core::scene::load_default_scene().map_err(|e| e.to_string())?.0,
             crate::core::scene::default_scene_dir(),
         ),
     };
@@ -50,18 +48,8 @@ pub fn run(args: &EditArgs) -> Result<(), String> {
         wait_for(&|r| r.base_pass, runs.base_pass + 1);
         full.push(t0.elapsed().as_secs_f64() * 1e3);
     }
-    let fmt = |v: &[f64]| {
-        v.iter()
-            .map(|x| format!("{x:.1}"))
-            .collect::<Vec<_>>()
-            .join(" ")
-    };
-    say!(
-        "{}x{}, {} camera edits",
-        doc.camera.width,
-        doc.camera.height,
-        args.edits
-    );
+    let fmt = |v: &[f64]| v.iter().map(|x| format!("{x:.1}")).collect::<Vec<_>>().join(" ");
+    say!("{}x{}, {} camera edits", doc.camera.width, doc.camera.height, args.edits);
     say!(
         "update -> first preview (8x8 blocks), ms: median {:.1}  [{}]",
         median(preview.clone()),

@@ -95,12 +95,7 @@ pub fn run(args: &ErrorArgs) -> Result<(), String> {
     };
     let name = match &args.name {
         Some(n) => n.clone(),
-        None => args
-            .scene
-            .file_stem()
-            .and_then(|s| s.to_str())
-            .unwrap_or("scene")
-            .to_string(),
+        None => args.scene.file_stem().and_then(|s| s.to_str()).unwrap_or("scene").to_string(),
     };
     let dir = args.out.join(&name);
     std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
@@ -241,10 +236,8 @@ pub fn run(args: &ErrorArgs) -> Result<(), String> {
     for &kind in &kinds {
         let mut points = Vec::new();
         for &t in &args.times {
-            let cell: Vec<&Row> = rows
-                .iter()
-                .filter(|r| r.integrator == kind.name() && r.budget == t)
-                .collect();
+            let cell: Vec<&Row> =
+                rows.iter().filter(|r| r.integrator == kind.name() && r.budget == t).collect();
             let med = |f: fn(&Row) -> f64| median(cell.iter().map(|r| f(r)).collect());
             let secs = med(|r| r.seconds);
             let score = median(cell.iter().map(|r| merit(r)).collect());
@@ -266,25 +259,15 @@ pub fn run(args: &ErrorArgs) -> Result<(), String> {
         }
         if let [(x0, y0), .., (x1, y1)] = points[..] {
             let slope = (y1.ln() - y0.ln()) / (x1.ln() - x0.ln());
-            say!(
-                "{:<10} log-log slope of {merit_name} against time: {slope:.2}",
-                kind.name()
-            );
+            say!("{:<10} log-log slope of {merit_name} against time: {slope:.2}", kind.name());
         }
-        series.push(Series {
-            name: kind.name().to_string(),
-            points,
-        });
+        series.push(Series { name: kind.name().to_string(), points });
     }
     let plot = dir.join("error_vs_time.png");
     error_vs_time(
         &plot,
         &format!("{name}: {merit_name} against render time"),
-        if twin {
-            "relMSE less the reference's noise (median)"
-        } else {
-            "relMSE (median)"
-        },
+        if twin { "relMSE less the reference's noise (median)" } else { "relMSE (median)" },
         &series,
     )?;
     say!("wrote {} and {}", csv_path.display(), plot.display());
@@ -304,23 +287,11 @@ fn make_reference(
         eprintln!("using the reference {}", path.display());
         return Ok(px);
     }
-    eprintln!(
-        "rendering a {spp} spp {} reference to {}",
-        kind.name(),
-        path.display()
-    );
+    eprintln!("rendering a {spp} spp {} reference to {}", kind.name(), path.display());
     let mut integ = integrator::create(kind, scene);
-    let opts = RenderOptions {
-        seed: streams::BENCH_REFERENCE,
-        ..Default::default()
-    };
-    let (film, _) = render_to_budget(
-        scene,
-        integ.as_mut(),
-        Budget::Samples(spp),
-        &opts,
-        |_, _| true,
-    );
+    let opts = RenderOptions { seed: streams::BENCH_REFERENCE, ..Default::default() };
+    let (film, _) =
+        render_to_budget(scene, integ.as_mut(), Budget::Samples(spp), &opts, |_, _| true);
     let img = film.image();
     write_image(&path, film.width, film.height, &img, 0.0)?;
     Ok(img)

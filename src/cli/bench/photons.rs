@@ -66,9 +66,8 @@ fn time_estimates(
 
 pub fn run(args: &PhotonBenchArgs) -> Result<(), String> {
     let (_, scene) = load_scene(&args.scene).map_err(|e| e.to_string())?;
-    let threads = args
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let threads =
+        args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -115,9 +114,8 @@ pub fn run(args: &PhotonBenchArgs) -> Result<(), String> {
             say!("{name} map empty: no estimates");
             continue;
         }
-        let runs: Vec<(Duration, f32)> = (0..reps)
-            .map(|_| time_estimates(&scene, map, &settings, &points))
-            .collect();
+        let runs: Vec<(Duration, f32)> =
+            (0..reps).map(|_| time_estimates(&scene, map, &settings, &points)).collect();
         let check = runs[0].1;
         let t = median(runs.into_iter().map(|r| r.0).collect());
         say!(

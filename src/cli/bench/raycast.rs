@@ -50,16 +50,9 @@ fn load(path: &PathBuf) -> Result<Mesh, String> {
     for model in &models {
         let base = mesh.positions.len() as u32;
         let m = &model.mesh;
-        mesh.positions.extend(
-            m.positions
-                .chunks_exact(3)
-                .map(|p| Vec3::new(p[0], p[1], p[2])),
-        );
-        mesh.indices.extend(
-            m.indices
-                .chunks_exact(3)
-                .map(|t| [t[0] + base, t[1] + base, t[2] + base]),
-        );
+        mesh.positions.extend(m.positions.chunks_exact(3).map(|p| Vec3::new(p[0], p[1], p[2])));
+        mesh.indices
+            .extend(m.indices.chunks_exact(3).map(|t| [t[0] + base, t[1] + base, t[2] + base]));
     }
     if mesh.indices.is_empty() {
         return Err(format!("{} has no triangles", path.display()));
@@ -72,9 +65,7 @@ fn load(path: &PathBuf) -> Result<Mesh, String> {
 fn camera_rays(positions: &[Vec3], res: u32) -> Vec<Ray> {
     let (lo, hi) = positions
         .iter()
-        .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), &p| {
-            (lo.min(p), hi.max(p))
-        });
+        .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), &p| (lo.min(p), hi.max(p)));
     let (c, ext) = ((lo + hi) * 0.5, hi - lo);
     let t = 20f32.to_radians().tan();
     let dist = 0.5 * ext.x.max(ext.y) * 1.1 / t + 0.5 * ext.z;
@@ -94,11 +85,7 @@ fn cast(agg: &Aggregate, rays: &[Ray], reps: u32) -> (usize, Duration) {
         let t0 = Instant::now();
         hits = rays
             .par_chunks(4096)
-            .map(|c| {
-                c.iter()
-                    .filter(|r| agg.intersect_prim(r, f32::INFINITY).is_some())
-                    .count()
-            })
+            .map(|c| c.iter().filter(|r| agg.intersect_prim(r, f32::INFINITY).is_some()).count())
             .sum();
         best = best.min(t0.elapsed());
     }

@@ -30,11 +30,7 @@ pub fn run(args: &StressArgs) -> Result<(), String> {
             );
         }
     })?;
-    say!(
-        "stress: {} rounds in {:.1} s",
-        report.rounds,
-        report.elapsed.as_secs_f64()
-    );
+    say!("stress: {} rounds in {:.1} s", report.rounds, report.elapsed.as_secs_f64());
     say!(
         "  random scenes: {} rendered by whitted, path, photon and sppm, {} samples, {} non-finite",
         report.scenes.scenes,

@@ -53,21 +53,11 @@ impl Bvh {
     /// `order()[j]` for the leaf slot `j` that holds it.
     pub fn build(boxes: &[Aabb]) -> Bvh {
         let b = Builder {
-            boxes: boxes
-                .iter()
-                .map(|b| BoxA {
-                    min: b.min.into(),
-                    max: b.max.into(),
-                })
-                .collect(),
+            boxes: boxes.iter().map(|b| BoxA { min: b.min.into(), max: b.max.into() }).collect(),
             centroids: boxes.iter().map(|b| b.centroid().into()).collect(),
         };
         let mut order: Vec<u32> = (0..boxes.len() as u32).collect();
-        let nodes = if boxes.is_empty() {
-            Vec::new()
-        } else {
-            b.build_subtree(&mut order, 0, 0)
-        };
+        let nodes = if boxes.is_empty() { Vec::new() } else { b.build_subtree(&mut order, 0, 0) };
         Bvh { nodes, order }
     }
 
@@ -98,10 +88,7 @@ impl Bvh {
 
     pub fn bounds(&self, index: usize) -> Aabb {
         let node = &self.nodes[index];
-        Aabb {
-            min: node.min,
-            max: node.max,
-        }
+        Aabb { min: node.min, max: node.max }
     }
 
     pub fn into_order(self) -> Vec<u32> {
@@ -119,10 +106,7 @@ impl Builder {
             let c = self.centroids[i as usize];
             cbounds = cbounds.union(BoxA { min: c, max: c });
         }
-        let to_aabb = |b: BoxA| Aabb {
-            min: b.min.into(),
-            max: b.max.into(),
-        };
+        let to_aabb = |b: BoxA| Aabb { min: b.min.into(), max: b.max.into() };
         (to_aabb(bounds), to_aabb(cbounds))
     }
 
@@ -145,21 +129,13 @@ impl Builder {
         let (bounds, cbounds) = self.range_bounds(order);
         let index = nodes.len();
         let n = order.len();
-        let leaf = Node {
-            min: bounds.min,
-            offset: start as u32,
-            max: bounds.max,
-            count: n as u32,
-        };
+        let leaf = Node { min: bounds.min, offset: start as u32, max: bounds.max, count: n as u32 };
         nodes.push(leaf);
         if n <= 1 {
             return index;
         }
-        let sah = if depth < MAX_SAH_DEPTH {
-            self.sah_split(order, &bounds, &cbounds)
-        } else {
-            None
-        };
+        let sah =
+            if depth < MAX_SAH_DEPTH { self.sah_split(order, &bounds, &cbounds) } else { None };
         let mid = match sah {
             Some(mid) => mid,
             None if n <= MAX_LEAF => return index,
@@ -181,11 +157,7 @@ impl Builder {
             self.build_node(lo, start, depth + 1, nodes);
             self.build_node(hi, start + mid, depth + 1, nodes)
         };
-        nodes[index] = Node {
-            count: 0,
-            offset: right as u32,
-            ..leaf
-        };
+        nodes[index] = Node { count: 0, offset: right as u32, ..leaf };
         index
     }
 
@@ -275,17 +247,11 @@ struct BoxA {
 }
 
 impl BoxA {
-    const EMPTY: BoxA = BoxA {
-        min: Vec3A::INFINITY,
-        max: Vec3A::NEG_INFINITY,
-    };
+    const EMPTY: BoxA = BoxA { min: Vec3A::INFINITY, max: Vec3A::NEG_INFINITY };
 
     #[inline(always)]
     fn union(self, o: BoxA) -> BoxA {
-        BoxA {
-            min: self.min.min(o.min),
-            max: self.max.max(o.max),
-        }
+        BoxA { min: self.min.min(o.min), max: self.max.max(o.max) }
     }
 
     #[inline(always)]
@@ -315,10 +281,7 @@ mod tests {
         let boxes: Vec<Aabb> = (0..1000)
             .map(|i| {
                 let p = Vec3::new((i % 10) as f32, ((i / 10) % 10) as f32, (i / 100) as f32);
-                Aabb {
-                    min: p,
-                    max: p + 0.5,
-                }
+                Aabb { min: p, max: p + 0.5 }
             })
             .collect();
         let bvh = Bvh::build(&boxes);
@@ -327,24 +290,14 @@ mod tests {
             seen[i as usize] += 1;
         }
         assert!(seen.iter().all(|&c| c == 1));
-        let leaf_slots: usize = bvh
-            .nodes
-            .iter()
-            .filter(|n| n.count > 0)
-            .map(|n| n.count as usize)
-            .sum();
+        let leaf_slots: usize =
+            bvh.nodes.iter().filter(|n| n.count > 0).map(|n| n.count as usize).sum();
         assert_eq!(leaf_slots, boxes.len());
     }
 
     #[test]
     fn coincident_centroids_still_build() {
-        let boxes = vec![
-            Aabb {
-                min: Vec3::ZERO,
-                max: Vec3::ONE
-            };
-            100
-        ];
+        let boxes = vec![Aabb { min: Vec3::ZERO, max: Vec3::ONE }; 100];
         let bvh = Bvh::build(&boxes);
         assert_eq!(bvh.order().len(), 100);
     }

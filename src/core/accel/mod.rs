@@ -55,22 +55,12 @@ impl Aggregate {
                     let n = prims.len();
                     LeafPrims::Triangles(TrianglePack::new(&tris[..n], &ids[..n]))
                 } else {
-                    LeafPrims::Mixed {
-                        first: r.first,
-                        count: r.count,
-                    }
+                    LeafPrims::Mixed { first: r.first, count: r.count }
                 }
             })
             .collect();
         let bounds = boxes.iter().fold(Aabb::EMPTY, |b, x| b.union(*x));
-        Aggregate {
-            shapes,
-            bvh,
-            leaves,
-            bounded,
-            unbounded,
-            bounds,
-        }
+        Aggregate { shapes, bvh, leaves, bounded, unbounded, bounds }
     }
 
     /// Bounds of the bounded primitives (empty if there are none).
@@ -101,26 +91,25 @@ impl Aggregate {
             }
         }
         let tri_ray = TriangleRay::new(ray);
-        self.bvh
-            .intersect(ray, t_best, |leaf, t| match &self.leaves[leaf as usize] {
-                LeafPrims::Triangles(pack) => {
-                    let (lane, h) = pack.intersect(&tri_ray, t)?;
-                    best = Some((PrimRef::Triangle(pack.ids[lane]), h));
-                    Some(h.t)
-                }
-                LeafPrims::Mixed { first, count } => {
-                    let mut t_leaf = t;
-                    let mut found = false;
-                    for &prim in &self.bounded[*first as usize..(*first + *count) as usize] {
-                        if let Some(h) = self.shapes.intersect(prim, ray, t_leaf) {
-                            t_leaf = h.t;
-                            found = true;
-                            best = Some((prim, h));
-                        }
+        self.bvh.intersect(ray, t_best, |leaf, t| match &self.leaves[leaf as usize] {
+            LeafPrims::Triangles(pack) => {
+                let (lane, h) = pack.intersect(&tri_ray, t)?;
+                best = Some((PrimRef::Triangle(pack.ids[lane]), h));
+                Some(h.t)
+            }
+            LeafPrims::Mixed { first, count } => {
+                let mut t_leaf = t;
+                let mut found = false;
+                for &prim in &self.bounded[*first as usize..(*first + *count) as usize] {
+                    if let Some(h) = self.shapes.intersect(prim, ray, t_leaf) {
+                        t_leaf = h.t;
+                        found = true;
+                        best = Some((prim, h));
                     }
-                    found.then_some(t_leaf)
                 }
-            });
+                found.then_some(t_leaf)
+            }
+        });
         best
     }
 
@@ -134,22 +123,17 @@ impl Aggregate {
     /// Whether anything lies on the ray in `(0, t_max)`; stops at the first hit found.
     #[inline]
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
-        if self
-            .unbounded
-            .iter()
-            .any(|&p| self.shapes.intersect(p, ray, t_max).is_some())
-        {
+        if self.unbounded.iter().any(|&p| self.shapes.intersect(p, ray, t_max).is_some()) {
             return true;
         }
         let tri_ray = TriangleRay::new(ray);
-        self.bvh
-            .any_hit(ray, t_max, |leaf| match &self.leaves[leaf as usize] {
-                LeafPrims::Triangles(pack) => pack.hits_any(&tri_ray, t_max),
-                LeafPrims::Mixed { first, count } => self.bounded
-                    [*first as usize..(*first + *count) as usize]
-                    .iter()
-                    .any(|&p| self.shapes.intersect(p, ray, t_max).is_some()),
-            })
+        self.bvh.any_hit(ray, t_max, |leaf| match &self.leaves[leaf as usize] {
+            LeafPrims::Triangles(pack) => pack.hits_any(&tri_ray, t_max),
+            LeafPrims::Mixed { first, count } => self.bounded
+                [*first as usize..(*first + *count) as usize]
+                .iter()
+                .any(|&p| self.shapes.intersect(p, ray, t_max).is_some()),
+        })
     }
 
     /// Closest hit by testing every primitive: the reference the BVH is tested against.

@@ -66,21 +66,13 @@ struct SlabRay {
 /// rule (the second operand when either is NaN) is exactly that.
 #[inline(always)]
 fn max_skip_nan(a: Lanes, b: Lanes) -> Lanes {
-    if cfg!(target_feature = "avx") {
-        a.fast_max(b)
-    } else {
-        a.max(b)
-    }
+    if cfg!(target_feature = "avx") { a.fast_max(b) } else { a.max(b) }
 }
 
 /// `a.min(b)` where only `a` may be NaN, which then yields `b`.
 #[inline(always)]
 fn min_skip_nan(a: Lanes, b: Lanes) -> Lanes {
-    if cfg!(target_feature = "avx") {
-        a.fast_min(b)
-    } else {
-        a.min(b)
-    }
+    if cfg!(target_feature = "avx") { a.fast_min(b) } else { a.min(b) }
 }
 
 impl SlabRay {
@@ -108,10 +100,7 @@ impl SlabRay {
         let slab = |plane: usize, axis: usize| (b[plane] - self.o[axis]) * self.inv_d[axis];
         let t_near = max_skip_nan(
             slab(self.near[0], 0),
-            max_skip_nan(
-                slab(self.near[1], 1),
-                max_skip_nan(slab(self.near[2], 2), Lanes::ZERO),
-            ),
+            max_skip_nan(slab(self.near[1], 1), max_skip_nan(slab(self.near[2], 2), Lanes::ZERO)),
         );
         let t_far = min_skip_nan(
             slab(self.far[0], 0),
@@ -134,10 +123,7 @@ struct Stack<T: Copy> {
 impl<T: Copy> Stack<T> {
     #[inline(always)]
     fn new() -> Self {
-        Stack {
-            items: [const { std::mem::MaybeUninit::uninit() }; STACK_SIZE],
-            len: 0,
-        }
+        Stack { items: [const { std::mem::MaybeUninit::uninit() }; STACK_SIZE], len: 0 }
     }
 
     #[inline(always)]
@@ -388,10 +374,7 @@ mod tests {
         (0..n)
             .map(|i| {
                 let p = Vec3::new((i % 10) as f32, ((i / 10) % 10) as f32, (i / 100) as f32);
-                Aabb {
-                    min: p,
-                    max: p + 0.5,
-                }
+                Aabb { min: p, max: p + 0.5 }
             })
             .collect()
     }
@@ -429,9 +412,8 @@ mod tests {
             let ray = Ray::new(o, d.normalize());
             let inv = Vec3::ONE / ray.d;
             let entry = |i: usize, t_max: f32| boxes[i].hit(ray.o, inv, t_max).filter(|&t| t > 0.0);
-            let brute = (0..boxes.len())
-                .filter_map(|i| entry(i, f32::INFINITY))
-                .min_by(f32::total_cmp);
+            let brute =
+                (0..boxes.len()).filter_map(|i| entry(i, f32::INFINITY)).min_by(f32::total_cmp);
             let mut best = None::<f32>;
             bvh.intersect(&ray, f32::INFINITY, |leaf, t_max| {
                 let r = bvh.leaves()[leaf as usize];
@@ -457,19 +439,8 @@ mod tests {
     fn rays_in_face_planes_and_signed_zero_directions_are_not_culled() {
         let boxes = grid_boxes(1000);
         let bvh = WideBvh::build(&boxes);
-        for d in [
-            Vec3::Z,
-            -Vec3::Z,
-            Vec3::new(-0.0, 0.0, 1.0),
-            Vec3::new(0.0, -0.0, -1.0),
-        ] {
-            for (x, y) in [
-                (3.0, 4.25),
-                (3.5, 4.25),
-                (3.25, 4.0),
-                (3.0, 4.0),
-                (3.5, 4.5),
-            ] {
+        for d in [Vec3::Z, -Vec3::Z, Vec3::new(-0.0, 0.0, 1.0), Vec3::new(0.0, -0.0, -1.0)] {
+            for (x, y) in [(3.0, 4.25), (3.5, 4.25), (3.25, 4.0), (3.0, 4.0), (3.5, 4.5)] {
                 let o = Vec3::new(x, y, if d.z > 0.0 { -5.0 } else { 20.0 });
                 let ray = Ray::new(o, d);
                 let mut hits = 0;
@@ -486,10 +457,7 @@ mod tests {
                 });
                 let near = if d.z > 0.0 { 5.0 } else { 20.0 - 9.5 };
                 assert_eq!(best, Some(near), "o {o:?} d {d:?} ({hits} leaves)");
-                assert!(
-                    bvh.any_hit(&ray, f32::INFINITY, |_| true),
-                    "o {o:?} d {d:?}"
-                );
+                assert!(bvh.any_hit(&ray, f32::INFINITY, |_| true), "o {o:?} d {d:?}");
             }
         }
     }

@@ -15,10 +15,8 @@ impl Default for Aabb {
 }
 
 impl Aabb {
-    pub const EMPTY: Aabb = Aabb {
-        min: Vec3::splat(f32::INFINITY),
-        max: Vec3::splat(f32::NEG_INFINITY),
-    };
+    pub const EMPTY: Aabb =
+        Aabb { min: Vec3::splat(f32::INFINITY), max: Vec3::splat(f32::NEG_INFINITY) };
 
     pub fn from_points(points: &[Vec3]) -> Aabb {
         points.iter().fold(Aabb::EMPTY, |b, &p| b.grow(p))
@@ -26,18 +24,12 @@ impl Aabb {
 
     #[inline]
     pub fn grow(self, p: Vec3) -> Aabb {
-        Aabb {
-            min: self.min.min(p),
-            max: self.max.max(p),
-        }
+        Aabb { min: self.min.min(p), max: self.max.max(p) }
     }
 
     #[inline]
     pub fn union(self, o: Aabb) -> Aabb {
-        Aabb {
-            min: self.min.min(o.min),
-            max: self.max.max(o.max),
-        }
+        Aabb { min: self.min.min(o.min), max: self.max.max(o.max) }
     }
 
     pub fn is_empty(&self) -> bool {
@@ -97,22 +89,13 @@ mod tests {
 
     #[test]
     fn slab_test_hits_and_misses() {
-        let b = Aabb {
-            min: Vec3::splat(-1.0),
-            max: Vec3::splat(1.0),
-        };
+        let b = Aabb { min: Vec3::splat(-1.0), max: Vec3::splat(1.0) };
         let inv = |d: Vec3| Vec3::ONE / d;
-        assert_eq!(
-            b.hit(Vec3::new(0.0, 0.0, -5.0), inv(Vec3::Z), 100.0),
-            Some(4.0)
-        );
+        assert_eq!(b.hit(Vec3::new(0.0, 0.0, -5.0), inv(Vec3::Z), 100.0), Some(4.0));
         assert_eq!(b.hit(Vec3::new(0.0, 0.0, -5.0), inv(-Vec3::Z), 100.0), None);
         assert_eq!(b.hit(Vec3::new(0.0, 0.0, -5.0), inv(Vec3::Z), 3.0), None);
         // Axis-parallel ray exactly on a face plane: the NaN from 0 * inf must not cull it.
-        assert!(
-            b.hit(Vec3::new(1.0, 0.0, -5.0), inv(Vec3::Z), 100.0)
-                .is_some()
-        );
+        assert!(b.hit(Vec3::new(1.0, 0.0, -5.0), inv(Vec3::Z), 100.0).is_some());
         assert_eq!(b.hit(Vec3::ZERO, inv(Vec3::X), 100.0), Some(0.0));
         // ... and in the min face plane too (the old test kept only the max face), and
         // with -0 direction components.

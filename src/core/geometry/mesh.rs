@@ -22,11 +22,7 @@ pub struct Mesh {
 impl Mesh {
     pub fn vertices(&self, face: usize) -> [Vec3; 3] {
         let [a, b, c] = self.indices[face];
-        [
-            self.positions[a as usize],
-            self.positions[b as usize],
-            self.positions[c as usize],
-        ]
+        [self.positions[a as usize], self.positions[b as usize], self.positions[c as usize]]
     }
 
     pub fn face_bounds(&self, face: usize) -> Aabb {
@@ -55,16 +51,7 @@ impl Mesh {
         } else {
             self.uvs[i0] * b0 + self.uvs[i1] * b1 + self.uvs[i2] * b2
         };
-        SurfaceHit {
-            t: hit.t,
-            p,
-            p_err,
-            n,
-            ns,
-            uv,
-            material: self.face_materials[face],
-            prim,
-        }
+        SurfaceHit { t: hit.t, p, p_err, n, ns, uv, material: self.face_materials[face], prim }
     }
 }
 
@@ -81,11 +68,7 @@ mod tests {
         Mesh {
             positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
             normals: vec![Vec3::Z, Vec3::new(0.0, 0.6, 0.8), Vec3::new(0.6, 0.0, 0.8)],
-            uvs: vec![
-                Vec2::new(0.0, 0.0),
-                Vec2::new(1.0, 0.0),
-                Vec2::new(0.5, 1.0),
-            ],
+            uvs: vec![Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(0.5, 1.0)],
             indices: vec![[0, 1, 2]],
             face_materials: vec![7],
             smooth,

@@ -36,15 +36,7 @@ impl PrimHit {
     /// `t` lies in `(0, t_max)`.
     #[inline]
     pub fn within(t: f32, t_max: f32) -> Option<PrimHit> {
-        if t > 0.0 && t < t_max {
-            Some(PrimHit {
-                t,
-                b1: 0.0,
-                b2: 0.0,
-            })
-        } else {
-            None
-        }
+        if t > 0.0 && t < t_max { Some(PrimHit { t, b1: 0.0, b2: 0.0 }) } else { None }
     }
 }
 

@@ -88,31 +88,19 @@ mod tests {
         let s = p.surface(&down, &h, PrimRef::Plane(0));
         assert_eq!(s.p.y, 0.0);
         assert!((s.uv - Vec2::new(1.0, 2.0)).length() < 1e-6, "{:?}", s.uv);
-        assert!(
-            p.intersect(&Ray::new(Vec3::new(0.0, -1.0, 0.0), Vec3::Y), 10.0)
-                .is_some()
-        );
+        assert!(p.intersect(&Ray::new(Vec3::new(0.0, -1.0, 0.0), Vec3::Y), 10.0).is_some());
     }
 
     #[test]
     fn parallel_ray_misses() {
         let p = floor();
-        assert!(
-            p.intersect(&Ray::new(Vec3::new(0.0, 1.0, 0.0), Vec3::X), 1e30)
-                .is_none()
-        );
+        assert!(p.intersect(&Ray::new(Vec3::new(0.0, 1.0, 0.0), Vec3::X), 1e30).is_none());
         assert!(p.intersect(&Ray::new(Vec3::ZERO, Vec3::X), 1e30).is_none());
     }
 
     #[test]
     fn tangents_are_orthonormal() {
-        for n in [
-            Vec3::Y,
-            -Vec3::Y,
-            Vec3::Z,
-            Vec3::X,
-            Vec3::new(1.0, 1.0, 0.0).normalize(),
-        ] {
+        for n in [Vec3::Y, -Vec3::Y, Vec3::Z, Vec3::X, Vec3::new(1.0, 1.0, 0.0).normalize()] {
             let (u, v) = default_tangents(n);
             assert!(u.dot(v).abs() < 1e-6 && u.dot(n).abs() < 1e-6 && v.dot(n).abs() < 1e-6);
             assert!((u.length() - 1.0).abs() < 1e-6 && (v.length() - 1.0).abs() < 1e-6);

@@ -36,13 +36,7 @@ impl QuadricCoefficients {
 
     /// x^2 + y^2 + z^2 - 1 = 0: the unit sphere (an ellipsoid once transformed).
     pub fn unit_sphere() -> QuadricCoefficients {
-        QuadricCoefficients {
-            a: 1.0,
-            e: 1.0,
-            h: 1.0,
-            j: -1.0,
-            ..Default::default()
-        }
+        QuadricCoefficients { a: 1.0, e: 1.0, h: 1.0, j: -1.0, ..Default::default() }
     }
 
     /// The same quadric with every coefficient divided by the largest magnitude.
@@ -56,18 +50,7 @@ impl QuadricCoefficients {
 
     /// The coefficients from A..J in the order of the scene format (`as_array`'s inverse).
     pub fn from_array([a, b, c, d, e, f, g, h, i, j]: [f64; 10]) -> QuadricCoefficients {
-        QuadricCoefficients {
-            a,
-            b,
-            c,
-            d,
-            e,
-            f,
-            g,
-            h,
-            i,
-            j,
-        }
+        QuadricCoefficients { a, b, c, d, e, f, g, h, i, j }
     }
 
     pub fn is_zero(&self) -> bool {
@@ -75,9 +58,7 @@ impl QuadricCoefficients {
     }
 
     pub fn as_array(&self) -> [f64; 10] {
-        [
-            self.a, self.b, self.c, self.d, self.e, self.f, self.g, self.h, self.i, self.j,
-        ]
+        [self.a, self.b, self.c, self.d, self.e, self.f, self.g, self.h, self.i, self.j]
     }
 }
 
@@ -132,10 +113,7 @@ impl Quadric {
         }
         // Pad by the f64 -> f32 rounding of the corners.
         let pad = (b.min.abs().max(b.max.abs())) * gamma(2);
-        Some(Aabb {
-            min: b.min - pad,
-            max: b.max + pad,
-        })
+        Some(Aabb { min: b.min - pad, max: b.max + pad })
     }
 
     /// The value of the implicit function at a world point (positive outside), on the
@@ -183,11 +161,7 @@ impl Quadric {
             return ([0.0, 0.0], 2);
         }
         let (t0, t1) = (q / a, c / q);
-        if t0 <= t1 {
-            ([t0, t1], 2)
-        } else {
-            ([t1, t0], 2)
-        }
+        if t0 <= t1 { ([t0, t1], 2) } else { ([t1, t0], 2) }
     }
 
     #[inline]
@@ -202,11 +176,7 @@ impl Quadric {
                     // Keep the f64 root exactly: the f32 rounding of t alone would move the
                     // hit point along the ray by more than its error bound.
                     let t_low = (t - t32 as f64) as f32;
-                    return Some(PrimHit {
-                        t: t32,
-                        b1: t_low,
-                        b2: 0.0,
-                    });
+                    return Some(PrimHit { t: t32, b1: t_low, b2: 0.0 });
                 }
             }
         }
@@ -234,9 +204,7 @@ impl Quadric {
             p_err: gamma(3) * p.abs(),
             n,
             ns: n,
-            uv: spherical_uv_if(with_uv, || {
-                self.world_to_object.transform_point3(p64).as_vec3()
-            }),
+            uv: spherical_uv_if(with_uv, || self.world_to_object.transform_point3(p64).as_vec3()),
             material: self.material,
             prim,
         }
@@ -250,12 +218,7 @@ mod tests {
 
     /// The cylinder x^2 + z^2 = r2 about the y axis.
     fn y_cylinder(r2: f64) -> QuadricCoefficients {
-        QuadricCoefficients {
-            a: 1.0,
-            h: 1.0,
-            j: -r2,
-            ..Default::default()
-        }
+        QuadricCoefficients { a: 1.0, h: 1.0, j: -r2, ..Default::default() }
     }
 
     /// The unit sphere stretched twice as long in x: x^2/4 + y^2 + z^2 = 1.
@@ -272,18 +235,13 @@ mod tests {
     fn scaled_unit_sphere_is_the_ellipsoid() {
         let q = ellipsoid();
         // x^2/4 + y^2 + z^2 = 1: points on it evaluate to zero.
-        for &(x, y, z) in &[
-            (2.0, 0.0, 0.0),
-            (0.0, 1.0, 0.0),
-            (1.0, 0.0, 0.75f64.sqrt()),
-            (-1.2, 0.6, 0.4),
-        ] {
+        for &(x, y, z) in
+            &[(2.0, 0.0, 0.0), (0.0, 1.0, 0.0), (1.0, 0.0, 0.75f64.sqrt()), (-1.2, 0.6, 0.4)]
+        {
             let expected = x * x / 4.0 + y * y + z * z - 1.0;
             assert!((q.value(DVec3::new(x, y, z)) - expected).abs() < 1e-12);
         }
-        let h = q
-            .intersect(&Ray::new(Vec3::new(-5.0, 0.0, 0.0), Vec3::X), 100.0)
-            .unwrap();
+        let h = q.intersect(&Ray::new(Vec3::new(-5.0, 0.0, 0.0), Vec3::X), 100.0).unwrap();
         assert!((h.t - 3.0).abs() < 1e-5);
     }
 
@@ -302,28 +260,14 @@ mod tests {
         let cyl = y_cylinder(1.0);
         let clip = Some((DVec3::new(-1.0, 0.0, -1.0), DVec3::new(1.0, 1.0, 1.0)));
         let q = Quadric::new(&cyl, DAffine3::IDENTITY, clip, 0);
-        assert!(
-            q.intersect(&Ray::new(Vec3::new(-5.0, 0.5, 0.0), Vec3::X), 100.0)
-                .is_some()
-        );
-        assert!(
-            q.intersect(&Ray::new(Vec3::new(-5.0, 1.5, 0.0), Vec3::X), 100.0)
-                .is_none()
-        );
-        assert!(
-            q.intersect(&Ray::new(Vec3::new(-5.0, -0.5, 0.0), Vec3::X), 100.0)
-                .is_none()
-        );
+        assert!(q.intersect(&Ray::new(Vec3::new(-5.0, 0.5, 0.0), Vec3::X), 100.0).is_some());
+        assert!(q.intersect(&Ray::new(Vec3::new(-5.0, 1.5, 0.0), Vec3::X), 100.0).is_none());
+        assert!(q.intersect(&Ray::new(Vec3::new(-5.0, -0.5, 0.0), Vec3::X), 100.0).is_none());
         // A ray down into the open tube from above hits the inside wall below y = 1 only if
         // it is slanted; straight down the axis it escapes through both open ends.
-        assert!(
-            q.intersect(&Ray::new(Vec3::new(0.0, 3.0, 0.0), -Vec3::Y), 100.0)
-                .is_none()
-        );
+        assert!(q.intersect(&Ray::new(Vec3::new(0.0, 3.0, 0.0), -Vec3::Y), 100.0).is_none());
         let slant = Vec3::new(1.0, -1.0, 0.0).normalize();
-        let h = q
-            .intersect(&Ray::new(Vec3::new(0.0, 1.5, 0.0), slant), 100.0)
-            .unwrap();
+        let h = q.intersect(&Ray::new(Vec3::new(0.0, 1.5, 0.0), slant), 100.0).unwrap();
         let p = Ray::new(Vec3::new(0.0, 1.5, 0.0), slant).at(h.t);
         assert!((p.x - 1.0).abs() < 1e-5 && p.y < 1.0 && p.y > 0.0);
     }
@@ -337,9 +281,7 @@ mod tests {
             DVec3::new(0.0, 2.0, 0.0),
         );
         let q = Quadric::new(&cyl, m, None, 0);
-        let h = q
-            .intersect(&Ray::new(Vec3::new(3.0, 5.0, 0.0), -Vec3::Y), 100.0)
-            .unwrap();
+        let h = q.intersect(&Ray::new(Vec3::new(3.0, 5.0, 0.0), -Vec3::Y), 100.0).unwrap();
         assert!((h.t - 2.5).abs() < 1e-5, "{}", h.t);
     }
 
@@ -347,16 +289,9 @@ mod tests {
     fn linear_case_when_ray_runs_along_a_cone_generator_direction() {
         // A paraboloid y = x^2 + z^2 (x^2 + z^2 - y = 0, G = -0.5): a vertical ray meets it
         // once, with a = 0.
-        let para = QuadricCoefficients {
-            a: 1.0,
-            h: 1.0,
-            g: -0.5,
-            ..Default::default()
-        };
+        let para = QuadricCoefficients { a: 1.0, h: 1.0, g: -0.5, ..Default::default() };
         let q = Quadric::new(&para, DAffine3::IDENTITY, None, 0);
-        let h = q
-            .intersect(&Ray::new(Vec3::new(1.0, 10.0, 1.0), -Vec3::Y), 100.0)
-            .unwrap();
+        let h = q.intersect(&Ray::new(Vec3::new(1.0, 10.0, 1.0), -Vec3::Y), 100.0).unwrap();
         assert!((h.t - 8.0).abs() < 1e-5, "{}", h.t);
     }
 }

@@ -36,8 +36,7 @@ impl Shapes {
     /// Appends a mesh and numbers its faces as triangles.
     pub fn add_mesh(&mut self, mesh: Mesh) {
         let mesh_index = self.meshes.len() as u32;
-        self.triangle_faces
-            .extend((0..mesh.indices.len() as u32).map(|face| (mesh_index, face)));
+        self.triangle_faces.extend((0..mesh.indices.len() as u32).map(|face| (mesh_index, face)));
         self.meshes.push(mesh);
     }
 

@@ -82,40 +82,25 @@ mod tests {
     use super::*;
 
     fn unit() -> Sphere {
-        Sphere {
-            center: Vec3::ZERO,
-            radius: 1.0,
-            world_to_local: Mat3::IDENTITY,
-            material: 0,
-        }
+        Sphere { center: Vec3::ZERO, radius: 1.0, world_to_local: Mat3::IDENTITY, material: 0 }
     }
 
     #[test]
     fn ray_from_outside_hits_near_side() {
         let s = unit();
-        let h = s
-            .intersect(&Ray::new(Vec3::new(0.0, 0.0, -3.0), Vec3::Z), 100.0)
-            .unwrap();
+        let h = s.intersect(&Ray::new(Vec3::new(0.0, 0.0, -3.0), Vec3::Z), 100.0).unwrap();
         assert!((h.t - 2.0).abs() < 1e-6);
-        let sh = s.surface(
-            &Ray::new(Vec3::new(0.0, 0.0, -3.0), Vec3::Z),
-            &h,
-            PrimRef::Sphere(0),
-            true,
-        );
+        let sh =
+            s.surface(&Ray::new(Vec3::new(0.0, 0.0, -3.0), Vec3::Z), &h, PrimRef::Sphere(0), true);
         assert!((sh.n - Vec3::new(0.0, 0.0, -1.0)).length() < 1e-6);
     }
 
     #[test]
     fn ray_from_inside_hits_far_side() {
         let s = unit();
-        let h = s
-            .intersect(&Ray::new(Vec3::new(0.0, 0.5, 0.0), Vec3::Y), 100.0)
-            .unwrap();
+        let h = s.intersect(&Ray::new(Vec3::new(0.0, 0.5, 0.0), Vec3::Y), 100.0).unwrap();
         assert!((h.t - 0.5).abs() < 1e-6);
-        let h = s
-            .intersect(&Ray::new(Vec3::new(0.0, 0.5, 0.0), -Vec3::Y), 100.0)
-            .unwrap();
+        let h = s.intersect(&Ray::new(Vec3::new(0.0, 0.5, 0.0), -Vec3::Y), 100.0).unwrap();
         assert!((h.t - 1.5).abs() < 1e-6);
     }
 
@@ -124,22 +109,13 @@ mod tests {
         let s = unit();
         let h = s.intersect(&Ray::new(Vec3::new(1.0, 0.0, -3.0), Vec3::Z), 100.0);
         assert!(h.is_some_and(|h| (h.t - 3.0).abs() < 1e-3));
-        assert!(
-            s.intersect(&Ray::new(Vec3::new(1.0001, 0.0, -3.0), Vec3::Z), 100.0)
-                .is_none()
-        );
+        assert!(s.intersect(&Ray::new(Vec3::new(1.0001, 0.0, -3.0), Vec3::Z), 100.0).is_none());
     }
 
     #[test]
     fn ray_pointing_away_misses() {
         let s = unit();
-        assert!(
-            s.intersect(&Ray::new(Vec3::new(0.0, 0.0, -3.0), -Vec3::Z), 100.0)
-                .is_none()
-        );
-        assert!(
-            s.intersect(&Ray::new(Vec3::new(0.0, 0.0, -3.0), Vec3::Z), 1.5)
-                .is_none()
-        );
+        assert!(s.intersect(&Ray::new(Vec3::new(0.0, 0.0, -3.0), -Vec3::Z), 100.0).is_none());
+        assert!(s.intersect(&Ray::new(Vec3::new(0.0, 0.0, -3.0), Vec3::Z), 1.5).is_none());
     }
 }

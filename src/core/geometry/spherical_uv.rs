@@ -16,11 +16,7 @@ pub fn spherical_uv(local: Vec3) -> Vec2 {
 /// zero without computing the direction or the angles.
 #[inline]
 pub fn spherical_uv_if(with_uv: bool, local: impl FnOnce() -> Vec3) -> Vec2 {
-    if with_uv {
-        spherical_uv(local())
-    } else {
-        Vec2::ZERO
-    }
+    if with_uv { spherical_uv(local()) } else { Vec2::ZERO }
 }
 
 #[cfg(test)]

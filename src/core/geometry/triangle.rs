@@ -118,11 +118,7 @@ pub fn intersect_triangle(ray: &Ray, t_max: f32, p0: Vec3, p1: Vec3, p2: Vec3) -
     if t <= delta_t {
         return None;
     }
-    Some(PrimHit {
-        t,
-        b1: e1 * inv_det,
-        b2: e2 * inv_det,
-    })
+    Some(PrimHit { t, b1: e1 * inv_det, b2: e2 * inv_det })
 }
 
 #[cfg(test)]
@@ -131,61 +127,28 @@ mod tests {
 
     #[test]
     fn hits_inside_and_misses_outside() {
-        let (a, b, c) = (
-            Vec3::new(0.0, 0.0, 0.0),
-            Vec3::new(1.0, 0.0, 0.0),
-            Vec3::new(0.0, 1.0, 0.0),
-        );
-        let h = intersect_triangle(
-            &Ray::new(Vec3::new(0.25, 0.25, 2.0), -Vec3::Z),
-            10.0,
-            a,
-            b,
-            c,
-        )
-        .unwrap();
+        let (a, b, c) =
+            (Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0), Vec3::new(0.0, 1.0, 0.0));
+        let h = intersect_triangle(&Ray::new(Vec3::new(0.25, 0.25, 2.0), -Vec3::Z), 10.0, a, b, c)
+            .unwrap();
         assert!((h.t - 2.0).abs() < 1e-6);
         assert!((h.b1 - 0.25).abs() < 1e-6 && (h.b2 - 0.25).abs() < 1e-6);
         // Both facing directions hit (the test is two-sided).
         assert!(
-            intersect_triangle(
-                &Ray::new(Vec3::new(0.25, 0.25, -2.0), Vec3::Z),
-                10.0,
-                a,
-                b,
-                c
-            )
-            .is_some()
+            intersect_triangle(&Ray::new(Vec3::new(0.25, 0.25, -2.0), Vec3::Z), 10.0, a, b, c)
+                .is_some()
         );
         assert!(
-            intersect_triangle(
-                &Ray::new(Vec3::new(0.75, 0.75, 2.0), -Vec3::Z),
-                10.0,
-                a,
-                b,
-                c
-            )
-            .is_none()
+            intersect_triangle(&Ray::new(Vec3::new(0.75, 0.75, 2.0), -Vec3::Z), 10.0, a, b, c)
+                .is_none()
         );
         assert!(
-            intersect_triangle(
-                &Ray::new(Vec3::new(0.25, 0.25, 2.0), -Vec3::Z),
-                1.0,
-                a,
-                b,
-                c
-            )
-            .is_none()
+            intersect_triangle(&Ray::new(Vec3::new(0.25, 0.25, 2.0), -Vec3::Z), 1.0, a, b, c)
+                .is_none()
         );
         assert!(
-            intersect_triangle(
-                &Ray::new(Vec3::new(0.25, 0.25, 2.0), Vec3::Z),
-                10.0,
-                a,
-                b,
-                c
-            )
-            .is_none()
+            intersect_triangle(&Ray::new(Vec3::new(0.25, 0.25, 2.0), Vec3::Z), 10.0, a, b, c)
+                .is_none()
         );
     }
 
@@ -217,14 +180,8 @@ mod tests {
         let a = Vec3::ZERO;
         let b = Vec3::X;
         assert!(
-            intersect_triangle(
-                &Ray::new(Vec3::new(0.5, 0.0, 1.0), -Vec3::Z),
-                10.0,
-                a,
-                b,
-                b * 2.0
-            )
-            .is_none()
+            intersect_triangle(&Ray::new(Vec3::new(0.5, 0.0, 1.0), -Vec3::Z), 10.0, a, b, b * 2.0)
+                .is_none()
         );
     }
 }

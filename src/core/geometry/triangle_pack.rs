@@ -42,11 +42,7 @@ impl TriangleRay {
         TriangleRay {
             ray: *ray,
             k: [kx, ky, kz],
-            o: [
-                f32x4::splat(ray.o[kx]),
-                f32x4::splat(ray.o[ky]),
-                f32x4::splat(ray.o[kz]),
-            ],
+            o: [f32x4::splat(ray.o[kx]), f32x4::splat(ray.o[ky]), f32x4::splat(ray.o[kz])],
             sx: f32x4::splat(-dx / dz),
             sy: f32x4::splat(-dy / dz),
             sz: f32x4::splat(1.0 / dz),
@@ -74,12 +70,7 @@ impl TrianglePack {
         assert!((1..=4).contains(&triangles.len()) && triangles.len() == ids.len());
         let lane = |i: usize| triangles[i.min(triangles.len() - 1)];
         let coord = |v: usize, axis: usize| {
-            f32x4::new([
-                lane(0)[v][axis],
-                lane(1)[v][axis],
-                lane(2)[v][axis],
-                lane(3)[v][axis],
-            ])
+            f32x4::new([lane(0)[v][axis], lane(1)[v][axis], lane(2)[v][axis], lane(3)[v][axis]])
         };
         let mut lane_ids = [ids[0]; 4];
         lane_ids[..ids.len()].copy_from_slice(ids);
@@ -92,26 +83,15 @@ impl TrianglePack {
 
     /// The vertices of lane `lane`.
     pub fn triangle(&self, lane: usize) -> [Vec3; 3] {
-        self.p.map(|v| {
-            Vec3::new(
-                v[0].to_array()[lane],
-                v[1].to_array()[lane],
-                v[2].to_array()[lane],
-            )
-        })
+        self.p
+            .map(|v| Vec3::new(v[0].to_array()[lane], v[1].to_array()[lane], v[2].to_array()[lane]))
     }
 
     /// The closest hit among the pack's triangles in `(0, t_max)`: its lane and hit.
     #[inline]
     pub fn intersect(&self, r: &TriangleRay, t_max: f32) -> Option<(usize, PrimHit)> {
         let (valid, t, e1, e2, inv_det) = match self.test(r, t_max) {
-            LaneTest::Vector {
-                valid,
-                t,
-                e1,
-                e2,
-                inv_det,
-            } => (valid, t, e1, e2, inv_det),
+            LaneTest::Vector { valid, t, e1, e2, inv_det } => (valid, t, e1, e2, inv_det),
             LaneTest::Scalar => return self.intersect_scalar(&r.ray, t_max),
         };
         if valid == 0 {
@@ -130,11 +110,7 @@ impl TrianglePack {
         let inv = inv_det.to_array()[best];
         Some((
             best,
-            PrimHit {
-                t: t[best],
-                b1: e1.to_array()[best] * inv,
-                b2: e2.to_array()[best] * inv,
-            },
+            PrimHit { t: t[best], b1: e1.to_array()[best] * inv, b2: e2.to_array()[best] * inv },
         ))
     }
 
@@ -196,13 +172,7 @@ impl TrianglePack {
         let rejected = (any_neg & any_pos) | det.simd_eq(zero) | out_neg | out_pos;
         let mut valid = !rejected.to_bitmask() & lanes;
         if valid == 0 {
-            return LaneTest::Vector {
-                valid,
-                t: zero,
-                e1,
-                e2,
-                inv_det: zero,
-            };
+            return LaneTest::Vector { valid, t: zero, e1, e2, inv_det: zero };
         }
         let inv_det = f32x4::ONE / det;
         let t = t_scaled * inv_det;
@@ -220,26 +190,14 @@ impl TrianglePack {
             * (f32x4::splat(gamma(3)) * max_e * max_zt + delta_e * max_zt + delta_z * max_e)
             * inv_det.abs();
         valid &= !t.simd_le(delta_t).to_bitmask();
-        LaneTest::Vector {
-            valid,
-            t,
-            e1,
-            e2,
-            inv_det,
-        }
+        LaneTest::Vector { valid, t, e1, e2, inv_det }
     }
 }
 
 /// The outcome of the SIMD pass: lanes that hit (bit i for lane i) with their t, edge
 /// functions and 1/det; or "ask the scalar test" when a lane lies exactly on an edge.
 enum LaneTest {
-    Vector {
-        valid: u32,
-        t: f32x4,
-        e1: f32x4,
-        e2: f32x4,
-        inv_det: f32x4,
-    },
+    Vector { valid: u32, t: f32x4, e1: f32x4, e2: f32x4, inv_det: f32x4 },
     Scalar,
 }
 
@@ -303,15 +261,9 @@ mod tests {
                 }
                 other => panic!("round {round}: scalar and pack disagree: {other:?}"),
             }
-            assert_eq!(
-                pack.hits_any(&TriangleRay::new(&ray), t_max),
-                scalar.is_some()
-            );
+            assert_eq!(pack.hits_any(&TriangleRay::new(&ray), t_max), scalar.is_some());
         }
-        assert!(
-            hits > 5_000,
-            "only {hits} hits: the test would not see a wrong pack"
-        );
+        assert!(hits > 5_000, "only {hits} hits: the test would not see a wrong pack");
     }
 
     #[test]

@@ -75,11 +75,7 @@ pub trait Integrator: Send + Sync {
     /// What an edit of the scene, classified as `edit`, requires of this integrator (by
     /// default: new estimate settings when they changed).
     fn redo(&self, edit: &Invalidation) -> Redo {
-        if edit.reestimate {
-            Redo::Estimate
-        } else {
-            Redo::Nothing
-        }
+        if edit.reestimate { Redo::Estimate } else { Redo::Nothing }
     }
 
     /// Takes the scene's current estimate settings, keeping the prepared state.

@@ -36,16 +36,12 @@ pub struct NextEvent<'a> {
 
 impl NextEvent<'_> {
     /// The path tracer's estimate: MIS against BSDF sampling, shadow rays always.
-    pub const MIS: NextEvent<'static> = NextEvent {
-        strategy: LightStrategy::Mis,
-        shadow_photons: None,
-    };
+    pub const MIS: NextEvent<'static> =
+        NextEvent { strategy: LightStrategy::Mis, shadow_photons: None };
 
     /// Light sampling alone (weight 1), shadow rays always.
-    pub const LIGHT_ONLY: NextEvent<'static> = NextEvent {
-        strategy: LightStrategy::LightSamplingOnly,
-        shadow_photons: None,
-    };
+    pub const LIGHT_ONLY: NextEvent<'static> =
+        NextEvent { strategy: LightStrategy::LightSamplingOnly, shadow_photons: None };
 
     /// Direct light reflected towards `wo` at a non-delta vertex `hit`: one light sample
     /// (a light choice and a point on it, from `sampler`).
@@ -60,10 +56,7 @@ impl NextEvent<'_> {
         sampler: &mut impl Sampler,
         counter: &mut RayCounter,
     ) -> Vec3 {
-        let Some(ls) = scene
-            .lights
-            .sample(hit.p, sampler.get_1d(), sampler.get_2d())
-        else {
+        let Some(ls) = scene.lights.sample(hit.p, sampler.get_1d(), sampler.get_2d()) else {
             return Vec3::ZERO;
         };
         if ls.pdf <= 0.0 || (!ls.is_delta && self.strategy == LightStrategy::BsdfSamplingOnly) {
@@ -108,7 +101,5 @@ pub fn unoccluded(
     let len = seg.length();
     counter.rays += 1;
     len > 0.0
-        && !scene
-            .geometry
-            .occluded(&Ray::new(origin, seg / len), len * (1.0 - SHADOW_EPSILON))
+        && !scene.geometry.occluded(&Ray::new(origin, seg / len), len * (1.0 - SHADOW_EPSILON))
 }

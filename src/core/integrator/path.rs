@@ -25,10 +25,7 @@ const ROULETTE_AFTER: u32 = 3;
 
 impl PathTracer {
     pub fn new(max_depth: u32) -> PathTracer {
-        PathTracer {
-            max_depth,
-            strategy: LightStrategy::Mis,
-        }
+        PathTracer { max_depth, strategy: LightStrategy::Mis }
     }
 }
 
@@ -40,10 +37,7 @@ impl Integrator for PathTracer {
         sampler: &mut AnySampler,
         counter: &mut RayCounter,
     ) -> Vec3 {
-        let nee = NextEvent {
-            strategy: self.strategy,
-            shadow_photons: None,
-        };
+        let nee = NextEvent { strategy: self.strategy, shadow_photons: None };
         let mut l = Vec3::ZERO;
         let mut beta = Vec3::ONE;
         let mut ray = *camera_ray;

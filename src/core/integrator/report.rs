@@ -14,10 +14,7 @@ pub struct Skip {
 
 impl Skip {
     pub fn new(stage: impl Into<String>, reason: impl Into<String>) -> Skip {
-        Skip {
-            stage: stage.into(),
-            reason: reason.into(),
-        }
+        Skip { stage: stage.into(), reason: reason.into() }
     }
 }
 

@@ -80,19 +80,12 @@ impl Sppm {
         // `photons` per iteration, but no more than PHOTONS_PER_PIXEL per pixel: on a small
         // image a big batch would spend the time on photons its few pixels cannot use,
         // where more iterations (camera samples, radius reduction) pay more.
-        let total = s
-            .photons
-            .min(PHOTONS_PER_PIXEL * u64::from(w) * u64::from(h))
-            .max(1);
+        let total = s.photons.min(PHOTONS_PER_PIXEL * u64::from(w) * u64::from(h)).max(1);
         // Half the batch aimed at the specular objects (none when there are none, or when
         // `caustic_photons = 0` asks for no caustic photons). Measured on caustic_glass.toml
         // at 64x48, 64 s: relMSE less the reference's noise 3.5e-5 with half, 9.7e-5 with
         // the photon mapper's 5:1 split (its global photons too few for indirect light).
-        let caustic = if targets.is_empty() || s.caustic_photons == 0 {
-            0
-        } else {
-            total / 2
-        };
+        let caustic = if targets.is_empty() || s.caustic_photons == 0 { 0 } else { total / 2 };
         Sppm {
             width: w,
             height: h,
@@ -158,11 +151,7 @@ impl Sppm {
                                 sampler,
                                 &mut counter,
                             );
-                        VisiblePoint {
-                            hit: v.hit,
-                            wo: v.wo,
-                            beta: v.beta,
-                        }
+                        VisiblePoint { hit: v.hit, wo: v.wo, beta: v.beta }
                     });
                     let ld = counter.finite_or_counted(ld);
                     (vp, ld, end.distance, counter)
@@ -194,21 +183,13 @@ impl Sppm {
             global.indirect.extend(caustic.caustic);
             (global.indirect, global.rays + caustic.rays)
         } else {
-            let all = trace_photons(
-                scene,
-                MapKind::Progressive,
-                global_count,
-                &self.targets,
-                &opts,
-            );
+            let all =
+                trace_photons(scene, MapKind::Progressive, global_count, &self.targets, &opts);
             (all.indirect, all.rays)
         };
         // Each photon's power is already divided by its batch's size: one iteration's
         // gathered flux is an estimate on its own, and the estimate averages iterations.
-        let mut counter = RayCounter {
-            rays,
-            ..Default::default()
-        };
+        let mut counter = RayCounter { rays, ..Default::default() };
         let map = PhotonMap::new(photons);
         if cancelled() {
             return None;
@@ -217,10 +198,8 @@ impl Sppm {
         // 3. Gather into visible points and update.
         let first = self.iterations == 0;
         let initial = self.initial_radius;
-        let footprints: Vec<f32> = camera
-            .iter()
-            .map(|c| self.footprint_radius(scene, c.2.max(1e-3)))
-            .collect();
+        let footprints: Vec<f32> =
+            camera.iter().map(|c| self.footprint_radius(scene, c.2.max(1e-3))).collect();
         let k = self.initial_photons;
         let gathered: Vec<(Vec3, u32, f32)> = camera
             .par_iter()
@@ -288,11 +267,7 @@ impl Sppm {
                 Vec3::ZERO
             };
             let l = px.ld / it + indirect;
-            *f = PixelSum {
-                sum: l,
-                sum_sq: l * l,
-                count: 1,
-            };
+            *f = PixelSum { sum: l, sum_sq: l * l, count: 1 };
         }
         film
     }
@@ -322,11 +297,7 @@ impl Integrator for Sppm {
     /// The per-pixel statistics are the image: anything that restarts the image starts
     /// them again.
     fn redo(&self, edit: &Invalidation) -> Redo {
-        if edit.restart_image {
-            Redo::Prepare
-        } else {
-            Redo::Nothing
-        }
+        if edit.restart_image { Redo::Prepare } else { Redo::Nothing }
     }
 
     fn pass_style(&self) -> PassStyle {
@@ -348,10 +319,7 @@ impl Integrator for Sppm {
                 "sppm: {} photons per iteration, {} of them aimed at specular objects",
                 self.photons_per_iteration, self.caustic_per_iteration
             )],
-            skipped: vec![Skip::new(
-                "anti-aliasing pass",
-                "SPPM jitters every iteration",
-            )],
+            skipped: vec![Skip::new("anti-aliasing pass", "SPPM jitters every iteration")],
         }
     }
 }

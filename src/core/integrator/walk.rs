@@ -66,17 +66,8 @@ pub fn walk_to_diffuse(
         }
         let sh = Shading::new(&hit, wo);
         if material.is_diffuse_like() {
-            let vertex = DiffuseVertex {
-                hit,
-                wo,
-                sh,
-                beta,
-                index,
-            };
-            return WalkEnd {
-                vertex: Some(vertex),
-                distance,
-            };
+            let vertex = DiffuseVertex { hit, wo, sh, beta, index };
+            return WalkEnd { vertex: Some(vertex), distance };
         }
         if !material.is_specular() {
             break;
@@ -87,8 +78,5 @@ pub fn walk_to_diffuse(
         beta *= bs.weight;
         ray = hit.spawn_ray(sh.ng, bs.wi);
     }
-    WalkEnd {
-        vertex: None,
-        distance,
-    }
+    WalkEnd { vertex: None, distance }
 }

@@ -62,15 +62,8 @@ impl Whitted {
             }
             Material::Mirror { color } => {
                 let dir = reflect(wo, sh.n);
-                self.spawn(
-                    scene,
-                    &hit,
-                    sh.ng,
-                    dir,
-                    scatterings,
-                    throughput * *color,
-                    counter,
-                ) * *color
+                self.spawn(scene, &hit, sh.ng, dir, scatterings, throughput * *color, counter)
+                    * *color
             }
             Material::Dielectric { ior, tint } => {
                 let kr = fresnel_dielectric(wo.dot(sh.n_outward), *ior);
@@ -124,13 +117,7 @@ impl Whitted {
         if throughput.max_element() < NEGLIGIBLE_THROUGHPUT {
             return Vec3::ZERO;
         }
-        self.trace(
-            scene,
-            &hit.spawn_ray(n, dir),
-            scatterings + 1,
-            throughput,
-            counter,
-        )
+        self.trace(scene, &hit.spawn_ray(n, dir), scatterings + 1, throughput, counter)
     }
 }
 

@@ -40,9 +40,9 @@ impl Light {
     pub fn power(&self) -> f32 {
         match self {
             Light::Point(p) => 4.0 * PI * luminance(p.intensity),
-            Light::Sphere {
-                radius, radiance, ..
-            } => PI * luminance(*radiance) * 4.0 * PI * radius * radius,
+            Light::Sphere { radius, radiance, .. } => {
+                PI * luminance(*radiance) * 4.0 * PI * radius * radius
+            }
             Light::Triangle { area, radiance, .. } => PI * luminance(*radiance) * area,
         }
     }
@@ -93,11 +93,7 @@ impl Lights {
         for (i, s) in shapes.spheres.iter().enumerate() {
             if let Some(radiance) = emission(s.material) {
                 sphere_light[i] = lights.len() as u32;
-                lights.push(Light::Sphere {
-                    center: s.center,
-                    radius: s.radius,
-                    radiance,
-                });
+                lights.push(Light::Sphere { center: s.center, radius: s.radius, radiance });
             }
         }
         let mut triangle_light = vec![NONE; shapes.triangle_count()];
@@ -109,12 +105,7 @@ impl Lights {
                 let area = 0.5 * c.length();
                 if area > 0.0 {
                     triangle_light[i] = lights.len() as u32;
-                    lights.push(Light::Triangle {
-                        p,
-                        normal: c.normalize(),
-                        area,
-                        radiance,
-                    });
+                    lights.push(Light::Triangle { p, normal: c.normalize(), area, radiance });
                 }
             }
         }
@@ -133,13 +124,7 @@ impl Lights {
                 (acc / total.max(f64::MIN_POSITIVE)) as f32
             })
             .collect();
-        Lights {
-            lights,
-            cdf,
-            probability,
-            sphere_light,
-            triangle_light,
-        }
+        Lights { lights, cdf, probability, sphere_light, triangle_light }
     }
 
     pub fn is_empty(&self) -> bool {
@@ -208,11 +193,7 @@ fn cone_of(center: Vec3, radius: f32, p: Vec3) -> Option<(f32, f32, f32)> {
     }
     let sin2_max = r2 / d2;
     let cos_max = (1.0 - sin2_max).max(0.0).sqrt();
-    let one_minus_cos = if sin2_max < SMALL_CONE {
-        sin2_max * 0.5
-    } else {
-        1.0 - cos_max
-    };
+    let one_minus_cos = if sin2_max < SMALL_CONE { sin2_max * 0.5 } else { 1.0 - cos_max };
     Some((sin2_max, cos_max, one_minus_cos))
 }
 
@@ -233,11 +214,7 @@ fn sample_light(light: &Light, p: Vec3, u: Vec2) -> Option<LightSample> {
                 light: 0,
             })
         }
-        Light::Sphere {
-            center,
-            radius,
-            radiance,
-        } => {
+        Light::Sphere { center, radius, radiance } => {
             // Uniform in the cone of directions that see the sphere (pbrt-v4 Sphere::Sample).
             let (sin2_max, cos_max, one_minus_cos) = cone_of(*center, *radius, p)?;
             let sin_max = sin2_max.sqrt();
@@ -270,12 +247,7 @@ fn sample_light(light: &Light, p: Vec3, u: Vec2) -> Option<LightSample> {
                 light: 0,
             })
         }
-        Light::Triangle {
-            p: v,
-            normal,
-            area,
-            radiance,
-        } => {
+        Light::Triangle { p: v, normal, area, radiance } => {
             let (b0, b1) = uniform_triangle(u);
             let point = v[0] * b0 + v[1] * b1 + v[2] * (1.0 - b0 - b1);
             let to = point - p;
@@ -311,11 +283,7 @@ fn light_pdf(light: &Light, p: Vec3, point: Vec3, n: Vec3) -> f32 {
             let to = point - p;
             let d2 = to.length_squared();
             let cos_l = (to.normalize_or_zero().dot(n)).abs();
-            if cos_l == 0.0 {
-                0.0
-            } else {
-                d2 / (cos_l * area)
-            }
+            if cos_l == 0.0 { 0.0 } else { d2 / (cos_l * area) }
         }
     }
 }
@@ -328,11 +296,8 @@ mod tests {
 
     #[test]
     fn sphere_samples_lie_on_the_visible_cap_with_the_cone_pdf() {
-        let light = Light::Sphere {
-            center: Vec3::new(0.0, 3.0, 0.0),
-            radius: 0.5,
-            radiance: Vec3::ONE,
-        };
+        let light =
+            Light::Sphere { center: Vec3::new(0.0, 3.0, 0.0), radius: 0.5, radiance: Vec3::ONE };
         let p = Vec3::ZERO;
         let mut r = Pcg32::new(3, 3);
         // The integral of 1 over the sampled directions is the cone's solid angle.
@@ -360,11 +325,8 @@ mod tests {
     #[test]
     fn tiny_distant_sphere_keeps_its_solid_angle() {
         // sin^2 = 1e-8: the direct 1 - cos underflows in f32; the series must not.
-        let light = Light::Sphere {
-            center: Vec3::new(0.0, 1e4, 0.0),
-            radius: 1.0,
-            radiance: Vec3::ONE,
-        };
+        let light =
+            Light::Sphere { center: Vec3::new(0.0, 1e4, 0.0), radius: 1.0, radiance: Vec3::ONE };
         let s = sample_light(&light, Vec3::ZERO, Vec2::new(0.3, 0.7)).unwrap();
         let want = 1.0 / (PI * 1e-8);
         assert!((s.pdf - want).abs() < 1e-3 * want, "{} vs {want}", s.pdf);
@@ -375,19 +337,10 @@ mod tests {
     fn triangle_pdf_integrates_its_solid_angle_and_back_is_dark() {
         // A unit right triangle at height 1 facing down: the integral of 1 over sampled
         // directions equals the integral of cos/d^2 over the area.
-        let p = [
-            Vec3::new(0.0, 1.0, 0.0),
-            Vec3::new(1.0, 1.0, 0.0),
-            Vec3::new(0.0, 1.0, 1.0),
-        ];
+        let p = [Vec3::new(0.0, 1.0, 0.0), Vec3::new(1.0, 1.0, 0.0), Vec3::new(0.0, 1.0, 1.0)];
         let normal = (p[1] - p[0]).cross(p[2] - p[0]).normalize();
         assert!(normal.y < 0.0);
-        let light = Light::Triangle {
-            p,
-            normal,
-            area: 0.5,
-            radiance: Vec3::ONE,
-        };
+        let light = Light::Triangle { p, normal, area: 0.5, radiance: Vec3::ONE };
         let mut r = Pcg32::new(9, 9);
         let (mut est, mut reference) = (0.0f64, 0.0f64);
         let n = 200_000;
@@ -400,10 +353,7 @@ mod tests {
             let q = p[0] * b0 + p[1] * b1 + p[2] * (1.0 - b0 - b1);
             reference += (q.y / q.length().powi(3) * 0.5) as f64;
         }
-        assert!(
-            (est - reference).abs() / reference < 0.01,
-            "{est} vs {reference}"
-        );
+        assert!((est - reference).abs() / reference < 0.01, "{est} vs {reference}");
         assert!(sample_light(&light, Vec3::new(0.2, 2.0, 0.2), Vec2::splat(0.3)).is_none());
     }
 }

@@ -31,13 +31,7 @@ impl Shading {
     pub fn new(hit: &SurfaceHit, wo: Vec3) -> Shading {
         let outside = hit.n.dot(wo) > 0.0;
         let s = if outside { 1.0 } else { -1.0 };
-        Shading {
-            n: hit.ns * s,
-            ng: hit.n * s,
-            n_outward: hit.ns,
-            outside,
-            uv: hit.uv,
-        }
+        Shading { n: hit.ns * s, ng: hit.n * s, n_outward: hit.ns, outside, uv: hit.uv }
     }
 }
 
@@ -89,11 +83,7 @@ impl Material {
             Material::Emissive { albedo, .. } if albedo.max_element() > 0.0 => {
                 (*albedo * FRAC_1_PI, cosine_hemisphere_pdf(cos))
             }
-            Material::Phong {
-                diffuse,
-                specular,
-                shininess,
-            } => {
+            Material::Phong { diffuse, specular, shininess } => {
                 let kd = diffuse.eval(sh.uv);
                 let pd = Self::phong_diffuse_probability(kd, *specular);
                 let cos_alpha = reflect(wo, sh.n).dot(wi).max(0.0);
@@ -114,12 +104,9 @@ impl Material {
                     return None;
                 }
                 let wi = match self {
-                    Material::Phong {
-                        diffuse,
-                        specular,
-                        shininess,
-                    } if u_lobe
-                        >= Self::phong_diffuse_probability(diffuse.eval(sh.uv), *specular) =>
+                    Material::Phong { diffuse, specular, shininess }
+                        if u_lobe
+                            >= Self::phong_diffuse_probability(diffuse.eval(sh.uv), *specular) =>
                     {
                         Frame::from_normal(reflect(wo, sh.n)).to_world(power_cosine(u, *shininess))
                     }
@@ -204,12 +191,7 @@ mod tests {
             if let Some(s) = m.sample_bsdf(&sh, wo, r.next_f32(), r.next_2d()) {
                 a += s.weight.x as f64;
                 let (f, pdf) = m.eval_bsdf(&sh, wo, s.wi);
-                assert!(
-                    (s.pdf - pdf).abs() <= 1e-3 * pdf.max(1.0),
-                    "{} vs {}",
-                    s.pdf,
-                    pdf
-                );
+                assert!((s.pdf - pdf).abs() <= 1e-3 * pdf.max(1.0), "{} vs {}", s.pdf, pdf);
                 let _ = f;
             }
             let u = r.next_2d();
@@ -225,9 +207,7 @@ mod tests {
 
     #[test]
     fn lambertian_sampling_weight_is_the_albedo() {
-        let m = Material::Diffuse {
-            albedo: ColorSource::Constant(Vec3::splat(0.7)),
-        };
+        let m = Material::Diffuse { albedo: ColorSource::Constant(Vec3::splat(0.7)) };
         let (a, b) = albedo_two_ways(&m, Vec3::new(0.3, 0.8, 0.1).normalize());
         assert!((a - 0.7).abs() < 1e-4 && (b - 0.7).abs() < 5e-3, "{a} {b}");
     }
@@ -248,10 +228,7 @@ mod tests {
 
     #[test]
     fn dielectric_splits_by_fresnel_and_conserves_energy() {
-        let m = Material::Dielectric {
-            ior: 1.5,
-            tint: Vec3::ONE,
-        };
+        let m = Material::Dielectric { ior: 1.5, tint: Vec3::ONE };
         let wo = Vec3::new(0.6, 0.8, 0.0);
         let sh = Shading::new(&flat_hit(), wo);
         let kr = fresnel_dielectric(0.8, 1.5);

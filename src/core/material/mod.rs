@@ -45,11 +45,7 @@ pub enum Material {
     Diffuse { albedo: ColorSource },
     /// Lambertian plus a normalised Phong lobe: `f = kd/pi + ks (n+2)/(2 pi) cos^n(alpha)`,
     /// alpha the angle between the mirror direction of the light and the viewer.
-    Phong {
-        diffuse: ColorSource,
-        specular: Vec3,
-        shininess: f32,
-    },
+    Phong { diffuse: ColorSource, specular: Vec3, shininess: f32 },
     /// Perfect specular reflection, scaled by `color`.
     Mirror { color: Vec3 },
     /// Smooth dielectric interface with relative index `ior` (inside over outside); the

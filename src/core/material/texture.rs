@@ -47,19 +47,9 @@ impl Texture {
         let rgb = img.to_rgb32f();
         let texels = rgb
             .pixels()
-            .map(|p| {
-                Vec3::new(
-                    srgb_to_linear(p[0]),
-                    srgb_to_linear(p[1]),
-                    srgb_to_linear(p[2]),
-                )
-            })
+            .map(|p| Vec3::new(srgb_to_linear(p[0]), srgb_to_linear(p[1]), srgb_to_linear(p[2])))
             .collect();
-        Ok(Texture::from_linear(
-            rgb.width() as usize,
-            rgb.height() as usize,
-            texels,
-        ))
+        Ok(Texture::from_linear(rgb.width() as usize, rgb.height() as usize, texels))
     }
 
     /// A texture from linear texels (row-major, row 0 at the top).
@@ -67,12 +57,7 @@ impl Texture {
         assert_eq!(texels.len(), width * height);
         let sum = texels.iter().fold(Vec3::ZERO, |a, &b| a + b);
         let average = sum / texels.len().max(1) as f32;
-        Texture {
-            width,
-            height,
-            texels,
-            average,
-        }
+        Texture { width, height, texels, average }
     }
 
     pub fn average(&self) -> Vec3 {

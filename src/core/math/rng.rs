@@ -24,10 +24,7 @@ pub fn mix64(mut z: u64) -> u64 {
 impl Pcg32 {
     /// A generator for stream `stream` started from `seed`.
     pub fn new(seed: u64, stream: u64) -> Self {
-        let mut rng = Pcg32 {
-            state: 0,
-            inc: (stream << 1) | 1,
-        };
+        let mut rng = Pcg32 { state: 0, inc: (stream << 1) | 1 };
         rng.next_u32();
         rng.state = rng.state.wrapping_add(seed);
         rng.next_u32();

@@ -83,11 +83,7 @@ pub fn power_cosine(u: Vec2, n: f32) -> Vec3 {
 }
 
 pub fn power_cosine_pdf(cos_theta: f32, n: f32) -> f32 {
-    if cos_theta <= 0.0 {
-        0.0
-    } else {
-        (n + 1.0) * 0.5 * FRAC_1_PI * cos_theta.powf(n)
-    }
+    if cos_theta <= 0.0 { 0.0 } else { (n + 1.0) * 0.5 * FRAC_1_PI * cos_theta.powf(n) }
 }
 
 /// Veach's power heuristic (beta = 2) for two strategies.
@@ -139,9 +135,7 @@ mod tests {
         mut sample: impl FnMut(&mut Pcg32) -> Option<(Vec3, f32)>,
         g: impl Fn(Vec3) -> f32,
     ) -> f64 {
-        mean_of(Pcg32::new(17, 4), n, |r| {
-            sample(r).map_or(0.0, |(d, pdf)| (g(d) / pdf) as f64)
-        })
+        mean_of(Pcg32::new(17, 4), n, |r| sample(r).map_or(0.0, |(d, pdf)| (g(d) / pdf) as f64))
     }
 
     #[test]
@@ -164,10 +158,7 @@ mod tests {
             },
             |d| d.z * d.z,
         );
-        assert!(
-            (est - 2.0 * std::f64::consts::PI / 3.0).abs() < 0.01,
-            "{est}"
-        );
+        assert!((est - 2.0 * std::f64::consts::PI / 3.0).abs() < 0.01, "{est}");
     }
 
     #[test]
@@ -175,19 +166,11 @@ mod tests {
         for cos_max in [0.0f32, 0.5, 0.99, 0.9999] {
             let est = integral(
                 100_000,
-                |r| {
-                    Some((
-                        uniform_cone(r.next_2d(), cos_max),
-                        uniform_cone_pdf(cos_max),
-                    ))
-                },
+                |r| Some((uniform_cone(r.next_2d(), cos_max), uniform_cone_pdf(cos_max))),
                 |_| 1.0,
             );
             let want = 2.0 * std::f64::consts::PI * (1.0 - cos_max as f64);
-            assert!(
-                (est - want).abs() < 1e-3 * want.max(1e-3),
-                "{cos_max}: {est} vs {want}"
-            );
+            assert!((est - want).abs() < 1e-3 * want.max(1e-3), "{cos_max}: {est} vs {want}");
             // Every direction lies inside the cone; the mean cosine is (1 + cos_max) / 2.
             let mean = integral(
                 100_000,

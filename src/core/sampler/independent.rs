@@ -18,12 +18,7 @@ pub struct IndependentSampler {
 impl IndependentSampler {
     /// A sampler for the stream `seed` (the scene's seed mixed with a salt from `streams`).
     pub fn new(seed: u64) -> IndependentSampler {
-        IndependentSampler {
-            seed,
-            pixel: 0,
-            index: 0,
-            rng: Pcg32::for_sample(seed, 0, 0),
-        }
+        IndependentSampler { seed, pixel: 0, index: 0, rng: Pcg32::for_sample(seed, 0, 0) }
     }
 }
 
@@ -93,10 +88,7 @@ mod tests {
         for k in 0..16 {
             s.start_pixel_sample(42, k);
             let p = s.get_pixel_2d();
-            assert!(
-                (0.0..1.0).contains(&p.x) && (0.0..1.0).contains(&p.y),
-                "{p}"
-            );
+            assert!((0.0..1.0).contains(&p.x) && (0.0..1.0).contains(&p.y), "{p}");
             seen[((p.y * 4.0) as usize) * 4 + (p.x * 4.0) as usize] = true;
         }
         assert!(seen.iter().all(|&s| s), "{seen:?}");

@@ -43,12 +43,7 @@ impl ObjectMap {
     fn record(&mut self, object: usize, shapes: &Shapes) {
         self.ends.push((
             object,
-            [
-                shapes.spheres.len(),
-                shapes.planes.len(),
-                shapes.quadrics.len(),
-                shapes.meshes.len(),
-            ],
+            [shapes.spheres.len(), shapes.planes.len(), shapes.quadrics.len(), shapes.meshes.len()],
         ));
     }
 
@@ -95,10 +90,7 @@ impl Scene {
         for (name, m) in &doc.materials {
             let path = KeyPath::root().key("materials").key(name);
             index_of.insert(name.as_str(), materials.len() as u32);
-            materials.push((
-                name.clone(),
-                compile_material(m, base_dir, &mut textures, &path)?,
-            ));
+            materials.push((name.clone(), compile_material(m, base_dir, &mut textures, &path)?));
         }
 
         let mut shapes = Shapes::default();
@@ -118,20 +110,9 @@ impl Scene {
             match &o.shape {
                 ShapeDoc::Sphere { center, radius } => {
                     let material = material.expect("validated: spheres have a material");
-                    add_sphere(
-                        &mut shapes,
-                        Vec3::from(*center),
-                        *radius,
-                        &transform,
-                        m,
-                        material,
-                    );
+                    add_sphere(&mut shapes, Vec3::from(*center), *radius, &transform, m, material);
                 }
-                ShapeDoc::Plane {
-                    point,
-                    normal,
-                    uv_scale,
-                } => {
+                ShapeDoc::Plane { point, normal, uv_scale } => {
                     let material = material.expect("validated: planes have a material");
                     shapes.planes.push(make_plane(
                         Vec3::from(*point),
@@ -144,9 +125,7 @@ impl Scene {
                 ShapeDoc::Quadric { coefficients, clip } => {
                     let material = material.expect("validated: quadrics have a material");
                     let clip = clip.map(|c| (DVec3::from(c.min), DVec3::from(c.max)));
-                    shapes
-                        .quadrics
-                        .push(Quadric::new(coefficients, m, clip, material));
+                    shapes.quadrics.push(Quadric::new(coefficients, m, clip, material));
                 }
                 ShapeDoc::Mesh { file, smooth } => {
                     let path = base_dir.join(file);
@@ -180,10 +159,7 @@ impl Scene {
             .lights
             .iter()
             .map(|l| match l {
-                LightDoc::Point {
-                    position,
-                    intensity,
-                } => PointLight {
+                LightDoc::Point { position, intensity } => PointLight {
                     position: Vec3::from(*position),
                     intensity: Vec3::from(*intensity),
                 },
@@ -261,30 +237,21 @@ fn compile_material(
             })
         };
     Ok(match m {
-        MaterialDoc::Diffuse { color, texture } => Material::Diffuse {
-            albedo: source(color, texture)?,
-        },
-        MaterialDoc::Phong {
-            color,
-            specular,
-            shininess,
-            texture,
-        } => Material::Phong {
+        MaterialDoc::Diffuse { color, texture } => {
+            Material::Diffuse { albedo: source(color, texture)? }
+        }
+        MaterialDoc::Phong { color, specular, shininess, texture } => Material::Phong {
             diffuse: source(color, texture)?,
             specular: Vec3::from(*specular),
             shininess: *shininess,
         },
-        MaterialDoc::Mirror { color } => Material::Mirror {
-            color: Vec3::from(*color),
-        },
-        MaterialDoc::Dielectric { ior, color } => Material::Dielectric {
-            ior: *ior,
-            tint: Vec3::from(*color),
-        },
-        MaterialDoc::Emissive { radiance, albedo } => Material::Emissive {
-            radiance: Vec3::from(*radiance),
-            albedo: Vec3::from(*albedo),
-        },
+        MaterialDoc::Mirror { color } => Material::Mirror { color: Vec3::from(*color) },
+        MaterialDoc::Dielectric { ior, color } => {
+            Material::Dielectric { ior: *ior, tint: Vec3::from(*color) }
+        }
+        MaterialDoc::Emissive { radiance, albedo } => {
+            Material::Emissive { radiance: Vec3::from(*radiance), albedo: Vec3::from(*albedo) }
+        }
     })
 }
 

@@ -95,13 +95,7 @@ mod tests {
 
         let mut b = a.clone();
         b.render.aa_threshold = 0.3;
-        assert_eq!(
-            classify(&a, &b),
-            Invalidation {
-                redo_aa: true,
-                ..Default::default()
-            }
-        );
+        assert_eq!(classify(&a, &b), Invalidation { redo_aa: true, ..Default::default() });
 
         let mut b = a.clone();
         b.render.samples = 99;

@@ -54,10 +54,7 @@ pub struct KeyError {
 
 impl KeyError {
     pub fn new(path: KeyPath, message: impl Into<String>) -> KeyError {
-        KeyError {
-            path,
-            message: message.into(),
-        }
+        KeyError { path, message: message.into() }
     }
 }
 
@@ -85,11 +82,7 @@ impl SceneError {
         SceneError {
             file,
             line,
-            key: if e.path.0.is_empty() {
-                None
-            } else {
-                Some(e.path.to_string())
-            },
+            key: if e.path.0.is_empty() { None } else { Some(e.path.to_string()) },
             message: e.message,
         }
     }
@@ -107,11 +100,7 @@ impl fmt::Display for SceneError {
             write!(f, "{key}: ")?;
         }
         // Keep it on one line whatever the underlying library printed.
-        let msg = self
-            .message
-            .split_whitespace()
-            .collect::<Vec<_>>()
-            .join(" ");
+        let msg = self.message.split_whitespace().collect::<Vec<_>>().join(" ");
         write!(f, "{msg}")
     }
 }

@@ -35,16 +35,10 @@ impl SceneFeatures {
         let mats: Vec<&Material> = used.iter().map(|&m| scene.material(m)).collect();
         SceneFeatures {
             specular: mats.iter().any(|m| m.is_specular()),
-            refractive: mats
-                .iter()
-                .any(|m| matches!(m, Material::Dielectric { .. })),
+            refractive: mats.iter().any(|m| matches!(m, Material::Dielectric { .. })),
             diffuse: mats.iter().any(|m| m.is_diffuse_like()),
             textures: mats.iter().any(|m| m.is_textured()),
-            point_lights: scene
-                .lights
-                .lights
-                .iter()
-                .any(|l| matches!(l, Light::Point(_))),
+            point_lights: scene.lights.lights.iter().any(|l| matches!(l, Light::Point(_))),
             area_lights: scene.lights.has_area_lights(),
             unbounded: !shapes.planes.is_empty()
                 || shapes.quadrics.iter().any(|q| q.bounds().is_none()),
@@ -63,10 +57,6 @@ impl SceneFeatures {
             (self.unbounded, "unbounded objects"),
         ];
         let v: Vec<&str> = names.iter().filter(|(b, _)| *b).map(|(_, n)| *n).collect();
-        if v.is_empty() {
-            "nothing".into()
-        } else {
-            v.join(", ")
-        }
+        if v.is_empty() { "nothing".into() } else { v.join(", ") }
     }
 }

@@ -6,11 +6,7 @@ use toml::de::{DeTable, DeValue};
 
 /// 1-based line number of a byte offset.
 pub fn line_of_offset(src: &str, offset: usize) -> usize {
-    src.as_bytes()[..offset.min(src.len())]
-        .iter()
-        .filter(|&&b| b == b'\n')
-        .count()
-        + 1
+    src.as_bytes()[..offset.min(src.len())].iter().filter(|&&b| b == b'\n').count() + 1
 }
 
 /// A parsed source that answers "which line is this key on" and "which key is at this
@@ -44,9 +40,8 @@ impl<'a> Locator<'a> {
                         },
                         _ => break,
                     };
-                    let Some((key, v)) = t
-                        .iter()
-                        .find(|(key, _)| key.get_ref().as_ref() == k.as_str())
+                    let Some((key, v)) =
+                        t.iter().find(|(key, _)| key.get_ref().as_ref() == k.as_str())
                     else {
                         break;
                     };

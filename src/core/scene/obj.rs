@@ -67,10 +67,7 @@ pub fn load_obj(
 
         let normal_matrix = to_world.matrix3.inverse().transpose();
         let flips = to_world.matrix3.determinant() < 0.0;
-        let mut mesh = Mesh {
-            smooth,
-            ..Default::default()
-        };
+        let mut mesh = Mesh { smooth, ..Default::default() };
         let mut all_have_normals = true;
         let mut all_have_uvs = true;
         for model in &models {
@@ -177,16 +174,9 @@ fn convert_mtl(
         if !(ior.is_finite() && ior > 0.0) {
             return Err(format!("MTL material {:?}: Ni must be positive", m.name));
         }
-        Material::Dielectric {
-            ior,
-            tint: Vec3::ONE,
-        }
+        Material::Dielectric { ior, tint: Vec3::ONE }
     } else if ks.max_element() > 0.0 {
-        Material::Phong {
-            diffuse,
-            specular: ks,
-            shininess: m.shininess.unwrap_or(50.0).max(0.0),
-        }
+        Material::Phong { diffuse, specular: ks, shininess: m.shininess.unwrap_or(50.0).max(0.0) }
     } else {
         Material::Diffuse { albedo: diffuse }
     })

@@ -39,9 +39,7 @@ pub fn first_bad_line(path: &Path) -> Option<(usize, String)> {
                 if corners.len() < 3 {
                     Some("a face needs at least 3 vertices".to_string())
                 } else {
-                    corners
-                        .iter()
-                        .find_map(|corner| bad_corner(corner, [v, vt, vn]))
+                    corners.iter().find_map(|corner| bad_corner(corner, [v, vt, vn]))
                 }
             }
             _ => None,
@@ -65,11 +63,7 @@ fn bad_corner(corner: &str, counts: [i64; 3]) -> Option<String> {
             return Some(format!("face index {part:?} is not a number"));
         };
         let n = counts[k];
-        let ok = if index > 0 {
-            index <= n
-        } else {
-            index < 0 && -index <= n
-        };
+        let ok = if index > 0 { index <= n } else { index < 0 && -index <= n };
         if !ok {
             return Some(format!(
                 "face refers to {} {index}, but {n} are defined before it",
@@ -105,11 +99,6 @@ mod tests {
         assert_eq!(line, 4);
         assert!(what.contains("vertex 4"), "{what}");
         assert_eq!(check("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n").unwrap().0, 4);
-        assert_eq!(
-            check("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1//1 2//1 3//1\n")
-                .unwrap()
-                .0,
-            4
-        );
+        assert_eq!(check("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1//1 2//1 3//1\n").unwrap().0, 4);
     }
 }

@@ -20,73 +20,13 @@ const ZERO: QuadricCoefficients = QuadricCoefficients {
 
 /// Quadric presets by name, unit size in object space (scale them with the transform).
 pub const QUADRIC_PRESETS: [(&str, QuadricCoefficients); 7] = [
-    (
-        "sphere",
-        QuadricCoefficients {
-            a: 1.0,
-            e: 1.0,
-            h: 1.0,
-            j: -0.25,
-            ..ZERO
-        },
-    ),
-    (
-        "ellipsoid",
-        QuadricCoefficients {
-            a: 4.0,
-            e: 1.0,
-            h: 1.0,
-            j: -0.25,
-            ..ZERO
-        },
-    ),
-    (
-        "cylinder",
-        QuadricCoefficients {
-            a: 1.0,
-            h: 1.0,
-            j: -0.04,
-            ..ZERO
-        },
-    ),
-    (
-        "cone",
-        QuadricCoefficients {
-            a: 1.0,
-            e: -0.25,
-            h: 1.0,
-            ..ZERO
-        },
-    ),
-    (
-        "paraboloid",
-        QuadricCoefficients {
-            a: 1.0,
-            h: 1.0,
-            g: -0.5,
-            ..ZERO
-        },
-    ),
-    (
-        "hyperboloid, one sheet",
-        QuadricCoefficients {
-            a: 1.0,
-            e: -1.0,
-            h: 1.0,
-            j: -0.02,
-            ..ZERO
-        },
-    ),
-    (
-        "hyperboloid, two sheets",
-        QuadricCoefficients {
-            a: -1.0,
-            e: 1.0,
-            h: -1.0,
-            j: -0.02,
-            ..ZERO
-        },
-    ),
+    ("sphere", QuadricCoefficients { a: 1.0, e: 1.0, h: 1.0, j: -0.25, ..ZERO }),
+    ("ellipsoid", QuadricCoefficients { a: 4.0, e: 1.0, h: 1.0, j: -0.25, ..ZERO }),
+    ("cylinder", QuadricCoefficients { a: 1.0, h: 1.0, j: -0.04, ..ZERO }),
+    ("cone", QuadricCoefficients { a: 1.0, e: -0.25, h: 1.0, ..ZERO }),
+    ("paraboloid", QuadricCoefficients { a: 1.0, h: 1.0, g: -0.5, ..ZERO }),
+    ("hyperboloid, one sheet", QuadricCoefficients { a: 1.0, e: -1.0, h: 1.0, j: -0.02, ..ZERO }),
+    ("hyperboloid, two sheets", QuadricCoefficients { a: -1.0, e: 1.0, h: -1.0, j: -0.02, ..ZERO }),
 ];
 
 impl MaterialDoc {
@@ -95,10 +35,7 @@ impl MaterialDoc {
     /// file leaves out (an emissive material there must give its radiance).
     pub fn default_for(kind: &str) -> Option<MaterialDoc> {
         Some(match kind {
-            "diffuse" => MaterialDoc::Diffuse {
-                color: [0.6; 3],
-                texture: None,
-            },
+            "diffuse" => MaterialDoc::Diffuse { color: [0.6; 3], texture: None },
             "phong" => MaterialDoc::Phong {
                 color: [0.5; 3],
                 specular: [0.2; 3],
@@ -106,14 +43,8 @@ impl MaterialDoc {
                 texture: None,
             },
             "mirror" => MaterialDoc::Mirror { color: [0.95; 3] },
-            "dielectric" => MaterialDoc::Dielectric {
-                ior: 1.5,
-                color: [1.0; 3],
-            },
-            "emissive" => MaterialDoc::Emissive {
-                radiance: [5.0; 3],
-                albedo: [0.0; 3],
-            },
+            "dielectric" => MaterialDoc::Dielectric { ior: 1.5, color: [1.0; 3] },
+            "emissive" => MaterialDoc::Emissive { radiance: [5.0; 3], albedo: [0.0; 3] },
             _ => return None,
         })
     }

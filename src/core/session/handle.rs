@@ -84,10 +84,7 @@ impl Session {
                 }
             })
             .expect("spawn the render thread");
-        Session {
-            shared,
-            worker: Some(worker),
-        }
+        Session { shared, worker: Some(worker) }
     }
 
     /// Hands the worker a new document; stale work stops within one tile.
@@ -160,12 +157,7 @@ impl Session {
         for c in rgb.chunks_exact(3) {
             rgba.extend_from_slice(&[c[0], c[1], c[2], 255]);
         }
-        Snapshot {
-            width: film.width,
-            height: film.height,
-            rgba,
-            progress: st.progress.clone(),
-        }
+        Snapshot { width: film.width, height: film.height, rgba, progress: st.progress.clone() }
     }
 
     /// Blocks until the budget is met (or an error), then returns the film.

@@ -111,9 +111,7 @@ impl Worker {
             st.mask = mask.clone();
             st.stats.skipped.retain(|s| s.stage != "anti-aliasing pass");
             if st.stats.edge_pixels == 0 {
-                st.stats
-                    .skipped
-                    .push(Skip::new("anti-aliasing pass", "the edge mask is empty"));
+                st.stats.skipped.push(Skip::new("anti-aliasing pass", "the edge mask is empty"));
                 return;
             }
             mask

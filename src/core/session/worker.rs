@@ -34,11 +34,7 @@ struct Steps {
 
 impl Steps {
     fn fresh(compiled: bool) -> Steps {
-        Steps {
-            compiled,
-            refine_next: 1,
-            ..Default::default()
-        }
+        Steps { compiled, refine_next: 1, ..Default::default() }
     }
 }
 
@@ -298,11 +294,7 @@ impl Worker {
             self.finish();
             return;
         }
-        self.set_pass(if done == 0 {
-            PassKind::Base
-        } else {
-            PassKind::Refine(done)
-        });
+        self.set_pass(if done == 0 { PassKind::Base } else { PassKind::Refine(done) });
         let scene = self.scene.as_ref().expect("compiled");
         let shared = &self.shared;
         let generation = self.generation;
@@ -358,19 +350,13 @@ fn skips(scene: &Scene, report: &Report) -> Vec<Skip> {
     let f = SceneFeatures::of(scene);
     let mut v = report.skipped.clone();
     if !f.area_lights {
-        v.push(Skip::new(
-            "area-light sampling",
-            "no emissive spheres or triangles",
-        ));
+        v.push(Skip::new("area-light sampling", "no emissive spheres or triangles"));
     }
     if !f.textures {
         v.push(Skip::new("texture lookups", "no textures"));
     }
     if !f.unbounded {
-        v.push(Skip::new(
-            "unbounded-object tests",
-            "no planes or unclipped quadrics",
-        ));
+        v.push(Skip::new("unbounded-object tests", "no planes or unclipped quadrics"));
     }
     v
 }

@@ -68,18 +68,9 @@ pub fn cube() -> (Vec<Vec3>, Vec<[u32; 3]>) {
     let v: Vec<Vec3> = (0..8)
         .map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32) - 0.5)
         .collect();
-    let quads = [
-        [0, 2, 3, 1],
-        [4, 5, 7, 6],
-        [0, 1, 5, 4],
-        [2, 6, 7, 3],
-        [0, 4, 6, 2],
-        [1, 3, 7, 5],
-    ];
-    let f = quads
-        .iter()
-        .flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]])
-        .collect();
+    let quads =
+        [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+    let f = quads.iter().flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]]).collect();
     (v, f)
 }
 
@@ -105,11 +96,7 @@ pub fn torus(assets: &std::path::Path) -> Result<(Vec<Vec3>, Vec<[u32; 3]>), Str
     let (models, _) = tobj::load_obj(&path, &tobj::GPU_LOAD_OPTIONS)
         .map_err(|e| format!("{}: {e}", path.display()))?;
     let m = &models.first().ok_or("torus.obj has no model")?.mesh;
-    let v = m
-        .positions
-        .chunks(3)
-        .map(|p| Vec3::new(p[0], p[1], p[2]))
-        .collect();
+    let v = m.positions.chunks(3).map(|p| Vec3::new(p[0], p[1], p[2])).collect();
     let f = m.indices.chunks(3).map(|t| [t[0], t[1], t[2]]).collect();
     Ok((v, f))
 }

@@ -62,11 +62,7 @@ pub fn stress_round(round: u64, scenes: &Path, report: &mut StressReport) -> Res
     }
     let mut rng = Pcg32::new(round, 0x57e5);
     for (k, kind) in PrimitiveKind::ALL.iter().enumerate() {
-        let distance = if rng.next_f32() < 0.2 {
-            0.0
-        } else {
-            10f32.powf(5.0 * rng.next_f32())
-        };
+        let distance = if rng.next_f32() < 0.2 { 0.0 } else { 10f32.powf(5.0 * rng.next_f32()) };
         // Sizes down to 1e-4, and no smaller than 1e-4 of the distance (below that f32
         // cannot place points on the shape apart).
         let lo = (-4.0f32).max(distance.max(1.0).log10() - 4.0);
@@ -88,14 +84,8 @@ pub fn stress_round(round: u64, scenes: &Path, report: &mut StressReport) -> Res
         ring + jitter(rng, 0.05)
     };
     for (name, counts) in [
-        (
-            "icosphere",
-            leaks(meshes::icosphere(3), 1, &mut rng, |_, r| jitter(r, 0.5)),
-        ),
-        (
-            "cube",
-            leaks(meshes::cube(), 100, &mut rng, |_, r| jitter(r, 0.3)),
-        ),
+        ("icosphere", leaks(meshes::icosphere(3), 1, &mut rng, |_, r| jitter(r, 0.5))),
+        ("cube", leaks(meshes::cube(), 100, &mut rng, |_, r| jitter(r, 0.3))),
         ("torus", leaks(torus, 1, &mut rng, tube)),
     ] {
         if counts.failures > 0 {

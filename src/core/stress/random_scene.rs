@@ -20,11 +20,7 @@ impl Draw {
 
     /// `[x, y, z]`, each coordinate drawn between its bounds (x first).
     fn vec3(&mut self, lo: [f32; 3], hi: [f32; 3]) -> String {
-        let v = [
-            self.f(lo[0], hi[0]),
-            self.f(lo[1], hi[1]),
-            self.f(lo[2], hi[2]),
-        ];
+        let v = [self.f(lo[0], hi[0]), self.f(lo[1], hi[1]), self.f(lo[2], hi[2])];
         format!("[{}, {}, {}]", v[0], v[1], v[2])
     }
 }
@@ -133,18 +129,11 @@ pub fn render_random_scene(seed: u64, base: &Path) -> Option<Result<SceneCounts,
         Err(e) => return Some(Err(format!("seed {seed}: {e}"))),
     };
     let pixels = u64::from(scene.camera.width * scene.camera.height);
-    let mut counts = SceneCounts {
-        scenes: 1,
-        ..Default::default()
-    };
+    let mut counts = SceneCounts { scenes: 1, ..Default::default() };
     // Every integrator, SPPM's iterations included, through the one render loop.
     for kind in IntegratorKind::ALL {
         let mut integ = integrator::create(kind, &scene);
-        let opts = RenderOptions {
-            spp: 3,
-            seed,
-            ..Default::default()
-        };
+        let opts = RenderOptions { spp: 3, seed, ..Default::default() };
         let (film, stats) = render(&scene, integ.as_mut(), &opts);
         counts.samples += 3 * pixels;
         counts.non_finite += stats.non_finite;

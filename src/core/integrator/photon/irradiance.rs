@@ -57,20 +57,11 @@ impl IrradianceCache {
                 }
             })
             .collect();
-        let positions: Vec<[f32; 3]> = chosen
-            .iter()
-            .map(|&i| map.photons[i].position.to_array())
-            .collect();
-        let tree = if positions.is_empty() {
-            None
-        } else {
-            PhotonTree::new_from_slice(&positions).ok()
-        };
-        IrradianceCache {
-            points,
-            tree,
-            max_radius,
-        }
+        let positions: Vec<[f32; 3]> =
+            chosen.iter().map(|&i| map.photons[i].position.to_array()).collect();
+        let tree =
+            if positions.is_empty() { None } else { PhotonTree::new_from_slice(&positions).ok() };
+        IrradianceCache { points, tree, max_radius }
     }
 
     pub fn len(&self) -> usize {
@@ -158,17 +149,10 @@ mod tests {
         let cache = IrradianceCache::build(&map, 200, 0.1, Kernel::Cone);
         assert!(cache.len() >= 2 * n / STRIDE);
         for &(x, z) in &[(0.25f32, 0.5f32), (0.5, 0.5), (0.75, 0.3)] {
-            let e = cache
-                .lookup(Vec3::new(x, 0.0, z), Vec3::Y)
-                .expect("a floor point");
-            assert!(
-                (e.x - 1.0).abs() < 0.15,
-                "floor irradiance {e} at ({x}, {z})"
-            );
+            let e = cache.lookup(Vec3::new(x, 0.0, z), Vec3::Y).expect("a floor point");
+            assert!((e.x - 1.0).abs() < 0.15, "floor irradiance {e} at ({x}, {z})");
         }
-        let wall = cache
-            .lookup(Vec3::new(0.5, 0.5, 0.5), Vec3::X)
-            .expect("a wall point");
+        let wall = cache.lookup(Vec3::new(0.5, 0.5, 0.5), Vec3::X).expect("a wall point");
         assert!((wall.x - 5.0).abs() < 0.75, "wall irradiance {wall}");
         assert!(cache.lookup(Vec3::new(0.5, 0.5, 0.5), -Vec3::Z).is_none());
     }

@@ -60,10 +60,7 @@ impl PhotonMap {
     /// A map whose tree is built only if it is ever queried (a map the current settings do
     /// not read, kept for an edit that may): no sort, no tree until then.
     pub fn new_lazy(photons: Vec<Photon>) -> PhotonMap {
-        PhotonMap {
-            photons,
-            tree: OnceLock::new(),
-        }
+        PhotonMap { photons, tree: OnceLock::new() }
     }
 
     /// Whether the tree has been built.
@@ -76,11 +73,7 @@ impl PhotonMap {
             .get_or_init(|| {
                 let points: Vec<[f32; 3]> =
                     self.photons.iter().map(|p| p.position.to_array()).collect();
-                if points.is_empty() {
-                    None
-                } else {
-                    PhotonTree::new_from_slice(&points).ok()
-                }
+                if points.is_empty() { None } else { PhotonTree::new_from_slice(&points).ok() }
             })
             .as_ref()
     }
@@ -129,21 +122,15 @@ impl PhotonMap {
             .unsorted()
             .execute();
         out.extend(found.iter().map(|r| (r.item, r.distance)));
-        if out.len() >= k {
-            out.iter().fold(0.0f32, |m, &(_, d2)| m.max(d2))
-        } else {
-            max_r2
-        }
+        if out.len() >= k { out.iter().fold(0.0f32, |m, &(_, d2)| m.max(d2)) } else { max_r2 }
     }
 }
 
 /// Sorts photons along the Z-order curve through their bounding box (21 bits per axis).
 fn sort_by_morton_code(photons: &mut Vec<Photon>) {
-    let (lo, hi) = photons
-        .iter()
-        .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), p| {
-            (lo.min(p.position), hi.max(p.position))
-        });
+    let (lo, hi) = photons.iter().fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), p| {
+        (lo.min(p.position), hi.max(p.position))
+    });
     let scale =
         Vec3::splat((1u32 << 21) as f32 - 1.0) / (hi - lo).max(Vec3::splat(f32::MIN_POSITIVE));
     let mut keys: Vec<(u64, u32)> = photons

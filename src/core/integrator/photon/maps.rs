@@ -86,14 +86,10 @@ impl PhotonMaps {
         let caustic = if !lights {
             Default::default()
         } else if targets.is_empty() {
-            stats
-                .skipped
-                .push(Skip::new("caustic map", "no specular surfaces"));
+            stats.skipped.push(Skip::new("caustic map", "no specular surfaces"));
             Default::default()
         } else if s.caustic_photons == 0 {
-            stats
-                .skipped
-                .push(Skip::new("caustic map", "caustic_photons = 0"));
+            stats.skipped.push(Skip::new("caustic map", "caustic_photons = 0"));
             Default::default()
         } else {
             stats.caustic_emitted = s.caustic_photons;
@@ -144,9 +140,7 @@ impl PhotonMaps {
         };
         stats.irradiance_time = t2.elapsed();
         if !s.shadow_photons {
-            stats
-                .skipped
-                .push(Skip::new("shadow photons", "shadow_photons = false"));
+            stats.skipped.push(Skip::new("shadow photons", "shadow_photons = false"));
         }
         PhotonMaps {
             global: global_map,

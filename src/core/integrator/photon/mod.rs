@@ -175,15 +175,7 @@ impl PhotonMapper {
             return albedo.eval(g.sh.uv) * e * std::f32::consts::FRAC_1_PI;
         }
         counter.estimates += 1;
-        PhotonMaps::estimate(
-            &self.maps.global_all,
-            &self.settings,
-            &g.hit,
-            m,
-            &g.sh,
-            g.wo,
-            scratch,
-        )
+        PhotonMaps::estimate(&self.maps.global_all, &self.settings, &g.hit, m, &g.sh, g.wo, scratch)
     }
 }
 
@@ -240,11 +232,7 @@ impl Integrator for PhotonMapper {
             RefreshSchedule::Balanced => {
                 // Read directly, the maps' noise is the image's; behind a final gather it is
                 // one bounce away and matters less than camera samples.
-                let camera_share = if scene.settings.final_gather > 0 {
-                    4
-                } else {
-                    1
-                };
+                let camera_share = if scene.settings.final_gather > 0 { 4 } else { 1 };
                 since >= self.trace_cost * camera_share
             }
             RefreshSchedule::EveryPass => true,
@@ -282,10 +270,7 @@ impl Integrator for PhotonMapper {
                 st.irradiance_time.as_secs_f64()
             ));
         }
-        Report {
-            figures,
-            skipped: st.skipped.clone(),
-        }
+        Report { figures, skipped: st.skipped.clone() }
     }
 
     fn photon_density(&self, scene: &Scene) -> Option<DensityImage> {

@@ -53,19 +53,15 @@ impl CausticTargets {
         let mut t = CausticTargets::default();
         for s in &shapes.spheres {
             if specular(s.material) {
-                t.targets.push(Target {
-                    center: s.center,
-                    radius: s.radius,
-                });
+                t.targets.push(Target { center: s.center, radius: s.radius });
             }
         }
         for q in &shapes.quadrics {
             if specular(q.material) {
                 match q.bounds() {
-                    Some(b) => t.targets.push(Target {
-                        center: b.centroid(),
-                        radius: 0.5 * b.extent().length(),
-                    }),
+                    Some(b) => t
+                        .targets
+                        .push(Target { center: b.centroid(), radius: 0.5 * b.extent().length() }),
                     None => t.everywhere = true,
                 }
             }
@@ -110,11 +106,7 @@ impl CausticTargets {
         }
         let sin2 = r2 / dist2;
         let cos_max = (1.0 - sin2).sqrt();
-        let one_minus = if sin2 < 1e-3 {
-            sin2 * 0.5 + sin2 * sin2 * 0.125
-        } else {
-            1.0 - cos_max
-        };
+        let one_minus = if sin2 < 1e-3 { sin2 * 0.5 + sin2 * sin2 * 0.125 } else { 1.0 - cos_max };
         Some((d / dist2.sqrt(), cos_max, one_minus))
     }
 
@@ -216,16 +208,7 @@ pub fn trace_photons(
                     MapKind::Caustic => emit_caustic(scene, targets, &mut rng),
                 };
                 if let Some((ray, power, light)) = emitted {
-                    trace_one(
-                        scene,
-                        kind,
-                        ray,
-                        power * scale,
-                        light,
-                        &mut rng,
-                        opts,
-                        &mut out,
-                    );
+                    trace_one(scene, kind, ray, power * scale, light, &mut rng, opts, &mut out);
                 }
             }
             out
@@ -250,16 +233,9 @@ fn point_on_light(light: &Light, rng: &mut impl Sampler) -> (Vec3, Vec3, Vec3, f
         Light::Sphere { center, radius, .. } => {
             let n = uniform_sphere(rng.get_2d());
             let p = *center + n * *radius;
-            (
-                p,
-                gamma(5) * (center.abs() + (n * *radius).abs()),
-                n,
-                4.0 * PI * radius * radius,
-            )
+            (p, gamma(5) * (center.abs() + (n * *radius).abs()), n, 4.0 * PI * radius * radius)
         }
-        Light::Triangle {
-            p, normal, area, ..
-        } => {
+        Light::Triangle { p, normal, area, .. } => {
             let (b0, b1) = uniform_triangle(rng.get_2d());
             let x = p[0] * b0 + p[1] * b1 + p[2] * (1.0 - b0 - b1);
             let err =
@@ -270,11 +246,7 @@ fn point_on_light(light: &Light, rng: &mut impl Sampler) -> (Vec3, Vec3, Vec3, f
 }
 
 fn emission_ray(x: Vec3, err: Vec3, n: Vec3, w: Vec3) -> Ray {
-    let o = if n == Vec3::ZERO {
-        x
-    } else {
-        offset_ray_origin(x, err, n, w)
-    };
+    let o = if n == Vec3::ZERO { x } else { offset_ray_origin(x, err, n, w) };
     Ray::new(o, w)
 }
 
@@ -337,11 +309,7 @@ fn shadow_photons(scene: &Scene, ray: &Ray, first_t: f32, light: u32, out: &mut 
             return;
         };
         if scene.material(h.material).is_diffuse_like() {
-            out.shadow.push(ShadowMark {
-                position: h.p,
-                light,
-                lit: false,
-            });
+            out.shadow.push(ShadowMark { position: h.p, light, lit: false });
         }
         o = h.p;
     }
@@ -368,22 +336,13 @@ fn trace_one(
         let wo = -ray.d;
         if bounce == 0 && kind == MapKind::Global && opts.shadow_photons {
             if material.is_diffuse_like() {
-                out.shadow.push(ShadowMark {
-                    position: hit.p,
-                    light,
-                    lit: true,
-                });
+                out.shadow.push(ShadowMark { position: hit.p, light, lit: true });
             }
             shadow_photons(scene, &ray, hit.t, light, out);
         }
         if material.is_diffuse_like() {
             let ng = if hit.n.dot(wo) < 0.0 { -hit.n } else { hit.n };
-            let photon = Photon {
-                position: hit.p,
-                incoming: wo,
-                power,
-                normal: ng,
-            };
+            let photon = Photon { position: hit.p, incoming: wo, power, normal: ng };
             match kind {
                 MapKind::Caustic => {
                     if bounce > 0 {
@@ -406,11 +365,7 @@ fn trace_one(
             return;
         };
         // Importance transport: undo the radiance compression of refraction.
-        let weight = if bs.transmitted {
-            bs.weight * (bs.eta * bs.eta)
-        } else {
-            bs.weight
-        };
+        let weight = if bs.transmitted { bs.weight * (bs.eta * bs.eta) } else { bs.weight };
         let survive = weight.max_element().min(1.0);
         if survive <= 0.0 || rng.get_1d() >= survive {
             return;

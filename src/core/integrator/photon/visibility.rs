@@ -22,11 +22,7 @@ impl VisibilityMap {
     pub fn new(marks: Vec<ShadowMark>, radius: f32) -> Option<VisibilityMap> {
         let points: Vec<[f32; 3]> = marks.iter().map(|m| m.position.to_array()).collect();
         let tree = PhotonTree::new_from_slice(&points).ok()?;
-        Some(VisibilityMap {
-            marks,
-            tree,
-            radius2: radius * radius,
-        })
+        Some(VisibilityMap { marks, tree, radius2: radius * radius })
     }
 
     pub fn len(&self) -> usize {

@@ -18,18 +18,7 @@ type R<T> = Result<T, KeyError>;
 macro_rules! copy_coefficients {
     ($from:expr => $to:ident) => {{
         let c = $from;
-        $to {
-            a: c.a,
-            b: c.b,
-            c: c.c,
-            d: c.d,
-            e: c.e,
-            f: c.f,
-            g: c.g,
-            h: c.h,
-            i: c.i,
-            j: c.j,
-        }
+        $to { a: c.a, b: c.b, c: c.c, d: c.d, e: c.e, f: c.f, g: c.g, h: c.h, i: c.i, j: c.j }
     }};
 }
 
@@ -50,10 +39,7 @@ fn choice<T>(
     match name {
         None => Ok(default),
         Some(name) => parse(&name).ok_or_else(|| {
-            KeyError::new(
-                table.key(key),
-                format!("unknown {key} {name:?} (expected {expected})"),
-            )
+            KeyError::new(table.key(key), format!("unknown {key} {name:?} (expected {expected})"))
         }),
     }
 }
@@ -148,13 +134,7 @@ impl SceneDoc {
         for (i, o) in raw.objects.into_iter().enumerate() {
             objects.push(object_from_raw(o, &root.key("objects").index(i))?);
         }
-        Ok(SceneDoc {
-            camera,
-            render,
-            materials,
-            lights,
-            objects,
-        })
+        Ok(SceneDoc { camera, render, materials, lights, objects })
     }
 
     /// The file schema for this document (what Save writes).
@@ -195,10 +175,7 @@ impl SceneDoc {
                 .lights
                 .iter()
                 .map(|l| match l {
-                    LightDoc::Point {
-                        position,
-                        intensity,
-                    } => RawLight {
+                    LightDoc::Point { position, intensity } => RawLight {
                         kind: Some("point".into()),
                         position: Some(*position),
                         intensity: Some(*intensity),
@@ -228,33 +205,18 @@ fn material_from_raw(m: RawMaterial, path: &KeyPath) -> R<MaterialDoc> {
         _ => false,
     };
     let check = |allowed: &[&str]| -> R<()> {
-        let others: Vec<(&str, bool)> = [
-            "color",
-            "texture",
-            "specular",
-            "shininess",
-            "ior",
-            "radiance",
-            "albedo",
-        ]
-        .into_iter()
-        .filter(|k| !allowed.contains(k))
-        .map(|k| (k, has(k)))
-        .collect();
-        reject_present(
-            path,
-            &format!("{kind} material"),
-            &allowed.join(", "),
-            &others,
-        )
+        let others: Vec<(&str, bool)> =
+            ["color", "texture", "specular", "shininess", "ior", "radiance", "albedo"]
+                .into_iter()
+                .filter(|k| !allowed.contains(k))
+                .map(|k| (k, has(k)))
+                .collect();
+        reject_present(path, &format!("{kind} material"), &allowed.join(", "), &others)
     };
     Ok(match kind.as_str() {
         "diffuse" => {
             check(&["color", "texture"])?;
-            MaterialDoc::Diffuse {
-                color: m.color.unwrap_or([0.5; 3]),
-                texture: m.texture,
-            }
+            MaterialDoc::Diffuse { color: m.color.unwrap_or([0.5; 3]), texture: m.texture }
         }
         "phong" => {
             check(&["color", "texture", "specular", "shininess"])?;
@@ -267,9 +229,7 @@ fn material_from_raw(m: RawMaterial, path: &KeyPath) -> R<MaterialDoc> {
         }
         "mirror" => {
             check(&["color"])?;
-            MaterialDoc::Mirror {
-                color: m.color.unwrap_or([1.0; 3]),
-            }
+            MaterialDoc::Mirror { color: m.color.unwrap_or([1.0; 3]) }
         }
         "dielectric" => {
             check(&["ior", "color"])?;
@@ -297,21 +257,13 @@ fn material_from_raw(m: RawMaterial, path: &KeyPath) -> R<MaterialDoc> {
 }
 
 fn material_to_raw(m: &MaterialDoc) -> RawMaterial {
-    let mut r = RawMaterial {
-        kind: Some(m.kind_name().to_string()),
-        ..Default::default()
-    };
+    let mut r = RawMaterial { kind: Some(m.kind_name().to_string()), ..Default::default() };
     match m {
         MaterialDoc::Diffuse { color, texture } => {
             r.color = Some(*color);
             r.texture = texture.clone();
         }
-        MaterialDoc::Phong {
-            color,
-            specular,
-            shininess,
-            texture,
-        } => {
+        MaterialDoc::Phong { color, specular, shininess, texture } => {
             r.color = Some(*color);
             r.specular = Some(*specular);
             r.shininess = Some(*shininess);
@@ -354,12 +306,7 @@ fn object_from_raw(o: RawObject, path: &KeyPath) -> R<ObjectDoc> {
     };
     let shape = match kind.as_str() {
         "sphere" => {
-            reject_present(
-                path,
-                "sphere",
-                "center, radius",
-                &present(&["center", "radius"]),
-            )?;
+            reject_present(path, "sphere", "center, radius", &present(&["center", "radius"]))?;
             ShapeDoc::Sphere {
                 center: required(o.center, &path.key("center"), "sphere center")?,
                 radius: required(o.radius, &path.key("radius"), "sphere radius")?,
@@ -385,17 +332,10 @@ fn object_from_raw(o: RawObject, path: &KeyPath) -> R<ObjectDoc> {
                 "coefficients, clip",
                 &present(&["coefficients", "clip"]),
             )?;
-            let c = required(
-                o.coefficients,
-                &path.key("coefficients"),
-                "quadric coefficients",
-            )?;
+            let c = required(o.coefficients, &path.key("coefficients"), "quadric coefficients")?;
             ShapeDoc::Quadric {
                 coefficients: copy_coefficients!(c => QuadricCoefficients),
-                clip: o.clip.map(|c| ClipBox {
-                    min: c.min,
-                    max: c.max,
-                }),
+                clip: o.clip.map(|c| ClipBox { min: c.min, max: c.max }),
             }
         }
         "mesh" => {
@@ -423,12 +363,7 @@ fn object_from_raw(o: RawObject, path: &KeyPath) -> R<ObjectDoc> {
         rotate: t.rotate.unwrap_or([0.0; 3]),
         scale: t.scale.unwrap_or([1.0; 3]),
     });
-    Ok(ObjectDoc {
-        name: o.name,
-        shape,
-        material: o.material,
-        transform,
-    })
+    Ok(ObjectDoc { name: o.name, shape, material: o.material, transform })
 }
 
 fn object_to_raw(o: &ObjectDoc) -> RawObject {
@@ -448,24 +383,14 @@ fn object_to_raw(o: &ObjectDoc) -> RawObject {
             r.center = Some(*center);
             r.radius = Some(*radius);
         }
-        ShapeDoc::Plane {
-            point,
-            normal,
-            uv_scale,
-        } => {
+        ShapeDoc::Plane { point, normal, uv_scale } => {
             r.point = Some(*point);
             r.normal = Some(*normal);
             r.uv_scale = Some(*uv_scale);
         }
-        ShapeDoc::Quadric {
-            coefficients: c,
-            clip,
-        } => {
+        ShapeDoc::Quadric { coefficients: c, clip } => {
             r.coefficients = Some(copy_coefficients!(c => RawCoefficients));
-            r.clip = clip.map(|c| RawClip {
-                min: c.min,
-                max: c.max,
-            });
+            r.clip = clip.map(|c| RawClip { min: c.min, max: c.max });
         }
         ShapeDoc::Mesh { file, smooth } => {
             r.file = Some(file.clone());

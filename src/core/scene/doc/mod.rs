@@ -153,10 +153,7 @@ impl MaterialDoc {
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum LightDoc {
-    Point {
-        position: [f32; 3],
-        intensity: [f32; 3],
-    },
+    Point { position: [f32; 3], intensity: [f32; 3] },
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -171,23 +168,10 @@ pub struct ObjectDoc {
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum ShapeDoc {
-    Sphere {
-        center: [f32; 3],
-        radius: f32,
-    },
-    Plane {
-        point: [f32; 3],
-        normal: [f32; 3],
-        uv_scale: f32,
-    },
-    Quadric {
-        coefficients: QuadricCoefficients,
-        clip: Option<ClipBox>,
-    },
-    Mesh {
-        file: String,
-        smooth: bool,
-    },
+    Sphere { center: [f32; 3], radius: f32 },
+    Plane { point: [f32; 3], normal: [f32; 3], uv_scale: f32 },
+    Quadric { coefficients: QuadricCoefficients, clip: Option<ClipBox> },
+    Mesh { file: String, smooth: bool },
 }
 
 impl ShapeDoc {
@@ -217,11 +201,7 @@ pub struct TransformDoc {
 
 impl Default for TransformDoc {
     fn default() -> Self {
-        TransformDoc {
-            translate: [0.0; 3],
-            rotate: [0.0; 3],
-            scale: [1.0; 3],
-        }
+        TransformDoc { translate: [0.0; 3], rotate: [0.0; 3], scale: [1.0; 3] }
     }
 }
 

@@ -13,20 +13,14 @@ fn finite<const N: usize, T: Into<f64> + Copy>(v: [T; N], path: &KeyPath) -> R<(
     if v.iter().all(|x| (*x).into().is_finite()) {
         Ok(())
     } else {
-        Err(KeyError::new(
-            path.clone(),
-            "must be finite (no NaN or infinity)",
-        ))
+        Err(KeyError::new(path.clone(), "must be finite (no NaN or infinity)"))
     }
 }
 
 fn colour(v: [f32; 3], path: &KeyPath) -> R<()> {
     finite(v, path)?;
     if v.iter().any(|&x| x < 0.0) {
-        return Err(KeyError::new(
-            path.clone(),
-            format!("colour must not be negative, got {v:?}"),
-        ));
+        return Err(KeyError::new(path.clone(), format!("colour must not be negative, got {v:?}")));
     }
     Ok(())
 }
@@ -35,10 +29,7 @@ fn positive(x: f32, path: &KeyPath, what: &str) -> R<()> {
     if x.is_finite() && x > 0.0 {
         Ok(())
     } else {
-        Err(KeyError::new(
-            path.clone(),
-            format!("{what} must be positive and finite, got {x}"),
-        ))
+        Err(KeyError::new(path.clone(), format!("{what} must be positive and finite, got {x}")))
     }
 }
 
@@ -102,10 +93,7 @@ impl SceneDoc {
                 format!("must be finite and not negative, got {}", r.aa_threshold),
             ));
         }
-        for (key, v) in [
-            ("photons", r.photons),
-            ("caustic_photons", r.caustic_photons),
-        ] {
+        for (key, v) in [("photons", r.photons), ("caustic_photons", r.caustic_photons)] {
             if v > MAX_PHOTONS {
                 return Err(KeyError::new(
                     rp.key(key),
@@ -136,12 +124,7 @@ impl SceneDoc {
                     colour(*color, &mp.key("color"))?;
                     nonempty_path(texture.as_deref(), &mp.key("texture"))?;
                 }
-                MaterialDoc::Phong {
-                    color,
-                    specular,
-                    shininess,
-                    texture,
-                } => {
+                MaterialDoc::Phong { color, specular, shininess, texture } => {
                     colour(*color, &mp.key("color"))?;
                     colour(*specular, &mp.key("specular"))?;
                     if !(shininess.is_finite() && *shininess >= 0.0) {
@@ -167,10 +150,7 @@ impl SceneDoc {
         for (i, l) in self.lights.iter().enumerate() {
             let lp = root.key("lights").index(i);
             match l {
-                LightDoc::Point {
-                    position,
-                    intensity,
-                } => {
+                LightDoc::Point { position, intensity } => {
                     finite(*position, &lp.key("position"))?;
                     colour(*intensity, &lp.key("intensity"))?;
                 }
@@ -178,10 +158,7 @@ impl SceneDoc {
         }
 
         if self.objects.is_empty() {
-            return Err(KeyError::new(
-                root.key("objects"),
-                "the scene has no objects",
-            ));
+            return Err(KeyError::new(root.key("objects"), "the scene has no objects"));
         }
         for (i, o) in self.objects.iter().enumerate() {
             self.validate_object(o, &root.key("objects").index(i))?;
@@ -206,11 +183,7 @@ impl SceneDoc {
                 finite(*center, &op.key("center"))?;
                 positive(*radius, &op.key("radius"), "radius")?;
             }
-            ShapeDoc::Plane {
-                point,
-                normal,
-                uv_scale,
-            } => {
+            ShapeDoc::Plane { point, normal, uv_scale } => {
                 finite(*point, &op.key("point"))?;
                 finite(*normal, &op.key("normal"))?;
                 if Vec3::from(*normal).length_squared() == 0.0 {

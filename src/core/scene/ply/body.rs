@@ -5,11 +5,7 @@ use super::header::{Element, Property, Scalar};
 /// The body, read value by value.
 pub(super) enum Body<'a> {
     Ascii(AsciiBody<'a>),
-    Binary {
-        bytes: &'a [u8],
-        at: usize,
-        little: bool,
-    },
+    Binary { bytes: &'a [u8], at: usize, little: bool },
 }
 
 /// ASCII body: one element item per line.
@@ -24,10 +20,7 @@ pub(super) struct AsciiBody<'a> {
 impl<'a> AsciiBody<'a> {
     pub(super) fn new(body: &'a [u8], header_lines: usize) -> Result<Self, String> {
         let text = std::str::from_utf8(body).map_err(|e| {
-            format!(
-                ": the ASCII body is not text (byte {} of the body)",
-                e.valid_up_to()
-            )
+            format!(": the ASCII body is not text (byte {} of the body)", e.valid_up_to())
         })?;
         Ok(AsciiBody {
             len: text.len(),

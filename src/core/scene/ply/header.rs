@@ -100,11 +100,7 @@ pub(super) fn parse_header(bytes: &[u8]) -> Result<Header<'_>, String> {
                 let Ok(count) = count.parse::<usize>() else {
                     return err(&format!("element {name}: count {count:?} is not a number"));
                 };
-                elements.push(Element {
-                    name: name.to_string(),
-                    count,
-                    properties: Vec::new(),
-                });
+                elements.push(Element { name: name.to_string(), count, properties: Vec::new() });
             }
             ["property", "list", count_ty, value_ty, name] => {
                 let (Some(list), Some(value)) = (Scalar::parse(count_ty), Scalar::parse(value_ty))
@@ -114,11 +110,7 @@ pub(super) fn parse_header(bytes: &[u8]) -> Result<Header<'_>, String> {
                 let Some(e) = elements.last_mut() else {
                     return err("a property before any element");
                 };
-                e.properties.push(Property {
-                    name: name.to_string(),
-                    list: Some(list),
-                    value,
-                });
+                e.properties.push(Property { name: name.to_string(), list: Some(list), value });
             }
             ["property", ty, name] => {
                 let Some(value) = Scalar::parse(ty) else {
@@ -127,21 +119,12 @@ pub(super) fn parse_header(bytes: &[u8]) -> Result<Header<'_>, String> {
                 let Some(e) = elements.last_mut() else {
                     return err("a property before any element");
                 };
-                e.properties.push(Property {
-                    name: name.to_string(),
-                    list: None,
-                    value,
-                });
+                e.properties.push(Property { name: name.to_string(), list: None, value });
             }
             ["end_header"] => break,
             _ => return err(&format!("cannot read header line {line:?}")),
         }
     }
     let format = format.ok_or(": the header has no format line")?;
-    Ok(Header {
-        format,
-        elements,
-        body: &bytes[at..],
-        lines: line_no,
-    })
+    Ok(Header { format, elements, body: &bytes[at..], lines: line_no })
 }

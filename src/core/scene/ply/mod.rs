@@ -57,11 +57,7 @@ impl PlyMesh {
 
 /// Whether a mesh file is PLY (`.ply` or `.ply.gz`, any case); everything else is OBJ.
 pub fn is_ply(path: &Path) -> bool {
-    let name = path
-        .file_name()
-        .unwrap_or_default()
-        .to_string_lossy()
-        .to_ascii_lowercase();
+    let name = path.file_name().unwrap_or_default().to_string_lossy().to_ascii_lowercase();
     name.ends_with(".ply") || name.ends_with(".ply.gz")
 }
 
@@ -86,11 +82,9 @@ pub fn parse_ply(bytes: &[u8]) -> Result<PlyMesh, String> {
     let header = parse_header(bytes)?;
     let mut reader = match header.format {
         Format::Ascii => Body::Ascii(AsciiBody::new(header.body, header.lines)?),
-        format => Body::Binary {
-            bytes: header.body,
-            at: 0,
-            little: format == Format::BinaryLittleEndian,
-        },
+        format => {
+            Body::Binary { bytes: header.body, at: 0, little: format == Format::BinaryLittleEndian }
+        }
     };
     let elements = header.elements;
     let mut mesh = PlyMesh::default();
@@ -124,30 +118,16 @@ pub fn parse_ply(bytes: &[u8]) -> Result<PlyMesh, String> {
 }
 
 fn read_vertices(body: &mut Body, e: &Element, mesh: &mut PlyMesh) -> Result<(), String> {
-    let find = |names: &[&str]| {
-        e.properties
-            .iter()
-            .position(|p| names.contains(&p.name.as_str()))
-    };
+    let find = |names: &[&str]| e.properties.iter().position(|p| names.contains(&p.name.as_str()));
     let xyz = [find(&["x"]), find(&["y"]), find(&["z"])];
     let [Some(x), Some(y), Some(z)] = xyz else {
         return Err(": the vertex element lacks x, y or z".into());
     };
     let normal = [find(&["nx"]), find(&["ny"]), find(&["nz"])];
-    let uv = [
-        find(&["u", "s", "texture_u", "texture_s"]),
-        find(&["v", "t", "texture_v", "texture_t"]),
-    ];
-    let normal = if let [Some(a), Some(b), Some(c)] = normal {
-        Some([a, b, c])
-    } else {
-        None
-    };
-    let uv = if let [Some(a), Some(b)] = uv {
-        Some([a, b])
-    } else {
-        None
-    };
+    let uv =
+        [find(&["u", "s", "texture_u", "texture_s"]), find(&["v", "t", "texture_v", "texture_t"])];
+    let normal = if let [Some(a), Some(b), Some(c)] = normal { Some([a, b, c]) } else { None };
+    let uv = if let [Some(a), Some(b)] = uv { Some([a, b]) } else { None };
     mesh.positions.reserve(body.room_for(e));
     let mut values = vec![0.0f64; e.properties.len()];
     for _ in 0..e.count {
@@ -166,11 +146,7 @@ fn read_vertices(body: &mut Body, e: &Element, mesh: &mut PlyMesh) -> Result<(),
         }
         mesh.positions.push(p);
         if let Some([a, b, c]) = normal {
-            mesh.normals.push(Vec3::new(
-                values[a] as f32,
-                values[b] as f32,
-                values[c] as f32,
-            ));
+            mesh.normals.push(Vec3::new(values[a] as f32, values[b] as f32, values[c] as f32));
         }
         if let Some([u, v]) = uv {
             mesh.uvs.push(Vec2::new(values[u] as f32, values[v] as f32));
@@ -216,8 +192,7 @@ fn read_faces(
                 return Err(format!("{at}a face with {n} vertices"));
             }
             for k in 1..n - 1 {
-                mesh.triangles
-                    .push([polygon[0], polygon[k], polygon[k + 1]]);
+                mesh.triangles.push([polygon[0], polygon[k], polygon[k + 1]]);
             }
         }
         body.end_item()?;
@@ -257,11 +232,7 @@ mod tests {
             )
             .into_bytes();
             let f32b = |v: f32| {
-                if little {
-                    v.to_le_bytes()
-                } else {
-                    v.to_be_bytes()
-                }
+                if little { v.to_le_bytes() } else { v.to_be_bytes() }
             };
             for (p, uv) in ascii.positions.iter().zip(&ascii.uvs) {
                 b.extend(f32b(p.x));
@@ -276,11 +247,7 @@ mod tests {
             }
             b.push(4);
             for i in 0u32..4 {
-                b.extend(if little {
-                    i.to_le_bytes()
-                } else {
-                    i.to_be_bytes()
-                });
+                b.extend(if little { i.to_le_bytes() } else { i.to_be_bytes() });
             }
             b.extend(7i32.to_le_bytes());
             assert_eq!(parse_ply(&b).unwrap(), ascii, "little endian: {little}");
@@ -304,29 +271,14 @@ mod tests {
     #[test]
     fn bad_files_name_the_line() {
         let cases = [
-            (
-                QUAD.replace("4 0 1 2 3", "4 0 1 2 9"),
-                ":17: vertex index 9",
-            ),
-            (
-                QUAD.replace("1 1 0 1 1", "1 1 zero 1 1"),
-                ":15: \"zero\" is not",
-            ),
-            (
-                QUAD.replace("4 0 1 2 3", "4 0 1 2 3 5"),
-                ":17: unexpected \"5\"",
-            ),
+            (QUAD.replace("4 0 1 2 3", "4 0 1 2 9"), ":17: vertex index 9"),
+            (QUAD.replace("1 1 0 1 1", "1 1 zero 1 1"), ":15: \"zero\" is not"),
+            (QUAD.replace("4 0 1 2 3", "4 0 1 2 3 5"), ":17: unexpected \"5\""),
             (QUAD.replace("property float y\n", ""), "lacks x, y or z"),
-            (
-                QUAD.replace("format ascii 1.0", "format jpeg 1.0"),
-                ":2: unknown format",
-            ),
+            (QUAD.replace("format ascii 1.0", "format jpeg 1.0"), ":2: unknown format"),
             (QUAD.replace("4 0 1 2 3", "2 0 1"), "a face with 2 vertices"),
             (QUAD.replace("0 1 0 0 1\n", ""), "the file ends early"),
-            (
-                QUAD.replace("1 1 0 1 1", "1 1 nan 1 1"),
-                ":15: a vertex position is not a finite",
-            ),
+            (QUAD.replace("1 1 0 1 1", "1 1 nan 1 1"), ":15: a vertex position is not a finite"),
             ("solid cube\n".to_string(), ":1: not a PLY file"),
         ];
         for (text, want) in cases {
