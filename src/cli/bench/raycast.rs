@@ -11,6 +11,7 @@ use crate::core::geometry::{Mesh, Shapes};
 use crate::core::math::offset::offset_ray_origin;
 use crate::core::math::sampling::uniform_sphere;
 use crate::core::math::{Pcg32, Ray};
+use crate::core::sampler::streams;
 use crate::core::scene::ply::{is_ply, load_ply};
 use clap::Args;
 use glam::Vec3;
@@ -100,7 +101,7 @@ fn incoherent_rays(agg: &Aggregate, primary: &[Ray]) -> Vec<Ray> {
         .filter_map(|(i, r)| {
             let h = agg.intersect(r, f32::INFINITY)?;
             let n = if h.n.dot(r.d) < 0.0 { h.n } else { -h.n };
-            let mut rng = Pcg32::new(0x1c0e, i as u64);
+            let mut rng = Pcg32::new(streams::BENCH_INCOHERENT, i as u64);
             let mut w = uniform_sphere(rng.next_2d());
             if w.dot(n) < 0.0 {
                 w = -w;

@@ -21,3 +21,5 @@ pub const CAUSTIC_PHOTONS: u64 = 0xca05_71c0;
 pub const GLOBAL_PHOTONS: u64 = 0x610b_a100;
 /// The seed of the references `caustic bench error` renders for itself.
 pub const BENCH_REFERENCE: u64 = 0x5eed_0f7e57;
+/// The random directions of `caustic bench raycast --incoherent` (one stream per pixel).
+pub const BENCH_INCOHERENT: u64 = 0x1c0e;
