@@ -26,10 +26,7 @@ impl Worker {
             let mut st = self.shared.lock();
             store(&mut st, tile, &out);
             st.stats.runs.tiles += 1;
-            st.stats.rays += counter.rays;
-            st.stats.estimates += counter.estimates;
-            st.stats.non_finite += counter.non_finite;
-            st.touch();
+            st.count(counter);
         });
     }
 

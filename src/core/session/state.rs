@@ -4,7 +4,7 @@
 
 use super::progress::{Progress, SessionStats};
 use crate::core::film::Film;
-use crate::core::integrator::DensityImage;
+use crate::core::integrator::{DensityImage, RayCounter};
 use crate::core::scene::SceneDoc;
 use glam::Vec3;
 use std::sync::atomic::AtomicU64;
@@ -74,8 +74,12 @@ impl State {
         out
     }
 
-    /// Progress figures after more work: elapsed time and rays per second.
-    pub fn touch(&mut self) {
+    /// Counts `work` into the stats and updates the progress figures (elapsed time, rays
+    /// per second).
+    pub fn count(&mut self, work: &RayCounter) {
+        self.stats.rays += work.rays;
+        self.stats.estimates += work.estimates;
+        self.stats.non_finite += work.non_finite;
         let secs = self.started.elapsed().as_secs_f64().max(1e-9);
         self.progress.elapsed = self.started.elapsed();
         self.progress.rays_per_second = self.stats.rays as f64 / secs;

@@ -309,16 +309,13 @@ impl Worker {
         st.film = film;
         st.aa = crate::core::film::Film::new(st.film.width, st.film.height);
         st.progress.spp = done + 1;
-        st.stats.rays += counter.rays;
-        st.stats.estimates += counter.estimates;
-        st.stats.non_finite += counter.non_finite;
         if done == 0 {
             st.stats.runs.base_pass += 1;
             st.base = st.film.image();
         } else {
             st.stats.runs.refine_pass += 1;
         }
-        st.touch();
+        st.count(&counter);
     }
 
     pub(super) fn integ(&self) -> &dyn Integrator {
