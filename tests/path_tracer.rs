@@ -1,6 +1,7 @@
 //! The path tracer against analytic answers: a white furnace, the irradiance of a sphere
 //! light by each sampling strategy, agreement with Whitted on direct light, and no
-//! non-finite pixel on any example scene.
+//! non-finite pixel on any example scene; both samplers unbiased and repeatable, and the
+//! Sobol sampler's lower error where the integrand is smooth.
 
 mod common;
 
@@ -77,6 +78,80 @@ fn sphere_light_irradiance_by_each_strategy() {
         let got = mean_image(&scene, &mut pt, spp).x;
         assert!((got - want).abs() < tol * want, "{strategy:?}: {got} vs {want}");
     }
+}
+
+/// A white floor under a sphere light seen through a narrow camera: every pixel's direct
+/// light is the same smooth integral over the light, L (r/d)^2.
+fn lit_floor(sampler: &str, width: u32) -> (Scene, f32) {
+    let (l, r, d) = (10.0f32, 0.3f32, 1.0f32);
+    let src = format!(
+        "[camera]\nposition = [0.0, 1.0, 2.0]\nlook_at = [0.0, 0.0, 0.0]\nfov_y = 1.0\nwidth = {width}\nheight = {width}\n\
+         [render]\nintegrator = \"path\"\nmax_depth = 1\nsampler = \"{sampler}\"\n\
+         [materials.white]\nkind = \"diffuse\"\ncolor = [1.0, 1.0, 1.0]\n\
+         [materials.lamp]\nkind = \"emissive\"\nradiance = [{l}, {l}, {l}]\n\
+         [[objects]]\nkind = \"plane\"\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 1.0, 0.0]\nmaterial = \"white\"\n\
+         [[objects]]\nkind = \"sphere\"\ncenter = [0.0, {d}, 0.0]\nradius = {r}\nmaterial = \"lamp\"\n"
+    );
+    // Exactly: the solid angle of the cap seen from the floor, cosine-weighted.
+    let sin2 = (r / d) * (r / d);
+    (scene_from_str(&src), l * sin2)
+}
+
+#[test]
+fn sobol_samples_halve_the_error_of_independent_ones_on_smooth_direct_light() {
+    // Light sampling alone: each pixel estimates a smooth integral over the light's cone.
+    // Errors are measured per pixel against a 4096-sample render (its own noise is 1/8 of
+    // the independent error at 64 samples).
+    let render = |sampler: &str, spp: u32, seed: u64| {
+        let (scene, _) = lit_floor(sampler, 16);
+        let mut pt = common::path_tracer(1, LightStrategy::LightSamplingOnly);
+        common::render_using(&scene, &mut pt, spp, seed).0.image()
+    };
+    let reference = render("independent", 4096, 99);
+    let (_, want) = lit_floor("sobol", 1);
+    let rms_error = |sampler: &str| {
+        let img = render(sampler, 64, 3);
+        let mse =
+            img.iter().zip(&reference).map(|(p, r)| ((p.x - r.x) as f64).powi(2)).sum::<f64>()
+                / img.len() as f64;
+        let mean = img.iter().map(|p| p.x as f64).sum::<f64>() / img.len() as f64;
+        (mse.sqrt() / want as f64, mean)
+    };
+    let (sobol, sobol_mean) = rms_error("sobol");
+    let (independent, independent_mean) = rms_error("independent");
+    assert!(
+        sobol < 0.5 * independent,
+        "relative RMS error: sobol {sobol:.2e}, independent {independent:.2e}"
+    );
+    // Both unbiased: the means over 256 pixels agree with the exact value at the centre
+    // (the pixels off the centre see the light 0.1% dimmer on average).
+    for (name, mean) in [("sobol", sobol_mean), ("independent", independent_mean)] {
+        assert!((mean - want as f64).abs() < 0.005 * want as f64, "{name}: mean {mean} vs {want}");
+    }
+}
+
+#[test]
+fn both_samplers_repeat_on_one_and_two_threads_and_agree_on_the_cornell_box() {
+    let path = common::scenes_dir().join("box_glass_mirror.toml");
+    let (mut doc, _) = caustic::core::scene::load_scene_doc(&path).unwrap();
+    doc.camera.width = 48;
+    doc.camera.height = 48;
+    let mut means = Vec::new();
+    for sampler in caustic::core::sampler::SamplerKind::ALL {
+        doc.render.sampler = sampler;
+        let scene = common::compile(&doc);
+        let run = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| common::render_scene(&scene, 32, 4))
+        };
+        let one = run(1);
+        assert!(one == run(2), "{sampler:?}: images differ between 1 and 2 threads");
+        let img = one.image();
+        means.push(img.iter().fold(Vec3::ZERO, |a, &b| a + b) / img.len() as f32);
+    }
+    // 48 x 48 x 32 paths each: the means agree within a few per cent.
+    let (a, b) = (means[0], means[1]);
+    assert!((a - b).abs().max_element() < 0.03 * a.max_element(), "sobol {a} vs independent {b}");
 }
 
 #[test]

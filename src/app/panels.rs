@@ -3,6 +3,7 @@
 //! copy of the document; a change becomes one edit of the editor (a drag, one undo step).
 
 use super::editor::Editor;
+use crate::core::sampler::SamplerKind;
 use crate::core::scene::SceneDoc;
 use crate::core::scene::doc::limits::{MAX_DEPTH_LIMIT, MAX_IMAGE_SIDE, MAX_PHOTONS};
 use crate::core::scene::doc::{
@@ -356,5 +357,6 @@ fn render_editor(ui: &mut egui::Ui, doc: &mut SceneDoc) {
     number(ui, "Max radius", &mut r.max_radius, 0.001, 1e-4..=10.0);
     int(ui, "Final gather", &mut r.final_gather, 0..=256);
     choice(ui, "Kernel", &mut r.kernel, Kernel::ALL, Kernel::name);
+    choice(ui, "Sampler", &mut r.sampler, SamplerKind::ALL, SamplerKind::name);
     ui.checkbox(&mut r.shadow_photons, "Shadow photons");
 }

@@ -1,6 +1,7 @@
 //! `caustic render`: loads a scene, renders it headlessly, writes PNG or EXR, prints figures.
 
 use crate::core::image_io::write_image;
+use crate::core::sampler::SamplerKind;
 use crate::core::scene::{
     DEFAULT_SCENE, IntegratorKind, Scene, load_scene_doc, locate_error, parse_scene,
 };
@@ -38,6 +39,9 @@ pub struct RenderArgs {
     /// Random seed (default: the scene's `seed`).
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Sampler: sobol or independent (default: the scene's `sampler`).
+    #[arg(long)]
+    pub sampler: Option<String>,
     /// Also write the anti-aliasing edge mask (white: pixels that got four more samples).
     #[arg(long)]
     pub edge_mask: Option<PathBuf>,
@@ -62,6 +66,7 @@ impl RenderArgs {
             height: None,
             threads: None,
             seed: None,
+            sampler: None,
             photon_density: None,
             edge_mask: None,
             exposure: 0.0,
@@ -89,6 +94,7 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
         || args.height.is_some()
         || args.integrator.is_some()
         || args.seed.is_some()
+        || args.sampler.is_some()
         || args.spp.is_some();
     if let Some(w) = args.width {
         doc.camera.width = w;
@@ -105,6 +111,11 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
     }
     if let Some(seed) = args.seed {
         doc.render.seed = seed;
+    }
+    if let Some(name) = &args.sampler {
+        doc.render.sampler = SamplerKind::parse(name).ok_or_else(|| {
+            format!("--sampler: unknown sampler {name:?} (expected sobol or independent)")
+        })?;
     }
     if let Some(spp) = args.spp {
         doc.render.samples = spp;

@@ -172,7 +172,7 @@ pub fn shade_tile(
     counter: &mut RayCounter,
 ) -> Vec<PixelSum> {
     let w = scene.camera.width as u64;
-    let mut sampler = AnySampler::independent(seed ^ streams::CAMERA);
+    let mut sampler = AnySampler::new(scene.settings.sampler, seed ^ streams::CAMERA);
     tile.pixels()
         .map(|(x, y)| {
             let mut px = PixelSum::default();

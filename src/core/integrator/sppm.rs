@@ -121,7 +121,7 @@ impl Sppm {
         let camera: Vec<(Option<VisiblePoint>, Vec3, f32, RayCounter)> = (0..w * h)
             .into_par_iter()
             .map_init(
-                || AnySampler::independent(seed ^ streams::SPPM_CAMERA),
+                || AnySampler::new(scene.settings.sampler, seed ^ streams::SPPM_CAMERA),
                 |sampler, i| {
                     let mut counter = RayCounter::default();
                     let (x, y) = (i % w, i / w);

@@ -3,13 +3,15 @@
 //! with `start_pixel_sample`; its first draw may be the position in the pixel
 //! (`get_pixel_2d`); then each decision draws what it needs, in path order: a light choice
 //! (`get_1d`) and a point on the light (`get_2d`), a BSDF lobe (`get_1d`) and a direction
-//! (`get_2d`), a roulette test (`get_1d`). A low-discrepancy sampler (Owen-scrambled Sobol)
-//! joins as one more variant of [`AnySampler`].
+//! (`get_2d`), a roulette test (`get_1d`). Two samplers: Owen-scrambled Sobol (the default)
+//! and independent numbers, chosen by the scene's `render.sampler`.
 
 pub mod independent;
+pub mod sobol;
 pub mod streams;
 
 pub use independent::IndependentSampler;
+pub use sobol::SobolSampler;
 
 use glam::Vec2;
 
@@ -28,14 +30,48 @@ pub trait PixelSampler: Sampler {
     fn get_pixel_2d(&mut self) -> Vec2;
 }
 
+/// Which sampler a scene renders with (`render.sampler`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum SamplerKind {
+    /// Owen-scrambled Sobol, every decision stratified (the default).
+    #[default]
+    Sobol,
+    /// Independent uniform numbers (the pixel position still stratified over 4 x 4).
+    Independent,
+}
+
+impl SamplerKind {
+    pub const ALL: [SamplerKind; 2] = [SamplerKind::Sobol, SamplerKind::Independent];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            SamplerKind::Sobol => "sobol",
+            SamplerKind::Independent => "independent",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<SamplerKind> {
+        SamplerKind::ALL.into_iter().find(|k| k.name() == s)
+    }
+}
+
 /// The sampler the integrators are handed: one enum rather than a trait object, so that
 /// each draw is a direct call the compiler can inline.
 #[derive(Clone, Debug)]
 pub enum AnySampler {
+    Sobol(SobolSampler),
     Independent(IndependentSampler),
 }
 
 impl AnySampler {
+    /// A sampler of `kind` over the stream `seed`.
+    pub fn new(kind: SamplerKind, seed: u64) -> AnySampler {
+        match kind {
+            SamplerKind::Sobol => AnySampler::Sobol(SobolSampler::new(seed)),
+            SamplerKind::Independent => AnySampler::independent(seed),
+        }
+    }
+
     /// The independent sampler over the stream `seed`.
     pub fn independent(seed: u64) -> AnySampler {
         AnySampler::Independent(IndependentSampler::new(seed))
@@ -46,6 +82,7 @@ impl Sampler for AnySampler {
     #[inline]
     fn get_1d(&mut self) -> f32 {
         match self {
+            AnySampler::Sobol(s) => s.get_1d(),
             AnySampler::Independent(s) => s.get_1d(),
         }
     }
@@ -53,6 +90,7 @@ impl Sampler for AnySampler {
     #[inline]
     fn get_2d(&mut self) -> Vec2 {
         match self {
+            AnySampler::Sobol(s) => s.get_2d(),
             AnySampler::Independent(s) => s.get_2d(),
         }
     }
@@ -62,6 +100,7 @@ impl PixelSampler for AnySampler {
     #[inline]
     fn start_pixel_sample(&mut self, pixel: u64, index: u64) {
         match self {
+            AnySampler::Sobol(s) => s.start_pixel_sample(pixel, index),
             AnySampler::Independent(s) => s.start_pixel_sample(pixel, index),
         }
     }
@@ -69,6 +108,7 @@ impl PixelSampler for AnySampler {
     #[inline]
     fn get_pixel_2d(&mut self) -> Vec2 {
         match self {
+            AnySampler::Sobol(s) => s.get_pixel_2d(),
             AnySampler::Independent(s) => s.get_pixel_2d(),
         }
     }

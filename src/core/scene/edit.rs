@@ -44,6 +44,7 @@ pub fn classify(old: &SceneDoc, new: &SceneDoc) -> Invalidation {
     if a.integrator != b.integrator
         || a.max_depth != b.max_depth
         || a.seed != b.seed
+        || a.sampler != b.sampler
         || a.photons != b.photons
         || a.caustic_photons != b.caustic_photons
         || a.shadow_photons != b.shadow_photons

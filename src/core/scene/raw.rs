@@ -46,6 +46,7 @@ pub struct RawRender {
     pub final_gather: Option<u32>,
     pub shadow_photons: Option<bool>,
     pub sppm_radius: Option<f32>,
+    pub sampler: Option<String>,
 }
 
 #[derive(Clone, Debug, Default, Deserialize, Serialize)]

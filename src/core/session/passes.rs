@@ -54,7 +54,7 @@ impl Worker {
         self.run_tiles(
             &list,
             |t, counter| {
-                let mut sampler = AnySampler::independent(seed);
+                let mut sampler = AnySampler::new(scene.settings.sampler, seed);
                 blocks(t)
                     .into_iter()
                     .map(|(bx, by)| {
@@ -117,7 +117,7 @@ impl Worker {
         self.run_tiles(
             &tiles(w, h, self.options.tile_size),
             |t, counter| {
-                let mut sampler = AnySampler::independent(seed);
+                let mut sampler = AnySampler::new(scene.settings.sampler, seed);
                 t.pixels()
                     .map(|(x, y)| {
                         let i = (y * w + x) as usize;

@@ -3,7 +3,7 @@
 
 use super::{
     CameraDoc, ClipBox, IntegratorKind, Kernel, LightDoc, MaterialDoc, ObjectDoc, RenderSettings,
-    SceneDoc, ShapeDoc, TransformDoc,
+    SamplerKind, SceneDoc, ShapeDoc, TransformDoc,
 };
 use crate::core::geometry::quadric::QuadricCoefficients;
 use crate::core::scene::error::{KeyError, KeyPath};
@@ -104,6 +104,14 @@ impl SceneDoc {
             final_gather: r.final_gather.unwrap_or(d.final_gather),
             shadow_photons: r.shadow_photons.unwrap_or(d.shadow_photons),
             sppm_radius: r.sppm_radius.unwrap_or(d.sppm_radius),
+            sampler: choice(
+                r.sampler,
+                d.sampler,
+                SamplerKind::parse,
+                &rp,
+                "sampler",
+                "sobol or independent",
+            )?,
         };
 
         let mut materials = BTreeMap::new();
@@ -165,6 +173,7 @@ impl SceneDoc {
                 final_gather: Some(r.final_gather),
                 shadow_photons: Some(r.shadow_photons),
                 sppm_radius: Some(r.sppm_radius),
+                sampler: Some(r.sampler.name().to_string()),
             }),
             materials: self
                 .materials

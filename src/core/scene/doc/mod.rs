@@ -7,6 +7,7 @@ pub mod limits;
 mod validate;
 
 pub use super::kernel::Kernel;
+pub use crate::core::sampler::SamplerKind;
 pub use limits::{MAX_DEPTH_LIMIT, MAX_IMAGE_SIDE, MAX_PHOTONS, PHOTON_BYTES};
 
 use crate::core::geometry::quadric::QuadricCoefficients;
@@ -87,6 +88,9 @@ pub struct RenderSettings {
     /// Initial SPPM gather radius in metres (an added key); 0 picks twice the pixel
     /// footprint at each pixel's visible point.
     pub sppm_radius: f32,
+    /// Where camera paths draw their numbers (an added key): "sobol" (default) or
+    /// "independent".
+    pub sampler: SamplerKind,
 }
 
 impl Default for RenderSettings {
@@ -106,6 +110,7 @@ impl Default for RenderSettings {
             final_gather: 1,
             shadow_photons: false,
             sppm_radius: 0.0,
+            sampler: SamplerKind::Sobol,
         }
     }
 }

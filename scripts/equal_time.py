@@ -1,0 +1,133 @@
+#!/usr/bin/env python3
+"""Equal-time efficiency of caustic's path tracer against Mitsuba 3 (llvm_ad_rgb).
+
+For each scene:
+  1. a reference: two independent Mitsuba renders at --reference-spp (the "twins"), made
+     once and kept in --out/refs (keyed by the scene file's hash); their mean is the
+     reference and half their relMSE against each other estimates its own noise, which is
+     subtracted from every error below (--no-twin-correction to keep it);
+  2. caustic renders for --seconds of wall time (`caustic render --time`);
+  3. Mitsuba renders at a sample count calibrated in this run to the same wall time
+     (two short runs fit its fixed cost of loading and compiling plus a cost per sample),
+     in passes of at most --mitsuba-pass-spp samples;
+  4. prints relMSE (mean over pixels of (x - r)^2 / (r^2 + 0.01), the worst 0.1% of
+     pixels left out), seconds, samples per pixel, relMSE x seconds, efficiency
+     caustic / Mitsuba (higher is better), and the image means with the reference's.
+
+Needs `pip install mitsuba==3.9.1 numpy` and libllvm (see ../shared/tools/mitsuba_reference.py).
+Usage:
+    python3 scripts/equal_time.py scenes/box_glass_mirror.toml [...] --seconds 30
+        [--reference-spp 4096] [--rounds 1] [--threads 2] [--out /tmp/caustic-equal-time]
+"""
+import argparse, hashlib, os, re, subprocess, sys, time
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+MITSUBA_TOOL = os.environ.get("MITSUBA_REFERENCE", os.path.join(ROOT, "..", "shared", "tools", "mitsuba_reference.py"))
+
+
+def read_exr(path):
+    import mitsuba as mi
+    mi.set_variant("scalar_rgb")
+    return np.array(mi.Bitmap(path), dtype=np.float64)[..., :3]
+
+
+def rel_mse(x, r):
+    e = ((x - r) ** 2 / (r ** 2 + 0.01)).mean(axis=2).ravel()
+    keep = len(e) - int(len(e) * 0.001)
+    return float(np.sort(e)[:keep].mean())
+
+
+def mitsuba(scene, out, spp, seed, pass_spp):
+    """Renders with Mitsuba; returns its own render wall time (load excluded, JIT included)."""
+    passes = max(1, -(-spp // pass_spp))
+    per = max(1, round(spp / passes))
+    r = subprocess.run([sys.executable, MITSUBA_TOOL, scene, out, "--spp", str(per), "--passes", str(passes),
+                        "--seed", str(seed)], check=True, capture_output=True, text=True)
+    m = re.search(r"([0-9.]+) s\s*$", r.stdout.strip())
+    return float(m.group(1)), per * passes
+
+
+def caustic(binary, scene, out, seconds, seed, threads):
+    """Renders with caustic for `seconds`; returns (whole-process seconds, spp)."""
+    t0 = time.perf_counter()
+    r = subprocess.run([binary, "render", scene, "-o", out, "--time", str(seconds), "--seed", str(seed),
+                        "--integrator", "path", "--threads", str(threads)], check=True, capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    m = re.search(r"(\d+) spp", r.stdout + r.stderr)
+    return wall, int(m.group(1)) if m else -1
+
+
+def scene_key(path):
+    return hashlib.sha256(open(path, "rb").read()).hexdigest()[:10]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("scenes", nargs="+")
+    ap.add_argument("--seconds", type=float, default=30.0)
+    ap.add_argument("--reference-spp", type=int, default=4096)
+    ap.add_argument("--rounds", type=int, default=1, help="renders per renderer (medians reported)")
+    ap.add_argument("--threads", type=int, default=os.cpu_count())
+    ap.add_argument("--mitsuba-pass-spp", type=int, default=256)
+    ap.add_argument("--no-twin-correction", action="store_true")
+    ap.add_argument("--out", default="/tmp/caustic-equal-time")
+    ap.add_argument("--caustic", default=os.path.join(ROOT, "target", "release", "caustic"))
+    a = ap.parse_args()
+    os.makedirs(os.path.join(a.out, "refs"), exist_ok=True)
+    rows = []
+    for scene in a.scenes:
+        name = os.path.splitext(os.path.basename(scene))[0]
+        key = scene_key(scene)
+        refs = []
+        for k in (1, 2):
+            p = os.path.join(a.out, "refs", f"{name}_{key}_{a.reference_spp}spp_twin{k}.exr")
+            if not os.path.exists(p):
+                t, _ = mitsuba(scene, p, a.reference_spp, 1000 + k, a.mitsuba_pass_spp)
+                print(f"  reference {p}: {t:.1f} s", file=sys.stderr)
+            refs.append(read_exr(p))
+        ref = 0.5 * (refs[0] + refs[1])
+        # relMSE(r1, r2) ~ 2 e; the mean of the twins carries e / 2.
+        ref_noise = 0.0 if a.no_twin_correction else 0.25 * rel_mse(refs[0], refs[1])
+
+        # Mitsuba's cost model in this run: fixed + spp / rate.
+        probe = os.path.join(a.out, f"{name}_mitsuba_probe.exr")
+        t_lo, s_lo = mitsuba(scene, probe, 16, 7, a.mitsuba_pass_spp)
+        t_hi, s_hi = mitsuba(scene, probe, 128, 8, a.mitsuba_pass_spp)
+        rate = (s_hi - s_lo) / max(t_hi - t_lo, 1e-3)
+        fixed = max(t_lo - s_lo / rate, 0.0)
+        m_spp = max(1, int((a.seconds - fixed) * rate))
+
+        res = {"caustic": [], "mitsuba": []}
+        for r in range(a.rounds):
+            cpath = os.path.join(a.out, f"{name}_caustic{r}.exr")
+            t, spp = caustic(a.caustic, scene, cpath, a.seconds, 11 + r, a.threads)
+            img = read_exr(cpath)
+            res["caustic"].append((max(rel_mse(img, ref) - ref_noise, 0.0), t, spp, img.mean()))
+            mpath = os.path.join(a.out, f"{name}_mitsuba{r}.exr")
+            t, spp = mitsuba(scene, mpath, m_spp, 101 + r, a.mitsuba_pass_spp)
+            img = read_exr(mpath)
+            res["mitsuba"].append((max(rel_mse(img, ref) - ref_noise, 0.0), t, spp, img.mean()))
+        med = {k: tuple(float(np.median([x[i] for x in v])) for i in range(4)) for k, v in res.items()}
+        eff = (med["mitsuba"][0] * med["mitsuba"][1]) / (med["caustic"][0] * med["caustic"][1])
+        rows.append((name, med, eff, ref.mean(), ref_noise, fixed, rate))
+        c, m = med["caustic"], med["mitsuba"]
+        print(f"{name}: caustic relMSE {c[0]:.4g} in {c[1]:.1f} s ({c[2]:.0f} spp, mean {c[3]:.5f}); "
+              f"mitsuba {m[0]:.4g} in {m[1]:.1f} s ({m[2]:.0f} spp, mean {m[3]:.5f}); efficiency {eff:.2f}; "
+              f"reference mean {ref.mean():.5f} (its noise {ref_noise:.2g}); mitsuba fixed {fixed:.1f} s, "
+              f"{rate:.1f} spp/s", file=sys.stderr)
+
+    print(f"\n{a.seconds:g} s each, {a.threads} threads, {a.rounds} round(s), reference: Mitsuba 2 x {a.reference_spp} spp"
+          f"{'' if a.no_twin_correction else ' (its noise subtracted)'}\n")
+    print("| scene | caustic relMSE | s | spp | Mitsuba relMSE | s | spp | efficiency caustic / Mitsuba "
+          "| mean caustic | mean Mitsuba | mean reference |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for name, med, eff, ref_mean, _, _, _ in rows:
+        c, m = med["caustic"], med["mitsuba"]
+        print(f"| {name} | {c[0]:.4g} | {c[1]:.1f} | {c[2]:.0f} | {m[0]:.4g} | {m[1]:.1f} | {m[2]:.0f} | {eff:.2f} "
+              f"| {c[3]:.5f} | {m[3]:.5f} | {ref_mean:.5f} |")
+
+
+if __name__ == "__main__":
+    main()
