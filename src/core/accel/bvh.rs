@@ -43,22 +43,71 @@ pub const MAX_DEPTH: usize = MAX_SAH_DEPTH + 40;
 /// Subtrees over more primitives than this are built on another thread (rayon).
 const PARALLEL_MIN: usize = 16 * 1024;
 
-struct Builder {
-    boxes: Vec<BoxA>,
-    centroids: Vec<Vec3A>,
+/// A primitive as the builder moves it: its box and its input index, 32 bytes, so that
+/// binning and partitioning stream through one contiguous array instead of gathering.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(16))]
+struct Prim {
+    min: Vec3,
+    id: u32,
+    max: Vec3,
+    _pad: u32,
+}
+
+impl Prim {
+    #[inline(always)]
+    fn bounds(&self) -> BoxA {
+        BoxA { min: self.min.into(), max: self.max.into() }
+    }
+
+    /// Twice the centroid (the factor is folded into the bin scale).
+    #[inline(always)]
+    fn center2(&self) -> Vec3A {
+        Vec3A::from(self.min) + Vec3A::from(self.max)
+    }
+}
+
+/// A range's box and the box of its doubled centroids, carried down from the split that
+/// made it so no node rescans its primitives for them.
+#[derive(Clone, Copy, Debug)]
+struct RangeBounds {
+    bounds: BoxA,
+    centers: BoxA,
+}
+
+impl RangeBounds {
+    const EMPTY: RangeBounds = RangeBounds { bounds: BoxA::EMPTY, centers: BoxA::EMPTY };
+
+    #[inline(always)]
+    fn add(&mut self, p: &Prim) {
+        self.bounds = self.bounds.union(p.bounds());
+        let c = p.center2();
+        self.centers = self.centers.union(BoxA { min: c, max: c });
+    }
+
+    fn of(prims: &[Prim]) -> RangeBounds {
+        let mut r = RangeBounds::EMPTY;
+        prims.iter().for_each(|p| r.add(p));
+        r
+    }
 }
 
 impl Bvh {
     /// Builds a BVH over primitives given by their boxes. Primitive `i` of the input is
     /// `order()[j]` for the leaf slot `j` that holds it.
     pub fn build(boxes: &[Aabb]) -> Bvh {
-        let b = Builder {
-            boxes: boxes.iter().map(|b| BoxA { min: b.min.into(), max: b.max.into() }).collect(),
-            centroids: boxes.iter().map(|b| b.centroid().into()).collect(),
+        let mut prims: Vec<Prim> = boxes
+            .iter()
+            .enumerate()
+            .map(|(i, b)| Prim { min: b.min, id: i as u32, max: b.max, _pad: 0 })
+            .collect();
+        let nodes = if prims.is_empty() {
+            Vec::new()
+        } else {
+            let range = RangeBounds::of(&prims);
+            build_subtree(&mut prims, 0, 0, range)
         };
-        let mut order: Vec<u32> = (0..boxes.len() as u32).collect();
-        let nodes = if boxes.is_empty() { Vec::new() } else { b.build_subtree(&mut order, 0, 0) };
-        Bvh { nodes, order }
+        Bvh { nodes, order: prims.iter().map(|p| p.id).collect() }
     }
 
     pub fn order(&self) -> &[u32] {
@@ -96,147 +145,146 @@ impl Bvh {
     }
 }
 
-impl Builder {
-    /// Bounds of the primitives' boxes and of their centroids.
-    fn range_bounds(&self, order: &[u32]) -> (Aabb, Aabb) {
-        let mut bounds = BoxA::EMPTY;
-        let mut cbounds = BoxA::EMPTY;
-        for &i in order {
-            bounds = bounds.union(self.boxes[i as usize]);
-            let c = self.centroids[i as usize];
-            cbounds = cbounds.union(BoxA { min: c, max: c });
+/// The nodes of the subtree over `prims` (leaf slots `start..start + prims.len()`), its
+/// root first, child links relative to the returned vector.
+fn build_subtree(prims: &mut [Prim], start: usize, depth: usize, range: RangeBounds) -> Vec<Node> {
+    let mut nodes = Vec::with_capacity(prims.len() / 2 + 1);
+    build_node(prims, start, depth, range, &mut nodes);
+    nodes
+}
+
+/// Appends the subtree over `prims` to `nodes` and returns its root's index.
+fn build_node(
+    prims: &mut [Prim],
+    start: usize,
+    depth: usize,
+    range: RangeBounds,
+    nodes: &mut Vec<Node>,
+) -> usize {
+    let index = nodes.len();
+    let n = prims.len();
+    let (min, max) = (range.bounds.min.into(), range.bounds.max.into());
+    let leaf = Node { min, offset: start as u32, max, count: n as u32 };
+    nodes.push(leaf);
+    if n <= 1 {
+        return index;
+    }
+    let sah = if depth < MAX_SAH_DEPTH { sah_split(prims, &range) } else { None };
+    let (mid, left, right) = match sah {
+        Some(split) => split,
+        None if n <= MAX_LEAF => return index,
+        // No useful split (all centroids coincide, or the tree is already deep) but
+        // too many to keep together: halve by index, which bounds the depth.
+        None => {
+            let mid = n / 2;
+            (mid, RangeBounds::of(&prims[..mid]), RangeBounds::of(&prims[mid..]))
         }
-        let to_aabb = |b: BoxA| Aabb { min: b.min.into(), max: b.max.into() };
-        (to_aabb(bounds), to_aabb(cbounds))
-    }
-
-    /// The nodes of the subtree over `order` (leaf slots `start..start + order.len()`),
-    /// its root first, child links relative to the returned vector.
-    fn build_subtree(&self, order: &mut [u32], start: usize, depth: usize) -> Vec<Node> {
-        let mut nodes = Vec::with_capacity(order.len() / 2 + 1);
-        self.build_node(order, start, depth, &mut nodes);
-        nodes
-    }
-
-    /// Appends the subtree over `order` to `nodes` and returns its root's index.
-    fn build_node(
-        &self,
-        order: &mut [u32],
-        start: usize,
-        depth: usize,
-        nodes: &mut Vec<Node>,
-    ) -> usize {
-        let (bounds, cbounds) = self.range_bounds(order);
-        let index = nodes.len();
-        let n = order.len();
-        let leaf = Node { min: bounds.min, offset: start as u32, max: bounds.max, count: n as u32 };
-        nodes.push(leaf);
-        if n <= 1 {
-            return index;
-        }
-        let sah =
-            if depth < MAX_SAH_DEPTH { self.sah_split(order, &bounds, &cbounds) } else { None };
-        let mid = match sah {
-            Some(mid) => mid,
-            None if n <= MAX_LEAF => return index,
-            // No useful split (all centroids coincide, or the tree is already deep) but
-            // too many to keep together: halve by index, which bounds the depth.
-            None => n / 2,
-        };
-        let (lo, hi) = order.split_at_mut(mid);
-        let right = if n >= PARALLEL_MIN {
-            let (left, right) = rayon::join(
-                || self.build_subtree(lo, start, depth + 1),
-                || self.build_subtree(hi, start + mid, depth + 1),
-            );
-            append_shifted(nodes, left);
-            let right_index = nodes.len();
-            append_shifted(nodes, right);
-            right_index
-        } else {
-            self.build_node(lo, start, depth + 1, nodes);
-            self.build_node(hi, start + mid, depth + 1, nodes)
-        };
-        nodes[index] = Node { count: 0, offset: right as u32, ..leaf };
-        index
-    }
-
-    /// The best binned-SAH split of the range: the partition point of `order` after
-    /// partitioning it, or None if keeping a leaf is cheaper (only when the range is small)
-    /// or the centroids cannot be split. One pass bins all three axes at once; a range of
-    /// `n < BINS` primitives gets `n` bins.
-    fn sah_split(&self, order: &mut [u32], bounds: &Aabb, cbounds: &Aabb) -> Option<usize> {
-        let n = order.len();
-        let bins = n.clamp(2, BINS);
-        let extent = Vec3A::from(cbounds.extent());
-        let lo = Vec3A::from(cbounds.min);
-        // Axes of zero extent get scale 0: every centroid in bin 0, no split found there.
-        let scale = Vec3A::select(
-            extent.cmpgt(Vec3A::ZERO),
-            Vec3A::splat(bins as f32) / extent,
-            Vec3A::ZERO,
+    };
+    let (lo, hi) = prims.split_at_mut(mid);
+    let right = if n >= PARALLEL_MIN {
+        let (l, r) = rayon::join(
+            || build_subtree(lo, start, depth + 1, left),
+            || build_subtree(hi, start + mid, depth + 1, right),
         );
-        let last = bins as u32 - 1;
-        let bin_of = |c: Vec3A| ((c - lo) * scale).as_uvec3().min(UVec3::splat(last));
-        let mut counts = [[0u32; BINS]; 3];
-        let mut boxes = [[BoxA::EMPTY; BINS]; 3];
-        for &i in order.iter() {
-            let b = bin_of(self.centroids[i as usize]);
-            let prim = self.boxes[i as usize];
-            for axis in 0..3 {
-                let k = b[axis] as usize;
-                counts[axis][k] += 1;
-                boxes[axis][k] = boxes[axis][k].union(prim);
-            }
-        }
-        let mut best: Option<(f32, usize, usize)> = None; // (cost, axis, last bin on the left)
+        append_shifted(nodes, l);
+        let right_index = nodes.len();
+        append_shifted(nodes, r);
+        right_index
+    } else {
+        build_node(lo, start, depth + 1, left, nodes);
+        build_node(hi, start + mid, depth + 1, right, nodes)
+    };
+    nodes[index] = Node { count: 0, offset: right as u32, ..leaf };
+    index
+}
+
+/// The best binned-SAH split of the range: the partition point of `prims` after
+/// partitioning them, with both sides' bounds; or None if keeping a leaf is cheaper (only
+/// when the range is small) or the centroids cannot be split. One pass bins all three axes
+/// at once; a range of `n < BINS` primitives gets `n` bins.
+fn sah_split(prims: &mut [Prim], range: &RangeBounds) -> Option<(usize, RangeBounds, RangeBounds)> {
+    let n = prims.len();
+    let bins = n.clamp(2, BINS);
+    let extent = range.centers.max - range.centers.min;
+    let lo = range.centers.min;
+    // Axes of zero extent get scale 0: every centroid in bin 0, no split found there.
+    let scale =
+        Vec3A::select(extent.cmpgt(Vec3A::ZERO), Vec3A::splat(bins as f32) / extent, Vec3A::ZERO);
+    let last = UVec3::splat(bins as u32 - 1);
+    let bin_of = |p: &Prim| ((p.center2() - lo) * scale).as_uvec3().min(last);
+    let mut counts = [[0u32; BINS]; 3];
+    let mut boxes = [[BoxA::EMPTY; BINS]; 3];
+    for p in prims.iter() {
+        let b = bin_of(p);
+        let pb = p.bounds();
         for axis in 0..3 {
-            if scale[axis] == 0.0 {
+            let k = b[axis] as usize;
+            counts[axis][k] += 1;
+            boxes[axis][k] = boxes[axis][k].union(pb);
+        }
+    }
+    // (cost, axis, last bin on the left)
+    let mut best: Option<(f32, usize, usize)> = None;
+    for axis in 0..3 {
+        if scale[axis] == 0.0 {
+            continue;
+        }
+        let (counts, boxes) = (&counts[axis][..bins], &boxes[axis][..bins]);
+        // Sweep from the right for suffix areas and counts, then from the left.
+        let mut right_area = [0.0f32; BINS];
+        let mut right_count = [0u32; BINS];
+        let (mut acc, mut cnt) = (BoxA::EMPTY, 0);
+        for b in (1..bins).rev() {
+            acc = acc.union(boxes[b]);
+            cnt += counts[b];
+            right_area[b] = acc.area();
+            right_count[b] = cnt;
+        }
+        let (mut acc, mut cnt) = (BoxA::EMPTY, 0);
+        for b in 0..bins - 1 {
+            acc = acc.union(boxes[b]);
+            cnt += counts[b];
+            if cnt == 0 || right_count[b + 1] == 0 {
                 continue;
             }
-            let (counts, boxes) = (&counts[axis][..bins], &boxes[axis][..bins]);
-            // Sweep from the right for suffix areas and counts, then from the left.
-            let mut right_area = [0.0f32; BINS];
-            let mut right_count = [0u32; BINS];
-            let (mut acc, mut cnt) = (BoxA::EMPTY, 0);
-            for b in (1..bins).rev() {
-                acc = acc.union(boxes[b]);
-                cnt += counts[b];
-                right_area[b] = acc.area();
-                right_count[b] = cnt;
-            }
-            let (mut acc, mut cnt) = (BoxA::EMPTY, 0);
-            for b in 0..bins - 1 {
-                acc = acc.union(boxes[b]);
-                cnt += counts[b];
-                if cnt == 0 || right_count[b + 1] == 0 {
-                    continue;
-                }
-                let cost = acc.area() * packs(cnt) + right_area[b + 1] * packs(right_count[b + 1]);
-                if best.is_none_or(|(c, _, _)| cost < c) {
-                    best = Some((cost, axis, b));
-                }
+            let cost = acc.area() * packs(cnt) + right_area[b + 1] * packs(right_count[b + 1]);
+            if best.is_none_or(|(c, _, _)| cost < c) {
+                best = Some((cost, axis, b));
             }
         }
-        let (cost, axis, bin) = best?;
-        let area = bounds.area();
-        let leaf_cost = packs(n as u32);
-        let split_cost = TRAVERSAL_COST + if area > 0.0 { cost / area } else { leaf_cost };
-        if n <= MAX_LEAF && split_cost >= leaf_cost {
-            return None;
-        }
-        let mut left = 0;
-        for k in 0..n {
-            if bin_of(self.centroids[order[k] as usize])[axis] as usize <= bin {
-                order.swap(left, k);
-                left += 1;
-            }
-        }
-        if left == 0 || left == n {
-            return None;
-        }
-        Some(left)
     }
+    let (cost, axis, bin) = best?;
+    let area = range.bounds.area();
+    let leaf_cost = packs(n as u32);
+    let split_cost = TRAVERSAL_COST + if area > 0.0 { cost / area } else { leaf_cost };
+    if n <= MAX_LEAF && split_cost >= leaf_cost {
+        return None;
+    }
+    // Hoare partition, gathering each side's centroid bounds on the way.
+    let (mut left, mut right) = (RangeBounds::EMPTY, RangeBounds::EMPTY);
+    // `bin_of(p)[axis] <= bin` on the one axis: the same float operations, and for the
+    // non-negative product truncating to at most `bin` is being below `bin + 1`.
+    let (lo_a, scale_a, limit) = (lo[axis], scale[axis], (bin + 1) as f32);
+    let goes_left = |p: &Prim| (p.min[axis] + p.max[axis] - lo_a) * scale_a < limit;
+    let (mut i, mut j) = (0, n);
+    loop {
+        while i < j && goes_left(&prims[i]) {
+            left.add(&prims[i]);
+            i += 1;
+        }
+        while i < j && !goes_left(&prims[j - 1]) {
+            right.add(&prims[j - 1]);
+            j -= 1;
+        }
+        if i >= j {
+            break;
+        }
+        prims.swap(i, j - 1);
+    }
+    if i == 0 || i == n {
+        return None;
+    }
+    Some((i, left, right))
 }
 
 /// A box in SIMD registers, for binning.

@@ -7,6 +7,9 @@ pub mod wide_bvh;
 pub use bvh::Bvh;
 pub use wide_bvh::WideBvh;
 
+use rayon::prelude::*;
+use wide_bvh::LeafRange;
+
 use crate::core::geometry::triangle_pack::{TrianglePack, TriangleRay};
 use crate::core::geometry::{Aabb, PrimHit, PrimRef, Shapes, SurfaceHit};
 use crate::core::math::Ray;
@@ -30,35 +33,31 @@ pub struct Aggregate {
     bounds: Aabb,
 }
 
+/// What the leaf over `bounded[range]` holds: a pack when it is one to four triangles.
+fn leaf_prims(shapes: &Shapes, bounded: &[PrimRef], range: &LeafRange) -> LeafPrims {
+    let prims = &bounded[range.first as usize..(range.first + range.count) as usize];
+    let mut ids = [0u32; 4];
+    let mut tris = [[glam::Vec3::ZERO; 3]; 4];
+    if prims.len() > 4 {
+        return LeafPrims::Mixed { first: range.first, count: range.count };
+    }
+    for (k, p) in prims.iter().enumerate() {
+        let PrimRef::Triangle(i) = *p else {
+            return LeafPrims::Mixed { first: range.first, count: range.count };
+        };
+        ids[k] = i;
+        tris[k] = shapes.triangle(i);
+    }
+    let n = prims.len();
+    LeafPrims::Triangles(TrianglePack::new(&tris[..n], &ids[..n]))
+}
+
 impl Aggregate {
     pub fn new(shapes: Shapes) -> Aggregate {
         let (bounded, boxes, unbounded) = shapes.partition();
         let bvh = WideBvh::build(&boxes);
-        let bounded: Vec<PrimRef> = bvh.order().iter().map(|&i| bounded[i as usize]).collect();
-        let leaves = bvh
-            .leaves()
-            .iter()
-            .map(|r| {
-                let prims = &bounded[r.first as usize..(r.first + r.count) as usize];
-                let mut ids = [0u32; 4];
-                let mut tris = [[glam::Vec3::ZERO; 3]; 4];
-                let all_triangles = prims.len() <= 4
-                    && prims.iter().enumerate().all(|(k, p)| match *p {
-                        PrimRef::Triangle(i) => {
-                            ids[k] = i;
-                            tris[k] = shapes.triangle(i);
-                            true
-                        }
-                        _ => false,
-                    });
-                if all_triangles {
-                    let n = prims.len();
-                    LeafPrims::Triangles(TrianglePack::new(&tris[..n], &ids[..n]))
-                } else {
-                    LeafPrims::Mixed { first: r.first, count: r.count }
-                }
-            })
-            .collect();
+        let bounded: Vec<PrimRef> = bvh.order().par_iter().map(|&i| bounded[i as usize]).collect();
+        let leaves = bvh.leaves().par_iter().map(|r| leaf_prims(&shapes, &bounded, r)).collect();
         let bounds = boxes.iter().fold(Aabb::EMPTY, |b, x| b.union(*x));
         Aggregate { shapes, bvh, leaves, bounded, unbounded, bounds }
     }

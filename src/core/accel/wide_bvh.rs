@@ -203,18 +203,28 @@ impl WideBvh {
             self.leaves.push(LeafRange { first, count });
             return LEAF | (self.leaves.len() - 1) as u32;
         };
-        let mut kids = vec![left, right];
-        while kids.len() < WIDTH {
-            let widest = kids
+        let mut kids = [0usize; WIDTH];
+        let mut area = [0f32; WIDTH];
+        (kids[0], kids[1]) = (left, right);
+        let mut len = 2;
+        let inner_area = |k: usize| bvh.children(k).map_or(-1.0, |_| bvh.bounds(k).area());
+        area[0] = inner_area(left);
+        area[1] = inner_area(right);
+        while len < WIDTH {
+            let (slot, &a) = area[..len]
                 .iter()
                 .enumerate()
-                .filter(|&(_, &k)| bvh.children(k).is_some())
-                .max_by(|a, b| bvh.bounds(*a.1).area().total_cmp(&bvh.bounds(*b.1).area()));
-            let Some((slot, &k)) = widest else { break };
-            let (l, r) = bvh.children(k).expect("filtered to inner nodes");
-            kids[slot] = l;
-            kids.push(r);
+                .max_by(|a, b| a.1.total_cmp(b.1))
+                .expect("two or more children");
+            if a < 0.0 {
+                break;
+            }
+            let (l, r) = bvh.children(kids[slot]).expect("only inner nodes have an area");
+            (kids[slot], kids[len]) = (l, r);
+            (area[slot], area[len]) = (inner_area(l), inner_area(r));
+            len += 1;
         }
+        let kids = &kids[..len];
         let node_index = self.nodes.len();
         self.nodes.push(Node {
             bounds: [
