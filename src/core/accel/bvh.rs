@@ -25,7 +25,7 @@ pub struct Bvh {
 
 const BINS: usize = 32;
 /// Leaves hold up to one SIMD pack of primitives.
-const MAX_LEAF: usize = 4;
+const MAX_LEAF: usize = crate::core::geometry::triangle_pack::PACK;
 /// Cost of visiting a node relative to testing one pack of `MAX_LEAF` primitives.
 const TRAVERSAL_COST: f32 = 0.5;
 

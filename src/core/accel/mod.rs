@@ -10,11 +10,11 @@ pub use wide_bvh::WideBvh;
 use rayon::prelude::*;
 use wide_bvh::LeafRange;
 
-use crate::core::geometry::triangle_pack::{TrianglePack, TriangleRay};
+use crate::core::geometry::triangle_pack::{PACK, TrianglePack, TriangleRay};
 use crate::core::geometry::{Aabb, PrimHit, PrimRef, Shapes, SurfaceHit};
 use crate::core::math::Ray;
 
-/// What a BVH leaf holds: up to four triangles packed for the SIMD test, or any other run
+/// What a BVH leaf holds: up to eight triangles packed for the SIMD test, or any other run
 /// of primitives (spheres, quadrics, or a mix), tested one by one.
 #[derive(Clone, Copy, Debug)]
 enum LeafPrims {
@@ -33,12 +33,12 @@ pub struct Aggregate {
     bounds: Aabb,
 }
 
-/// What the leaf over `bounded[range]` holds: a pack when it is one to four triangles.
+/// What the leaf over `bounded[range]` holds: a pack when it is one to eight triangles.
 fn leaf_prims(shapes: &Shapes, bounded: &[PrimRef], range: &LeafRange) -> LeafPrims {
     let prims = &bounded[range.first as usize..(range.first + range.count) as usize];
-    let mut ids = [0u32; 4];
-    let mut tris = [[glam::Vec3::ZERO; 3]; 4];
-    if prims.len() > 4 {
+    let mut ids = [0u32; PACK];
+    let mut tris = [[glam::Vec3::ZERO; 3]; PACK];
+    if prims.len() > PACK {
         return LeafPrims::Mixed { first: range.first, count: range.count };
     }
     for (k, p) in prims.iter().enumerate() {

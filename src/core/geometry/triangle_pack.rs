@@ -1,5 +1,5 @@
-//! Four triangles tested against one ray at once: the watertight test of
-//! [`super::triangle`] evaluated lane by lane in SIMD (`wide::f32x4`), with the same
+//! Up to eight triangles tested against one ray at once: the watertight test of
+//! [`super::triangle`] evaluated lane by lane in SIMD (`wide::f32x8`), with the same
 //! operations in the same order, so each lane's answer is the scalar test's answer. Lanes
 //! where an edge function is exactly zero (the ray through an edge or vertex, where the
 //! scalar test recomputes in double precision and applies its tie rule) are handed to the
@@ -9,15 +9,18 @@ use super::PrimHit;
 use super::triangle::{intersect_triangle, ray_space_axes};
 use crate::core::math::{Ray, gamma};
 use glam::Vec3;
-use wide::f32x4;
+use wide::f32x8 as Lanes;
 
-/// Up to four triangles, vertices stored axis by axis (`p[vertex][axis]` holds the four
+/// Triangles per pack: one AVX register of lanes.
+pub const PACK: usize = 8;
+
+/// Up to eight triangles, vertices stored axis by axis (`p[vertex][axis]` holds the eight
 /// triangles' coordinates). Unused lanes repeat the first triangle.
 #[derive(Clone, Copy, Debug)]
 pub struct TrianglePack {
-    p: [[f32x4; 3]; 3],
+    p: [[Lanes; 3]; 3],
     /// Caller's index of the triangle in each lane.
-    pub ids: [u32; 4],
+    pub ids: [u32; PACK],
     /// Lanes holding a triangle (the rest are padding).
     pub len: u8,
 }
@@ -28,10 +31,10 @@ pub struct TrianglePack {
 pub struct TriangleRay {
     ray: Ray,
     k: [usize; 3],
-    o: [f32x4; 3],
-    sx: f32x4,
-    sy: f32x4,
-    sz: f32x4,
+    o: [Lanes; 3],
+    sx: Lanes,
+    sy: Lanes,
+    sz: Lanes,
 }
 
 impl TriangleRay {
@@ -42,17 +45,17 @@ impl TriangleRay {
         TriangleRay {
             ray: *ray,
             k: [kx, ky, kz],
-            o: [f32x4::splat(ray.o[kx]), f32x4::splat(ray.o[ky]), f32x4::splat(ray.o[kz])],
-            sx: f32x4::splat(-dx / dz),
-            sy: f32x4::splat(-dy / dz),
-            sz: f32x4::splat(1.0 / dz),
+            o: [Lanes::splat(ray.o[kx]), Lanes::splat(ray.o[ky]), Lanes::splat(ray.o[kz])],
+            sx: Lanes::splat(-dx / dz),
+            sy: Lanes::splat(-dy / dz),
+            sz: Lanes::splat(1.0 / dz),
         }
     }
 }
 
 /// Lane-wise `a*b - c*d` with the products' rounding compensated, as the scalar test does.
 #[inline(always)]
-fn difference_of_products(a: f32x4, b: f32x4, c: f32x4, d: f32x4) -> f32x4 {
+fn difference_of_products(a: Lanes, b: Lanes, c: Lanes, d: Lanes) -> Lanes {
     let cd = c * d;
     let dop = a.mul_add(b, -cd);
     let err = (-c).mul_add(d, cd);
@@ -60,19 +63,17 @@ fn difference_of_products(a: f32x4, b: f32x4, c: f32x4, d: f32x4) -> f32x4 {
 }
 
 #[inline(always)]
-fn max3(a: f32x4, b: f32x4, c: f32x4) -> f32x4 {
+fn max3(a: Lanes, b: Lanes, c: Lanes) -> Lanes {
     a.max(b).max(c)
 }
 
 impl TrianglePack {
-    /// Packs one to four triangles; `ids[i]` names `triangles[i]`.
+    /// Packs one to eight triangles; `ids[i]` names `triangles[i]`.
     pub fn new(triangles: &[[Vec3; 3]], ids: &[u32]) -> TrianglePack {
-        assert!((1..=4).contains(&triangles.len()) && triangles.len() == ids.len());
+        assert!((1..=PACK).contains(&triangles.len()) && triangles.len() == ids.len());
         let lane = |i: usize| triangles[i.min(triangles.len() - 1)];
-        let coord = |v: usize, axis: usize| {
-            f32x4::new([lane(0)[v][axis], lane(1)[v][axis], lane(2)[v][axis], lane(3)[v][axis]])
-        };
-        let mut lane_ids = [ids[0]; 4];
+        let coord = |v: usize, axis: usize| Lanes::new(std::array::from_fn(|i| lane(i)[v][axis]));
+        let mut lane_ids = [ids[0]; PACK];
         lane_ids[..ids.len()].copy_from_slice(ids);
         TrianglePack {
             p: [0, 1, 2].map(|v| [coord(v, 0), coord(v, 1), coord(v, 2)]),
@@ -140,7 +141,7 @@ impl TrianglePack {
     #[inline(always)]
     fn test(&self, r: &TriangleRay, t_max: f32) -> LaneTest {
         let [kx, ky, kz] = r.k;
-        let zero = f32x4::ZERO;
+        let zero = Lanes::ZERO;
         // Translate, permute and shear the vertices into ray space.
         let vertex = |v: usize| {
             let x = self.p[v][kx] - r.o[0];
@@ -164,7 +165,7 @@ impl TrianglePack {
         let det = e0 + e1 + e2;
         let (z0, z1, z2) = (z0 * r.sz, z1 * r.sz, z2 * r.sz);
         let t_scaled = e0 * z0 + e1 * z1 + e2 * z2;
-        let t_max_det = f32x4::splat(t_max) * det;
+        let t_max_det = Lanes::splat(t_max) * det;
         let neg_det = det.simd_lt(zero);
         let pos_det = det.simd_gt(zero);
         let out_neg = neg_det & (t_scaled.simd_ge(zero) | t_scaled.simd_lt(t_max_det));
@@ -174,20 +175,20 @@ impl TrianglePack {
         if valid == 0 {
             return LaneTest::Vector { valid, t: zero, e1, e2, inv_det: zero };
         }
-        let inv_det = f32x4::ONE / det;
+        let inv_det = Lanes::ONE / det;
         let t = t_scaled * inv_det;
         // Reject t that is not provably positive given the rounding error.
         let max_zt = max3(z0.abs(), z1.abs(), z2.abs());
         let max_xt = max3(x0.abs(), x1.abs(), x2.abs());
         let max_yt = max3(y0.abs(), y1.abs(), y2.abs());
-        let delta_z = f32x4::splat(gamma(3)) * max_zt;
-        let delta_x = f32x4::splat(gamma(5)) * (max_xt + max_zt);
-        let delta_y = f32x4::splat(gamma(5)) * (max_yt + max_zt);
-        let delta_e = f32x4::splat(2.0)
-            * (f32x4::splat(gamma(2)) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
+        let delta_z = Lanes::splat(gamma(3)) * max_zt;
+        let delta_x = Lanes::splat(gamma(5)) * (max_xt + max_zt);
+        let delta_y = Lanes::splat(gamma(5)) * (max_yt + max_zt);
+        let delta_e = Lanes::splat(2.0)
+            * (Lanes::splat(gamma(2)) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
         let max_e = max3(e0.abs(), e1.abs(), e2.abs());
-        let delta_t = f32x4::splat(3.0)
-            * (f32x4::splat(gamma(3)) * max_e * max_zt + delta_e * max_zt + delta_z * max_e)
+        let delta_t = Lanes::splat(3.0)
+            * (Lanes::splat(gamma(3)) * max_e * max_zt + delta_e * max_zt + delta_z * max_e)
             * inv_det.abs();
         valid &= !t.simd_le(delta_t).to_bitmask();
         LaneTest::Vector { valid, t, e1, e2, inv_det }
@@ -197,7 +198,7 @@ impl TrianglePack {
 /// The outcome of the SIMD pass: lanes that hit (bit i for lane i) with their t, edge
 /// functions and 1/det; or "ask the scalar test" when a lane lies exactly on an edge.
 enum LaneTest {
-    Vector { valid: u32, t: f32x4, e1: f32x4, e2: f32x4, inv_det: f32x4 },
+    Vector { valid: u32, t: Lanes, e1: Lanes, e2: Lanes, inv_det: Lanes },
     Scalar,
 }
 
@@ -219,7 +220,7 @@ mod tests {
         let mut rng = Pcg32::new(3, 9);
         let mut hits = 0;
         for round in 0..20_000 {
-            let len = 1 + round % 4;
+            let len = 1 + round % PACK;
             let tris: Vec<[Vec3; 3]> = (0..len).map(|_| random_triangle(&mut rng)).collect();
             let ids: Vec<u32> = (0..len as u32).collect();
             let pack = TrianglePack::new(&tris, &ids);
