@@ -16,7 +16,9 @@ use crate::core::math::Ray;
 
 /// What a BVH leaf holds: up to eight triangles packed for the SIMD test, or any other run
 /// of primitives (spheres, quadrics, or a mix), tested one by one.
+/// Packs are stored inline (boxing them would add a pointer chase to every leaf visit).
 #[derive(Clone, Copy, Debug)]
+#[allow(clippy::large_enum_variant)]
 enum LeafPrims {
     Triangles(TrianglePack),
     Mixed { first: u32, count: u32 },
