@@ -155,6 +155,54 @@ fn both_samplers_repeat_on_one_and_two_threads_and_agree_on_the_cornell_box() {
 }
 
 #[test]
+fn direct_light_of_several_lights_is_exact_whether_each_is_sampled_or_one_chosen() {
+    // A white floor seen at the origin under sphere lights (radiance L, radius r, centre c)
+    // and a point light of intensity I at q. A sphere entirely above the floor gives
+    // irradiance pi L (r / |c|)^2 cos(beta) = pi L r^2 c.y / |c|^3, so the floor's radiance
+    // (albedo 1) is the sum of L r^2 c.y / |c|^3 and I q.y / (pi |q|^3).
+    let (l, i, q) = (10.0f32, 2.0f32, Vec3::new(0.8, 1.5, 0.3));
+    let spheres = [
+        (Vec3::new(0.0, 1.0, 0.0), 0.1f32),
+        (Vec3::new(0.6, 0.8, 0.2), 0.08),
+        (Vec3::new(-0.5, 1.2, -0.4), 0.12),
+        (Vec3::new(0.3, 0.5, -0.6), 0.05),
+        (Vec3::new(-0.2, 0.9, 0.7), 0.1),
+    ];
+    for count in [1, 5] {
+        // 2 lights: each is sampled at every vertex; 6: one is chosen by power.
+        let mut src = format!(
+            "[camera]\nposition = [0.0, 1.0, 2.0]\nlook_at = [0.0, 0.0, 0.0]\nfov_y = 0.5\nwidth = 8\nheight = 8\n\
+             [render]\nintegrator = \"path\"\nmax_depth = 1\n\
+             [materials.white]\nkind = \"diffuse\"\ncolor = [1.0, 1.0, 1.0]\n\
+             [materials.lamp]\nkind = \"emissive\"\nradiance = [{l}, {l}, {l}]\n\
+             [[lights]]\nkind = \"point\"\nposition = [{}, {}, {}]\nintensity = [{i}, {i}, {i}]\n\
+             [[objects]]\nkind = \"plane\"\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 1.0, 0.0]\nmaterial = \"white\"\n",
+            q.x, q.y, q.z
+        );
+        let mut want = i * q.y / (std::f32::consts::PI * q.length().powi(3));
+        for (c, r) in &spheres[..count] {
+            src += &format!(
+                "[[objects]]\nkind = \"sphere\"\ncenter = [{}, {}, {}]\nradius = {r}\nmaterial = \"lamp\"\n",
+                c.x, c.y, c.z
+            );
+            want += l * r * r * c.y / c.length().powi(3);
+        }
+        let scene = scene_from_str(&src);
+        assert_eq!(scene.lights.samples_each(), count + 1 <= 4, "{count} spheres");
+        for (strategy, spp) in
+            [(LightStrategy::Mis, 1024), (LightStrategy::LightSamplingOnly, 1024)]
+        {
+            let mut pt = common::path_tracer(1, strategy);
+            let got = mean_image(&scene, &mut pt, spp).x;
+            assert!(
+                (got - want).abs() < 0.01 * want,
+                "{count} spheres, {strategy:?}: {got} vs {want}"
+            );
+        }
+    }
+}
+
+#[test]
 fn path_tracer_matches_whitted_on_direct_point_light() {
     let src = format!(
         "{CAMERA}[render]\nmax_depth = 1\n[materials.w]\nkind = \"phong\"\ncolor = [0.5, 0.25, 0.1]\nspecular = [0.3, 0.3, 0.3]\nshininess = 20.0\n\

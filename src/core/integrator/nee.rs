@@ -5,6 +5,7 @@
 use super::counters::RayCounter;
 use super::photon::visibility::VisibilityMap;
 use crate::core::geometry::SurfaceHit;
+use crate::core::light::LightSample;
 use crate::core::material::Material;
 use crate::core::material::bsdf::Shading;
 use crate::core::math::Ray;
@@ -43,8 +44,9 @@ impl NextEvent<'_> {
     pub const LIGHT_ONLY: NextEvent<'static> =
         NextEvent { strategy: LightStrategy::LightSamplingOnly, shadow_photons: None };
 
-    /// Direct light reflected towards `wo` at a non-delta vertex `hit`: one light sample
-    /// (a light choice and a point on it, from `sampler`).
+    /// Direct light reflected towards `wo` at a non-delta vertex `hit`: where the scene has
+    /// a few lights ([`Lights::samples_each`]) one sample of each, else one sample of a
+    /// light chosen by power (a choice and a point on it, from `sampler`).
     #[allow(clippy::too_many_arguments)]
     pub fn estimate(
         &self,
@@ -56,7 +58,32 @@ impl NextEvent<'_> {
         sampler: &mut impl Sampler,
         counter: &mut RayCounter,
     ) -> Vec3 {
-        let Some(ls) = scene.lights.sample(hit.p, sampler.get_1d(), sampler.get_2d()) else {
+        if scene.lights.samples_each() {
+            (0..scene.lights.lights.len())
+                .map(|i| {
+                    let ls = scene.lights.sample_one(i, hit.p, sampler.get_2d());
+                    self.contribution(scene, ls, hit, material, sh, wo, counter)
+                })
+                .sum()
+        } else {
+            let ls = scene.lights.sample(hit.p, sampler.get_1d(), sampler.get_2d());
+            self.contribution(scene, ls, hit, material, sh, wo, counter)
+        }
+    }
+
+    /// What one light sample contributes: its shadow test and MIS weight.
+    #[allow(clippy::too_many_arguments)]
+    fn contribution(
+        &self,
+        scene: &Scene,
+        ls: Option<LightSample>,
+        hit: &SurfaceHit,
+        material: &Material,
+        sh: &Shading,
+        wo: Vec3,
+        counter: &mut RayCounter,
+    ) -> Vec3 {
+        let Some(ls) = ls else {
             return Vec3::ZERO;
         };
         if ls.pdf <= 0.0 || (!ls.is_delta && self.strategy == LightStrategy::BsdfSamplingOnly) {

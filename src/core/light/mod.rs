@@ -1,6 +1,8 @@
 //! Light sources: point lights and area lights (every emissive sphere and every emissive
-//! mesh triangle), chosen in proportion to their power and sampled by solid angle where
-//! that is possible (spheres: the visible cone) and by area otherwise (triangles).
+//! mesh triangle), sampled by solid angle where that is possible (spheres: the visible
+//! cone) and by area otherwise (triangles). Next-event estimation samples each light where
+//! there are a few, else one chosen in proportion to power; photons leave lights chosen by
+//! power.
 
 use crate::core::color::luminance;
 use crate::core::geometry::{PrimRef, Shapes, SurfaceHit};
@@ -80,6 +82,9 @@ pub struct Lights {
 }
 
 const NONE: u32 = u32::MAX;
+
+/// Up to this many lights, next-event estimation samples each of them.
+pub const SAMPLE_EACH_UP_TO: usize = 4;
 
 impl Lights {
     /// Collects the point lights and every emissive sphere and triangle of `shapes`.
@@ -161,7 +166,14 @@ impl Lights {
         i
     }
 
-    /// Samples a light and a point on it as seen from `p`.
+    /// Whether next-event estimation samples every light at each vertex rather than one
+    /// chosen by power: so where there are at most [`SAMPLE_EACH_UP_TO`] lights, which
+    /// removes the noise of the choice for one more shadow ray per light.
+    pub fn samples_each(&self) -> bool {
+        self.lights.len() <= SAMPLE_EACH_UP_TO
+    }
+
+    /// Samples a light chosen by power and a point on it as seen from `p`.
     pub fn sample(&self, p: Vec3, u_choose: f32, u: Vec2) -> Option<LightSample> {
         if self.is_empty() {
             return None;
@@ -174,10 +186,22 @@ impl Lights {
         Some(s)
     }
 
-    /// Solid-angle density (including the choice of the light) with which [`Lights::sample`]
-    /// would return the point `hit` on the emitter `light` from `p`.
+    /// Samples a point on light `i` as seen from `p` (no choice: the pdf is the point's).
+    pub fn sample_one(&self, i: usize, p: Vec3, u: Vec2) -> Option<LightSample> {
+        if self.probability[i] == 0.0 {
+            return None;
+        }
+        let mut s = sample_light(&self.lights[i], p, u)?;
+        s.light = i as u32;
+        Some(s)
+    }
+
+    /// Solid-angle density with which next-event estimation would sample the point `hit`
+    /// on the emitter `light` from `p`: including the choice of the light, unless every
+    /// light is sampled.
     pub fn pdf(&self, light: usize, p: Vec3, hit: &SurfaceHit) -> f32 {
-        self.probability[light] * light_pdf(&self.lights[light], p, hit.p, hit.n)
+        let choice = if self.samples_each() { 1.0 } else { self.probability[light] };
+        choice * light_pdf(&self.lights[light], p, hit.p, hit.n)
     }
 }
 
