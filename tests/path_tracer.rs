@@ -188,7 +188,8 @@ fn direct_light_of_several_lights_is_exact_whether_each_is_sampled_or_one_chosen
             want += l * r * r * c.y / c.length().powi(3);
         }
         let scene = scene_from_str(&src);
-        assert_eq!(scene.lights.samples_each(), count + 1 <= 4, "{count} spheres");
+        let lights = count + 1;
+        assert_eq!(scene.lights.samples_each(), lights <= 4, "{lights} lights");
         for (strategy, spp) in
             [(LightStrategy::Mis, 1024), (LightStrategy::LightSamplingOnly, 1024)]
         {
