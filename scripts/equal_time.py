@@ -11,15 +11,17 @@ For each scene:
      (two short runs fit its fixed cost of loading and compiling plus a cost per sample),
      in passes of at most --mitsuba-pass-spp samples;
   4. prints relMSE (mean over pixels of (x - r)^2 / (r^2 + 0.01), the worst 0.1% of
-     pixels left out), seconds, samples per pixel, relMSE x seconds, efficiency
-     caustic / Mitsuba (higher is better), and the image means with the reference's.
+     pixels left out), seconds, samples per pixel, efficiency caustic / Mitsuba (relMSE x
+     seconds of Mitsuba over caustic's; higher is better), the same by each process's CPU
+     time (steadier than wall time on a shared machine), and the image means with the
+     reference's.
 
 Needs `pip install mitsuba==3.9.1 numpy` and libllvm (see ../shared/tools/mitsuba_reference.py).
 Usage:
     python3 scripts/equal_time.py scenes/box_glass_mirror.toml [...] --seconds 30
         [--reference-spp 4096] [--rounds 1] [--threads 2] [--out /tmp/caustic-equal-time]
 """
-import argparse, hashlib, os, re, subprocess, sys, time
+import argparse, hashlib, os, re, resource, subprocess, sys, time
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -39,22 +41,33 @@ def rel_mse(x, r):
     return float(np.sort(e)[:keep].mean())
 
 
+def child_cpu():
+    """CPU seconds (user + system) of every finished child process so far."""
+    u = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return u.ru_utime + u.ru_stime
+
+
 def mitsuba(scene, out, spp, seed, pass_spp):
-    """Renders with Mitsuba; returns its own render wall time (load excluded, JIT included)."""
+    """Renders with Mitsuba; returns its own render wall time (load excluded, JIT included)
+    and the samples per pixel it rendered; `mitsuba.cpu` is the whole process's CPU time."""
     passes = max(1, -(-spp // pass_spp))
     per = max(1, round(spp / passes))
+    c0 = child_cpu()
     r = subprocess.run([sys.executable, MITSUBA_TOOL, scene, out, "--spp", str(per), "--passes", str(passes),
                         "--seed", str(seed)], check=True, capture_output=True, text=True)
+    mitsuba.cpu = child_cpu() - c0
     m = re.search(r"([0-9.]+) s\s*$", r.stdout.strip())
     return float(m.group(1)), per * passes
 
 
 def caustic(binary, scene, out, seconds, seed, threads):
-    """Renders with caustic for `seconds`; returns (whole-process seconds, spp)."""
-    t0 = time.perf_counter()
+    """Renders with caustic for `seconds`; returns (whole-process seconds, spp);
+    `caustic.cpu` is the process's CPU time."""
+    t0, c0 = time.perf_counter(), child_cpu()
     r = subprocess.run([binary, "render", scene, "-o", out, "--time", str(seconds), "--seed", str(seed),
                         "--integrator", "path", "--threads", str(threads)], check=True, capture_output=True, text=True)
     wall = time.perf_counter() - t0
+    caustic.cpu = child_cpu() - c0
     m = re.search(r"(\d+) spp", r.stdout + r.stderr)
     return wall, int(m.group(1)) if m else -1
 
@@ -104,29 +117,31 @@ def main():
             cpath = os.path.join(a.out, f"{name}_caustic{r}.exr")
             t, spp = caustic(a.caustic, scene, cpath, a.seconds, 11 + r, a.threads)
             img = read_exr(cpath)
-            res["caustic"].append((max(rel_mse(img, ref) - ref_noise, 0.0), t, spp, img.mean()))
+            res["caustic"].append((max(rel_mse(img, ref) - ref_noise, 0.0), t, spp, img.mean(), caustic.cpu))
             mpath = os.path.join(a.out, f"{name}_mitsuba{r}.exr")
             t, spp = mitsuba(scene, mpath, m_spp, 101 + r, a.mitsuba_pass_spp)
             img = read_exr(mpath)
-            res["mitsuba"].append((max(rel_mse(img, ref) - ref_noise, 0.0), t, spp, img.mean()))
-        med = {k: tuple(float(np.median([x[i] for x in v])) for i in range(4)) for k, v in res.items()}
+            res["mitsuba"].append((max(rel_mse(img, ref) - ref_noise, 0.0), t, spp, img.mean(), mitsuba.cpu))
+        med = {k: tuple(float(np.median([x[i] for x in v])) for i in range(5)) for k, v in res.items()}
         eff = (med["mitsuba"][0] * med["mitsuba"][1]) / (med["caustic"][0] * med["caustic"][1])
-        rows.append((name, med, eff, ref.mean(), ref_noise, fixed, rate))
+        eff_cpu = (med["mitsuba"][0] * med["mitsuba"][4]) / (med["caustic"][0] * med["caustic"][4])
+        rows.append((name, med, eff, eff_cpu, ref.mean()))
         c, m = med["caustic"], med["mitsuba"]
         print(f"{name}: caustic relMSE {c[0]:.4g} in {c[1]:.1f} s ({c[2]:.0f} spp, mean {c[3]:.5f}); "
               f"mitsuba {m[0]:.4g} in {m[1]:.1f} s ({m[2]:.0f} spp, mean {m[3]:.5f}); efficiency {eff:.2f}; "
               f"reference mean {ref.mean():.5f} (its noise {ref_noise:.2g}); mitsuba fixed {fixed:.1f} s, "
-              f"{rate:.1f} spp/s", file=sys.stderr)
+              f"{rate:.1f} spp/s; CPU s caustic {c[4]:.1f} mitsuba {m[4]:.1f}, efficiency by CPU time {eff_cpu:.2f}",
+              file=sys.stderr)
 
     print(f"\n{a.seconds:g} s each, {a.threads} threads, {a.rounds} round(s), reference: Mitsuba 2 x {a.reference_spp} spp"
           f"{'' if a.no_twin_correction else ' (its noise subtracted)'}\n")
     print("| scene | caustic relMSE | s | spp | Mitsuba relMSE | s | spp | efficiency caustic / Mitsuba "
-          "| mean caustic | mean Mitsuba | mean reference |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
-    for name, med, eff, ref_mean, _, _, _ in rows:
+          "| by CPU time | mean caustic | mean Mitsuba | mean reference |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for name, med, eff, eff_cpu, ref_mean in rows:
         c, m = med["caustic"], med["mitsuba"]
         print(f"| {name} | {c[0]:.4g} | {c[1]:.1f} | {c[2]:.0f} | {m[0]:.4g} | {m[1]:.1f} | {m[2]:.0f} | {eff:.2f} "
-              f"| {c[3]:.5f} | {m[3]:.5f} | {ref_mean:.5f} |")
+              f"| {eff_cpu:.2f} | {c[3]:.5f} | {m[3]:.5f} | {ref_mean:.5f} |")
 
 
 if __name__ == "__main__":

@@ -89,12 +89,12 @@ fn owen_scramble(x: u32, seed: u32) -> u32 {
     owen_scramble_reversed(x.reverse_bits(), seed)
 }
 
-/// The same scramble on an integer sample index shuffles the sequence: the first 2^k
-/// shuffled indices are one aligned block of 2^k indices, so every prefix of a power of two
-/// keeps the sequence's stratification.
+/// The same scramble on an integer sample index (given bit-reversed) shuffles the
+/// sequence: the first 2^k shuffled indices are one aligned block of 2^k indices, so every
+/// prefix of a power of two keeps the sequence's stratification.
 #[inline]
-fn shuffle(index: u32, seed: u32) -> u32 {
-    owen_scramble(index, seed)
+fn shuffle(index_reversed: u32, seed: u32) -> u32 {
+    owen_scramble_reversed(index_reversed, seed)
 }
 
 /// 32 fraction bits to a float in [0, 1): the top 24 bits, exactly representable.
@@ -116,7 +116,8 @@ pub struct SobolSampler {
     seed: u64,
     /// Hash of (seed, pixel, the index's bits above 32).
     sample_hash: u64,
-    index: u32,
+    /// The sample index's low 32 bits, bit-reversed (what the shuffle reads).
+    index_reversed: u32,
     /// Decisions drawn so far in this sample.
     decision: u64,
 }
@@ -124,7 +125,7 @@ pub struct SobolSampler {
 impl SobolSampler {
     /// A sampler for the stream `seed` (the scene's seed mixed with a salt from `streams`).
     pub fn new(seed: u64) -> SobolSampler {
-        SobolSampler { seed, sample_hash: mix64(seed), index: 0, decision: 0 }
+        SobolSampler { seed, sample_hash: mix64(seed), index_reversed: 0, decision: 0 }
     }
 
     /// The hash of the next decision: 64 bits for its shuffle and its scrambles.
@@ -139,7 +140,7 @@ impl Sampler for SobolSampler {
     #[inline]
     fn get_1d(&mut self) -> f32 {
         let h = self.next_hash();
-        let i = shuffle(self.index, h as u32);
+        let i = shuffle(self.index_reversed, h as u32);
         // Sobol dimension 0 is the bit-reversed index: in reversed order, the index itself.
         to_unit(owen_scramble_reversed(i, (h >> 32) as u32))
     }
@@ -147,8 +148,9 @@ impl Sampler for SobolSampler {
     #[inline]
     fn get_2d(&mut self) -> Vec2 {
         let h = self.next_hash();
-        let i = shuffle(self.index, h as u32);
-        let second_seed = mix64(h) as u32;
+        let i = shuffle(self.index_reversed, h as u32);
+        // A third seed from all 64 bits of the hash: the high half of one more product.
+        let second_seed = (h.wrapping_mul(0xd1b5_4a32_d192_ed03) >> 32) as u32;
         Vec2::new(
             to_unit(owen_scramble_reversed(i, (h >> 32) as u32)),
             to_unit(owen_scramble_reversed(sobol_second_reversed(i), second_seed)),
@@ -160,7 +162,7 @@ impl PixelSampler for SobolSampler {
     fn start_pixel_sample(&mut self, pixel: u64, index: u64) {
         // Indices past 2^32 start a fresh, independent sequence per 2^32 samples.
         self.sample_hash = mix64(mix64(self.seed ^ mix64(pixel)) ^ (index >> 32));
-        self.index = index as u32;
+        self.index_reversed = (index as u32).reverse_bits();
         self.decision = 0;
     }
 
