@@ -2,9 +2,11 @@
 //! ones (planes, unclipped quadrics) tested beside it.
 
 pub mod bvh;
+pub mod plane_set;
 pub mod wide_bvh;
 
 pub use bvh::Bvh;
+pub use plane_set::PlaneSet;
 pub use wide_bvh::WideBvh;
 
 use rayon::prelude::*;
@@ -31,7 +33,10 @@ pub struct Aggregate {
     leaves: Vec<LeafPrims>,
     /// Bounded primitives in BVH leaf order.
     bounded: Vec<PrimRef>,
+    /// The unbounded primitives other than planes (open quadrics), tested one by one.
     unbounded: Vec<PrimRef>,
+    /// The planes, tested eight at a time; `PrimRef::Plane(i)` is lane `i`.
+    planes: PlaneSet,
     bounds: Aabb,
 }
 
@@ -56,12 +61,14 @@ fn leaf_prims(shapes: &Shapes, bounded: &[PrimRef], range: &LeafRange) -> LeafPr
 
 impl Aggregate {
     pub fn new(shapes: Shapes) -> Aggregate {
-        let (bounded, boxes, unbounded) = shapes.partition();
+        let (bounded, boxes, mut unbounded) = shapes.partition();
+        unbounded.retain(|p| !matches!(p, PrimRef::Plane(_)));
+        let planes = PlaneSet::new(&shapes.planes);
         let bvh = WideBvh::build(&boxes);
         let bounded: Vec<PrimRef> = bvh.order().par_iter().map(|&i| bounded[i as usize]).collect();
         let leaves = bvh.leaves().par_iter().map(|r| leaf_prims(&shapes, &bounded, r)).collect();
         let bounds = boxes.iter().fold(Aabb::EMPTY, |b, x| b.union(*x));
-        Aggregate { shapes, bvh, leaves, bounded, unbounded, bounds }
+        Aggregate { shapes, bvh, leaves, bounded, unbounded, planes, bounds }
     }
 
     /// Bounds of the bounded primitives (empty if there are none).
@@ -90,6 +97,10 @@ impl Aggregate {
                 t_best = h.t;
                 best = Some((prim, h));
             }
+        }
+        if let Some((i, h)) = self.planes.intersect(ray, t_best) {
+            t_best = h.t;
+            best = Some((PrimRef::Plane(i), h));
         }
         let tri_ray = TriangleRay::new(ray);
         self.bvh.intersect(ray, t_best, |leaf, t| match &self.leaves[leaf as usize] {
@@ -124,7 +135,9 @@ impl Aggregate {
     /// Whether anything lies on the ray in `(0, t_max)`; stops at the first hit found.
     #[inline]
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
-        if self.unbounded.iter().any(|&p| self.shapes.intersect(p, ray, t_max).is_some()) {
+        if self.planes.hits_any(ray, t_max)
+            || self.unbounded.iter().any(|&p| self.shapes.intersect(p, ray, t_max).is_some())
+        {
             return true;
         }
         let tri_ray = TriangleRay::new(ray);
@@ -141,7 +154,9 @@ impl Aggregate {
     pub fn intersect_brute_force(&self, ray: &Ray, t_max: f32) -> Option<(PrimRef, PrimHit)> {
         let mut best: Option<(PrimRef, PrimHit)> = None;
         let mut t_best = t_max;
-        for &prim in self.unbounded.iter().chain(self.bounded.iter()) {
+        let planes = (0..self.shapes.planes.len() as u32).map(PrimRef::Plane);
+        for prim in self.unbounded.iter().copied().chain(planes).chain(self.bounded.iter().copied())
+        {
             if let Some(h) = self.shapes.intersect(prim, ray, t_best) {
                 t_best = h.t;
                 best = Some((prim, h));
