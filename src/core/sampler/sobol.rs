@@ -83,12 +83,6 @@ fn owen_scramble_reversed(x_reversed: u32, seed: u32) -> u32 {
     laine_karras(x_reversed, seed).reverse_bits()
 }
 
-/// Nested uniform (Owen) scrambling of 32 fraction bits.
-#[inline]
-fn owen_scramble(x: u32, seed: u32) -> u32 {
-    owen_scramble_reversed(x.reverse_bits(), seed)
-}
-
 /// The same scramble on an integer sample index (given bit-reversed) shuffles the
 /// sequence: the first 2^k shuffled indices are one aligned block of 2^k indices, so every
 /// prefix of a power of two keeps the sequence's stratification.
@@ -174,6 +168,11 @@ impl PixelSampler for SobolSampler {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Nested uniform (Owen) scrambling of 32 fraction bits.
+    fn owen_scramble(x: u32, seed: u32) -> u32 {
+        owen_scramble_reversed(x.reverse_bits(), seed)
+    }
 
     #[test]
     fn the_unscrambled_sequence_is_sobol() {
