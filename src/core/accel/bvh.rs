@@ -3,7 +3,7 @@
 //! for traversal.
 
 use crate::core::geometry::Aabb;
-use glam::{UVec3, Vec3, Vec3A};
+use glam::{Vec3, Vec3A};
 
 /// One node: a box, and either two children (the first right after this node, the second
 /// at `offset`) or a run of `count` primitives starting at `offset`.
@@ -149,7 +149,7 @@ impl Bvh {
 /// root first, child links relative to the returned vector.
 fn build_subtree(prims: &mut [Prim], start: usize, depth: usize, range: RangeBounds) -> Vec<Node> {
     let mut nodes = Vec::with_capacity(prims.len() / 2 + 1);
-    build_node(prims, start, depth, range, &mut nodes);
+    build_node(prims, start, depth, range, &mut nodes, &mut Bins::new());
     nodes
 }
 
@@ -160,6 +160,7 @@ fn build_node(
     depth: usize,
     range: RangeBounds,
     nodes: &mut Vec<Node>,
+    scratch: &mut [Bins; 2],
 ) -> usize {
     let index = nodes.len();
     let n = prims.len();
@@ -169,7 +170,7 @@ fn build_node(
     if n <= 1 {
         return index;
     }
-    let sah = if depth < MAX_SAH_DEPTH { sah_split(prims, &range) } else { None };
+    let sah = if depth < MAX_SAH_DEPTH { sah_split(prims, &range, scratch) } else { None };
     let (mid, left, right) = match sah {
         Some(split) => split,
         None if n <= MAX_LEAF => return index,
@@ -191,8 +192,8 @@ fn build_node(
         append_shifted(nodes, r);
         right_index
     } else {
-        build_node(lo, start, depth + 1, left, nodes);
-        build_node(hi, start + mid, depth + 1, right, nodes)
+        build_node(lo, start, depth + 1, left, nodes, scratch);
+        build_node(hi, start + mid, depth + 1, right, nodes, scratch)
     };
     nodes[index] = Node { count: 0, offset: right as u32, ..leaf };
     index
@@ -202,7 +203,11 @@ fn build_node(
 /// partitioning them, with both sides' bounds; or None if keeping a leaf is cheaper (only
 /// when the range is small) or the centroids cannot be split. One pass bins all three axes
 /// at once; a range of `n < BINS` primitives gets `n` bins.
-fn sah_split(prims: &mut [Prim], range: &RangeBounds) -> Option<(usize, RangeBounds, RangeBounds)> {
+fn sah_split(
+    prims: &mut [Prim],
+    range: &RangeBounds,
+    scratch: &mut [Bins; 2],
+) -> Option<(usize, RangeBounds, RangeBounds)> {
     let n = prims.len();
     let bins = n.clamp(2, BINS);
     let extent = range.centers.max - range.centers.min;
@@ -210,45 +215,62 @@ fn sah_split(prims: &mut [Prim], range: &RangeBounds) -> Option<(usize, RangeBou
     // Axes of zero extent get scale 0: every centroid in bin 0, no split found there.
     let scale =
         Vec3A::select(extent.cmpgt(Vec3A::ZERO), Vec3A::splat(bins as f32) / extent, Vec3A::ZERO);
-    let last = UVec3::splat(bins as u32 - 1);
-    let bin_of = |p: &Prim| ((p.center2() - lo) * scale).as_uvec3().min(last);
-    let mut counts = [[0u32; BINS]; 3];
-    let mut boxes = [[BoxA::EMPTY; BINS]; 3];
-    for p in prims.iter() {
-        let b = bin_of(p);
-        let pb = p.bounds();
+    let last = bins as f32 - 1.0;
+    // Two sets of bins, alternate primitives to each: neighbours in a range (the mesh's
+    // own order is spatially coherent) often share a bin, and one set would chain every
+    // read-modify-write of a bin on the store before it.
+    let [one, two] = scratch;
+    for set in [&mut *one, &mut *two] {
         for axis in 0..3 {
-            let k = b[axis] as usize;
-            counts[axis][k] += 1;
-            boxes[axis][k] = boxes[axis][k].union(pb);
+            set.counts[axis][..bins].fill(0);
+            set.boxes[axis][..bins].fill(BoxA::EMPTY);
         }
     }
-    // (cost, axis, last bin on the left)
+    let mut pairs = prims.chunks_exact(2);
+    for pair in &mut pairs {
+        one.add(&pair[0], bin_index(pair[0].center2(), lo, scale, last));
+        two.add(&pair[1], bin_index(pair[1].center2(), lo, scale, last));
+    }
+    for p in pairs.remainder() {
+        one.add(p, bin_index(p.center2(), lo, scale, last));
+    }
+    // Sweeps from the right for suffix areas and counts, then from the left for the cost of
+    // each split, all three axes in one loop (three independent chains); the second set of
+    // bins is folded in on the first sweep.
+    let mut right_area = [[0.0f32; BINS]; 3];
+    let mut right_count = [[0u32; BINS]; 3];
+    let (mut acc, mut cnt) = ([BoxA::EMPTY; 3], [0u32; 3]);
+    for b in (0..bins).rev() {
+        for axis in 0..3 {
+            one.counts[axis][b] += two.counts[axis][b];
+            one.boxes[axis][b] = one.boxes[axis][b].union(two.boxes[axis][b]);
+            acc[axis] = acc[axis].union(one.boxes[axis][b]);
+            cnt[axis] += one.counts[axis][b];
+            right_area[axis][b] = acc[axis].area();
+            right_count[axis][b] = cnt[axis];
+        }
+    }
+    let mut costs = [[f32::INFINITY; BINS]; 3];
+    let (mut acc, mut cnt) = ([BoxA::EMPTY; 3], [0u32; 3]);
+    for b in 0..bins - 1 {
+        for axis in 0..3 {
+            acc[axis] = acc[axis].union(one.boxes[axis][b]);
+            cnt[axis] += one.counts[axis][b];
+            let right = right_count[axis][b + 1];
+            if cnt[axis] != 0 && right != 0 {
+                costs[axis][b] =
+                    acc[axis].area() * packs(cnt[axis]) + right_area[axis][b + 1] * packs(right);
+            }
+        }
+    }
+    // (cost, axis, last bin on the left): the first least, axis by axis.
     let mut best: Option<(f32, usize, usize)> = None;
-    for axis in 0..3 {
+    for (axis, costs) in costs.iter().enumerate() {
         if scale[axis] == 0.0 {
             continue;
         }
-        let (counts, boxes) = (&counts[axis][..bins], &boxes[axis][..bins]);
-        // Sweep from the right for suffix areas and counts, then from the left.
-        let mut right_area = [0.0f32; BINS];
-        let mut right_count = [0u32; BINS];
-        let (mut acc, mut cnt) = (BoxA::EMPTY, 0);
-        for b in (1..bins).rev() {
-            acc = acc.union(boxes[b]);
-            cnt += counts[b];
-            right_area[b] = acc.area();
-            right_count[b] = cnt;
-        }
-        let (mut acc, mut cnt) = (BoxA::EMPTY, 0);
-        for b in 0..bins - 1 {
-            acc = acc.union(boxes[b]);
-            cnt += counts[b];
-            if cnt == 0 || right_count[b + 1] == 0 {
-                continue;
-            }
-            let cost = acc.area() * packs(cnt) + right_area[b + 1] * packs(right_count[b + 1]);
-            if best.is_none_or(|(c, _, _)| cost < c) {
+        for (b, &cost) in costs[..bins - 1].iter().enumerate() {
+            if cost < f32::INFINITY && best.is_none_or(|(c, _, _)| cost < c) {
                 best = Some((cost, axis, b));
             }
         }
@@ -285,6 +307,50 @@ fn sah_split(prims: &mut [Prim], range: &RangeBounds) -> Option<(usize, RangeBou
         return None;
     }
     Some((i, left, right))
+}
+
+/// The bin of a doubled centroid `c` on each axis: `(c - lo) * scale` truncated, at most
+/// `last` (clamping before truncating is the same as after, `last` being whole). The
+/// product is never negative (`lo` is the least centroid), so truncating in SIMD is exact.
+#[inline(always)]
+fn bin_index(c: Vec3A, lo: Vec3A, scale: Vec3A, last: f32) -> [usize; 3] {
+    let f = ((c - lo) * scale).min(Vec3A::splat(last));
+    #[cfg(target_arch = "x86_64")]
+    let k: [i32; 4] = {
+        use std::arch::x86_64::{__m128, __m128i, _mm_cvttps_epi32};
+        // SAFETY: SSE2 is part of x86-64.
+        unsafe { std::mem::transmute::<__m128i, [i32; 4]>(_mm_cvttps_epi32(__m128::from(f))) }
+    };
+    #[cfg(not(target_arch = "x86_64"))]
+    let k: [i32; 4] = {
+        let u = f.as_uvec3();
+        [u.x as i32, u.y as i32, u.z as i32, 0]
+    };
+    // `& (BINS - 1)` changes nothing (k < BINS) but lets the compiler drop bounds checks.
+    [0, 1, 2].map(|a| k[a] as usize & (BINS - 1))
+}
+
+/// The bins of one split search on each axis: primitive counts and boxes. A subtree's
+/// nodes reuse one scratch set; a node resets only the bins it uses.
+struct Bins {
+    counts: [[u32; BINS]; 3],
+    boxes: [[BoxA; BINS]; 3],
+}
+
+impl Bins {
+    fn new() -> Box<[Bins; 2]> {
+        let empty = || Bins { counts: [[0; BINS]; 3], boxes: [[BoxA::EMPTY; BINS]; 3] };
+        Box::new([empty(), empty()])
+    }
+
+    #[inline(always)]
+    fn add(&mut self, p: &Prim, k: [usize; 3]) {
+        let pb = p.bounds();
+        for (axis, &k) in k.iter().enumerate() {
+            self.counts[axis][k] += 1;
+            self.boxes[axis][k] = self.boxes[axis][k].union(pb);
+        }
+    }
 }
 
 /// A box in SIMD registers, for binning.
