@@ -26,8 +26,6 @@ pub struct Bvh {
 const BINS: usize = 32;
 /// Leaves hold up to one SIMD pack of primitives.
 const MAX_LEAF: usize = crate::core::geometry::triangle_pack::PACK;
-/// Cost of visiting a node relative to testing one pack of `MAX_LEAF` primitives.
-const TRAVERSAL_COST: f32 = 0.5;
 
 /// SIMD packs needed for `n` primitives: the cost of a leaf of `n`.
 #[inline]
@@ -167,13 +165,15 @@ fn build_node(
     let (min, max) = (range.bounds.min.into(), range.bounds.max.into());
     let leaf = Node { min, offset: start as u32, max, count: n as u32 };
     nodes.push(leaf);
-    if n <= 1 {
+    // One pack or fewer: a leaf without a split search. SAH split such ranges only when the
+    // two halves' areas sum to under half the node's (dragon_res2: 27987 -> 27963 leaves),
+    // and the search was a fifth of the build.
+    if n <= MAX_LEAF {
         return index;
     }
     let sah = if depth < MAX_SAH_DEPTH { sah_split(prims, &range, scratch) } else { None };
     let (mid, left, right) = match sah {
         Some(split) => split,
-        None if n <= MAX_LEAF => return index,
         // No useful split (all centroids coincide, or the tree is already deep) but
         // too many to keep together: halve by index, which bounds the depth.
         None => {
@@ -200,9 +200,8 @@ fn build_node(
 }
 
 /// The best binned-SAH split of the range: the partition point of `prims` after
-/// partitioning them, with both sides' bounds; or None if keeping a leaf is cheaper (only
-/// when the range is small) or the centroids cannot be split. One pass bins all three axes
-/// at once; a range of `n < BINS` primitives gets `n` bins.
+/// partitioning them, with both sides' bounds; or None if the centroids cannot be split.
+/// One pass bins all three axes at once; a range of `n < BINS` primitives gets `n` bins.
 fn sah_split(
     prims: &mut [Prim],
     range: &RangeBounds,
@@ -275,13 +274,7 @@ fn sah_split(
             }
         }
     }
-    let (cost, axis, bin) = best?;
-    let area = range.bounds.area();
-    let leaf_cost = packs(n as u32);
-    let split_cost = TRAVERSAL_COST + if area > 0.0 { cost / area } else { leaf_cost };
-    if n <= MAX_LEAF && split_cost >= leaf_cost {
-        return None;
-    }
+    let (_, axis, bin) = best?;
     // Hoare partition, gathering each side's centroid bounds on the way.
     let (mut left, mut right) = (RangeBounds::EMPTY, RangeBounds::EMPTY);
     // `bin_of(p)[axis] <= bin` on the one axis: the same float operations, and for the
