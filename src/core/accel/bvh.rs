@@ -201,14 +201,16 @@ fn build_node(
 
 /// The best binned-SAH split of the range: the partition point of `prims` after
 /// partitioning them, with both sides' bounds; or None if the centroids cannot be split.
-/// One pass bins all three axes at once; a range of `n < BINS` primitives gets `n` bins.
+/// One pass bins all three axes at once; a range of `n` primitives gets at most `n` bins.
 fn sah_split(
     prims: &mut [Prim],
     range: &RangeBounds,
     scratch: &mut [Bins; 2],
 ) -> Option<(usize, RangeBounds, RangeBounds)> {
     let n = prims.len();
-    let bins = n.clamp(2, BINS);
+    // 16 bins below 256 primitives: there the sweep over 32 bins cost more than the binning
+    // (dragon_res2 8-wide build -6%, leaves +1%, ray speeds within noise).
+    let bins = n.clamp(2, if n < 256 { BINS / 2 } else { BINS });
     let extent = range.centers.max - range.centers.min;
     let lo = range.centers.min;
     // Axes of zero extent get scale 0: every centroid in bin 0, no split found there.
