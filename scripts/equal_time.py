@@ -24,21 +24,9 @@ Usage:
 import argparse, hashlib, os, re, resource, subprocess, sys, time
 import numpy as np
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(HERE)
-MITSUBA_TOOL = os.environ.get("MITSUBA_REFERENCE", os.path.join(ROOT, "..", "shared", "tools", "mitsuba_reference.py"))
-
-
-def read_exr(path):
-    import mitsuba as mi
-    mi.set_variant("scalar_rgb")
-    return np.array(mi.Bitmap(path), dtype=np.float64)[..., :3]
-
-
-def rel_mse(x, r):
-    e = ((x - r) ** 2 / (r ** 2 + 0.01)).mean(axis=2).ravel()
-    keep = len(e) - int(len(e) * 0.001)
-    return float(np.sort(e)[:keep].mean())
+# The EXR reader, the relMSE metric and the tool's paths are mitsuba_check.py's.
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from mitsuba_check import MITSUBA_TOOL, ROOT, read_exr, rel_mse  # noqa: E402
 
 
 def child_cpu():
