@@ -1,25 +1,27 @@
 #!/usr/bin/env python3
-"""Equal-time efficiency of caustic's path tracer against Mitsuba 3 (llvm_ad_rgb).
+"""Equal-time efficiency of caustic's integrators against Mitsuba 3's path tracer (llvm_ad_rgb).
 
 For each scene:
   1. a reference: two independent Mitsuba renders at --reference-spp (the "twins"), made
      once and kept in --out/refs (keyed by the scene file's hash); their mean is the
      reference and half their relMSE against each other estimates its own noise, which is
      subtracted from every error below (--no-twin-correction to keep it);
-  2. caustic renders for --seconds of wall time (`caustic render --time`);
+  2. caustic renders for --seconds of wall time (`caustic render --time`), with each of
+     --integrators (default path);
   3. Mitsuba renders at a sample count calibrated in this run to the same wall time
      (two short runs fit its fixed cost of loading and compiling plus a cost per sample),
-     in passes of at most --mitsuba-pass-spp samples;
+     in passes of at most --mitsuba-pass-spp samples (not with --no-mitsuba);
   4. prints relMSE (mean over pixels of (x - r)^2 / (r^2 + 0.01), the worst 0.1% of
      pixels left out), seconds, samples per pixel, efficiency caustic / Mitsuba (relMSE x
      seconds of Mitsuba over caustic's; higher is better), the same by each process's CPU
      time (steadier than wall time on a shared machine), and the image means with the
-     reference's.
+     reference's, and each integrator's relMSE over caustic's path tracer's.
 
 Needs `pip install mitsuba==3.9.1 numpy` and libllvm (see ../shared/tools/mitsuba_reference.py).
 Usage:
     python3 scripts/equal_time.py scenes/box_glass_mirror.toml [...] --seconds 30
         [--reference-spp 4096] [--rounds 1] [--threads 2] [--out /tmp/caustic-equal-time]
+        [--integrators path,photon,sppm] [--no-mitsuba]
 """
 import argparse, hashlib, os, re, resource, subprocess, sys, time
 import numpy as np
@@ -48,12 +50,12 @@ def mitsuba(scene, out, spp, seed, pass_spp):
     return float(m.group(1)), per * passes
 
 
-def caustic(binary, scene, out, seconds, seed, threads):
-    """Renders with caustic for `seconds`; returns (whole-process seconds, spp);
+def caustic(binary, scene, out, seconds, seed, threads, integrator):
+    """Renders with caustic's `integrator` for `seconds`; returns (whole-process seconds, spp);
     `caustic.cpu` is the process's CPU time."""
     t0, c0 = time.perf_counter(), child_cpu()
     r = subprocess.run([binary, "render", scene, "-o", out, "--time", str(seconds), "--seed", str(seed),
-                        "--integrator", "path", "--threads", str(threads)], check=True, capture_output=True, text=True)
+                        "--integrator", integrator, "--threads", str(threads)], check=True, capture_output=True, text=True)
     wall = time.perf_counter() - t0
     caustic.cpu = child_cpu() - c0
     m = re.search(r"(\d+) spp", r.stdout + r.stderr)
@@ -75,6 +77,9 @@ def main():
     ap.add_argument("--no-twin-correction", action="store_true")
     ap.add_argument("--out", default="/tmp/caustic-equal-time")
     ap.add_argument("--caustic", default=os.path.join(ROOT, "target", "release", "caustic"))
+    ap.add_argument("--integrators", default="path",
+                    help="caustic integrators to render, comma-separated (each against Mitsuba's path tracer)")
+    ap.add_argument("--no-mitsuba", action="store_true", help="only caustic's integrators (the reference is still Mitsuba's)")
     a = ap.parse_args()
     os.makedirs(os.path.join(a.out, "refs"), exist_ok=True)
     rows = []
@@ -92,44 +97,48 @@ def main():
         # relMSE(r1, r2) ~ 2 e; the mean of the twins carries e / 2.
         ref_noise = 0.0 if a.no_twin_correction else 0.25 * rel_mse(refs[0], refs[1])
 
-        # Mitsuba's cost model in this run: fixed + spp / rate.
-        probe = os.path.join(a.out, f"{name}_mitsuba_probe.exr")
-        t_lo, s_lo = mitsuba(scene, probe, 16, 7, a.mitsuba_pass_spp)
-        t_hi, s_hi = mitsuba(scene, probe, 128, 8, a.mitsuba_pass_spp)
-        rate = (s_hi - s_lo) / max(t_hi - t_lo, 1e-3)
-        fixed = max(t_lo - s_lo / rate, 0.0)
-        m_spp = max(1, int((a.seconds - fixed) * rate))
-
-        res = {"caustic": [], "mitsuba": []}
+        integrators = a.integrators.split(",")
+        res = {i: [] for i in integrators}
+        if not a.no_mitsuba:
+            # Mitsuba's cost model in this run: fixed + spp / rate.
+            probe = os.path.join(a.out, f"{name}_mitsuba_probe.exr")
+            t_lo, s_lo = mitsuba(scene, probe, 16, 7, a.mitsuba_pass_spp)
+            t_hi, s_hi = mitsuba(scene, probe, 128, 8, a.mitsuba_pass_spp)
+            rate = (s_hi - s_lo) / max(t_hi - t_lo, 1e-3)
+            fixed = max(t_lo - s_lo / rate, 0.0)
+            m_spp = max(1, int((a.seconds - fixed) * rate))
+            res["mitsuba"] = []
         for r in range(a.rounds):
-            cpath = os.path.join(a.out, f"{name}_caustic{r}.exr")
-            t, spp = caustic(a.caustic, scene, cpath, a.seconds, 11 + r, a.threads)
-            img = read_exr(cpath)
-            res["caustic"].append((max(rel_mse(img, ref) - ref_noise, 0.0), t, spp, img.mean(), caustic.cpu))
-            mpath = os.path.join(a.out, f"{name}_mitsuba{r}.exr")
-            t, spp = mitsuba(scene, mpath, m_spp, 101 + r, a.mitsuba_pass_spp)
-            img = read_exr(mpath)
-            res["mitsuba"].append((max(rel_mse(img, ref) - ref_noise, 0.0), t, spp, img.mean(), mitsuba.cpu))
+            for integ in integrators:
+                cpath = os.path.join(a.out, f"{name}_{integ}{r}.exr")
+                t, spp = caustic(a.caustic, scene, cpath, a.seconds, 11 + r, a.threads, integ)
+                img = read_exr(cpath)
+                res[integ].append((max(rel_mse(img, ref) - ref_noise, 0.0), t, spp, img.mean(), caustic.cpu))
+            if not a.no_mitsuba:
+                mpath = os.path.join(a.out, f"{name}_mitsuba{r}.exr")
+                t, spp = mitsuba(scene, mpath, m_spp, 101 + r, a.mitsuba_pass_spp)
+                img = read_exr(mpath)
+                res["mitsuba"].append((max(rel_mse(img, ref) - ref_noise, 0.0), t, spp, img.mean(), mitsuba.cpu))
         med = {k: tuple(float(np.median([x[i] for x in v])) for i in range(5)) for k, v in res.items()}
-        eff = (med["mitsuba"][0] * med["mitsuba"][1]) / (med["caustic"][0] * med["caustic"][1])
-        eff_cpu = (med["mitsuba"][0] * med["mitsuba"][4]) / (med["caustic"][0] * med["caustic"][4])
-        rows.append((name, med, eff, eff_cpu, ref.mean()))
-        c, m = med["caustic"], med["mitsuba"]
-        print(f"{name}: caustic relMSE {c[0]:.4g} in {c[1]:.1f} s ({c[2]:.0f} spp, mean {c[3]:.5f}); "
-              f"mitsuba {m[0]:.4g} in {m[1]:.1f} s ({m[2]:.0f} spp, mean {m[3]:.5f}); efficiency {eff:.2f}; "
-              f"reference mean {ref.mean():.5f} (its noise {ref_noise:.2g}); mitsuba fixed {fixed:.1f} s, "
-              f"{rate:.1f} spp/s; CPU s caustic {c[4]:.1f} mitsuba {m[4]:.1f}, efficiency by CPU time {eff_cpu:.2f}",
-              file=sys.stderr)
+        rows.append((name, med, ref.mean()))
+        for k, c in med.items():
+            print(f"{name} {k}: relMSE {c[0]:.4g} in {c[1]:.1f} s ({c[2]:.0f} spp, mean {c[3]:.5f}, CPU {c[4]:.1f} s); "
+                  f"reference mean {ref.mean():.5f} (its noise {ref_noise:.2g})", file=sys.stderr)
 
     print(f"\n{a.seconds:g} s each, {a.threads} threads, {a.rounds} round(s), reference: Mitsuba 2 x {a.reference_spp} spp"
           f"{'' if a.no_twin_correction else ' (its noise subtracted)'}\n")
-    print("| scene | caustic relMSE | s | spp | Mitsuba relMSE | s | spp | efficiency caustic / Mitsuba "
-          "| by CPU time | mean caustic | mean Mitsuba | mean reference |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
-    for name, med, eff, eff_cpu, ref_mean in rows:
-        c, m = med["caustic"], med["mitsuba"]
-        print(f"| {name} | {c[0]:.4g} | {c[1]:.1f} | {c[2]:.0f} | {m[0]:.4g} | {m[1]:.1f} | {m[2]:.0f} | {eff:.2f} "
-              f"| {eff_cpu:.2f} | {c[3]:.5f} | {m[3]:.5f} | {ref_mean:.5f} |")
+    print("| scene | renderer | relMSE | s | spp | relMSE / caustic path's | efficiency / Mitsuba's | by CPU time "
+          "| mean / reference's |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for name, med, ref_mean in rows:
+        m, p = med.get("mitsuba"), med.get("path")
+        for k, c in med.items():
+            eff = f"{(m[0] * m[1]) / (c[0] * c[1]):.2f}" if m and c[0] > 0 else "-"
+            eff_cpu = f"{(m[0] * m[4]) / (c[0] * c[4]):.2f}" if m and c[0] > 0 else "-"
+            vs_path = f"{c[0] / p[0]:.2f}" if p and p[0] > 0 else "-"
+            label = "Mitsuba 3 path" if k == "mitsuba" else f"caustic {k}"
+            print(f"| {name} | {label} | {c[0]:.4g} | {c[1]:.1f} | {c[2]:.0f} | {vs_path} | {eff} | {eff_cpu} "
+                  f"| {c[3] / ref_mean:.4f} |")
 
 
 if __name__ == "__main__":

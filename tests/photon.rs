@@ -241,3 +241,38 @@ fn shadow_photons_skip_shadow_rays_and_keep_the_image() {
     assert!(stats.shadow_rays_avoided > 0);
     assert!(diff < 1e-3, "relMSE between the images {diff:.3e}");
 }
+
+/// The inside of a closed diffuse sphere of radius 1 and albedo rho, lit by a point light of
+/// intensity I at its centre: the direct irradiance is E0 = I everywhere, every bounce
+/// multiplies it by rho (a sphere sees its own inside uniformly), so every wall leaves
+/// L = rho E0 / (pi (1 - rho)), whatever the camera sees. Returns the photon image's mean
+/// over that answer.
+fn closed_sphere_photon_mean(k: u32, final_gather: u32, photons: u64, spp: u32) -> f32 {
+    let rho = 0.5f32;
+    let src = format!(
+        "[camera]\nposition = [0.0, 0.0, 0.4]\nlook_at = [0.3, 0.1, -1.0]\nfov_y = 90.0\nwidth = 48\nheight = 48\n\
+         [render]\nintegrator = \"photon\"\nmax_depth = 60\nphotons = {photons}\nk_nearest = {k}\n\
+         max_radius = 0.5\nfinal_gather = {final_gather}\n\
+         [materials.wall]\nkind = \"diffuse\"\ncolor = [{rho}, {rho}, {rho}]\n\
+         [[lights]]\nkind = \"point\"\nposition = [0.0, 0.0, 0.0]\nintensity = [1.0, 1.0, 1.0]\n\
+         [[objects]]\nkind = \"sphere\"\ncenter = [0.0, 0.0, 0.0]\nradius = 1.0\nmaterial = \"wall\"\n"
+    );
+    let scene = common::scene_from_str(&src);
+    let (img, _) = image(&scene, IntegratorKind::Photon, spp);
+    let mean = img.iter().fold(Vec3::ZERO, |a, &b| a + b) / img.len() as f32;
+    let want = rho / (std::f32::consts::PI * (1.0 - rho));
+    mean.x / want
+}
+
+/// The k-nearest estimate must not count the photon on the edge of its own disc, nor (in the
+/// irradiance precomputed at photons for final gathering) the photon it is centred on: each
+/// made the image too bright by about 1/k. The direct light is exact here (a point light,
+/// no occluder), so the indirect half carries all the error; the noise of the mean is about
+/// 0.1%.
+#[test]
+fn photon_estimates_in_a_closed_sphere_are_unbiased() {
+    let gathered = closed_sphere_photon_mean(64, 1, 400_000, 4);
+    assert!((gathered - 1.0).abs() < 0.003, "final gather, k = 64: mean / analytic = {gathered}");
+    let direct = closed_sphere_photon_mean(16, 0, 1_000_000, 1);
+    assert!((direct - 1.0).abs() < 0.004, "global map read directly, k = 16: mean / analytic = {direct}");
+}

@@ -2,10 +2,16 @@
 //! map the irradiance is estimated once, from the k nearest photons on surfaces facing the
 //! same way, so a final-gather ray that lands on a Lambertian surface reads the nearest
 //! stored value (albedo / pi times it) instead of running a k-nearest estimate of its own.
+//!
+//! The photons that carry an estimate (the sites) are not counted in any estimate: a
+//! lookup reads the nearest site, so a site in a sparse patch of photons serves more
+//! lookups, and if its own neighbours made its estimate, that estimate would be low
+//! exactly where it is read most (1.4% too dark in a uniform field at k = 64). Sites
+//! chosen at random and estimates from the other photons (their power scaled up to make
+//! up for the sites) are independent, and the lookup is unbiased.
 
 use super::kernel::Kernel;
-use super::map::PhotonMap;
-use super::map::PhotonTree;
+use super::map::{Photon, PhotonMap, PhotonTree, sort_by_morton_code};
 use glam::Vec3;
 use kiddo::SquaredEuclidean;
 use rayon::prelude::*;
@@ -14,6 +20,25 @@ use std::num::NonZeroUsize;
 
 /// One photon in this many carries a precomputed irradiance (Christensen used four).
 pub const STRIDE: usize = 4;
+
+/// Splits photons into the cache's sites (every `STRIDE`-th) and the photons that estimate
+/// irradiance there (the others, their power scaled by STRIDE / (STRIDE - 1) so that they
+/// carry all the flux). The photons must be in the order they were traced, so that which
+/// become sites has nothing to do with where they are.
+pub fn split_sites(photons: Vec<Photon>) -> (Vec<Photon>, Vec<Photon>) {
+    let scale = STRIDE as f32 / (STRIDE - 1) as f32;
+    let mut sites = Vec::with_capacity(photons.len() / STRIDE + 1);
+    let mut estimators = Vec::with_capacity(photons.len());
+    for (i, mut ph) in photons.into_iter().enumerate() {
+        if i % STRIDE == 0 {
+            sites.push(ph);
+        } else {
+            ph.power *= scale;
+            estimators.push(ph);
+        }
+    }
+    (sites, estimators)
+}
 
 /// Photons whose surface normal is further than this (cosine) from the estimate's normal
 /// belong to another surface (a corner, the far side of a thin wall) and are left out.
@@ -26,6 +51,9 @@ const LOOKUP_CANDIDATES: usize = 4;
 struct CachedIrradiance {
     normal: Vec3,
     irradiance: Vec3,
+    /// Squared radius of the disc the estimate counted photons in: a lookup further away
+    /// than that does not read it (outside a caustic's sharp edge, say).
+    radius2: f32,
 }
 
 #[derive(Default)]
@@ -36,29 +64,25 @@ pub struct IrradianceCache {
 }
 
 impl IrradianceCache {
-    /// Estimates the irradiance at every `STRIDE`-th photon of `map` (in parallel).
-    pub fn build(map: &PhotonMap, k: usize, max_radius: f32, kernel: Kernel) -> IrradianceCache {
-        let chosen: Vec<usize> = (0..map.len()).step_by(STRIDE).collect();
-        let points: Vec<CachedIrradiance> = chosen
+    /// Estimates the irradiance at every site from the photons of `map` (in parallel, the
+    /// sites in Morton order so that neighbouring queries run together).
+    pub fn build(
+        mut sites: Vec<Photon>,
+        map: &PhotonMap,
+        k: usize,
+        max_radius: f32,
+        kernel: Kernel,
+    ) -> IrradianceCache {
+        sort_by_morton_code(&mut sites);
+        let points: Vec<CachedIrradiance> = sites
             .par_iter()
-            .map_init(Vec::new, |scratch, &i| {
-                let ph = &map.photons[i];
-                CachedIrradiance {
-                    normal: ph.normal,
-                    irradiance: irradiance(
-                        map,
-                        ph.position,
-                        ph.normal,
-                        k,
-                        max_radius,
-                        kernel,
-                        scratch,
-                    ),
-                }
+            .map_init(Vec::new, |scratch, site| {
+                let (irradiance, radius2) =
+                    irradiance(map, site.position, site.normal, k, max_radius, kernel, scratch);
+                CachedIrradiance { normal: site.normal, irradiance, radius2 }
             })
             .collect();
-        let positions: Vec<[f32; 3]> =
-            chosen.iter().map(|&i| map.photons[i].position.to_array()).collect();
+        let positions: Vec<[f32; 3]> = sites.iter().map(|s| s.position.to_array()).collect();
         let tree =
             if positions.is_empty() { None } else { PhotonTree::new_from_slice(&positions).ok() };
         IrradianceCache { points, tree, max_radius }
@@ -73,7 +97,8 @@ impl IrradianceCache {
     }
 
     /// The irradiance stored nearest to `p` on a surface facing `n` (unit, on the side the
-    /// light is gathered from), within the maximum radius; None when there is none.
+    /// light is gathered from), within the radius of that point's own estimate; None when
+    /// there is none.
     pub fn lookup(&self, p: Vec3, n: Vec3) -> Option<Vec3> {
         let tree = self.tree.as_ref()?;
         let found = tree
@@ -83,14 +108,18 @@ impl IrradianceCache {
             .execute();
         found
             .iter()
-            .filter(|r| self.points[r.item as usize].normal.dot(n) >= SAME_SURFACE_COS)
+            .filter(|r| {
+                let c = &self.points[r.item as usize];
+                c.normal.dot(n) >= SAME_SURFACE_COS && r.distance <= c.radius2
+            })
             .min_by(|a, b| a.distance.total_cmp(&b.distance))
             .map(|r| self.points[r.item as usize].irradiance)
     }
 }
 
 /// Irradiance at `p` on a surface facing `n` from the k nearest photons of `map` on
-/// surfaces facing the same way: sum of flux times kernel weight over the kernel's area.
+/// surfaces facing the same way (sum of flux times kernel weight over the kernel's area),
+/// and the squared radius of the disc.
 fn irradiance(
     map: &PhotonMap,
     p: Vec3,
@@ -99,10 +128,10 @@ fn irradiance(
     max_radius: f32,
     kernel: Kernel,
     scratch: &mut Vec<(u32, f32)>,
-) -> Vec3 {
+) -> (Vec3, f32) {
     let r2 = map.nearest(p, k, max_radius, scratch);
     if scratch.is_empty() || r2 <= 0.0 {
-        return Vec3::ZERO;
+        return (Vec3::ZERO, r2);
     }
     let mut sum = Vec3::ZERO;
     for &(i, d2) in scratch.iter() {
@@ -111,14 +140,27 @@ fn irradiance(
             sum += ph.power * kernel.weight(d2, r2);
         }
     }
-    sum / (kernel.normalisation() * PI * r2)
+    (sum / (kernel.normalisation() * PI * r2), r2)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::core::integrator::photon::map::Photon;
     use crate::core::math::Pcg32;
+
+    fn floor_photon(rng: &mut Pcg32, power: f32) -> Photon {
+        Photon {
+            position: Vec3::new(rng.next_f32(), 0.0, rng.next_f32()),
+            incoming: Vec3::Y,
+            power: Vec3::splat(power),
+            normal: Vec3::Y,
+        }
+    }
+
+    fn cache_of(photons: Vec<Photon>, k: usize, kernel: Kernel) -> IrradianceCache {
+        let (sites, estimators) = split_sites(photons);
+        IrradianceCache::build(sites, &PhotonMap::new(estimators), k, 0.1, kernel)
+    }
 
     /// Photons spread uniformly over the unit square of the floor with total flux 1, plus
     /// as many on a wall at right angles through the middle: the cached irradiance on the
@@ -129,13 +171,7 @@ mod tests {
         let mut rng = Pcg32::new(5, 1);
         let (mut photons, mut wall) = (Vec::new(), Vec::new());
         for _ in 0..n {
-            let (u, v) = (rng.next_f32(), rng.next_f32());
-            photons.push(Photon {
-                position: Vec3::new(u, 0.0, v),
-                incoming: Vec3::Y,
-                power: Vec3::splat(1.0 / n as f32),
-                normal: Vec3::Y,
-            });
+            photons.push(floor_photon(&mut rng, 1.0 / n as f32));
             let (u, v) = (rng.next_f32(), rng.next_f32());
             wall.push(Photon {
                 position: Vec3::new(0.5, u, v),
@@ -145,8 +181,7 @@ mod tests {
             });
         }
         photons.extend(wall);
-        let map = PhotonMap::new(photons);
-        let cache = IrradianceCache::build(&map, 200, 0.1, Kernel::Cone);
+        let cache = cache_of(photons, 200, Kernel::Cone);
         assert!(cache.len() >= 2 * n / STRIDE);
         for &(x, z) in &[(0.25f32, 0.5f32), (0.5, 0.5), (0.75, 0.3)] {
             let e = cache.lookup(Vec3::new(x, 0.0, z), Vec3::Y).expect("a floor point");
@@ -155,5 +190,28 @@ mod tests {
         let wall = cache.lookup(Vec3::new(0.5, 0.5, 0.5), Vec3::X).expect("a wall point");
         assert!((wall.x - 5.0).abs() < 0.75, "wall irradiance {wall}");
         assert!(cache.lookup(Vec3::new(0.5, 0.5, 0.5), -Vec3::Z).is_none());
+    }
+
+    /// Lookups at random points of a uniformly lit floor read 1 W/m^2 on average (the noise
+    /// of this mean is about 0.2%). With every photon in the estimates, each site counting
+    /// itself, the Gaussian kernel's mean was 0.65% high; with sites left out of their own
+    /// estimates only, a simulation of the same field gave 1.4% low (the nearest-site
+    /// bias).
+    #[test]
+    fn lookups_of_a_uniform_field_are_unbiased() {
+        let n = 400_000;
+        let mut rng = Pcg32::new(9, 2);
+        let photons: Vec<Photon> = (0..n).map(|_| floor_photon(&mut rng, 1.0 / n as f32)).collect();
+        for kernel in [Kernel::Gaussian, Kernel::Uniform] {
+            let cache = cache_of(photons.clone(), 64, kernel);
+            let lookups = 200_000;
+            let mut sum = 0.0f64;
+            for _ in 0..lookups {
+                let p = Vec3::new(0.05 + 0.9 * rng.next_f32(), 0.0, 0.05 + 0.9 * rng.next_f32());
+                sum += cache.lookup(p, Vec3::Y).expect("a floor point").x as f64;
+            }
+            let mean = sum / lookups as f64;
+            assert!((mean - 1.0).abs() < 0.006, "{}: mean lookup {mean}", kernel.name());
+        }
     }
 }

@@ -98,4 +98,47 @@ mod tests {
         // And it is not 1: dividing by pi r^2 alone, as the original project did, under-counts.
         assert!((Kernel::Gaussian.normalisation() - 0.531).abs() < 0.002);
     }
+
+    /// Photons of a Poisson process of density rho on the unit square: the k-nearest
+    /// estimate, averaged over many points away from the edges, is rho, for each kernel and
+    /// a small and a large k. Counting the photon on the disc's edge, as the estimate once
+    /// did, is 1/(k-1) too bright (6.7% at k = 16, 1.6% at k = 64 for the uniform kernel);
+    /// the noise of these means is about 0.2%.
+    #[test]
+    fn k_nearest_estimates_of_a_poisson_density_are_unbiased() {
+        use crate::core::math::Pcg32;
+        let n = 400_000;
+        let mut rng = Pcg32::new(11, 3);
+        let photons: Vec<Photon> = (0..n)
+            .map(|_| Photon {
+                position: Vec3::new(rng.next_f32(), 0.0, rng.next_f32()),
+                incoming: Vec3::Y,
+                power: Vec3::ONE,
+                normal: Vec3::Y,
+            })
+            .collect();
+        let map = PhotonMap::new(photons);
+        let rho = n as f32;
+        let mut found = Vec::new();
+        for kernel in Kernel::ALL {
+            for k in [16usize, 64] {
+                let queries = 25_000;
+                let mut sum = 0.0f64;
+                for _ in 0..queries {
+                    let p = Vec3::new(0.05 + 0.9 * rng.next_f32(), 0.0, 0.05 + 0.9 * rng.next_f32());
+                    let r2 = map.nearest(p, k, 0.5, &mut found);
+                    assert_eq!(found.len(), k);
+                    assert!(found.iter().all(|&(_, d2)| d2 <= r2));
+                    let w: f32 = found.iter().map(|&(_, d2)| kernel.weight(d2, r2)).sum();
+                    sum += (w / (kernel.normalisation() * PI * r2)) as f64;
+                }
+                let ratio = sum / queries as f64 / rho as f64;
+                assert!(
+                    (ratio - 1.0).abs() < 0.006,
+                    "{} k = {k}: mean estimate / density = {ratio}",
+                    kernel.name()
+                );
+            }
+        }
+    }
 }

@@ -103,31 +103,49 @@ impl PhotonMap {
         out.extend(found.iter().map(|r| (r.item, r.distance)));
     }
 
-    /// The (up to) `k` nearest photons within `max_radius` of `p`, as (index, squared
-    /// distance), and the squared radius of the estimate: the k-th distance when k photons
-    /// were found, else `max_radius`^2.
-    pub fn nearest(&self, p: Vec3, k: usize, max_radius: f32, out: &mut Vec<(u32, f32)>) -> f32 {
+    /// The `k` nearest photons to `p` within `max_radius`, as (index, squared distance), and
+    /// the squared radius of the disc they are counted in: the distance of the (k+1)-th
+    /// nearest when there is one within `max_radius`, else `max_radius`^2.
+    ///
+    /// The disc ends at the next photon out, not at the k-th: counting the photon on the edge
+    /// of its own disc makes every estimate too large by about one photon in k (for a uniform
+    /// density rho, E[k / (pi r_k^2)] = rho k / (k - 1), while E[k / (pi r_(k+1)^2)] = rho).
+    pub fn nearest(
+        &self,
+        p: Vec3,
+        k: usize,
+        max_radius: f32,
+        out: &mut Vec<(u32, f32)>,
+    ) -> f32 {
         out.clear();
         let max_r2 = max_radius * max_radius;
         let Some(tree) = self.tree() else {
             return max_r2;
         };
-        let Some(k_nz) = NonZeroUsize::new(k) else {
+        if k == 0 {
             return max_r2;
-        };
+        }
+        let wanted = NonZeroUsize::MIN.saturating_add(k);
         let found = tree
             .query(&p.to_array())
-            .nearest_n::<SquaredEuclidean<f32>>(k_nz)
+            .nearest_n::<SquaredEuclidean<f32>>(wanted)
             .within(max_r2)
             .unsorted()
             .execute();
         out.extend(found.iter().map(|r| (r.item, r.distance)));
-        if out.len() >= k { out.iter().fold(0.0f32, |m, &(_, d2)| m.max(d2)) } else { max_r2 }
+        if out.len() <= k {
+            return max_r2;
+        }
+        // The (k+1)-th nearest marks the edge.
+        out.select_nth_unstable_by(k, |a, b| a.1.total_cmp(&b.1));
+        let r2 = out[k].1;
+        out.truncate(k);
+        r2
     }
 }
 
 /// Sorts photons along the Z-order curve through their bounding box (21 bits per axis).
-fn sort_by_morton_code(photons: &mut Vec<Photon>) {
+pub fn sort_by_morton_code(photons: &mut Vec<Photon>) {
     let (lo, hi) = photons.iter().fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), p| {
         (lo.min(p.position), hi.max(p.position))
     });

@@ -3,7 +3,7 @@
 //! global map with irradiance precomputed at every few of its photons; and the k-nearest
 //! radiance estimate that reads a map.
 
-use super::irradiance::IrradianceCache;
+use super::irradiance::{IrradianceCache, split_sites};
 use super::map::PhotonMap;
 use super::settings::PhotonSettings;
 use super::trace::{CausticTargets, MapKind, TraceOptions, trace_photons};
@@ -33,9 +33,11 @@ pub struct PhotonStats {
 pub struct PhotonMaps {
     /// Diffuse hits after the first diffuse bounce: indirect light.
     pub global: PhotonMap,
-    /// Every diffuse hit of the global photons, for final gathering (else empty).
+    /// Every diffuse hit of the global photons but the irradiance cache's sites, their
+    /// power scaled to carry all the flux: for final gathering (else empty).
     pub global_all: PhotonMap,
-    /// Irradiance precomputed at every few photons of `global_all` (final gathering only).
+    /// Irradiance precomputed at every few of the global photons' diffuse hits, from the
+    /// photons of `global_all` (final gathering only).
     pub irradiance: IrradianceCache,
     pub caustic: PhotonMap,
     pub visibility: Option<VisibilityMap>,
@@ -98,10 +100,13 @@ impl PhotonMaps {
         stats.photon_rays = global.rays + caustic.rays;
         stats.trace_time = t0.elapsed();
         let t1 = Instant::now();
-        let mut all = global.first_hits;
-        if s.final_gather > 0 {
+        let (sites, all) = if s.final_gather > 0 {
+            let mut all = global.first_hits;
             all.extend(global.indirect.iter().copied());
-        }
+            split_sites(all)
+        } else {
+            Default::default()
+        };
         let shadow = global.shadow;
         let (global_map, (all_map, (caustic_map, visibility))) = rayon::join(
             || {
@@ -134,7 +139,7 @@ impl PhotonMaps {
         stats.build_time = t1.elapsed();
         let t2 = Instant::now();
         let irradiance = if s.final_gather > 0 {
-            IrradianceCache::build(&all_map, s.k_nearest, s.max_radius, s.kernel)
+            IrradianceCache::build(sites, &all_map, s.k_nearest, s.max_radius, s.kernel)
         } else {
             IrradianceCache::default()
         };
