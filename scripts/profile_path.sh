@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# Where the path tracer's time goes: `perf record` of one single-threaded render, then the
+# Where an integrator's time goes (the path tracer's by default): `perf record` of one single-threaded render, then the
 # functions with the largest share of samples (self time, inlined callees folded in).
 # Needs Debian's linux-perf (`apt-get install -y linux-perf`).
 #
 # usage: scripts/profile_path.sh SCENE.toml [SPP (16)] [TOP (12)]
-# env:   CAUSTIC (target/release/caustic)
+# env:   CAUSTIC (target/release/caustic), INTEGRATOR (path; any of `caustic render --integrator`)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scene=$1; spp=${2:-16}; top=${3:-12}
@@ -12,7 +12,7 @@ CAUSTIC=${CAUSTIC:-target/release/caustic}
 data=$(mktemp /tmp/caustic-perf.XXXXXX)
 trap 'rm -f "$data" "$data.exr"' EXIT
 perf record -q -F 999 -o "$data" "$CAUSTIC" render "$scene" -o "$data.exr" --spp "$spp" \
-    --threads 1 --integrator path 2>&1 | grep -E 'render [0-9.]+ s' | sed -E 's/.*(render [0-9.]+ s.*)/\1/'
+    --threads 1 --integrator "${INTEGRATOR:-path}" 2>&1 | grep -E 'render [0-9.]+ s' | sed -E 's/.*(render [0-9.]+ s.*)/\1/'
 # Lines are "share  command  object  [.] symbol"; sum the shares of each symbol (a function
 # can appear twice when two copies are inlined in different callers).
 perf report -i "$data" --no-children --stdio -g none 2>/dev/null | grep -E '^ +[0-9.]+%' |

@@ -274,5 +274,8 @@ fn photon_estimates_in_a_closed_sphere_are_unbiased() {
     let gathered = closed_sphere_photon_mean(64, 1, 400_000, 4);
     assert!((gathered - 1.0).abs() < 0.003, "final gather, k = 64: mean / analytic = {gathered}");
     let direct = closed_sphere_photon_mean(16, 0, 1_000_000, 1);
-    assert!((direct - 1.0).abs() < 0.004, "global map read directly, k = 16: mean / analytic = {direct}");
+    assert!(
+        (direct - 1.0).abs() < 0.004,
+        "global map read directly, k = 16: mean / analytic = {direct}"
+    );
 }

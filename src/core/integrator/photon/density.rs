@@ -40,7 +40,7 @@ fn density_at(
         return 0.0;
     }
     let r2 = map.nearest(p, k, max_radius, scratch);
-    if r2 <= 0.0 { 0.0 } else { scratch.len() as f32 / (PI * r2) }
+    if r2 <= 0.0 { 0.0 } else { scratch.len() as f32 * map.stands_for / (PI * r2) }
 }
 
 pub fn photon_density(scene: &Scene, maps: &PhotonMaps, k: usize, max_radius: f32) -> DensityImage {

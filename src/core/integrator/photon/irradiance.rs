@@ -11,20 +11,27 @@
 //! up for the sites) are independent, and the lookup is unbiased.
 
 use super::kernel::Kernel;
-use super::map::{Photon, PhotonMap, PhotonTree, sort_by_morton_code};
+use super::map::{Photon, PhotonMap, sort_by_morton_code};
+use super::site_tree::SiteTree;
 use glam::Vec3;
-use kiddo::SquaredEuclidean;
 use rayon::prelude::*;
 use std::f32::consts::PI;
-use std::num::NonZeroUsize;
 
-/// One photon in this many carries a precomputed irradiance (Christensen used four).
-pub const STRIDE: usize = 4;
+/// One photon in this many carries a precomputed irradiance (Christensen used four; eight
+/// halves the precompute and keeps the sites' tree small enough to stay in cache, which
+/// the lookups at every camera hit and gather ray are bound by).
+pub const STRIDE: usize = 8;
+
+/// A site serves lookups this many times its estimate's radius away: far enough that
+/// sites this sparse cover every point of a lit surface (the radius holds k photons, the
+/// nearest site is about sqrt(STRIDE / density) away), near enough that a caustic's edge
+/// spreads by at most half a disc more than the estimate itself.
+const REACH: f32 = 1.5;
 
 /// Splits photons into the cache's sites (every `STRIDE`-th) and the photons that estimate
 /// irradiance there (the others, their power scaled by STRIDE / (STRIDE - 1) so that they
-/// carry all the flux). The photons must be in the order they were traced, so that which
-/// become sites has nothing to do with where they are.
+/// carry all the flux, in a map built with [`estimator_map`]). The photons must be in the
+/// order they were traced, so that which become sites has nothing to do with where they are.
 pub fn split_sites(photons: Vec<Photon>) -> (Vec<Photon>, Vec<Photon>) {
     let scale = STRIDE as f32 / (STRIDE - 1) as f32;
     let mut sites = Vec::with_capacity(photons.len() / STRIDE + 1);
@@ -40,27 +47,32 @@ pub fn split_sites(photons: Vec<Photon>) -> (Vec<Photon>, Vec<Photon>) {
     (sites, estimators)
 }
 
+/// The map of the photons `split_sites` left for the estimates, in Morton order (the
+/// precompute queries it in that order), each counting for the sites taken out.
+pub fn estimator_map(estimators: Vec<Photon>) -> PhotonMap {
+    let mut map = PhotonMap::new_spatially_sorted(estimators);
+    map.stands_for = STRIDE as f32 / (STRIDE - 1) as f32;
+    map
+}
+
 /// Photons whose surface normal is further than this (cosine) from the estimate's normal
 /// belong to another surface (a corner, the far side of a thin wall) and are left out.
 const SAME_SURFACE_COS: f32 = 0.9;
-
-/// Cached points looked at per lookup, for one whose normal agrees.
-const LOOKUP_CANDIDATES: usize = 4;
 
 #[derive(Clone, Copy, Debug)]
 struct CachedIrradiance {
     normal: Vec3,
     irradiance: Vec3,
     /// Squared radius of the disc the estimate counted photons in: a lookup further away
-    /// than that does not read it (outside a caustic's sharp edge, say).
+    /// than `REACH` times that does not read it (outside a caustic's sharp edge, say).
     radius2: f32,
 }
 
 #[derive(Default)]
 pub struct IrradianceCache {
     points: Vec<CachedIrradiance>,
-    tree: Option<PhotonTree>,
-    max_radius: f32,
+    /// The sites, each reaching as far as its estimate's disc.
+    tree: SiteTree,
 }
 
 impl IrradianceCache {
@@ -82,10 +94,9 @@ impl IrradianceCache {
                 CachedIrradiance { normal: site.normal, irradiance, radius2 }
             })
             .collect();
-        let positions: Vec<[f32; 3]> = sites.iter().map(|s| s.position.to_array()).collect();
-        let tree =
-            if positions.is_empty() { None } else { PhotonTree::new_from_slice(&positions).ok() };
-        IrradianceCache { points, tree, max_radius }
+        let positions: Vec<Vec3> = sites.iter().map(|s| s.position).collect();
+        let reach2: Vec<f32> = points.iter().map(|c| REACH * REACH * c.radius2).collect();
+        IrradianceCache { tree: SiteTree::new(&positions, &reach2), points }
     }
 
     pub fn len(&self) -> usize {
@@ -97,23 +108,12 @@ impl IrradianceCache {
     }
 
     /// The irradiance stored nearest to `p` on a surface facing `n` (unit, on the side the
-    /// light is gathered from), within the radius of that point's own estimate; None when
-    /// there is none.
+    /// light is gathered from), within `REACH` times the radius of that point's own
+    /// estimate; None when there is none.
     pub fn lookup(&self, p: Vec3, n: Vec3) -> Option<Vec3> {
-        let tree = self.tree.as_ref()?;
-        let found = tree
-            .query(&p.to_array())
-            .nearest_n::<SquaredEuclidean<f32>>(NonZeroUsize::new(LOOKUP_CANDIDATES)?)
-            .within(self.max_radius * self.max_radius)
-            .execute();
-        found
-            .iter()
-            .filter(|r| {
-                let c = &self.points[r.item as usize];
-                c.normal.dot(n) >= SAME_SURFACE_COS && r.distance <= c.radius2
-            })
-            .min_by(|a, b| a.distance.total_cmp(&b.distance))
-            .map(|r| self.points[r.item as usize].irradiance)
+        let found =
+            self.tree.nearest(p, |i| self.points[i as usize].normal.dot(n) >= SAME_SURFACE_COS)?;
+        Some(self.points[found as usize].irradiance)
     }
 }
 

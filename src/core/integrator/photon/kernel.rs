@@ -125,7 +125,8 @@ mod tests {
                 let queries = 25_000;
                 let mut sum = 0.0f64;
                 for _ in 0..queries {
-                    let p = Vec3::new(0.05 + 0.9 * rng.next_f32(), 0.0, 0.05 + 0.9 * rng.next_f32());
+                    let p =
+                        Vec3::new(0.05 + 0.9 * rng.next_f32(), 0.0, 0.05 + 0.9 * rng.next_f32());
                     let r2 = map.nearest(p, k, 0.5, &mut found);
                     assert_eq!(found.len(), k);
                     assert!(found.iter().all(|&(_, d2)| d2 <= r2));

@@ -35,6 +35,10 @@ pub struct Photon {
 
 pub struct PhotonMap {
     pub photons: Vec<Photon>,
+    /// How many photons of the pass each stored one stands for in a count: more than one in
+    /// a map that gave some of its photons to an irradiance cache as sites (their power is
+    /// already scaled).
+    pub stands_for: f32,
     /// Built by `new`, or on the first query for a map made by `new_lazy`.
     tree: OnceLock<Option<PhotonTree>>,
 }
@@ -60,7 +64,7 @@ impl PhotonMap {
     /// A map whose tree is built only if it is ever queried (a map the current settings do
     /// not read, kept for an edit that may): no sort, no tree until then.
     pub fn new_lazy(photons: Vec<Photon>) -> PhotonMap {
-        PhotonMap { photons, tree: OnceLock::new() }
+        PhotonMap { photons, stands_for: 1.0, tree: OnceLock::new() }
     }
 
     /// Whether the tree has been built.
@@ -110,13 +114,7 @@ impl PhotonMap {
     /// The disc ends at the next photon out, not at the k-th: counting the photon on the edge
     /// of its own disc makes every estimate too large by about one photon in k (for a uniform
     /// density rho, E[k / (pi r_k^2)] = rho k / (k - 1), while E[k / (pi r_(k+1)^2)] = rho).
-    pub fn nearest(
-        &self,
-        p: Vec3,
-        k: usize,
-        max_radius: f32,
-        out: &mut Vec<(u32, f32)>,
-    ) -> f32 {
+    pub fn nearest(&self, p: Vec3, k: usize, max_radius: f32, out: &mut Vec<(u32, f32)>) -> f32 {
         out.clear();
         let max_r2 = max_radius * max_radius;
         let Some(tree) = self.tree() else {

@@ -3,7 +3,7 @@
 //! global map with irradiance precomputed at every few of its photons; and the k-nearest
 //! radiance estimate that reads a map.
 
-use super::irradiance::{IrradianceCache, split_sites};
+use super::irradiance::{IrradianceCache, estimator_map, split_sites};
 use super::map::PhotonMap;
 use super::settings::PhotonSettings;
 use super::trace::{CausticTargets, MapKind, TraceOptions, trace_photons};
@@ -24,7 +24,7 @@ pub struct PhotonStats {
     pub photon_rays: u64,
     pub trace_time: Duration,
     pub build_time: Duration,
-    /// Time spent precomputing irradiance for final gathering.
+    /// Time spent precomputing irradiance (at caustic photons, and for final gathering).
     pub irradiance_time: Duration,
     pub skipped: Vec<Skip>,
 }
@@ -39,7 +39,11 @@ pub struct PhotonMaps {
     /// Irradiance precomputed at every few of the global photons' diffuse hits, from the
     /// photons of `global_all` (final gathering only).
     pub irradiance: IrradianceCache,
+    /// Light -> specular+ -> diffuse hits but the caustic cache's sites, their power scaled.
     pub caustic: PhotonMap,
+    /// Caustic irradiance precomputed at every few caustic photons, from those of `caustic`:
+    /// what a camera ray reads on a Lambertian surface.
+    pub caustic_irradiance: IrradianceCache,
     pub visibility: Option<VisibilityMap>,
     pub stats: PhotonStats,
 }
@@ -52,6 +56,7 @@ impl Default for PhotonMaps {
             global_all: PhotonMap::new(Vec::new()),
             irradiance: IrradianceCache::default(),
             caustic: PhotonMap::new(Vec::new()),
+            caustic_irradiance: IrradianceCache::default(),
             visibility: None,
             stats: PhotonStats::default(),
         }
@@ -107,6 +112,7 @@ impl PhotonMaps {
         } else {
             Default::default()
         };
+        let (caustic_sites, caustic) = split_sites(caustic.caustic);
         let shadow = global.shadow;
         let (global_map, (all_map, (caustic_map, visibility))) = rayon::join(
             || {
@@ -120,10 +126,10 @@ impl PhotonMaps {
             },
             || {
                 rayon::join(
-                    || PhotonMap::new_spatially_sorted(all),
+                    || estimator_map(all),
                     || {
                         rayon::join(
-                            || PhotonMap::new(caustic.caustic),
+                            || estimator_map(caustic),
                             || {
                                 if shadow.is_empty() {
                                     None
@@ -138,11 +144,12 @@ impl PhotonMaps {
         );
         stats.build_time = t1.elapsed();
         let t2 = Instant::now();
-        let irradiance = if s.final_gather > 0 {
-            IrradianceCache::build(sites, &all_map, s.k_nearest, s.max_radius, s.kernel)
-        } else {
-            IrradianceCache::default()
-        };
+        let cache =
+            |sites, map| IrradianceCache::build(sites, map, s.k_nearest, s.max_radius, s.kernel);
+        let (irradiance, caustic_irradiance) = rayon::join(
+            || if s.final_gather > 0 { cache(sites, &all_map) } else { IrradianceCache::default() },
+            || cache(caustic_sites, &caustic_map),
+        );
         stats.irradiance_time = t2.elapsed();
         if !s.shadow_photons {
             stats.skipped.push(Skip::new("shadow photons", "shadow_photons = false"));
@@ -152,6 +159,7 @@ impl PhotonMaps {
             global_all: all_map,
             irradiance,
             caustic: caustic_map,
+            caustic_irradiance,
             visibility,
             stats,
         }

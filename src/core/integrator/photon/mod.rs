@@ -10,6 +10,7 @@ pub mod kernel;
 pub mod map;
 pub mod maps;
 pub mod settings;
+pub mod site_tree;
 pub mod trace;
 pub mod visibility;
 
@@ -29,6 +30,8 @@ use crate::core::sampler::{AnySampler, Sampler};
 use crate::core::scene::Scene;
 use crate::core::scene::edit::Invalidation;
 use glam::Vec3;
+use irradiance::IrradianceCache;
+use map::PhotonMap;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -106,15 +109,14 @@ impl PhotonMapper {
         };
         let direct = nee.estimate(scene, &v.hit, material, &v.sh, v.wo, sampler, counter);
         counter.estimates += 1;
-        let caustic = PhotonMaps::estimate(
-            &self.maps.caustic,
-            &self.settings,
-            &v.hit,
-            material,
-            &v.sh,
-            v.wo,
-            scratch,
-        );
+        // On a Lambertian surface outside every cached caustic disc there is no caustic.
+        let caustic = self
+            .cached(&self.maps.caustic_irradiance, v, material)
+            .map(|c| c.unwrap_or(Vec3::ZERO))
+            .unwrap_or_else(|| {
+                counter.estimates += 1;
+                self.estimate(&self.maps.caustic, v, material, scratch)
+            });
         let indirect = self.indirect(scene, v, material, sampler, counter, scratch);
         direct + caustic + indirect
     }
@@ -133,15 +135,7 @@ impl PhotonMapper {
         let s = &self.settings;
         if s.final_gather == 0 {
             counter.estimates += 1;
-            return PhotonMaps::estimate(
-                &self.maps.global,
-                s,
-                &v.hit,
-                material,
-                &v.sh,
-                v.wo,
-                scratch,
-            );
+            return self.estimate(&self.maps.global, v, material, scratch);
         }
         let mut sum = Vec3::ZERO;
         for _ in 0..s.final_gather {
@@ -169,13 +163,35 @@ impl PhotonMapper {
         scratch: &mut Vec<(u32, f32)>,
     ) -> Vec3 {
         let m = scene.material(g.hit.material);
-        if let Material::Diffuse { albedo } = m
-            && let Some(e) = self.maps.irradiance.lookup(g.hit.p, g.sh.ng)
-        {
-            return albedo.eval(g.sh.uv) * e * std::f32::consts::FRAC_1_PI;
+        if let Some(Some(l)) = self.cached(&self.maps.irradiance, g, m) {
+            return l;
         }
         counter.estimates += 1;
-        PhotonMaps::estimate(&self.maps.global_all, &self.settings, &g.hit, m, &g.sh, g.wo, scratch)
+        self.estimate(&self.maps.global_all, g, m, scratch)
+    }
+
+    /// Radiance towards the walk from `v` read from `cache`: None when the surface is not
+    /// Lambertian (a k-nearest estimate is needed), Some(None) when no cached point on this
+    /// surface is near enough.
+    fn cached(
+        &self,
+        cache: &IrradianceCache,
+        v: &DiffuseVertex,
+        material: &Material,
+    ) -> Option<Option<Vec3>> {
+        let f = material.lambertian(&v.sh)?;
+        Some(cache.lookup(v.hit.p, v.sh.ng).map(|e| f * e))
+    }
+
+    /// Radiance towards the walk from `v` by a k-nearest estimate in `map`.
+    fn estimate(
+        &self,
+        map: &PhotonMap,
+        v: &DiffuseVertex,
+        material: &Material,
+        scratch: &mut Vec<(u32, f32)>,
+    ) -> Vec3 {
+        PhotonMaps::estimate(map, &self.settings, &v.hit, material, &v.sh, v.wo, scratch)
     }
 }
 
@@ -247,13 +263,17 @@ impl Integrator for PhotonMapper {
     fn report(&self) -> Report {
         let st = &self.maps.stats;
         let secs = st.trace_time.as_secs_f64().max(1e-9);
-        let stored = self.maps.global.len() + self.maps.global_all.len() + self.maps.caustic.len();
+        let caustic_stored = self.maps.caustic.len() + self.maps.caustic_irradiance.len();
+        let stored = self.maps.global.len()
+            + self.maps.global_all.len()
+            + self.maps.irradiance.len()
+            + caustic_stored;
         let mut figures = vec![format!(
             "photons: {} global + {} caustic emitted; stored {} global, {} caustic{}; {:.3} s tracing ({:.2} M emitted/s, {:.2} M stored/s), kd-trees {:.3} s",
             st.global_emitted,
             st.caustic_emitted,
             self.maps.global.len(),
-            self.maps.caustic.len(),
+            caustic_stored,
             self.maps
                 .visibility
                 .as_ref()
@@ -263,10 +283,10 @@ impl Integrator for PhotonMapper {
             stored as f64 / secs / 1e6,
             st.build_time.as_secs_f64(),
         )];
-        if !self.maps.irradiance.is_empty() {
+        let (gather, caustic) = (self.maps.irradiance.len(), self.maps.caustic_irradiance.len());
+        if gather + caustic > 0 {
             figures.push(format!(
-                "final gather: irradiance precomputed at {} photons in {:.3} s",
-                self.maps.irradiance.len(),
+                "irradiance precomputed at {gather} global (final gather) and {caustic} caustic photons in {:.3} s",
                 st.irradiance_time.as_secs_f64()
             ));
         }
