@@ -17,16 +17,16 @@ use glam::Vec3;
 use rayon::prelude::*;
 use std::f32::consts::PI;
 
-/// One photon in this many carries a precomputed irradiance (Christensen used four; eight
-/// halves the precompute and keeps the sites' tree small enough to stay in cache, which
-/// the lookups at every camera hit and gather ray are bound by).
-pub const STRIDE: usize = 8;
+/// One photon in this many carries a precomputed irradiance (Christensen used four). At
+/// eight, with `REACH` 1, a uniform field had points no site reached (a site's disc holds
+/// k photons and sites are sqrt(STRIDE / density) apart).
+pub const STRIDE: usize = 4;
 
-/// A site serves lookups this many times its estimate's radius away: far enough that
-/// sites this sparse cover every point of a lit surface (the radius holds k photons, the
-/// nearest site is about sqrt(STRIDE / density) away), near enough that a caustic's edge
-/// spreads by at most half a disc more than the estimate itself.
-const REACH: f32 = 1.5;
+/// A site serves lookups this far, in radii of its estimate's disc. Further, a caustic
+/// spreads past its edge and brightens: on scenes/quadric_ring.toml the image mean was
+/// 1.4% above the path tracer's at 1.0, 2.8% at 1.5 and 21% with no limit (the k-nearest
+/// estimate itself: 1.2%).
+const REACH: f32 = 1.0;
 
 /// Splits photons into the cache's sites (every `STRIDE`-th) and the photons that estimate
 /// irradiance there (the others, their power scaled by STRIDE / (STRIDE - 1) so that they
@@ -56,8 +56,11 @@ pub fn estimator_map(estimators: Vec<Photon>) -> PhotonMap {
 }
 
 /// Photons whose surface normal is further than this (cosine) from the estimate's normal
-/// belong to another surface (a corner, the far side of a thin wall) and are left out.
-const SAME_SURFACE_COS: f32 = 0.9;
+/// belong to another surface (a corner, the far side of a thin wall) and are left out. At
+/// 0.9 (25 degrees) the curved parts of a mesh lost photons of their own surface and the
+/// diffuse dragon's mean was 0.7% low; at 0.5 it is within 0.15% of the path tracer's, and
+/// with no limit 0.5% high (light from the walls at corners).
+const SAME_SURFACE_COS: f32 = 0.5;
 
 #[derive(Clone, Copy, Debug)]
 struct CachedIrradiance {
