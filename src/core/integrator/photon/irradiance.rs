@@ -64,6 +64,7 @@ const SAME_SURFACE_COS: f32 = 0.5;
 
 #[derive(Clone, Copy, Debug)]
 struct CachedIrradiance {
+    position: Vec3,
     normal: Vec3,
     irradiance: Vec3,
     /// Squared radius of the disc the estimate counted photons in: a lookup further away
@@ -94,7 +95,12 @@ impl IrradianceCache {
             .map_init(Vec::new, |scratch, site| {
                 let (irradiance, radius2) =
                     irradiance(map, site.position, site.normal, k, max_radius, kernel, scratch);
-                CachedIrradiance { normal: site.normal, irradiance, radius2 }
+                CachedIrradiance {
+                    position: site.position,
+                    normal: site.normal,
+                    irradiance,
+                    radius2,
+                }
             })
             .collect();
         let positions: Vec<Vec3> = sites.iter().map(|s| s.position).collect();
@@ -112,10 +118,18 @@ impl IrradianceCache {
 
     /// The irradiance stored nearest to `p` on a surface facing `n` (unit, on the side the
     /// light is gathered from), within `REACH` times the radius of that point's own
-    /// estimate; None when there is none.
-    pub fn lookup(&self, p: Vec3, n: Vec3) -> Option<Vec3> {
-        let found =
-            self.tree.nearest(p, |i| self.points[i as usize].normal.dot(n) >= SAME_SURFACE_COS)?;
+    /// estimate and that `visible(position, normal)` of the site accepts; None when there is
+    /// none.
+    pub fn lookup(
+        &self,
+        p: Vec3,
+        n: Vec3,
+        mut visible: impl FnMut(Vec3, Vec3) -> bool,
+    ) -> Option<Vec3> {
+        let found = self.tree.nearest(p, |i| {
+            let c = &self.points[i as usize];
+            c.normal.dot(n) >= SAME_SURFACE_COS && visible(c.position, c.normal)
+        })?;
         Some(self.points[found as usize].irradiance)
     }
 }
@@ -187,12 +201,14 @@ mod tests {
         let cache = cache_of(photons, 200, Kernel::Cone);
         assert!(cache.len() >= 2 * n / STRIDE);
         for &(x, z) in &[(0.25f32, 0.5f32), (0.5, 0.5), (0.75, 0.3)] {
-            let e = cache.lookup(Vec3::new(x, 0.0, z), Vec3::Y).expect("a floor point");
+            let e =
+                cache.lookup(Vec3::new(x, 0.0, z), Vec3::Y, |_, _| true).expect("a floor point");
             assert!((e.x - 1.0).abs() < 0.15, "floor irradiance {e} at ({x}, {z})");
         }
-        let wall = cache.lookup(Vec3::new(0.5, 0.5, 0.5), Vec3::X).expect("a wall point");
+        let wall =
+            cache.lookup(Vec3::new(0.5, 0.5, 0.5), Vec3::X, |_, _| true).expect("a wall point");
         assert!((wall.x - 5.0).abs() < 0.75, "wall irradiance {wall}");
-        assert!(cache.lookup(Vec3::new(0.5, 0.5, 0.5), -Vec3::Z).is_none());
+        assert!(cache.lookup(Vec3::new(0.5, 0.5, 0.5), -Vec3::Z, |_, _| true).is_none());
     }
 
     /// Lookups at random points of a uniformly lit floor read 1 W/m^2 on average (the noise
@@ -211,7 +227,7 @@ mod tests {
             let mut sum = 0.0f64;
             for _ in 0..lookups {
                 let p = Vec3::new(0.05 + 0.9 * rng.next_f32(), 0.0, 0.05 + 0.9 * rng.next_f32());
-                sum += cache.lookup(p, Vec3::Y).expect("a floor point").x as f64;
+                sum += cache.lookup(p, Vec3::Y, |_, _| true).expect("a floor point").x as f64;
             }
             let mean = sum / lookups as f64;
             assert!((mean - 1.0).abs() < 0.006, "{}: mean lookup {mean}", kernel.name());

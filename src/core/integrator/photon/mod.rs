@@ -109,9 +109,11 @@ impl PhotonMapper {
         };
         let direct = nee.estimate(scene, &v.hit, material, &v.sh, v.wo, sampler, counter);
         counter.estimates += 1;
-        // On a Lambertian surface outside every cached caustic disc there is no caustic.
+        // On a Lambertian surface outside every cached caustic disc there is no caustic. A
+        // site counts only if no wall stands between it and the vertex.
+        let visible = |q: Vec3, nq: Vec3| site_visible(scene, v, q, nq, counter);
         let caustic = self
-            .cached(&self.maps.caustic_irradiance, v, material)
+            .cached(&self.maps.caustic_irradiance, v, material, visible)
             .map(|c| c.unwrap_or(Vec3::ZERO))
             .unwrap_or_else(|| {
                 counter.estimates += 1;
@@ -163,7 +165,7 @@ impl PhotonMapper {
         scratch: &mut Vec<(u32, f32)>,
     ) -> Vec3 {
         let m = scene.material(g.hit.material);
-        if let Some(Some(l)) = self.cached(&self.maps.irradiance, g, m) {
+        if let Some(Some(l)) = self.cached(&self.maps.irradiance, g, m, |_, _| true) {
             return l;
         }
         counter.estimates += 1;
@@ -178,9 +180,10 @@ impl PhotonMapper {
         cache: &IrradianceCache,
         v: &DiffuseVertex,
         material: &Material,
+        visible: impl FnMut(Vec3, Vec3) -> bool,
     ) -> Option<Option<Vec3>> {
         let f = material.lambertian(&v.sh)?;
-        Some(cache.lookup(v.hit.p, v.sh.ng).map(|e| f * e))
+        Some(cache.lookup(v.hit.p, v.sh.ng, visible).map(|e| f * e))
     }
 
     /// Radiance towards the walk from `v` by a k-nearest estimate in `map`.
@@ -194,6 +197,31 @@ impl PhotonMapper {
         PhotonMaps::estimate(map, &self.settings, &v.hit, material, &v.sh, v.wo, scratch)
     }
 }
+
+/// Whether a cached site at `q` (normal `nq`) sees the vertex `v`: the segment between them,
+/// each end lifted off its surface by a quarter of their distance (so that a chord across a
+/// convex bump stays outside it), is unoccluded. Without it a thin wall standing on the
+/// floor lets the caustic on one side be read on the other (quadric_ring's mirror ring).
+fn site_visible(
+    scene: &Scene,
+    v: &DiffuseVertex,
+    q: Vec3,
+    nq: Vec3,
+    counter: &mut RayCounter,
+) -> bool {
+    let p = v.hit.p;
+    let d = (q - p).length();
+    let lift = (0.25 * d).max(SITE_LIFT_FLOOR * (1.0 + p.abs().max_element()));
+    let from = p + v.sh.ng * lift;
+    let seg = q + nq * lift - from;
+    let len = seg.length();
+    counter.rays += 1;
+    len <= 0.0 || !scene.geometry.occluded(&Ray::new(from, seg / len), len)
+}
+
+/// The least lift of a visibility segment's ends, relative to the scene's scale there: above
+/// the rounding error of a surface point.
+const SITE_LIFT_FLOOR: f32 = 1e-4;
 
 impl Integrator for PhotonMapper {
     fn radiance(

@@ -57,8 +57,9 @@ impl SiteTree {
     }
 
     /// The caller's index of the nearest point to `p` that reaches it and that
-    /// `accept(index)` takes, if any.
-    pub fn nearest(&self, p: Vec3, accept: impl Fn(u32) -> bool) -> Option<u32> {
+    /// `accept(index)` takes, if any. `accept` is asked only about points nearer than any
+    /// taken so far.
+    pub fn nearest(&self, p: Vec3, mut accept: impl FnMut(u32) -> bool) -> Option<u32> {
         let mut best = (f32::INFINITY, None);
         let mut stack = [(0u32, 0u32, 0.0f32); 64];
         let mut top = 1;
@@ -72,7 +73,7 @@ impl SiteTree {
             }
             if hi - lo <= LEAF {
                 for e in &self.entries[lo..hi] {
-                    consider(e, p, &accept, &mut best);
+                    consider(e, p, &mut accept, &mut best);
                 }
                 continue;
             }
@@ -84,7 +85,7 @@ impl SiteTree {
             if box_d2 > best.0 || box_d2 > e.range_reach2 {
                 continue;
             }
-            consider(e, p, &accept, &mut best);
+            consider(e, p, &mut accept, &mut best);
             let axis = e.axis as usize;
             let diff = p[axis] - e.p[axis];
             let (near, far) =
@@ -104,7 +105,12 @@ impl SiteTree {
 }
 
 #[inline]
-fn consider(e: &Entry, p: Vec3, accept: &impl Fn(u32) -> bool, best: &mut (f32, Option<u32>)) {
+fn consider(
+    e: &Entry,
+    p: Vec3,
+    accept: &mut impl FnMut(u32) -> bool,
+    best: &mut (f32, Option<u32>),
+) {
     let d2 = (e.p - p).length_squared();
     if d2 < best.0 && d2 <= e.reach2 && accept(e.index) {
         *best = (d2, Some(e.index));
