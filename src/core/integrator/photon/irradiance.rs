@@ -13,6 +13,7 @@
 use super::kernel::Kernel;
 use super::map::{Photon, PhotonMap, sort_by_morton_code};
 use super::site_tree::SiteTree;
+use crate::core::color::luminance;
 use glam::Vec3;
 use rayon::prelude::*;
 use std::f32::consts::PI;
@@ -62,11 +63,19 @@ pub fn estimator_map(estimators: Vec<Photon>) -> PhotonMap {
 /// with no limit 0.5% high (light from the walls at corners).
 const SAME_SURFACE_COS: f32 = 0.5;
 
+/// What a lookup reads: the irradiance and the mean direction it arrived from (weighted by
+/// the photons' power; the surface normal where none arrived).
+#[derive(Clone, Copy, Debug)]
+pub struct Irradiance {
+    pub value: Vec3,
+    pub direction: Vec3,
+}
+
 #[derive(Clone, Copy, Debug)]
 struct CachedIrradiance {
     position: Vec3,
     normal: Vec3,
-    irradiance: Vec3,
+    irradiance: Irradiance,
     /// Squared radius of the disc the estimate counted photons in: a lookup further away
     /// than `REACH` times that does not read it (outside a caustic's sharp edge, say).
     radius2: f32,
@@ -125,7 +134,7 @@ impl IrradianceCache {
         p: Vec3,
         n: Vec3,
         mut visible: impl FnMut(Vec3, Vec3) -> bool,
-    ) -> Option<Vec3> {
+    ) -> Option<Irradiance> {
         let found = self.tree.nearest(p, |i| {
             let c = &self.points[i as usize];
             c.normal.dot(n) >= SAME_SURFACE_COS && visible(c.position, c.normal)
@@ -136,7 +145,7 @@ impl IrradianceCache {
 
 /// Irradiance at `p` on a surface facing `n` from the k nearest photons of `map` on
 /// surfaces facing the same way (sum of flux times kernel weight over the kernel's area),
-/// and the squared radius of the disc.
+/// with the mean direction it came from, and the squared radius of the disc.
 fn irradiance(
     map: &PhotonMap,
     p: Vec3,
@@ -145,19 +154,19 @@ fn irradiance(
     max_radius: f32,
     kernel: Kernel,
     scratch: &mut Vec<(u32, f32)>,
-) -> (Vec3, f32) {
+) -> (Irradiance, f32) {
     let r2 = map.nearest(p, k, max_radius, scratch);
-    if scratch.is_empty() || r2 <= 0.0 {
-        return (Vec3::ZERO, r2);
-    }
-    let mut sum = Vec3::ZERO;
+    let (mut sum, mut direction) = (Vec3::ZERO, Vec3::ZERO);
     for &(i, d2) in scratch.iter() {
         let ph = &map.photons[i as usize];
         if ph.normal.dot(n) >= SAME_SURFACE_COS {
-            sum += ph.power * kernel.weight(d2, r2);
+            let flux = ph.power * kernel.weight(d2, r2);
+            sum += flux;
+            direction += ph.incoming * luminance(flux);
         }
     }
-    (sum / (kernel.normalisation() * PI * r2), r2)
+    let value = if r2 > 0.0 { sum / (kernel.normalisation() * PI * r2) } else { Vec3::ZERO };
+    (Irradiance { value, direction: direction.try_normalize().unwrap_or(n) }, r2)
 }
 
 #[cfg(test)]
@@ -203,11 +212,13 @@ mod tests {
         for &(x, z) in &[(0.25f32, 0.5f32), (0.5, 0.5), (0.75, 0.3)] {
             let e =
                 cache.lookup(Vec3::new(x, 0.0, z), Vec3::Y, |_, _| true).expect("a floor point");
-            assert!((e.x - 1.0).abs() < 0.15, "floor irradiance {e} at ({x}, {z})");
+            assert!((e.value.x - 1.0).abs() < 0.15, "floor irradiance {e:?} at ({x}, {z})");
+            assert!(e.direction.dot(Vec3::Y) > 0.999, "floor light's direction {e:?}");
         }
         let wall =
             cache.lookup(Vec3::new(0.5, 0.5, 0.5), Vec3::X, |_, _| true).expect("a wall point");
-        assert!((wall.x - 5.0).abs() < 0.75, "wall irradiance {wall}");
+        assert!((wall.value.x - 5.0).abs() < 0.75, "wall irradiance {wall:?}");
+        assert!(wall.direction.dot(Vec3::X) > 0.999, "wall light's direction {wall:?}");
         assert!(cache.lookup(Vec3::new(0.5, 0.5, 0.5), -Vec3::Z, |_, _| true).is_none());
     }
 
@@ -227,7 +238,7 @@ mod tests {
             let mut sum = 0.0f64;
             for _ in 0..lookups {
                 let p = Vec3::new(0.05 + 0.9 * rng.next_f32(), 0.0, 0.05 + 0.9 * rng.next_f32());
-                sum += cache.lookup(p, Vec3::Y, |_, _| true).expect("a floor point").x as f64;
+                sum += cache.lookup(p, Vec3::Y, |_, _| true).expect("a floor point").value.x as f64;
             }
             let mean = sum / lookups as f64;
             assert!((mean - 1.0).abs() < 0.006, "{}: mean lookup {mean}", kernel.name());

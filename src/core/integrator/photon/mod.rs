@@ -112,13 +112,8 @@ impl PhotonMapper {
         // On a Lambertian surface outside every cached caustic disc there is no caustic. A
         // site counts only if no wall stands between it and the vertex.
         let visible = |q: Vec3, nq: Vec3| site_visible(scene, v, q, nq, counter);
-        let caustic = self
-            .cached(&self.maps.caustic_irradiance, v, material, visible)
-            .map(|c| c.unwrap_or(Vec3::ZERO))
-            .unwrap_or_else(|| {
-                counter.estimates += 1;
-                self.estimate(&self.maps.caustic, v, material, scratch)
-            });
+        let caustic =
+            self.cached(&self.maps.caustic_irradiance, v, material, visible).unwrap_or(Vec3::ZERO);
         let indirect = self.indirect(scene, v, material, sampler, counter, scratch);
         direct + caustic + indirect
     }
@@ -154,9 +149,9 @@ impl PhotonMapper {
         sum / s.final_gather as f32
     }
 
-    /// Radiance leaving a diffuse-like surface where a final-gather ray landed: the
-    /// precomputed irradiance times albedo / pi on a Lambertian surface, else (Phong, or no
-    /// cached point on this surface nearby) a k-nearest estimate from the full map.
+    /// Radiance leaving a diffuse-like surface where a final-gather ray landed: read from
+    /// the precomputed irradiance, else (no cached point on this surface nearby) a
+    /// k-nearest estimate from the full map.
     fn gathered(
         &self,
         scene: &Scene,
@@ -165,25 +160,30 @@ impl PhotonMapper {
         scratch: &mut Vec<(u32, f32)>,
     ) -> Vec3 {
         let m = scene.material(g.hit.material);
-        if let Some(Some(l)) = self.cached(&self.maps.irradiance, g, m, |_, _| true) {
+        if let Some(l) = self.cached(&self.maps.irradiance, g, m, |_, _| true) {
             return l;
         }
         counter.estimates += 1;
         self.estimate(&self.maps.global_all, g, m, scratch)
     }
 
-    /// Radiance towards the walk from `v` read from `cache`: None when the surface is not
-    /// Lambertian (a k-nearest estimate is needed), Some(None) when no cached point on this
-    /// surface is near enough.
+    /// Radiance towards the walk from `v` read from `cache` (None when no cached point on
+    /// this surface is near enough): exact on a Lambertian surface; on a Phong surface the
+    /// BSDF is evaluated once, for the mean direction the light arrived from, which is exact
+    /// when it all came one way (a point light, a caustic from one object) and blurs the
+    /// highlight of light from many.
     fn cached(
         &self,
         cache: &IrradianceCache,
         v: &DiffuseVertex,
         material: &Material,
         visible: impl FnMut(Vec3, Vec3) -> bool,
-    ) -> Option<Option<Vec3>> {
-        let f = material.lambertian(&v.sh)?;
-        Some(cache.lookup(v.hit.p, v.sh.ng, visible).map(|e| f * e))
+    ) -> Option<Vec3> {
+        let e = cache.lookup(v.hit.p, v.sh.ng, visible)?;
+        let f = material
+            .lambertian(&v.sh)
+            .unwrap_or_else(|| material.eval_bsdf(&v.sh, v.wo, e.direction).0);
+        Some(f * e.value)
     }
 
     /// Radiance towards the walk from `v` by a k-nearest estimate in `map`.
