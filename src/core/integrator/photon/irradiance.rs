@@ -23,11 +23,14 @@ use std::f32::consts::PI;
 /// k photons and sites are sqrt(STRIDE / density) apart).
 pub const STRIDE: usize = 4;
 
-/// A site serves lookups this far, in radii of its estimate's disc. Further, a caustic
-/// spreads past its edge and brightens: on scenes/quadric_ring.toml the image mean was
-/// 1.4% above the path tracer's at 1.0, 2.8% at 1.5 and 21% with no limit (the k-nearest
-/// estimate itself: 1.2%).
-const REACH: f32 = 1.0;
+/// A site serves lookups this far, in radii of its estimate's disc (k photons, while sites
+/// are about sqrt(STRIDE / density) apart: at 0.75 a point of a uniform field finds no site
+/// in about 1e-4 of lookups, at 0.5 in 2%). Further, a caustic spreads past its edge and
+/// brightens: on scenes/quadric_ring.toml at 150 spp against Mitsuba twins of 8192 spp,
+/// the image mean over the reference's was 1.0071 at 1.0 (relMSE 0.0067), 1.0033 at 0.75
+/// (0.0035) and 0.9981 at 0.5 (0.0015, darker from its misses); 21% too bright with no
+/// limit and no visibility test.
+const REACH: f32 = 0.75;
 
 /// Splits photons into the cache's sites (every `STRIDE`-th) and the photons that estimate
 /// irradiance there (the others, their power scaled by STRIDE / (STRIDE - 1) so that they
@@ -235,11 +238,15 @@ mod tests {
         for kernel in [Kernel::Gaussian, Kernel::Uniform] {
             let cache = cache_of(photons.clone(), 64, kernel);
             let lookups = 200_000;
-            let mut sum = 0.0f64;
+            let (mut sum, mut misses) = (0.0f64, 0);
             for _ in 0..lookups {
                 let p = Vec3::new(0.05 + 0.9 * rng.next_f32(), 0.0, 0.05 + 0.9 * rng.next_f32());
-                sum += cache.lookup(p, Vec3::Y, |_, _| true).expect("a floor point").value.x as f64;
+                match cache.lookup(p, Vec3::Y, |_, _| true) {
+                    Some(e) => sum += e.value.x as f64,
+                    None => misses += 1,
+                }
             }
+            assert!(misses < lookups / 1000, "{misses} of {lookups} lookups found no site");
             let mean = sum / lookups as f64;
             assert!((mean - 1.0).abs() < 0.006, "{}: mean lookup {mean}", kernel.name());
         }
