@@ -19,18 +19,24 @@ use rayon::prelude::*;
 use std::f32::consts::PI;
 
 /// One photon in this many carries a precomputed irradiance (Christensen used four). At
-/// eight, with `REACH` 1, a uniform field had points no site reached (a site's disc holds
+/// eight, reaching one radius, a uniform field had points no site reached (a site's disc holds
 /// k photons and sites are sqrt(STRIDE / density) apart).
 pub const STRIDE: usize = 4;
 
-/// A site serves lookups this far, in radii of its estimate's disc (k photons, while sites
-/// are about sqrt(STRIDE / density) apart: at 0.75 a point of a uniform field finds no site
-/// in about 1e-4 of lookups, at 0.5 in 2%). Further, a caustic spreads past its edge and
-/// brightens: on scenes/quadric_ring.toml at 150 spp against Mitsuba twins of 8192 spp,
-/// the image mean over the reference's was 1.0071 at 1.0 (relMSE 0.0067), 1.0033 at 0.75
-/// (0.0035) and 0.9981 at 0.5 (0.0015, darker from its misses); 21% too bright with no
-/// limit and no visibility test.
-const REACH: f32 = 0.75;
+/// How far a caustic site serves lookups, in radii of its estimate's disc (k photons, while
+/// sites are about sqrt(STRIDE / density) apart: at 0.75 a point of a uniform field finds
+/// no site in about 1e-4 of lookups, at 0.5 in 2%, and reads no caustic then). Further, a
+/// caustic spreads past its edge and brightens: on scenes/quadric_ring.toml at 150 spp
+/// against Mitsuba twins of 8192 spp, the image mean over the reference's was 1.0071 at 1.0
+/// (relMSE 0.0067), 1.0033 at 0.75 (0.0035) and 0.9981 at 0.5 (0.0015, darker from its
+/// misses); 21% too bright with no limit and no visibility test.
+pub const CAUSTIC_REACH: f32 = 0.75;
+
+/// How far a site of the final gather's cache serves lookups: indirect light has no sharp
+/// edges to spread, and a lookup no site reaches falls back to a k-nearest estimate, which
+/// costs as much as a hundred lookups (on the default scene's preview, 17% of the samples
+/// at 0.75).
+pub const GATHER_REACH: f32 = 1.0;
 
 /// Splits photons into the cache's sites (every `STRIDE`-th) and the photons that estimate
 /// irradiance there (the others, their power scaled by STRIDE / (STRIDE - 1) so that they
@@ -80,7 +86,8 @@ struct CachedIrradiance {
     normal: Vec3,
     irradiance: Irradiance,
     /// Squared radius of the disc the estimate counted photons in: a lookup further away
-    /// than `REACH` times that does not read it (outside a caustic's sharp edge, say).
+    /// than the cache's reach times that does not read it (outside a caustic's sharp edge,
+    /// say).
     radius2: f32,
 }
 
@@ -93,13 +100,15 @@ pub struct IrradianceCache {
 
 impl IrradianceCache {
     /// Estimates the irradiance at every site from the photons of `map` (in parallel, the
-    /// sites in Morton order so that neighbouring queries run together).
+    /// sites in Morton order so that neighbouring queries run together); each site serves
+    /// lookups `reach` times its disc's radius away.
     pub fn build(
         mut sites: Vec<Photon>,
         map: &PhotonMap,
         k: usize,
         max_radius: f32,
         kernel: Kernel,
+        reach: f32,
     ) -> IrradianceCache {
         sort_by_morton_code(&mut sites);
         let points: Vec<CachedIrradiance> = sites
@@ -116,7 +125,7 @@ impl IrradianceCache {
             })
             .collect();
         let positions: Vec<Vec3> = sites.iter().map(|s| s.position).collect();
-        let reach2: Vec<f32> = points.iter().map(|c| REACH * REACH * c.radius2).collect();
+        let reach2: Vec<f32> = points.iter().map(|c| reach * reach * c.radius2).collect();
         IrradianceCache { tree: SiteTree::new(&positions, &reach2), points }
     }
 
@@ -129,7 +138,7 @@ impl IrradianceCache {
     }
 
     /// The irradiance stored nearest to `p` on a surface facing `n` (unit, on the side the
-    /// light is gathered from), within `REACH` times the radius of that point's own
+    /// light is gathered from), within the cache's reach times the radius of that point's own
     /// estimate and that `visible(position, normal)` of the site accepts; None when there is
     /// none.
     pub fn lookup(
@@ -188,7 +197,7 @@ mod tests {
 
     fn cache_of(photons: Vec<Photon>, k: usize, kernel: Kernel) -> IrradianceCache {
         let (sites, estimators) = split_sites(photons);
-        IrradianceCache::build(sites, &PhotonMap::new(estimators), k, 0.1, kernel)
+        IrradianceCache::build(sites, &PhotonMap::new(estimators), k, 0.1, kernel, CAUSTIC_REACH)
     }
 
     /// Photons spread uniformly over the unit square of the floor with total flux 1, plus

@@ -3,7 +3,7 @@
 //! global map with irradiance precomputed at every few of its photons; and the k-nearest
 //! radiance estimate that reads a map.
 
-use super::irradiance::{IrradianceCache, estimator_map, split_sites};
+use super::irradiance::{CAUSTIC_REACH, GATHER_REACH, IrradianceCache, estimator_map, split_sites};
 use super::map::PhotonMap;
 use super::settings::PhotonSettings;
 use super::trace::{CausticTargets, MapKind, TraceOptions, trace_photons};
@@ -144,11 +144,18 @@ impl PhotonMaps {
         );
         stats.build_time = t1.elapsed();
         let t2 = Instant::now();
-        let cache =
-            |sites, map| IrradianceCache::build(sites, map, s.k_nearest, s.max_radius, s.kernel);
+        let cache = |sites, map, reach| {
+            IrradianceCache::build(sites, map, s.k_nearest, s.max_radius, s.kernel, reach)
+        };
         let (irradiance, caustic_irradiance) = rayon::join(
-            || if s.final_gather > 0 { cache(sites, &all_map) } else { IrradianceCache::default() },
-            || cache(caustic_sites, &caustic_map),
+            || {
+                if s.final_gather > 0 {
+                    cache(sites, &all_map, GATHER_REACH)
+                } else {
+                    IrradianceCache::default()
+                }
+            },
+            || cache(caustic_sites, &caustic_map, CAUSTIC_REACH),
         );
         stats.irradiance_time = t2.elapsed();
         if !s.shadow_photons {
