@@ -17,8 +17,8 @@ For each scene:
      time (steadier than wall time on a shared machine), and the image means with the
      reference's, and each integrator's relMSE over caustic's path tracer's.
 
-Needs `pip install mitsuba==3.9.1 numpy` and libllvm 15 or newer (`apt-get install libllvm19`; with only
-LLVM 14 or 15 present drjit aborted on this machine; see ../shared/tools/mitsuba_reference.py).
+Needs `pip install mitsuba==3.9.1 numpy` and `apt-get install libllvm19` (with only LLVM 14 and 15
+present drjit aborted on this machine; see ../shared/tools/mitsuba_reference.py).
 Usage:
     python3 scripts/equal_time.py scenes/box_glass_mirror.toml [...] --seconds 30
         [--reference-spp 4096] [--rounds 1] [--threads 2] [--out /tmp/caustic-equal-time]

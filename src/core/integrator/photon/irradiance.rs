@@ -1,7 +1,7 @@
-//! Christensen's precomputed irradiance (1999): at every few photons of the final-gather
-//! map the irradiance is estimated once, from the k nearest photons on surfaces facing the
-//! same way, so a final-gather ray that lands on a Lambertian surface reads the nearest
-//! stored value (albedo / pi times it) instead of running a k-nearest estimate of its own.
+//! Christensen's precomputed irradiance (1999): at every few photons of a map (the final
+//! gather's, the caustic map) the irradiance is estimated once, from the k nearest photons
+//! on surfaces facing the same way, so a ray that lands on a diffuse surface reads the
+//! nearest stored value instead of running a k-nearest estimate of its own.
 //!
 //! The photons that carry an estimate (the sites) are not counted in any estimate: a
 //! lookup reads the nearest site, so a site in a sparse patch of photons serves more

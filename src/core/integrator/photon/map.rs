@@ -52,10 +52,10 @@ impl PhotonMap {
     }
 
     /// Stores the photons in Morton (Z-curve) order of their positions first, so that a
-    /// run of them is a neighbourhood: for the map whose every few photons get an
-    /// irradiance estimate, which then query the tree in spatial order (cornell's precompute
-    /// 550 -> 315 ms; the sort costs 10-20 ms, and gained nothing on maps queried in pixel
-    /// order).
+    /// run of them is a neighbourhood: for the maps an irradiance precompute reads, whose
+    /// queries (its sites, sorted the same way) come in spatial order. Measured when the
+    /// sites were this map's own photons: cornell's precompute 550 -> 315 ms; the sort costs
+    /// 10-20 ms, and gained nothing on maps queried in pixel order.
     pub fn new_spatially_sorted(mut photons: Vec<Photon>) -> PhotonMap {
         sort_by_morton_code(&mut photons);
         PhotonMap::new(photons)

@@ -42,7 +42,7 @@ pub struct PhotonMaps {
     /// Light -> specular+ -> diffuse hits but the caustic cache's sites, their power scaled.
     pub caustic: PhotonMap,
     /// Caustic irradiance precomputed at every few caustic photons, from those of `caustic`:
-    /// what a camera ray reads on a Lambertian surface.
+    /// what a camera ray reads on a diffuse surface.
     pub caustic_irradiance: IrradianceCache,
     pub visibility: Option<VisibilityMap>,
     pub stats: PhotonStats,

@@ -108,9 +108,9 @@ impl PhotonMapper {
             shadow_photons: self.maps.visibility.as_ref(),
         };
         let direct = nee.estimate(scene, &v.hit, material, &v.sh, v.wo, sampler, counter);
-        counter.estimates += 1;
-        // On a Lambertian surface outside every cached caustic disc there is no caustic. A
-        // site counts only if no wall stands between it and the vertex.
+        // The caustic is read from the cache (no k-nearest estimate, so none is counted):
+        // outside every cached caustic disc there is none, and a site counts only if no wall
+        // stands between it and the vertex.
         let visible = |q: Vec3, nq: Vec3| site_visible(scene, v, q, nq, counter);
         let caustic =
             self.cached(&self.maps.caustic_irradiance, v, material, visible).unwrap_or(Vec3::ZERO);
