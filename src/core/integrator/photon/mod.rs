@@ -330,3 +330,36 @@ impl Integrator for PhotonMapper {
         ))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::sampler::MostLikely;
+    use crate::core::scene::parse_scene;
+    use std::path::Path;
+
+    /// A floor with a zero-thickness mirror ring standing on it (radius 0.2, as in
+    /// quadric_ring.toml): a caustic site across the wall is not visible from the floor
+    /// inside, one on the same side is, at a distance just as short.
+    #[test]
+    fn sites_across_a_thin_wall_are_not_visible() {
+        let src = "[camera]\nposition = [0.15, 2.0, 0.0]\nlook_at = [0.15, 0.0, 0.001]\nfov_y = 30.0\nwidth = 4\nheight = 4\n\
+            [materials.white]\nkind = \"diffuse\"\ncolor = [0.8, 0.8, 0.8]\n\
+            [materials.mirror]\nkind = \"mirror\"\ncolor = [0.9, 0.9, 0.9]\n\
+            [[objects]]\nkind = \"plane\"\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 1.0, 0.0]\nmaterial = \"white\"\n\
+            [[objects]]\nkind = \"quadric\"\ncoefficients = { a = 1.0, h = 1.0, j = -0.04 }\n\
+            clip = { min = [-0.3, 0.0, -0.3], max = [0.3, 0.5, 0.3] }\nmaterial = \"mirror\"\n";
+        let scene = Scene::compile(&parse_scene(src, None).unwrap(), Path::new(".")).unwrap();
+        let ray = Ray::new(Vec3::new(0.15, 2.0, 0.0), -Vec3::Y);
+        let mut counter = RayCounter::default();
+        let v = walk_to_diffuse(&scene, ray, Vec3::ONE, 4, &mut MostLikely, &mut counter, None)
+            .vertex
+            .expect("the floor inside the ring");
+        assert!((v.hit.p - Vec3::new(0.15, 0.0, 0.0)).length() < 1e-4);
+        let across = Vec3::new(0.25, 0.0, 0.0);
+        let same_side = Vec3::new(0.15, 0.0, 0.1);
+        assert!(!site_visible(&scene, &v, across, Vec3::Y, &mut counter));
+        assert!(site_visible(&scene, &v, same_side, Vec3::Y, &mut counter));
+        assert!(site_visible(&scene, &v, v.hit.p, Vec3::Y, &mut counter));
+    }
+}
