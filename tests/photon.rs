@@ -245,13 +245,20 @@ fn shadow_photons_skip_shadow_rays_and_keep_the_image() {
 /// The inside of a closed diffuse sphere of radius 1 and albedo rho, lit by a point light of
 /// intensity I at its centre: the direct irradiance is E0 = I everywhere, every bounce
 /// multiplies it by rho (a sphere sees its own inside uniformly), so every wall leaves
-/// L = rho E0 / (pi (1 - rho)), whatever the camera sees. Returns the photon image's mean
-/// over that answer.
-fn closed_sphere_photon_mean(k: u32, final_gather: u32, photons: u64, spp: u32) -> f32 {
+/// L = (rho E0 / pi) (1 + rho + .. + rho^(N-1)) with paths of at most N = `max_depth`
+/// scattering events, whatever the camera sees. Returns the photon image's mean over that
+/// answer.
+fn closed_sphere_photon_mean(
+    k: u32,
+    final_gather: u32,
+    photons: u64,
+    spp: u32,
+    max_depth: u32,
+) -> f32 {
     let rho = 0.5f32;
     let src = format!(
         "[camera]\nposition = [0.0, 0.0, 0.4]\nlook_at = [0.3, 0.1, -1.0]\nfov_y = 90.0\nwidth = 48\nheight = 48\n\
-         [render]\nintegrator = \"photon\"\nmax_depth = 60\nphotons = {photons}\nk_nearest = {k}\n\
+         [render]\nintegrator = \"photon\"\nmax_depth = {max_depth}\nphotons = {photons}\nk_nearest = {k}\n\
          max_radius = 0.5\nfinal_gather = {final_gather}\n\
          [materials.wall]\nkind = \"diffuse\"\ncolor = [{rho}, {rho}, {rho}]\n\
          [[lights]]\nkind = \"point\"\nposition = [0.0, 0.0, 0.0]\nintensity = [1.0, 1.0, 1.0]\n\
@@ -260,7 +267,7 @@ fn closed_sphere_photon_mean(k: u32, final_gather: u32, photons: u64, spp: u32) 
     let scene = common::scene_from_str(&src);
     let (img, _) = image(&scene, IntegratorKind::Photon, spp);
     let mean = img.iter().fold(Vec3::ZERO, |a, &b| a + b) / img.len() as f32;
-    let want = rho / (std::f32::consts::PI * (1.0 - rho));
+    let want = rho * (1.0 - rho.powi(max_depth as i32)) / (std::f32::consts::PI * (1.0 - rho));
     mean.x / want
 }
 
@@ -271,11 +278,52 @@ fn closed_sphere_photon_mean(k: u32, final_gather: u32, photons: u64, spp: u32) 
 /// 0.1%.
 #[test]
 fn photon_estimates_in_a_closed_sphere_are_unbiased() {
-    let gathered = closed_sphere_photon_mean(64, 1, 400_000, 4);
+    let gathered = closed_sphere_photon_mean(64, 1, 400_000, 4, 60);
     assert!((gathered - 1.0).abs() < 0.003, "final gather, k = 64: mean / analytic = {gathered}");
-    let direct = closed_sphere_photon_mean(16, 0, 1_000_000, 1);
+    let direct = closed_sphere_photon_mean(16, 0, 1_000_000, 1, 60);
     assert!(
         (direct - 1.0).abs() < 0.004,
         "global map read directly, k = 16: mean / analytic = {direct}"
     );
+}
+
+/// With `max_depth = 3` the closed sphere's walls leave 1.75 rho E0 / pi (paths of one to
+/// three events), not the 2 of unlimited depth: a photon read at a vertex may have bounced
+/// only as often as the camera path has events left. A gather ray that read every photon
+/// of the global map made paths of four events (1.875, 7% too bright).
+#[test]
+fn photon_paths_are_no_longer_than_max_depth() {
+    let gathered = closed_sphere_photon_mean(64, 1, 200_000, 2, 3);
+    assert!((gathered - 1.0).abs() < 0.005, "final gather, depth 3: mean / analytic = {gathered}");
+    let direct = closed_sphere_photon_mean(64, 0, 200_000, 1, 3);
+    assert!((direct - 1.0).abs() < 0.005, "read directly, depth 3: mean / analytic = {direct}");
+}
+
+/// A closed diffuse sphere with a sphere lamp and a mirror ball the camera looks into, at
+/// `max_depth = 3`: the photon mapper's and SPPM's image means match the path tracer's
+/// (noise about 0.3%). A vertex seen in the mirror has one event less for its photons;
+/// when it read every photon (and a gather ray walked the whole depth again) the photon
+/// image was 16% too bright.
+#[test]
+fn photon_integrators_keep_the_path_tracers_depth() {
+    let src = "[camera]\nposition = [0.0, 0.2, 0.75]\nlook_at = [0.0, -0.45, 0.0]\nfov_y = 50.0\nwidth = 24\nheight = 24\n\
+        [render]\nmax_depth = 3\nphotons = 100000\ncaustic_photons = 100000\n\
+        [materials.wall]\nkind = \"diffuse\"\ncolor = [0.5, 0.5, 0.5]\n\
+        [materials.mirror]\nkind = \"mirror\"\ncolor = [0.9, 0.9, 0.9]\n\
+        [materials.lamp]\nkind = \"emissive\"\nradiance = [10.0, 10.0, 10.0]\n\
+        [[objects]]\nkind = \"sphere\"\ncenter = [0.0, 0.0, 0.0]\nradius = 1.0\nmaterial = \"wall\"\n\
+        [[objects]]\nkind = \"sphere\"\ncenter = [0.0, -0.45, 0.0]\nradius = 0.35\nmaterial = \"mirror\"\n\
+        [[objects]]\nkind = \"sphere\"\ncenter = [0.0, 0.5, 0.0]\nradius = 0.15\nmaterial = \"lamp\"\n";
+    let scene = common::scene_from_str(src);
+    let mean = |img: &[Vec3]| img.iter().map(|p| p.x as f64).sum::<f64>() / img.len() as f64;
+    let path = mean(&image(&scene, IntegratorKind::Path, 512).0);
+    let photon = mean(&image(&scene, IntegratorKind::Photon, 32).0);
+    let mut sppm = common::sppm(&scene);
+    for _ in 0..64 {
+        sppm.iterate_once(&scene, &caustic::core::render::never).unwrap();
+    }
+    let sppm = mean(&sppm.film().image());
+    for (name, m) in [("photon", photon), ("sppm", sppm)] {
+        assert!((m / path - 1.0).abs() < 0.012, "{name} mean {m}, path {path}");
+    }
 }

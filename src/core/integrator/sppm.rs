@@ -15,7 +15,7 @@
 use super::counters::RayCounter;
 use super::interface::{Integrator, PassStyle, Redo};
 use super::nee::NextEvent;
-use super::photon::map::PhotonMap;
+use super::photon::map::{PhotonMap, photon_budget};
 use super::photon::trace::{CausticTargets, MapKind, TraceOptions, trace_photons};
 use super::report::{Report, Skip};
 use super::walk::walk_to_diffuse;
@@ -51,6 +51,8 @@ struct VisiblePoint {
     hit: crate::core::geometry::SurfaceHit,
     wo: Vec3,
     beta: Vec3,
+    /// The most bounces a photon gathered here may have had (`photon_budget`).
+    max_bounces: u32,
 }
 
 pub struct Sppm {
@@ -139,7 +141,10 @@ impl Sppm {
                         &mut counter,
                         Some(&mut ld),
                     );
-                    let vp = end.vertex.map(|v| {
+                    // A vertex reached with no scattering left shows only its emission.
+                    let max_depth = scene.settings.max_depth;
+                    let vp = end.vertex.and_then(|v| {
+                        let max_bounces = photon_budget(max_depth, v.index)?;
                         let m = scene.material(v.hit.material);
                         ld += v.beta
                             * NextEvent::LIGHT_ONLY.estimate(
@@ -151,7 +156,7 @@ impl Sppm {
                                 sampler,
                                 &mut counter,
                             );
-                        VisiblePoint { hit: v.hit, wo: v.wo, beta: v.beta }
+                        Some(VisiblePoint { hit: v.hit, wo: v.wo, beta: v.beta, max_bounces })
                     });
                     let ld = counter.finite_or_counted(ld);
                     (vp, ld, end.distance, counter)
@@ -221,12 +226,15 @@ impl Sppm {
                 };
                 let m = scene.material(vp.hit.material);
                 let sh = Shading::new(&vp.hit, vp.wo);
-                let mut phi = Vec3::ZERO;
+                let (mut phi, mut found) = (Vec3::ZERO, 0);
                 for &(i, _) in scratch.iter() {
                     let ph = &map.photons[i as usize];
-                    phi += m.eval_bsdf(&sh, vp.wo, ph.incoming).0 * ph.power;
+                    if u32::from(ph.bounces) <= vp.max_bounces {
+                        phi += m.eval_bsdf(&sh, vp.wo, ph.incoming).0 * ph.power;
+                        found += 1;
+                    }
                 }
-                (vp.beta * phi, scratch.len() as u32, r)
+                (vp.beta * phi, found, r)
             })
             .collect();
         for (i, px) in self.pixels.iter_mut().enumerate() {

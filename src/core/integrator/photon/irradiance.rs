@@ -94,6 +94,11 @@ struct CachedIrradiance {
 #[derive(Default)]
 pub struct IrradianceCache {
     points: Vec<CachedIrradiance>,
+    /// The most bounces of any photon the estimates counted.
+    deepest: u32,
+    /// For each site, `deepest` values: the irradiance from the photons of at most 0, 1, ..,
+    /// `deepest - 1` bounces (a lookup allowed `deepest` or more reads the whole estimate).
+    shallow: Vec<Vec3>,
     /// The sites, each reaching as far as its estimate's disc.
     tree: SiteTree,
 }
@@ -111,22 +116,48 @@ impl IrradianceCache {
         reach: f32,
     ) -> IrradianceCache {
         sort_by_morton_code(&mut sites);
-        let points: Vec<CachedIrradiance> = sites
-            .par_iter()
-            .map_init(Vec::new, |scratch, site| {
-                let (irradiance, radius2) =
-                    irradiance(map, site.position, site.normal, k, max_radius, kernel, scratch);
-                CachedIrradiance {
-                    position: site.position,
-                    normal: site.normal,
-                    irradiance,
-                    radius2,
+        let deepest = map.photons.iter().map(|p| u32::from(p.bounces)).max().unwrap_or(0);
+        let levels = deepest as usize;
+        let parts: Vec<(Vec<CachedIrradiance>, Vec<Vec3>)> = sites
+            .par_chunks(SITES_PER_TASK)
+            .map(|chunk| {
+                let mut scratch = Vec::new();
+                let mut by_bounces = vec![Vec3::ZERO; levels + 1];
+                let mut points = Vec::with_capacity(chunk.len());
+                let mut shallow = Vec::with_capacity(chunk.len() * levels);
+                for site in chunk {
+                    let (irradiance, radius2) = irradiance(
+                        map,
+                        site.position,
+                        site.normal,
+                        (k, max_radius, kernel),
+                        &mut scratch,
+                        &mut by_bounces,
+                    );
+                    let mut below = Vec3::ZERO;
+                    for &e in &by_bounces[..levels] {
+                        below += e;
+                        shallow.push(below);
+                    }
+                    points.push(CachedIrradiance {
+                        position: site.position,
+                        normal: site.normal,
+                        irradiance,
+                        radius2,
+                    });
                 }
+                (points, shallow)
             })
             .collect();
+        let mut points = Vec::with_capacity(sites.len());
+        let mut shallow = Vec::with_capacity(sites.len() * levels);
+        for (p, s) in parts {
+            points.extend(p);
+            shallow.extend(s);
+        }
         let positions: Vec<Vec3> = sites.iter().map(|s| s.position).collect();
         let reach2: Vec<f32> = points.iter().map(|c| reach * reach * c.radius2).collect();
-        IrradianceCache { tree: SiteTree::new(&positions, &reach2), points }
+        IrradianceCache { tree: SiteTree::new(&positions, &reach2), points, deepest, shallow }
     }
 
     pub fn len(&self) -> usize {
@@ -139,45 +170,59 @@ impl IrradianceCache {
 
     /// The irradiance stored nearest to `p` on a surface facing `n` (unit, on the side the
     /// light is gathered from), within the cache's reach times the radius of that point's own
-    /// estimate and that `visible(position, normal)` of the site accepts; None when there is
-    /// none.
+    /// estimate and that `visible(position, normal)` of the site accepts, from the photons
+    /// of at most `max_bounces` bounces; None when there is none.
     pub fn lookup(
         &self,
         p: Vec3,
         n: Vec3,
+        max_bounces: u32,
         mut visible: impl FnMut(Vec3, Vec3) -> bool,
     ) -> Option<Irradiance> {
         let found = self.tree.nearest(p, |i| {
             let c = &self.points[i as usize];
             c.normal.dot(n) >= SAME_SURFACE_COS && visible(c.position, c.normal)
-        })?;
-        Some(self.points[found as usize].irradiance)
+        })? as usize;
+        let mut e = self.points[found].irradiance;
+        if max_bounces < self.deepest {
+            e.value = self.shallow[found * self.deepest as usize + max_bounces as usize];
+        }
+        Some(e)
     }
 }
 
+/// Sites one parallel task of the precompute estimates.
+const SITES_PER_TASK: usize = 256;
+
 /// Irradiance at `p` on a surface facing `n` from the k nearest photons of `map` on
 /// surfaces facing the same way (sum of flux times kernel weight over the kernel's area),
-/// with the mean direction it came from, and the squared radius of the disc.
+/// with the mean direction it came from, and the squared radius of the disc; `by_bounces[b]`
+/// is set to the part of the irradiance that photons of `b` bounces brought.
 fn irradiance(
     map: &PhotonMap,
     p: Vec3,
     n: Vec3,
-    k: usize,
-    max_radius: f32,
-    kernel: Kernel,
+    (k, max_radius, kernel): (usize, f32, Kernel),
     scratch: &mut Vec<(u32, f32)>,
+    by_bounces: &mut [Vec3],
 ) -> (Irradiance, f32) {
     let r2 = map.nearest(p, k, max_radius, scratch);
-    let (mut sum, mut direction) = (Vec3::ZERO, Vec3::ZERO);
+    by_bounces.fill(Vec3::ZERO);
+    let mut direction = Vec3::ZERO;
     for &(i, d2) in scratch.iter() {
         let ph = &map.photons[i as usize];
         if ph.normal.dot(n) >= SAME_SURFACE_COS {
             let flux = ph.power * kernel.weight(d2, r2);
-            sum += flux;
+            by_bounces[ph.bounces as usize] += flux;
             direction += ph.incoming * luminance(flux);
         }
     }
-    let value = if r2 > 0.0 { sum / (kernel.normalisation() * PI * r2) } else { Vec3::ZERO };
+    let scale = if r2 > 0.0 { 1.0 / (kernel.normalisation() * PI * r2) } else { 0.0 };
+    let mut value = Vec3::ZERO;
+    for e in by_bounces.iter_mut() {
+        *e *= scale;
+        value += *e;
+    }
     (Irradiance { value, direction: direction.try_normalize().unwrap_or(n) }, r2)
 }
 
@@ -192,6 +237,7 @@ mod tests {
             incoming: Vec3::Y,
             power: Vec3::splat(power),
             normal: Vec3::Y,
+            bounces: 0,
         }
     }
 
@@ -216,22 +262,25 @@ mod tests {
                 incoming: Vec3::X,
                 power: Vec3::splat(5.0 / n as f32),
                 normal: Vec3::X,
+                bounces: 0,
             });
         }
         photons.extend(wall);
         let cache = cache_of(photons, 200, Kernel::Cone);
         assert!(cache.len() >= 2 * n / STRIDE);
         for &(x, z) in &[(0.25f32, 0.5f32), (0.5, 0.5), (0.75, 0.3)] {
-            let e =
-                cache.lookup(Vec3::new(x, 0.0, z), Vec3::Y, |_, _| true).expect("a floor point");
+            let e = cache
+                .lookup(Vec3::new(x, 0.0, z), Vec3::Y, u32::MAX, |_, _| true)
+                .expect("a floor point");
             assert!((e.value.x - 1.0).abs() < 0.15, "floor irradiance {e:?} at ({x}, {z})");
             assert!(e.direction.dot(Vec3::Y) > 0.999, "floor light's direction {e:?}");
         }
-        let wall =
-            cache.lookup(Vec3::new(0.5, 0.5, 0.5), Vec3::X, |_, _| true).expect("a wall point");
+        let wall = cache
+            .lookup(Vec3::new(0.5, 0.5, 0.5), Vec3::X, u32::MAX, |_, _| true)
+            .expect("a wall point");
         assert!((wall.value.x - 5.0).abs() < 0.75, "wall irradiance {wall:?}");
         assert!(wall.direction.dot(Vec3::X) > 0.999, "wall light's direction {wall:?}");
-        assert!(cache.lookup(Vec3::new(0.5, 0.5, 0.5), -Vec3::Z, |_, _| true).is_none());
+        assert!(cache.lookup(Vec3::new(0.5, 0.5, 0.5), -Vec3::Z, u32::MAX, |_, _| true).is_none());
     }
 
     /// Lookups at random points of a uniformly lit floor read 1 W/m^2 on average (the noise
@@ -250,7 +299,7 @@ mod tests {
             let (mut sum, mut misses) = (0.0f64, 0);
             for _ in 0..lookups {
                 let p = Vec3::new(0.05 + 0.9 * rng.next_f32(), 0.0, 0.05 + 0.9 * rng.next_f32());
-                match cache.lookup(p, Vec3::Y, |_, _| true) {
+                match cache.lookup(p, Vec3::Y, u32::MAX, |_, _| true) {
                     Some(e) => sum += e.value.x as f64,
                     None => misses += 1,
                 }
@@ -258,6 +307,30 @@ mod tests {
             assert!(misses < lookups / 1000, "{misses} of {lookups} lookups found no site");
             let mean = sum / lookups as f64;
             assert!((mean - 1.0).abs() < 0.006, "{}: mean lookup {mean}", kernel.name());
+        }
+    }
+
+    /// A lookup allowed b bounces reads only the photons of at most b: a uniform field whose
+    /// photons bounced 0, 1 and 2 times in turn reads a third of it at b = 0, two thirds at
+    /// b = 1 and all of it from b = 2 on.
+    #[test]
+    fn lookups_count_only_photons_within_their_bounce_budget() {
+        let n = 300_000;
+        let mut rng = Pcg32::new(3, 7);
+        let photons: Vec<Photon> = (0..n)
+            .map(|i| Photon { bounces: (i % 3) as u16, ..floor_photon(&mut rng, 1.0 / n as f32) })
+            .collect();
+        let cache = cache_of(photons, 64, Kernel::Uniform);
+        for (budget, want) in [(0, 1.0 / 3.0), (1, 2.0 / 3.0), (2, 1.0), (7, 1.0)] {
+            let mut sum = 0.0f64;
+            let lookups = 20_000;
+            for _ in 0..lookups {
+                let p = Vec3::new(0.05 + 0.9 * rng.next_f32(), 0.0, 0.05 + 0.9 * rng.next_f32());
+                sum +=
+                    cache.lookup(p, Vec3::Y, budget, |_, _| true).map_or(0.0, |e| e.value.x) as f64;
+            }
+            let mean = sum / lookups as f64;
+            assert!((mean - want).abs() < 0.02 * want, "budget {budget}: {mean}, want {want}");
         }
     }
 }

@@ -66,6 +66,7 @@ mod tests {
                     incoming: Vec3::Y,
                     power: Vec3::ONE,
                     normal: Vec3::Y,
+                    bounces: 0,
                 });
             }
         }
@@ -115,6 +116,7 @@ mod tests {
                 incoming: Vec3::Y,
                 power: Vec3::ONE,
                 normal: Vec3::Y,
+                bounces: 0,
             })
             .collect();
         let map = PhotonMap::new(photons);

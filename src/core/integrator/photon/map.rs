@@ -31,6 +31,20 @@ pub struct Photon {
     pub power: Vec3,
     /// Geometric normal of the surface it landed on, on the side it arrived from.
     pub normal: Vec3,
+    /// How many times it scattered before landing here (0: straight from the light). A
+    /// vertex with `s` scattering events of the camera path before it may read only photons
+    /// with `bounces <= max_depth - 1 - s`, so that no path is longer than `max_depth`,
+    /// as in the path tracer (see [`photon_budget`]).
+    pub bounces: u16,
+}
+
+/// The most bounces a photon read at a vertex may have had when `scatterings` events of the
+/// camera path (or gather ray) precede that vertex: the vertex is one more event, and the
+/// whole path may have `max_depth`. None when the vertex has no event left. Without the
+/// limit the glass dragon (max_depth 12) was 1.8% brighter than its depth-12 reference
+/// (rendered at depth 40, that reference is 3.1% brighter).
+pub fn photon_budget(max_depth: u32, scatterings: u32) -> Option<u32> {
+    max_depth.checked_sub(scatterings + 1)
 }
 
 pub struct PhotonMap {

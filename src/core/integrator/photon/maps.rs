@@ -172,7 +172,8 @@ impl PhotonMaps {
         }
     }
 
-    /// Radiance towards `wo` at `hit` from the photons of `map` near it.
+    /// Radiance towards `wo` at `hit` from the photons of `map` near it that bounced at
+    /// most `max_bounces` times.
     #[allow(clippy::too_many_arguments)]
     pub fn estimate(
         map: &PhotonMap,
@@ -181,6 +182,7 @@ impl PhotonMaps {
         material: &Material,
         sh: &Shading,
         wo: Vec3,
+        max_bounces: u32,
         scratch: &mut Vec<(u32, f32)>,
     ) -> Vec3 {
         if map.is_empty() {
@@ -196,7 +198,10 @@ impl PhotonMaps {
             let mut sum = Vec3::ZERO;
             for &(i, d2) in scratch.iter() {
                 let ph = &map.photons[i as usize];
-                if ph.incoming.dot(sh.ng) > 0.0 && ph.incoming.dot(sh.n) > 0.0 {
+                if ph.incoming.dot(sh.ng) > 0.0
+                    && ph.incoming.dot(sh.n) > 0.0
+                    && u32::from(ph.bounces) <= max_bounces
+                {
                     sum += ph.power * s.kernel.weight(d2, r2);
                 }
             }
@@ -205,6 +210,9 @@ impl PhotonMaps {
         let mut sum = Vec3::ZERO;
         for &(i, d2) in scratch.iter() {
             let ph = &map.photons[i as usize];
+            if u32::from(ph.bounces) > max_bounces {
+                continue;
+            }
             let f = material.eval_bsdf(sh, wo, ph.incoming).0;
             sum += f * ph.power * s.kernel.weight(d2, r2);
         }

@@ -31,7 +31,7 @@ use crate::core::scene::Scene;
 use crate::core::scene::edit::Invalidation;
 use glam::Vec3;
 use irradiance::IrradianceCache;
-use map::PhotonMap;
+use map::{PhotonMap, photon_budget};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -93,11 +93,13 @@ impl PhotonMapper {
     }
 
     /// Direct light, caustics and indirect light leaving the diffuse vertex `v` towards
-    /// the camera.
+    /// the camera, from photons of at most `budget` bounces (the camera path's events left
+    /// after `v`'s own).
     fn shade(
         &self,
         scene: &Scene,
         v: &DiffuseVertex,
+        budget: u32,
         sampler: &mut AnySampler,
         counter: &mut RayCounter,
         scratch: &mut Vec<(u32, f32)>,
@@ -112,19 +114,23 @@ impl PhotonMapper {
         // outside every cached caustic disc there is none, and a site counts only if no wall
         // stands between it and the vertex.
         let visible = |q: Vec3, nq: Vec3| site_visible(scene, v, q, nq, counter);
-        let caustic =
-            self.cached(&self.maps.caustic_irradiance, v, material, visible).unwrap_or(Vec3::ZERO);
-        let indirect = self.indirect(scene, v, material, sampler, counter, scratch);
+        let caustic = self
+            .cached(&self.maps.caustic_irradiance, v, material, budget, visible)
+            .unwrap_or(Vec3::ZERO);
+        let indirect = self.indirect(scene, v, material, budget, sampler, counter, scratch);
         direct + caustic + indirect
     }
 
     /// Indirect diffuse light: the global map read at the vertex, or a final gather that
-    /// reads the full global map where gather rays land (after any specular bounces).
+    /// reads the full global map where gather rays land (after any specular bounces), with
+    /// `budget` events left after `v`.
+    #[allow(clippy::too_many_arguments)]
     fn indirect(
         &self,
         scene: &Scene,
         v: &DiffuseVertex,
         material: &Material,
+        budget: u32,
         sampler: &mut AnySampler,
         counter: &mut RayCounter,
         scratch: &mut Vec<(u32, f32)>,
@@ -132,7 +138,10 @@ impl PhotonMapper {
         let s = &self.settings;
         if s.final_gather == 0 {
             counter.estimates += 1;
-            return self.estimate(&self.maps.global, v, material, scratch);
+            return self.estimate(&self.maps.global, v, material, budget, scratch);
+        }
+        if budget == 0 {
+            return Vec3::ZERO; // no event left for a gather ray's vertex
         }
         let mut sum = Vec3::ZERO;
         for _ in 0..s.final_gather {
@@ -141,9 +150,11 @@ impl PhotonMapper {
                 continue;
             };
             let ray = v.hit.spawn_ray(v.sh.ng, bs.wi);
-            let end = walk_to_diffuse(scene, ray, bs.weight, s.max_depth, sampler, counter, None);
+            // The gather ray's vertices each take an event of `budget`.
+            let end = walk_to_diffuse(scene, ray, bs.weight, budget, sampler, counter, None);
             if let Some(g) = end.vertex {
-                sum += g.beta * self.gathered(scene, &g, counter, scratch);
+                let left = budget - 1 - g.index;
+                sum += g.beta * self.gathered(scene, &g, left, counter, scratch);
             }
         }
         sum / s.final_gather as f32
@@ -151,50 +162,55 @@ impl PhotonMapper {
 
     /// Radiance leaving a diffuse-like surface where a final-gather ray landed: read from
     /// the precomputed irradiance, else (no cached point on this surface nearby) a
-    /// k-nearest estimate from the full map.
+    /// k-nearest estimate from the full map; photons of at most `budget` bounces.
     fn gathered(
         &self,
         scene: &Scene,
         g: &DiffuseVertex,
+        budget: u32,
         counter: &mut RayCounter,
         scratch: &mut Vec<(u32, f32)>,
     ) -> Vec3 {
         let m = scene.material(g.hit.material);
-        if let Some(l) = self.cached(&self.maps.irradiance, g, m, |_, _| true) {
+        if let Some(l) = self.cached(&self.maps.irradiance, g, m, budget, |_, _| true) {
             return l;
         }
         counter.estimates += 1;
-        self.estimate(&self.maps.global_all, g, m, scratch)
+        self.estimate(&self.maps.global_all, g, m, budget, scratch)
     }
 
     /// Radiance towards the walk from `v` read from `cache` (None when no cached point on
     /// this surface is near enough): exact on a Lambertian surface; on a Phong surface the
     /// BSDF is evaluated once, for the mean direction the light arrived from, which is exact
     /// when it all came one way (a point light, a caustic from one object) and blurs the
-    /// highlight of light from many.
+    /// highlight of light from many. Only photons of at most `max_bounces` bounces count.
     fn cached(
         &self,
         cache: &IrradianceCache,
         v: &DiffuseVertex,
         material: &Material,
+        max_bounces: u32,
         visible: impl FnMut(Vec3, Vec3) -> bool,
     ) -> Option<Vec3> {
-        let e = cache.lookup(v.hit.p, v.sh.ng, visible)?;
+        let e = cache.lookup(v.hit.p, v.sh.ng, max_bounces, visible)?;
         let f = material
             .lambertian(&v.sh)
             .unwrap_or_else(|| material.eval_bsdf(&v.sh, v.wo, e.direction).0);
         Some(f * e.value)
     }
 
-    /// Radiance towards the walk from `v` by a k-nearest estimate in `map`.
+    /// Radiance towards the walk from `v` by a k-nearest estimate in `map`, from photons of
+    /// at most `max_bounces` bounces.
     fn estimate(
         &self,
         map: &PhotonMap,
         v: &DiffuseVertex,
         material: &Material,
+        max_bounces: u32,
         scratch: &mut Vec<(u32, f32)>,
     ) -> Vec3 {
-        PhotonMaps::estimate(map, &self.settings, &v.hit, material, &v.sh, v.wo, scratch)
+        let s = &self.settings;
+        PhotonMaps::estimate(map, s, &v.hit, material, &v.sh, v.wo, max_bounces, scratch)
     }
 }
 
@@ -243,9 +259,11 @@ impl Integrator for PhotonMapper {
             Some(&mut l),
         );
         // A diffuse surface reached with no scattering left shows only its emission.
-        if let Some(v) = end.vertex.filter(|v| v.index < depth) {
+        if let Some(v) = end.vertex
+            && let Some(budget) = photon_budget(depth, v.index)
+        {
             let mut scratch = Vec::with_capacity(self.settings.k_nearest);
-            l += v.beta * self.shade(scene, &v, sampler, counter, &mut scratch);
+            l += v.beta * self.shade(scene, &v, budget, sampler, counter, &mut scratch);
         }
         l
     }

@@ -342,7 +342,8 @@ fn trace_one(
         }
         if material.is_diffuse_like() {
             let ng = if hit.n.dot(wo) < 0.0 { -hit.n } else { hit.n };
-            let photon = Photon { position: hit.p, incoming: wo, power, normal: ng };
+            let bounces = bounce.min(u32::from(u16::MAX)) as u16;
+            let photon = Photon { position: hit.p, incoming: wo, power, normal: ng, bounces };
             match kind {
                 MapKind::Caustic => {
                     if bounce > 0 {
