@@ -6,8 +6,8 @@
 mod common;
 
 use caustic::core::color::luminance;
-use caustic::core::integrator::Integrator;
 use caustic::core::integrator::photon::density::photon_density;
+use caustic::core::integrator::{Integrator, Iterative};
 use caustic::core::scene::{IntegratorKind, Scene, SceneDoc};
 use glam::Vec3;
 use std::path::Path;

@@ -3,6 +3,7 @@
 
 mod common;
 
+use caustic::core::integrator::Iterative;
 use caustic::core::metrics::compare;
 use caustic::core::render::never;
 use caustic::core::scene::IntegratorKind;

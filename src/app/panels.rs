@@ -4,13 +4,13 @@
 
 use super::editor::Editor;
 use crate::core::sampler::SamplerKind;
-use crate::core::scene::SceneDoc;
 use crate::core::scene::doc::limits::{MAX_DEPTH_LIMIT, MAX_IMAGE_SIDE, MAX_PHOTONS};
 use crate::core::scene::doc::{
     ClipBox, IntegratorKind, LightDoc, MaterialDoc, ObjectDoc, ShapeDoc, TransformDoc,
 };
 use crate::core::scene::kernel::Kernel;
 use crate::core::scene::presets::QUADRIC_PRESETS;
+use crate::core::scene::{SceneDoc, VcmStrategies};
 
 /// A texture file the user asked to pick for a material (the dialog runs off the UI thread).
 pub struct TextureRequest(pub String);
@@ -359,4 +359,16 @@ fn render_editor(ui: &mut egui::Ui, doc: &mut SceneDoc) {
     choice(ui, "Kernel", &mut r.kernel, Kernel::ALL, Kernel::name);
     choice(ui, "Sampler", &mut r.sampler, SamplerKind::ALL, SamplerKind::name);
     ui.checkbox(&mut r.shadow_photons, "Shadow photons");
+    if r.integrator == IntegratorKind::Vcm {
+        choice(
+            ui,
+            "VCM strategies",
+            &mut r.vcm_strategies,
+            VcmStrategies::ALL,
+            VcmStrategies::name,
+        );
+        number(ui, "VCM radius (0: auto)", &mut r.vcm_radius, 0.001, 0.0..=10.0);
+        number(ui, "VCM alpha", &mut r.vcm_alpha, 0.01, 0.01..=1.0);
+        photons(ui, "Light paths (0: pixels)", &mut r.light_paths);
+    }
 }

@@ -1,7 +1,7 @@
 //! A pinhole camera with a vertical field of view, placed by look-at.
 
 use crate::core::math::Ray;
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
 #[derive(Clone, Debug)]
 pub struct Camera {
@@ -57,6 +57,30 @@ impl Camera {
     pub fn pixel_footprint(&self, distance: f32) -> f32 {
         2.0 * distance * self.up.length() / self.height as f32
     }
+
+    /// Where the world point `q` lands on the image, in the pixel coordinates [`Camera::ray`]
+    /// takes (x right, y down), or None when it is behind the camera or off the image.
+    pub fn raster(&self, q: Vec3) -> Option<Vec2> {
+        let d = q - self.position;
+        let z = d.dot(self.forward);
+        if z <= 0.0 {
+            return None;
+        }
+        let sx = d.dot(self.right) / (z * self.right.length_squared());
+        let sy = d.dot(self.up) / (z * self.up.length_squared());
+        let x = (sx + 1.0) * 0.5 * self.width as f32;
+        let y = (1.0 - sy) * 0.5 * self.height as f32;
+        let inside =
+            (0.0..self.width as f32).contains(&x) && (0.0..self.height as f32).contains(&y);
+        inside.then_some(Vec2::new(x, y))
+    }
+
+    /// The distance from the pinhole of an image plane on which a pixel has unit area: the
+    /// density of a camera ray's direction per pixel is then (D / cos)^2 / cos, with cos the
+    /// angle to the view axis (what light tracing divides by).
+    pub fn unit_pixel_plane_distance(&self) -> f32 {
+        self.height as f32 / (2.0 * self.up.length())
+    }
 }
 
 #[cfg(test)]
@@ -82,5 +106,29 @@ mod tests {
         let right = c.ray(200.0, 50.0);
         assert!((right.d.x / right.d.z.abs() - 2.0).abs() < 1e-5);
         assert!(right.d.x > 0.0);
+    }
+
+    #[test]
+    fn raster_inverts_ray() {
+        let c = Camera::look_at(
+            Vec3::new(0.3, 1.0, 3.0),
+            Vec3::new(0.0, 0.8, 0.0),
+            Vec3::Y,
+            40.0,
+            64,
+            48,
+        );
+        for &(x, y) in &[(0.5f32, 0.5f32), (31.2, 20.7), (63.9, 47.9), (10.0, 40.0)] {
+            let q = c.ray(x, y).at(2.7);
+            let r = c.raster(q).expect("on the image");
+            assert!((r.x - x).abs() < 1e-3 && (r.y - y).abs() < 1e-3, "{r} vs ({x}, {y})");
+        }
+        assert!(c.raster(Vec3::new(0.3, 1.0, 5.0)).is_none(), "behind the camera");
+        assert!(c.raster(c.ray(-3.0, 10.0).at(1.0)).is_none(), "off the image");
+        // A pixel's solid angle on the axis is 1 / D^2.
+        let d = c.unit_pixel_plane_distance();
+        let a = c.ray(32.0, 24.0).d;
+        let b = c.ray(33.0, 24.0).d;
+        assert!(((a.angle_between(b)) * d - 1.0).abs() < 1e-3);
     }
 }

@@ -17,4 +17,5 @@ pub mod render;
 pub mod sampler;
 pub mod scene;
 pub mod session;
+pub mod splat_film;
 pub mod stress;

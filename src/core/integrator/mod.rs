@@ -7,21 +7,25 @@
 pub mod counters;
 pub mod density_image;
 pub mod interface;
+pub mod iterative;
 pub mod nee;
 pub mod path;
 pub mod photon;
 pub mod report;
 pub mod sppm;
+pub mod vcm;
 pub mod walk;
 pub mod whitted;
 
 pub use counters::RayCounter;
 pub use density_image::DensityImage;
 pub use interface::{Integrator, PassStyle, Redo, RefreshSchedule};
+pub use iterative::Iterative;
 pub use path::PathTracer;
 pub use photon::PhotonMapper;
 pub use report::{Report, Skip};
 pub use sppm::Sppm;
+pub use vcm::Vcm;
 pub use whitted::Whitted;
 
 use crate::core::scene::{IntegratorKind, Scene};
@@ -33,6 +37,7 @@ pub fn unprepared(kind: IntegratorKind, scene: &Scene) -> Box<dyn Integrator> {
         IntegratorKind::Path => Box::new(PathTracer::new(scene.settings.max_depth)),
         IntegratorKind::Photon => Box::new(PhotonMapper::unprepared(scene)),
         IntegratorKind::Sppm => Box::new(Sppm::new(scene)),
+        IntegratorKind::Vcm => Box::new(Vcm::new(scene)),
     }
 }
 

@@ -13,7 +13,7 @@
 //! dropped after it.
 
 use super::counters::RayCounter;
-use super::interface::{Integrator, PassStyle, Redo};
+use super::iterative::Iterative;
 use super::nee::NextEvent;
 use super::photon::map::{PhotonMap, photon_budget};
 use super::photon::trace::{CausticTargets, MapKind, TraceOptions, trace_photons};
@@ -22,10 +22,8 @@ use super::walk::walk_to_diffuse;
 use super::whitted::Whitted;
 use crate::core::film::{Film, PixelSum};
 use crate::core::material::bsdf::Shading;
-use crate::core::math::Ray;
 use crate::core::sampler::{AnySampler, PixelSampler, streams};
 use crate::core::scene::Scene;
-use crate::core::scene::edit::Invalidation;
 use glam::Vec3;
 use rayon::prelude::*;
 use std::f32::consts::PI;
@@ -109,9 +107,20 @@ impl Sppm {
         2.0 * scene.camera.pixel_footprint(distance)
     }
 
+    /// Per-pixel radii (metres), for the density overlay.
+    pub fn radii(&self) -> Vec<f32> {
+        self.pixels.iter().map(|p| p.radius).collect()
+    }
+}
+
+impl Iterative for Sppm {
+    fn fresh(scene: &Scene) -> Sppm {
+        Sppm::new(scene)
+    }
+
     /// One camera pass, one photon pass, one update. Returns the work counters, or None
     /// (and no change to the estimate) if `cancelled` said to stop part-way.
-    pub fn iterate_once(
+    fn iterate_once(
         &mut self,
         scene: &Scene,
         cancelled: &(dyn Fn() -> bool + Sync),
@@ -265,7 +274,7 @@ impl Sppm {
     }
 
     /// The current estimate as a film (one "sample" per pixel holding the estimate).
-    pub fn film(&self) -> Film {
+    fn film(&self) -> Film {
         let mut film = Film::new(self.width, self.height);
         let it = self.iterations.max(1) as f32;
         for (f, px) in film.pixels.iter_mut().zip(&self.pixels) {
@@ -280,48 +289,11 @@ impl Sppm {
         film
     }
 
-    /// Per-pixel radii (metres), for the density overlay.
-    pub fn radii(&self) -> Vec<f32> {
-        self.pixels.iter().map(|p| p.radius).collect()
-    }
-}
-
-impl Integrator for Sppm {
-    fn radiance(
-        &self,
-        scene: &Scene,
-        ray: &Ray,
-        sampler: &mut AnySampler,
-        counter: &mut RayCounter,
-    ) -> Vec3 {
-        self.preview.radiance(scene, ray, sampler, counter)
+    fn preview(&self) -> &Whitted {
+        &self.preview
     }
 
-    fn prepare(&mut self, scene: &Scene) -> bool {
-        *self = Sppm::new(scene);
-        true
-    }
-
-    /// The per-pixel statistics are the image: anything that restarts the image starts
-    /// them again.
-    fn redo(&self, edit: &Invalidation) -> Redo {
-        if edit.restart_image { Redo::Prepare } else { Redo::Nothing }
-    }
-
-    fn pass_style(&self) -> PassStyle {
-        PassStyle::Iterations
-    }
-
-    fn iterate(
-        &mut self,
-        scene: &Scene,
-        cancelled: &(dyn Fn() -> bool + Sync),
-    ) -> Option<(Film, RayCounter)> {
-        let counter = self.iterate_once(scene, cancelled)?;
-        Some((self.film(), counter))
-    }
-
-    fn report(&self) -> Report {
+    fn describe(&self) -> Report {
         Report {
             figures: vec![format!(
                 "sppm: {} photons per iteration, {} of them aimed at specular objects",

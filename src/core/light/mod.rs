@@ -196,6 +196,12 @@ impl Lights {
         Some(s)
     }
 
+    /// Solid-angle density with which [`Lights::sample`] (one light chosen by power) picks
+    /// the point `point` (normal `n`) of `light` from `p`.
+    pub fn pdf_chosen(&self, light: usize, p: Vec3, point: Vec3, n: Vec3) -> f32 {
+        self.probability[light] * light_pdf(&self.lights[light], p, point, n)
+    }
+
     /// Solid-angle density with which next-event estimation would sample the point `hit`
     /// on the emitter `light` from `p`: including the choice of the light, unless every
     /// light is sampled.

@@ -23,3 +23,7 @@ pub const GLOBAL_PHOTONS: u64 = 0x610b_a100;
 pub const BENCH_REFERENCE: u64 = 0x5eed_0f7e57;
 /// The random directions of `caustic bench raycast --incoherent` (one stream per pixel).
 pub const BENCH_INCOHERENT: u64 = 0x1c0e;
+/// The camera sub-paths of vertex connection and merging.
+pub const VCM_CAMERA: u64 = 0x7c3c_a3e0;
+/// The light sub-paths of vertex connection and merging.
+pub const VCM_LIGHT: u64 = 0x7c31_9e70;

@@ -54,7 +54,12 @@ pub fn classify(old: &SceneDoc, new: &SceneDoc) -> Invalidation {
         inv.reestimate = true;
         inv.restart_image = true;
     }
-    if a.background != b.background {
+    if a.background != b.background
+        || a.vcm_radius != b.vcm_radius
+        || a.vcm_alpha != b.vcm_alpha
+        || a.light_paths != b.light_paths
+        || a.vcm_strategies != b.vcm_strategies
+    {
         inv.restart_image = true;
     }
     if a.k_nearest != b.k_nearest

@@ -16,7 +16,7 @@ pub mod raw;
 pub mod textures;
 
 pub use compile::{Scene, camera_from_doc};
-pub use doc::{IntegratorKind, RenderSettings, SceneDoc};
+pub use doc::{IntegratorKind, RenderSettings, SceneDoc, VcmStrategies};
 pub use error::{KeyError, KeyPath, SceneError};
 
 use locate::{Locator, line_of_offset};

@@ -47,6 +47,10 @@ pub struct RawRender {
     pub shadow_photons: Option<bool>,
     pub sppm_radius: Option<f32>,
     pub sampler: Option<String>,
+    pub vcm_radius: Option<f32>,
+    pub vcm_alpha: Option<f32>,
+    pub light_paths: Option<u64>,
+    pub vcm_strategies: Option<String>,
 }
 
 #[derive(Clone, Debug, Default, Deserialize, Serialize)]

@@ -227,7 +227,7 @@ pub fn trace_photons(
 
 /// A point on light `l` (with the error bound of its position), its normal (zero for point
 /// lights) and the reciprocal of the area pdf (1 for point lights).
-fn point_on_light(light: &Light, rng: &mut impl Sampler) -> (Vec3, Vec3, Vec3, f32) {
+pub(crate) fn point_on_light(light: &Light, rng: &mut impl Sampler) -> (Vec3, Vec3, Vec3, f32) {
     match light {
         Light::Point(p) => (p.position, Vec3::ZERO, Vec3::ZERO, 1.0),
         Light::Sphere { center, radius, .. } => {
@@ -245,7 +245,7 @@ fn point_on_light(light: &Light, rng: &mut impl Sampler) -> (Vec3, Vec3, Vec3, f
     }
 }
 
-fn emission_ray(x: Vec3, err: Vec3, n: Vec3, w: Vec3) -> Ray {
+pub(crate) fn emission_ray(x: Vec3, err: Vec3, n: Vec3, w: Vec3) -> Ray {
     let o = if n == Vec3::ZERO { x } else { offset_ray_origin(x, err, n, w) };
     Ray::new(o, w)
 }

@@ -3,7 +3,7 @@
 
 use super::{
     CameraDoc, ClipBox, IntegratorKind, Kernel, LightDoc, MaterialDoc, ObjectDoc, RenderSettings,
-    SamplerKind, SceneDoc, ShapeDoc, TransformDoc,
+    SamplerKind, SceneDoc, ShapeDoc, TransformDoc, VcmStrategies,
 };
 use crate::core::geometry::quadric::QuadricCoefficients;
 use crate::core::scene::error::{KeyError, KeyPath};
@@ -112,6 +112,17 @@ impl SceneDoc {
                 "sampler",
                 "sobol or independent",
             )?,
+            vcm_radius: r.vcm_radius.unwrap_or(d.vcm_radius),
+            vcm_alpha: r.vcm_alpha.unwrap_or(d.vcm_alpha),
+            light_paths: r.light_paths.unwrap_or(d.light_paths),
+            vcm_strategies: choice(
+                r.vcm_strategies,
+                d.vcm_strategies,
+                VcmStrategies::parse,
+                &rp,
+                "vcm_strategies",
+                "all, connect or merge",
+            )?,
         };
 
         let mut materials = BTreeMap::new();
@@ -174,6 +185,10 @@ impl SceneDoc {
                 shadow_photons: Some(r.shadow_photons),
                 sppm_radius: Some(r.sppm_radius),
                 sampler: Some(r.sampler.name().to_string()),
+                vcm_radius: Some(r.vcm_radius),
+                vcm_alpha: Some(r.vcm_alpha),
+                light_paths: Some(r.light_paths),
+                vcm_strategies: Some(r.vcm_strategies.name().to_string()),
             }),
             materials: self
                 .materials

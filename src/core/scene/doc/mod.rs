@@ -40,14 +40,16 @@ pub enum IntegratorKind {
     Photon,
     Sppm,
     Path,
+    Vcm,
 }
 
 impl IntegratorKind {
-    pub const ALL: [IntegratorKind; 4] = [
+    pub const ALL: [IntegratorKind; 5] = [
         IntegratorKind::Whitted,
         IntegratorKind::Photon,
         IntegratorKind::Sppm,
         IntegratorKind::Path,
+        IntegratorKind::Vcm,
     ];
 
     pub fn name(self) -> &'static str {
@@ -56,6 +58,7 @@ impl IntegratorKind {
             IntegratorKind::Photon => "photon",
             IntegratorKind::Sppm => "sppm",
             IntegratorKind::Path => "path",
+            IntegratorKind::Vcm => "vcm",
         }
     }
 
@@ -91,6 +94,46 @@ pub struct RenderSettings {
     /// Where camera paths draw their numbers (an added key): "sobol" (default) or
     /// "independent".
     pub sampler: SamplerKind,
+    /// Initial merging radius of vertex connection and merging in metres (an added key); 0
+    /// picks the pixel footprint at the camera's median first-hit distance.
+    pub vcm_radius: f32,
+    /// How fast VCM's merging radius shrinks (an added key): r_i = r_1 / i^((1 - alpha) / 2)
+    /// at iteration i, alpha in (0, 1]; default 0.75 (SmallVCM's).
+    pub vcm_alpha: f32,
+    /// Light sub-paths per VCM iteration (an added key); 0 (default) traces one per pixel.
+    pub light_paths: u64,
+    /// Which of VCM's strategies run (an added key): all (default), connect (bidirectional
+    /// path tracing) or merge (merging, with light seen along purely specular paths).
+    pub vcm_strategies: VcmStrategies,
+}
+
+/// The strategies vertex connection and merging combines.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum VcmStrategies {
+    /// Connections (bidirectional) and merging, weighted by multiple importance.
+    #[default]
+    All,
+    /// Connections only: a bidirectional path tracer.
+    Connect,
+    /// Merging only (with emission reached along purely specular camera paths).
+    Merge,
+}
+
+impl VcmStrategies {
+    pub const ALL: [VcmStrategies; 3] =
+        [VcmStrategies::All, VcmStrategies::Connect, VcmStrategies::Merge];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            VcmStrategies::All => "all",
+            VcmStrategies::Connect => "connect",
+            VcmStrategies::Merge => "merge",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<VcmStrategies> {
+        VcmStrategies::ALL.into_iter().find(|k| k.name() == s)
+    }
 }
 
 impl Default for RenderSettings {
@@ -111,6 +154,10 @@ impl Default for RenderSettings {
             shadow_photons: false,
             sppm_radius: 0.0,
             sampler: SamplerKind::Sobol,
+            vcm_radius: 0.0,
+            vcm_alpha: 0.75,
+            light_paths: 0,
+            vcm_strategies: VcmStrategies::All,
         }
     }
 }

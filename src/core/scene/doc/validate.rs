@@ -115,6 +115,24 @@ impl SceneDoc {
                 format!("must be finite and not negative, got {}", r.sppm_radius),
             ));
         }
+        if !(r.vcm_radius.is_finite() && r.vcm_radius >= 0.0) {
+            return Err(KeyError::new(
+                rp.key("vcm_radius"),
+                format!("must be finite and not negative, got {}", r.vcm_radius),
+            ));
+        }
+        if !(r.vcm_alpha > 0.0 && r.vcm_alpha <= 1.0) {
+            return Err(KeyError::new(
+                rp.key("vcm_alpha"),
+                format!("must be in (0, 1], got {}", r.vcm_alpha),
+            ));
+        }
+        if r.light_paths > MAX_PHOTONS {
+            return Err(KeyError::new(
+                rp.key("light_paths"),
+                format!("must be at most {MAX_PHOTONS}, got {}", r.light_paths),
+            ));
+        }
         colour(r.background, &rp.key("background"))?;
 
         for (name, m) in &self.materials {

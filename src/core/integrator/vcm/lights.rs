@@ -1,0 +1,144 @@
+//! What vertex connection and merging asks of the lights, beyond next-event estimation's
+//! sample: the emission of a light sub-path with its density, and for every way a path can
+//! meet a light (a light sub-path starting there, a next-event sample, a camera path hitting
+//! it) both densities the MIS weights compare: of next-event estimation choosing that point
+//! (an area density) and of emission leaving it in that direction (point times direction).
+//! Lights are chosen by power throughout, as next-event estimation and the photons choose
+//! them.
+
+use crate::core::geometry::SurfaceHit;
+use crate::core::integrator::photon::trace::{emission_ray, point_on_light};
+use crate::core::light::Light;
+use crate::core::math::sampling::{cosine_hemisphere, uniform_sphere};
+use crate::core::math::{Frame, Ray};
+use crate::core::sampler::Sampler;
+use crate::core::scene::Scene;
+use glam::Vec3;
+use std::f32::consts::{FRAC_1_PI, PI};
+
+/// The start of a light sub-path.
+pub struct Emission {
+    pub ray: Ray,
+    /// Emitted radiance (intensity) times the cosine, over `emission_pdf_w`.
+    pub throughput: Vec3,
+    /// Density of the point (area) times that of the direction (solid angle), with the
+    /// choice of the light.
+    pub emission_pdf_w: f32,
+    /// The light, the point left and its normal (zero for a point light): the first hit
+    /// completes the MIS quantities with the density of next-event estimation choosing this
+    /// point from there (spheres are sampled by the cone they fill, seen from the hit).
+    pub light: usize,
+    pub point: Vec3,
+    pub normal: Vec3,
+    pub is_delta: bool,
+    /// Cosine between the light's normal and the direction (1 for a point light).
+    pub cos_light: f32,
+}
+
+/// Samples the emission of a light chosen by power.
+pub fn emit(scene: &Scene, sampler: &mut impl Sampler) -> Option<Emission> {
+    if scene.lights.is_empty() {
+        return None;
+    }
+    let l = scene.lights.choose(sampler.get_1d());
+    let choice = scene.lights.probability(l);
+    let light = &scene.lights.lights[l];
+    let (x, err, n, inv_pdf_area) = point_on_light(light, sampler);
+    let u = sampler.get_2d();
+    let (w, emitted, pdf_w, cos) = match light {
+        Light::Point(p) => (uniform_sphere(u), p.intensity, choice / (4.0 * PI), 1.0),
+        Light::Sphere { radiance, .. } | Light::Triangle { radiance, .. } => {
+            let local = cosine_hemisphere(u);
+            let w = Frame::from_normal(n).to_world(local);
+            (w, *radiance * local.z, choice * local.z * FRAC_1_PI / inv_pdf_area, local.z)
+        }
+    };
+    if pdf_w.is_nan() || pdf_w <= 0.0 {
+        return None;
+    }
+    Some(Emission {
+        ray: emission_ray(x, err, n, w),
+        throughput: emitted / pdf_w,
+        emission_pdf_w: pdf_w,
+        light: l,
+        point: x,
+        normal: n,
+        is_delta: matches!(light, Light::Point(_)),
+        cos_light: cos,
+    })
+}
+
+/// Area density with which next-event estimation from `from` picks `point` (normal `n`;
+/// zero for a point light, whose density is the choice alone) on `light`.
+pub fn direct_pdf_area(scene: &Scene, light: usize, from: Vec3, point: Vec3, n: Vec3) -> f32 {
+    if n == Vec3::ZERO {
+        return scene.lights.probability(light);
+    }
+    let to = from - point;
+    let d2 = to.length_squared();
+    if d2 <= 0.0 {
+        return 0.0;
+    }
+    let cos = n.dot(to).abs() / d2.sqrt();
+    scene.lights.pdf_chosen(light, from, point, n) * cos / d2
+}
+
+/// Density with which emission leaves `point` on the area light `light` in a direction at
+/// `cos` to its normal (point times direction, with the choice of the light).
+fn emission_pdf(scene: &Scene, light: usize, cos: f32) -> f32 {
+    let area = match &scene.lights.lights[light] {
+        Light::Point(_) => return scene.lights.probability(light) / (4.0 * PI),
+        Light::Sphere { radius, .. } => 4.0 * PI * radius * radius,
+        Light::Triangle { area, .. } => *area,
+    };
+    scene.lights.probability(light) * cos.max(0.0) * FRAC_1_PI / area
+}
+
+/// A next-event sample of a light seen from a camera vertex.
+pub struct Illumination {
+    pub wi: Vec3,
+    pub point: Vec3,
+    /// Radiance (for a point light: intensity) arriving along `wi`.
+    pub radiance: Vec3,
+    /// Solid-angle density of the sample with the choice (a point light: its area density,
+    /// the choice, over the solid-angle factor cos / d^2 = 1 / d^2).
+    pub direct_pdf_w: f32,
+    pub emission_pdf_w: f32,
+    pub cos_at_light: f32,
+    pub is_delta: bool,
+}
+
+/// Samples a point on a light chosen by power as seen from `p`.
+pub fn illuminate(scene: &Scene, p: Vec3, sampler: &mut impl Sampler) -> Option<Illumination> {
+    let u_choose = sampler.get_1d();
+    let ls = scene.lights.sample(p, u_choose, sampler.get_2d())?;
+    let l = ls.light as usize;
+    let d2 = (ls.point - p).length_squared();
+    let (radiance, direct_pdf_w, cos) = match &scene.lights.lights[l] {
+        Light::Point(_) => (ls.radiance * d2, ls.pdf * d2, 1.0),
+        Light::Sphere { center, .. } => {
+            (ls.radiance, ls.pdf, (ls.point - *center).normalize_or_zero().dot(-ls.wi))
+        }
+        Light::Triangle { normal, .. } => (ls.radiance, ls.pdf, normal.dot(-ls.wi)),
+    };
+    if direct_pdf_w.is_nan() || direct_pdf_w <= 0.0 || cos <= 0.0 {
+        return None;
+    }
+    Some(Illumination {
+        wi: ls.wi,
+        point: ls.point,
+        radiance,
+        direct_pdf_w,
+        emission_pdf_w: emission_pdf(scene, l, cos),
+        cos_at_light: cos,
+        is_delta: ls.is_delta,
+    })
+}
+
+/// For a camera path from `from` hitting the emitter `light` at `hit`: the area density of
+/// next-event estimation picking that point from `from`, and the emission density of the
+/// reverse direction.
+pub fn hit_pdfs(scene: &Scene, light: usize, from: Vec3, hit: &SurfaceHit) -> (f32, f32) {
+    let cos = hit.n.dot((from - hit.p).normalize_or_zero()).abs();
+    (direct_pdf_area(scene, light, from, hit.p, hit.n), emission_pdf(scene, light, cos))
+}

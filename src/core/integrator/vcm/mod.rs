@@ -1,0 +1,686 @@
+//! Vertex connection and merging (Georgiev, Krivanek, Davidovic and Slusallek 2012; after
+//! SmallVCM and its technical report "Implementing Vertex Connection and Merging"). Each
+//! iteration traces one light sub-path per pixel (or `light_paths`), storing its non-delta
+//! vertices and connecting each to the camera (light tracing, splatted to a shared film);
+//! then one camera sub-path per pixel, which at every non-delta vertex samples a light
+//! (next-event estimation), connects to every vertex of its own light sub-path
+//! (bidirectional path tracing) and merges with the light vertices of all sub-paths within
+//! a radius (progressive photon mapping), the radius shrinking as r_1 / i^((1 - alpha) / 2).
+//! Every strategy's contribution is weighted by the balance heuristic over all the
+//! strategies that could have made the same path, from three quantities carried along each
+//! sub-path (dVCM, dVC, dVM; the report's recursive formulation). `vcm_strategies` keeps
+//! only the connections (a bidirectional path tracer) or only merging.
+//!
+//! Paths have at most `max_depth` scattering events (`max_depth + 1` segments), as in the
+//! path tracer. Russian roulette at every vertex continues with the material's largest
+//! albedo, a property of the vertex alone, so that the reverse densities the weights need
+//! are known.
+
+pub mod hash_grid;
+pub mod lights;
+
+use super::counters::RayCounter;
+use super::iterative::Iterative;
+use super::nee::unoccluded;
+use super::report::{Report, Skip};
+use super::whitted::Whitted;
+use crate::core::film::{Film, PixelSum};
+use crate::core::geometry::SurfaceHit;
+use crate::core::material::Material;
+use crate::core::material::bsdf::Shading;
+use crate::core::math::Ray;
+use crate::core::sampler::{AnySampler, PixelSampler, Sampler, streams};
+use crate::core::scene::{Scene, VcmStrategies};
+use crate::core::splat_film::SplatFilm;
+use glam::Vec3;
+use hash_grid::HashGrid;
+use rayon::prelude::*;
+use std::f32::consts::PI;
+
+/// Light sub-paths one parallel task traces.
+const PATHS_PER_TASK: u64 = 512;
+
+/// The state of a sub-path between two vertices.
+#[derive(Clone, Copy, Debug)]
+struct SubPath {
+    ray: Ray,
+    throughput: Vec3,
+    /// Segments from the sub-path's start to the vertex the ray will hit.
+    length: u32,
+    /// Whether every scattering so far was a delta lobe.
+    specular: bool,
+    d_vcm: f32,
+    d_vc: f32,
+    d_vm: f32,
+}
+
+/// A stored non-delta vertex of a light sub-path.
+#[derive(Clone, Copy)]
+struct LightVertex {
+    hit: SurfaceHit,
+    sh: Shading,
+    /// Towards the previous vertex (where the light came from).
+    wo: Vec3,
+    throughput: Vec3,
+    length: u32,
+    d_vcm: f32,
+    d_vc: f32,
+    d_vm: f32,
+}
+
+/// A non-delta vertex of a camera sub-path, where it samples a light, connects and merges.
+#[derive(Clone, Copy)]
+struct CameraVertex<'a> {
+    s: &'a SubPath,
+    hit: &'a SurfaceHit,
+    material: &'a Material,
+    sh: &'a Shading,
+    /// Towards the previous vertex.
+    wo: Vec3,
+}
+
+/// What one iteration's weights and normalisations depend on.
+#[derive(Clone, Copy, Debug)]
+struct Constants {
+    connect: bool,
+    merge: bool,
+    /// Light sub-paths traced (the number of samples merging and light tracing take).
+    light_paths: f32,
+    /// eta_VCM = pi r^2 N, or 0 without merging: the weight of merging seen from a
+    /// connection.
+    mis_vm: f32,
+    /// 1 / eta_VCM, or 0 without connections.
+    mis_vc: f32,
+    /// 1 / (pi r^2 N): what merged flux is divided by.
+    vm_normalisation: f32,
+    /// Segments a path may have: max_depth + 1.
+    max_length: u32,
+}
+
+impl Constants {
+    fn new(strategies: VcmStrategies, radius: f32, light_paths: u64, max_depth: u32) -> Self {
+        let connect = strategies != VcmStrategies::Merge;
+        let merge = strategies != VcmStrategies::Connect;
+        let n = light_paths as f32;
+        let eta = PI * radius * radius * n;
+        Constants {
+            connect,
+            merge,
+            light_paths: n,
+            mis_vm: if merge { eta } else { 0.0 },
+            mis_vc: if connect { 1.0 / eta } else { 0.0 },
+            vm_normalisation: 1.0 / eta,
+            max_length: max_depth + 1,
+        }
+    }
+}
+
+/// The probability of continuing a sub-path at a vertex: the material's largest albedo
+/// there (1 for clear glass).
+fn continuation(material: &Material, sh: &Shading) -> f32 {
+    let albedo = match material {
+        Material::Diffuse { albedo } => albedo.eval(sh.uv),
+        Material::Phong { diffuse, specular, .. } => diffuse.eval(sh.uv) + *specular,
+        Material::Mirror { color } => *color,
+        Material::Dielectric { tint, .. } => *tint,
+        Material::Emissive { albedo, .. } => *albedo,
+    };
+    albedo.max_element().clamp(0.0, 1.0)
+}
+
+/// Completes the MIS quantities at the vertex a sub-path's ray reached, `distance` away, at
+/// cosine `cos` to its shading normal (report eqs. 31-36, second half).
+fn arrive(s: &mut SubPath, distance: f32, cos: f32) {
+    s.d_vcm *= distance * distance;
+    s.d_vcm /= cos;
+    s.d_vc /= cos;
+    s.d_vm /= cos;
+}
+
+/// Samples the next direction of a sub-path at `hit` and updates its state; false when the
+/// sub-path ends (absorbed, or by Russian roulette). Light sub-paths carry importance
+/// (`adjoint`): refraction does not compress their flux.
+#[allow(clippy::too_many_arguments)]
+fn scatter(
+    s: &mut SubPath,
+    hit: &SurfaceHit,
+    material: &Material,
+    sh: &Shading,
+    wo: Vec3,
+    c: &Constants,
+    adjoint: bool,
+    sampler: &mut impl Sampler,
+) -> bool {
+    let u_lobe = sampler.get_1d();
+    let u = sampler.get_2d();
+    let u_rr = sampler.get_1d();
+    let Some(bs) = material.sample_bsdf(sh, wo, u_lobe, u) else {
+        return false;
+    };
+    let cont = continuation(material, sh);
+    if u_rr >= cont {
+        return false;
+    }
+    let cos_out = bs.wi.dot(sh.n).abs();
+    if bs.is_delta {
+        // The forward and reverse densities of a delta lobe are equal and cancel (eqs.
+        // 53-55).
+        s.d_vcm = 0.0;
+        s.d_vc *= cos_out;
+        s.d_vm *= cos_out;
+    } else {
+        let fwd = bs.pdf * cont;
+        let rev = material.eval_bsdf(sh, bs.wi, wo).1 * cont;
+        s.d_vc = cos_out / fwd * (s.d_vc * rev + s.d_vcm + c.mis_vm);
+        s.d_vm = cos_out / fwd * (s.d_vm * rev + s.d_vcm * c.mis_vc + 1.0);
+        s.d_vcm = 1.0 / fwd;
+        s.specular = false;
+    }
+    let weight = if adjoint && bs.transmitted { bs.weight * (bs.eta * bs.eta) } else { bs.weight };
+    s.throughput *= weight / cont;
+    s.ray = hit.spawn_ray(sh.ng, bs.wi);
+    s.length += 1;
+    s.throughput.max_element() > 0.0
+}
+
+/// The camera, the lights and one iteration's light vertices: what both sub-paths read.
+struct Pass<'a> {
+    scene: &'a Scene,
+    c: Constants,
+    vertices: Vec<LightVertex>,
+    /// Light sub-path j's vertices are `vertices[starts[j]..starts[j + 1]]`.
+    starts: Vec<u32>,
+    positions: Vec<Vec3>,
+    grid: HashGrid,
+}
+
+impl Pass<'_> {
+    /// Traces light sub-path `index`, storing its vertices in `out` and splatting its
+    /// connections to the camera into `film`.
+    fn trace_light_path(
+        &self,
+        sampler: &mut AnySampler,
+        film: &SplatFilm,
+        out: &mut Vec<LightVertex>,
+        counter: &mut RayCounter,
+    ) {
+        let (scene, c) = (self.scene, &self.c);
+        let Some(e) = lights::emit(scene, sampler) else {
+            return;
+        };
+        let mut s = SubPath {
+            ray: e.ray,
+            throughput: e.throughput,
+            length: 1,
+            specular: true,
+            d_vcm: 0.0,
+            d_vc: if e.is_delta { 0.0 } else { e.cos_light / e.emission_pdf_w },
+            d_vm: 0.0,
+        };
+        s.d_vm = s.d_vc * c.mis_vc;
+        loop {
+            counter.rays += 1;
+            let Some(hit) = scene.geometry.intersect(&s.ray, f32::INFINITY) else {
+                return;
+            };
+            let material = scene.material(hit.material);
+            if !material.is_diffuse_like() && !material.is_specular() {
+                return; // an emitter that reflects nothing absorbs it
+            }
+            let wo = -s.ray.d;
+            let sh = Shading::new(&hit, wo);
+            let cos = wo.dot(sh.n).abs();
+            if cos <= 0.0 {
+                return;
+            }
+            if s.length == 1 {
+                // The density of next-event estimation choosing the light's point from here
+                // (report eq. 31 with its first half, for lights sampled by cone or area).
+                let direct = lights::direct_pdf_area(scene, e.light, hit.p, e.point, e.normal);
+                s.d_vcm = direct * hit.t * hit.t / e.emission_pdf_w / cos;
+                s.d_vc /= cos;
+                s.d_vm /= cos;
+            } else {
+                arrive(&mut s, hit.t, cos);
+            }
+            if material.is_diffuse_like() {
+                let v = LightVertex {
+                    hit,
+                    sh,
+                    wo,
+                    throughput: s.throughput,
+                    length: s.length,
+                    d_vcm: s.d_vcm,
+                    d_vc: s.d_vc,
+                    d_vm: s.d_vm,
+                };
+                if c.connect {
+                    self.connect_to_camera(&v, material, film, counter);
+                }
+                out.push(v);
+            }
+            if s.length + 2 > c.max_length
+                || !scatter(&mut s, &hit, material, &sh, wo, c, true, sampler)
+            {
+                return;
+            }
+        }
+    }
+
+    /// Light tracing: the light vertex `v` seen by the camera, splatted where it projects
+    /// (report eqs. 46-47).
+    fn connect_to_camera(
+        &self,
+        v: &LightVertex,
+        material: &Material,
+        film: &SplatFilm,
+        counter: &mut RayCounter,
+    ) {
+        let camera = &self.scene.camera;
+        let Some(pixel) = camera.raster(v.hit.p) else {
+            return;
+        };
+        let to = camera.position - v.hit.p;
+        let d2 = to.length_squared();
+        let dir = to / d2.sqrt();
+        let (f, _) = material.eval_bsdf(&v.sh, v.wo, dir);
+        if f == Vec3::ZERO {
+            return;
+        }
+        let rev = material.eval_bsdf(&v.sh, dir, v.wo).1 * continuation(material, &v.sh);
+        let cos_camera = camera.forward().dot(-dir);
+        let plane = camera.unit_pixel_plane_distance() / cos_camera;
+        let image_to_surface = plane * plane / cos_camera * dir.dot(v.sh.n).abs() / d2;
+        let c = &self.c;
+        let w_light = image_to_surface / c.light_paths * (c.mis_vm + v.d_vcm + v.d_vc * rev);
+        let weight = 1.0 / (w_light + 1.0);
+        let contribution = v.throughput * f * (weight * image_to_surface / c.light_paths);
+        if contribution.max_element() <= 0.0
+            || !unoccluded(self.scene, &v.hit, v.sh.ng, dir, camera.position, counter)
+        {
+            return;
+        }
+        film.add(pixel.x as u32, pixel.y as u32, contribution);
+    }
+
+    /// The radiance camera sub-path through pixel `(x, y)` brings, connected to light
+    /// sub-path `light_path` and merged with every light vertex near it.
+    fn camera_path(
+        &self,
+        x: u32,
+        y: u32,
+        light_path: usize,
+        sampler: &mut AnySampler,
+        counter: &mut RayCounter,
+    ) -> Vec3 {
+        let (scene, c) = (self.scene, &self.c);
+        let j = sampler.get_pixel_2d();
+        let ray = scene.camera.ray(x as f32 + j.x, y as f32 + j.y);
+        let cos_camera = scene.camera.forward().dot(ray.d);
+        let plane = scene.camera.unit_pixel_plane_distance() / cos_camera;
+        let camera_pdf_w = plane * plane / cos_camera;
+        let mut s = SubPath {
+            ray,
+            throughput: Vec3::ONE,
+            length: 1,
+            specular: true,
+            d_vcm: c.light_paths / camera_pdf_w,
+            d_vc: 0.0,
+            d_vm: 0.0,
+        };
+        let mut l = Vec3::ZERO;
+        loop {
+            counter.rays += 1;
+            let Some(hit) = scene.geometry.intersect(&s.ray, f32::INFINITY) else {
+                l += s.throughput * scene.background;
+                break;
+            };
+            let wo = -s.ray.d;
+            let sh = Shading::new(&hit, wo);
+            let cos = wo.dot(sh.n).abs();
+            if cos <= 0.0 {
+                break;
+            }
+            let from = s.ray.o;
+            arrive(&mut s, hit.t, cos);
+            let material = scene.material(hit.material);
+            if let Material::Emissive { radiance, .. } = material
+                && hit.n.dot(wo) > 0.0
+            {
+                l += s.throughput * *radiance * self.hit_weight(&s, &hit, from);
+            }
+            if s.length >= c.max_length || !material.is_diffuse_like() && !material.is_specular() {
+                break;
+            }
+            if material.is_diffuse_like() {
+                let v = CameraVertex { s: &s, hit: &hit, material, sh: &sh, wo };
+                if c.connect {
+                    l += s.throughput * self.next_event(&v, sampler, counter);
+                    l += s.throughput * self.connect_light_path(&v, light_path, counter);
+                }
+                if c.merge {
+                    l += s.throughput * self.merge(&v);
+                }
+            }
+            if !scatter(&mut s, &hit, material, &sh, wo, c, false, sampler) {
+                break;
+            }
+        }
+        counter.finite_or_counted(l)
+    }
+
+    /// The MIS weight of emission a camera sub-path found by hitting the light at `hit`,
+    /// coming from `from` (report eqs. 42-43).
+    fn hit_weight(&self, s: &SubPath, hit: &SurfaceHit, from: Vec3) -> f32 {
+        if s.length == 1 {
+            return 1.0; // seen directly: no other strategy makes this path
+        }
+        if !self.c.connect {
+            // Merging alone cannot make a path whose camera side is all delta lobes.
+            return if s.specular { 1.0 } else { 0.0 };
+        }
+        let Some(light) = self.scene.lights.light_of(hit.prim) else {
+            return 1.0;
+        };
+        let (direct_pdf_a, emission_pdf_w) = lights::hit_pdfs(self.scene, light, from, hit);
+        let w_camera = direct_pdf_a * s.d_vcm + emission_pdf_w * s.d_vc;
+        1.0 / (1.0 + w_camera)
+    }
+
+    /// Next-event estimation at a camera vertex (report eqs. 44-45).
+    fn next_event(
+        &self,
+        v: &CameraVertex,
+        sampler: &mut AnySampler,
+        counter: &mut RayCounter,
+    ) -> Vec3 {
+        let CameraVertex { s, hit, material, sh, wo } = *v;
+        let Some(li) = lights::illuminate(self.scene, hit.p, sampler) else {
+            return Vec3::ZERO;
+        };
+        let (f, fwd) = material.eval_bsdf(sh, wo, li.wi);
+        if f == Vec3::ZERO {
+            return Vec3::ZERO;
+        }
+        let cont = continuation(material, sh);
+        let fwd = if li.is_delta { 0.0 } else { fwd * cont };
+        let rev = material.eval_bsdf(sh, li.wi, wo).1 * cont;
+        let cos = li.wi.dot(sh.n).abs();
+        let w_light = fwd / li.direct_pdf_w;
+        let w_camera = li.emission_pdf_w * cos / (li.direct_pdf_w * li.cos_at_light)
+            * (self.c.mis_vm + s.d_vcm + s.d_vc * rev);
+        let weight = 1.0 / (w_light + 1.0 + w_camera);
+        let contribution = li.radiance * f * (weight * cos / li.direct_pdf_w);
+        if contribution.max_element() <= 0.0
+            || !unoccluded(self.scene, hit, sh.ng, li.wi, li.point, counter)
+        {
+            return Vec3::ZERO;
+        }
+        contribution
+    }
+
+    /// Connections of a camera vertex to every vertex of its light sub-path (report eqs.
+    /// 40-41).
+    fn connect_light_path(
+        &self,
+        v: &CameraVertex,
+        light_path: usize,
+        counter: &mut RayCounter,
+    ) -> Vec3 {
+        let CameraVertex { s, hit, material, sh, wo } = *v;
+        let c = &self.c;
+        let range = self.starts[light_path] as usize..self.starts[light_path + 1] as usize;
+        let mut sum = Vec3::ZERO;
+        for y in &self.vertices[range] {
+            // Vertices are stored in increasing length: the rest are longer still.
+            if y.length + 1 + s.length > c.max_length {
+                break;
+            }
+            let to = y.hit.p - hit.p;
+            let d2 = to.length_squared();
+            if d2 <= 0.0 {
+                continue;
+            }
+            let dir = to / d2.sqrt();
+            let (f_camera, camera_fwd) = material.eval_bsdf(sh, wo, dir);
+            if f_camera == Vec3::ZERO {
+                continue;
+            }
+            let light_material = self.scene.material(y.hit.material);
+            let (f_light, light_fwd) = light_material.eval_bsdf(&y.sh, y.wo, -dir);
+            if f_light == Vec3::ZERO {
+                continue;
+            }
+            let camera_cont = continuation(material, sh);
+            let light_cont = continuation(light_material, &y.sh);
+            let camera_rev = material.eval_bsdf(sh, dir, wo).1 * camera_cont;
+            let light_rev = light_material.eval_bsdf(&y.sh, -dir, y.wo).1 * light_cont;
+            let cos_camera = dir.dot(sh.n).abs();
+            let cos_light = dir.dot(y.sh.n).abs();
+            let camera_pdf_a = camera_fwd * camera_cont * cos_light / d2;
+            let light_pdf_a = light_fwd * light_cont * cos_camera / d2;
+            let w_light = camera_pdf_a * (c.mis_vm + y.d_vcm + y.d_vc * light_rev);
+            let w_camera = light_pdf_a * (c.mis_vm + s.d_vcm + s.d_vc * camera_rev);
+            let weight = 1.0 / (w_light + 1.0 + w_camera);
+            let contribution =
+                f_camera * f_light * y.throughput * (weight * cos_camera * cos_light / d2);
+            if contribution.max_element() > 0.0
+                && unoccluded(self.scene, hit, sh.ng, dir, y.hit.p, counter)
+            {
+                sum += contribution;
+            }
+        }
+        sum
+    }
+
+    /// Merging: the light vertices of every sub-path within the radius of a camera vertex,
+    /// as photons (report eqs. 37-39).
+    fn merge(&self, v: &CameraVertex) -> Vec3 {
+        let CameraVertex { s, hit, material, sh, wo } = *v;
+        let c = &self.c;
+        let camera_cont = continuation(material, sh);
+        let mut sum = Vec3::ZERO;
+        self.grid.for_each_within(&self.positions, hit.p, |i| {
+            let y = &self.vertices[i];
+            if y.length + s.length > c.max_length {
+                return;
+            }
+            let (f, camera_fwd) = material.eval_bsdf(sh, wo, y.wo);
+            if f == Vec3::ZERO {
+                return;
+            }
+            let light_cont = continuation(self.scene.material(y.hit.material), &y.sh);
+            let camera_rev = material.eval_bsdf(sh, y.wo, wo).1 * light_cont;
+            let w_light = y.d_vcm * c.mis_vc + y.d_vm * camera_fwd * camera_cont;
+            let w_camera = s.d_vcm * c.mis_vc + s.d_vm * camera_rev;
+            sum += f * y.throughput / (w_light + 1.0 + w_camera);
+        });
+        sum * c.vm_normalisation
+    }
+}
+
+/// The vertex connection and merging integrator: it holds the image (the mean of its
+/// iterations) and refines it an iteration at a time.
+pub struct Vcm {
+    pub width: u32,
+    pub height: u32,
+    pixels: Vec<PixelSum>,
+    pub iterations: u32,
+    pub strategies: VcmStrategies,
+    /// The first iteration's merging radius (metres).
+    pub initial_radius: f32,
+    pub alpha: f32,
+    pub light_paths: u64,
+    /// Quick Whitted rays for the coarse previews before the first iteration.
+    preview: Whitted,
+}
+
+impl Vcm {
+    pub fn new(scene: &Scene) -> Vcm {
+        let (w, h) = (scene.camera.width, scene.camera.height);
+        let s = &scene.settings;
+        Vcm {
+            width: w,
+            height: h,
+            pixels: vec![PixelSum::default(); (w * h) as usize],
+            iterations: 0,
+            strategies: s.vcm_strategies,
+            initial_radius: if s.vcm_radius > 0.0 { s.vcm_radius } else { auto_radius(scene) },
+            alpha: s.vcm_alpha,
+            light_paths: if s.light_paths > 0 { s.light_paths } else { u64::from(w * h) },
+            preview: Whitted::new(s.max_depth),
+        }
+    }
+
+    /// The merging radius of iteration `i` (from 1).
+    pub fn radius(&self, i: u32) -> f32 {
+        self.initial_radius / (i.max(1) as f32).powf(0.5 * (1.0 - self.alpha))
+    }
+}
+
+/// The pixel footprint at the median distance of the camera's first hits (16 x 16 rays
+/// across the image); 1 cm where none hits. At 30 s on scenes/quadric_ring.toml (256 x 256,
+/// against Mitsuba twins of 8192 spp), twice the footprint gave relMSE 0.0031 and a mean
+/// 0.62% low (the merging blur carries the caustic under the ring's wall, out of sight),
+/// one footprint 0.0027 and -0.20%, half 0.0050 and -0.07%; on box_glass_mirror.toml
+/// 0.0021, 0.0013 and 0.0011.
+fn auto_radius(scene: &Scene) -> f32 {
+    let cam = &scene.camera;
+    let mut distances: Vec<f32> = (0..256)
+        .filter_map(|i| {
+            let (x, y) = ((i % 16) as f32 + 0.5, (i / 16) as f32 + 0.5);
+            let ray = cam.ray(x / 16.0 * cam.width as f32, y / 16.0 * cam.height as f32);
+            scene.geometry.intersect(&ray, f32::INFINITY).map(|h| h.t)
+        })
+        .collect();
+    if distances.is_empty() {
+        return 0.01;
+    }
+    let mid = distances.len() / 2;
+    let (_, median, _) = distances.select_nth_unstable_by(mid, f32::total_cmp);
+    cam.pixel_footprint(*median)
+}
+
+impl Iterative for Vcm {
+    fn fresh(scene: &Scene) -> Vcm {
+        Vcm::new(scene)
+    }
+
+    /// One light pass and one camera pass; the image gains one sample per pixel. None (and
+    /// no change) if `cancelled` said to stop part-way.
+    fn iterate_once(
+        &mut self,
+        scene: &Scene,
+        cancelled: &(dyn Fn() -> bool + Sync),
+    ) -> Option<RayCounter> {
+        let k = self.iterations as u64;
+        let seed = scene.settings.seed;
+        let kind = scene.settings.sampler;
+        let radius = self.radius(self.iterations + 1);
+        let c = Constants::new(self.strategies, radius, self.light_paths, scene.settings.max_depth);
+        let mut pass = Pass {
+            scene,
+            c,
+            vertices: Vec::new(),
+            starts: Vec::new(),
+            positions: Vec::new(),
+            grid: HashGrid::default(),
+        };
+        let film = SplatFilm::new(self.width, self.height);
+
+        // 1. Light sub-paths (and light tracing), in tasks of PATHS_PER_TASK.
+        let n = self.light_paths;
+        let tasks: Vec<(Vec<LightVertex>, Vec<u32>, RayCounter)> = (0..n.div_ceil(PATHS_PER_TASK))
+            .into_par_iter()
+            .map_init(
+                || AnySampler::new(kind, seed ^ streams::VCM_LIGHT),
+                |sampler, t| {
+                    let mut out = Vec::new();
+                    let mut ends = Vec::new();
+                    let mut counter = RayCounter::default();
+                    for j in t * PATHS_PER_TASK..((t + 1) * PATHS_PER_TASK).min(n) {
+                        sampler.start_pixel_sample(j, k);
+                        pass.trace_light_path(sampler, &film, &mut out, &mut counter);
+                        ends.push(out.len() as u32);
+                    }
+                    (out, ends, counter)
+                },
+            )
+            .collect();
+        if cancelled() {
+            return None;
+        }
+        let mut counter = RayCounter::default();
+        pass.starts.push(0);
+        for (vertices, ends, count) in tasks {
+            let base = pass.vertices.len() as u32;
+            pass.starts.extend(ends.iter().map(|e| base + e));
+            pass.vertices.extend(vertices);
+            counter.add(&count);
+        }
+        if c.merge {
+            pass.positions = pass.vertices.iter().map(|v| v.hit.p).collect();
+            pass.grid = HashGrid::build(&pass.positions, radius);
+        }
+
+        // 2. Camera sub-paths, one per pixel, each connected to one light sub-path.
+        let (w, h) = (self.width, self.height);
+        let pass = &pass;
+        let camera: Vec<(Vec3, RayCounter)> = (0..w * h)
+            .into_par_iter()
+            .map_init(
+                || AnySampler::new(kind, seed ^ streams::VCM_CAMERA),
+                |sampler, i| {
+                    let mut counter = RayCounter::default();
+                    sampler.start_pixel_sample(i as u64, k);
+                    let light_path = (i as u64 % n.max(1)) as usize;
+                    let l = pass.camera_path(i % w, i / w, light_path, sampler, &mut counter);
+                    (l, counter)
+                },
+            )
+            .collect();
+        if cancelled() {
+            return None;
+        }
+        let splats = film.image();
+        for ((px, (l, count)), splat) in self.pixels.iter_mut().zip(&camera).zip(splats) {
+            px.add(*l + splat);
+            counter.add(count);
+        }
+        counter.estimates += u64::from(w * h);
+        self.iterations += 1;
+        Some(counter)
+    }
+
+    /// The image so far: each pixel the mean of its iterations' estimates.
+    fn film(&self) -> Film {
+        Film { width: self.width, height: self.height, pixels: self.pixels.clone() }
+    }
+
+    fn preview(&self) -> &Whitted {
+        &self.preview
+    }
+
+    fn describe(&self) -> Report {
+        let mut skipped = vec![Skip::new("anti-aliasing pass", "VCM jitters every iteration")];
+        match self.strategies {
+            VcmStrategies::All => {}
+            VcmStrategies::Connect => {
+                skipped.push(Skip::new("merging", "vcm_strategies = connect"))
+            }
+            VcmStrategies::Merge => {
+                skipped.push(Skip::new("connections", "vcm_strategies = merge"))
+            }
+        }
+        Report {
+            figures: vec![format!(
+                "vcm ({}): {} light paths per iteration; merging radius {:.4} m, shrinking with alpha {}",
+                self.strategies.name(),
+                self.light_paths,
+                self.initial_radius,
+                self.alpha
+            )],
+            skipped,
+        }
+    }
+}
