@@ -18,6 +18,7 @@
 
 pub mod hash_grid;
 pub mod lights;
+pub mod mis;
 
 use super::counters::RayCounter;
 use super::iterative::Iterative;
@@ -34,8 +35,8 @@ use crate::core::scene::{Scene, VcmStrategies};
 use crate::core::splat_film::SplatFilm;
 use glam::Vec3;
 use hash_grid::HashGrid;
+use mis::{Constants, Mis};
 use rayon::prelude::*;
-use std::f32::consts::PI;
 
 /// Light sub-paths one parallel task traces.
 const PATHS_PER_TASK: u64 = 512;
@@ -49,9 +50,7 @@ struct SubPath {
     length: u32,
     /// Whether every scattering so far was a delta lobe.
     specular: bool,
-    d_vcm: f32,
-    d_vc: f32,
-    d_vm: f32,
+    mis: Mis,
 }
 
 /// A stored non-delta vertex of a light sub-path.
@@ -63,9 +62,7 @@ struct LightVertex {
     wo: Vec3,
     throughput: Vec3,
     length: u32,
-    d_vcm: f32,
-    d_vc: f32,
-    d_vm: f32,
+    mis: Mis,
 }
 
 /// A non-delta vertex of a camera sub-path, where it samples a light, connects and merges.
@@ -79,42 +76,6 @@ struct CameraVertex<'a> {
     wo: Vec3,
 }
 
-/// What one iteration's weights and normalisations depend on.
-#[derive(Clone, Copy, Debug)]
-struct Constants {
-    connect: bool,
-    merge: bool,
-    /// Light sub-paths traced (the number of samples merging and light tracing take).
-    light_paths: f32,
-    /// eta_VCM = pi r^2 N, or 0 without merging: the weight of merging seen from a
-    /// connection.
-    mis_vm: f32,
-    /// 1 / eta_VCM, or 0 without connections.
-    mis_vc: f32,
-    /// 1 / (pi r^2 N): what merged flux is divided by.
-    vm_normalisation: f32,
-    /// Segments a path may have: max_depth + 1.
-    max_length: u32,
-}
-
-impl Constants {
-    fn new(strategies: VcmStrategies, radius: f32, light_paths: u64, max_depth: u32) -> Self {
-        let connect = strategies != VcmStrategies::Merge;
-        let merge = strategies != VcmStrategies::Connect;
-        let n = light_paths as f32;
-        let eta = PI * radius * radius * n;
-        Constants {
-            connect,
-            merge,
-            light_paths: n,
-            mis_vm: if merge { eta } else { 0.0 },
-            mis_vc: if connect { 1.0 / eta } else { 0.0 },
-            vm_normalisation: 1.0 / eta,
-            max_length: max_depth + 1,
-        }
-    }
-}
-
 /// The probability of continuing a sub-path at a vertex: the material's largest albedo
 /// there (1 for clear glass).
 fn continuation(material: &Material, sh: &Shading) -> f32 {
@@ -126,15 +87,6 @@ fn continuation(material: &Material, sh: &Shading) -> f32 {
         Material::Emissive { albedo, .. } => *albedo,
     };
     albedo.max_element().clamp(0.0, 1.0)
-}
-
-/// Completes the MIS quantities at the vertex a sub-path's ray reached, `distance` away, at
-/// cosine `cos` to its shading normal (report eqs. 31-36, second half).
-fn arrive(s: &mut SubPath, distance: f32, cos: f32) {
-    s.d_vcm *= distance * distance;
-    s.d_vcm /= cos;
-    s.d_vc /= cos;
-    s.d_vm /= cos;
 }
 
 /// Samples the next direction of a sub-path at `hit` and updates its state; false when the
@@ -163,17 +115,10 @@ fn scatter(
     }
     let cos_out = bs.wi.dot(sh.n).abs();
     if bs.is_delta {
-        // The forward and reverse densities of a delta lobe are equal and cancel (eqs.
-        // 53-55).
-        s.d_vcm = 0.0;
-        s.d_vc *= cos_out;
-        s.d_vm *= cos_out;
+        s.mis.scatter_delta(cos_out);
     } else {
-        let fwd = bs.pdf * cont;
         let rev = material.eval_bsdf(sh, bs.wi, wo).1 * cont;
-        s.d_vc = cos_out / fwd * (s.d_vc * rev + s.d_vcm + c.mis_vm);
-        s.d_vm = cos_out / fwd * (s.d_vm * rev + s.d_vcm * c.mis_vc + 1.0);
-        s.d_vcm = 1.0 / fwd;
+        s.mis.scatter(c, cos_out, bs.pdf * cont, rev);
         s.specular = false;
     }
     let weight = if adjoint && bs.transmitted { bs.weight * (bs.eta * bs.eta) } else { bs.weight };
@@ -213,11 +158,8 @@ impl Pass<'_> {
             throughput: e.throughput,
             length: 1,
             specular: true,
-            d_vcm: 0.0,
-            d_vc: if e.is_delta { 0.0 } else { e.cos_light / e.emission_pdf_w },
-            d_vm: 0.0,
+            mis: Mis::light(c, e.emission_pdf_w, e.cos_light, e.is_delta),
         };
-        s.d_vm = s.d_vc * c.mis_vc;
         loop {
             counter.rays += 1;
             let Some(hit) = scene.geometry.intersect(&s.ray, f32::INFINITY) else {
@@ -237,11 +179,9 @@ impl Pass<'_> {
                 // The density of next-event estimation choosing the light's point from here
                 // (report eq. 31 with its first half, for lights sampled by cone or area).
                 let direct = lights::direct_pdf_area(scene, e.light, hit.p, e.point, e.normal);
-                s.d_vcm = direct * hit.t * hit.t / e.emission_pdf_w / cos;
-                s.d_vc /= cos;
-                s.d_vm /= cos;
+                s.mis.first_light_hit(direct, e.emission_pdf_w, hit.t, cos);
             } else {
-                arrive(&mut s, hit.t, cos);
+                s.mis.arrive(hit.t, cos);
             }
             if material.is_diffuse_like() {
                 let v = LightVertex {
@@ -250,9 +190,7 @@ impl Pass<'_> {
                     wo,
                     throughput: s.throughput,
                     length: s.length,
-                    d_vcm: s.d_vcm,
-                    d_vc: s.d_vc,
-                    d_vm: s.d_vm,
+                    mis: s.mis,
                 };
                 if c.connect {
                     self.connect_to_camera(&v, material, film, counter);
@@ -292,8 +230,7 @@ impl Pass<'_> {
         let plane = camera.unit_pixel_plane_distance() / cos_camera;
         let image_to_surface = plane * plane / cos_camera * dir.dot(v.sh.n).abs() / d2;
         let c = &self.c;
-        let w_light = image_to_surface / c.light_paths * (c.mis_vm + v.d_vcm + v.d_vc * rev);
-        let weight = 1.0 / (w_light + 1.0);
+        let weight = mis::light_trace(c, &v.mis, image_to_surface, rev);
         let contribution = v.throughput * f * (weight * image_to_surface / c.light_paths);
         if contribution.max_element() <= 0.0
             || !unoccluded(self.scene, &v.hit, v.sh.ng, dir, camera.position, counter)
@@ -324,9 +261,7 @@ impl Pass<'_> {
             throughput: Vec3::ONE,
             length: 1,
             specular: true,
-            d_vcm: c.light_paths / camera_pdf_w,
-            d_vc: 0.0,
-            d_vm: 0.0,
+            mis: Mis::camera(c, camera_pdf_w),
         };
         let mut l = Vec3::ZERO;
         loop {
@@ -342,7 +277,7 @@ impl Pass<'_> {
                 break;
             }
             let from = s.ray.o;
-            arrive(&mut s, hit.t, cos);
+            s.mis.arrive(hit.t, cos);
             let material = scene.material(hit.material);
             if let Material::Emissive { radiance, .. } = material
                 && hit.n.dot(wo) > 0.0
@@ -383,8 +318,7 @@ impl Pass<'_> {
             return 1.0;
         };
         let (direct_pdf_a, emission_pdf_w) = lights::hit_pdfs(self.scene, light, from, hit);
-        let w_camera = direct_pdf_a * s.d_vcm + emission_pdf_w * s.d_vc;
-        1.0 / (1.0 + w_camera)
+        mis::hit(&s.mis, direct_pdf_a, emission_pdf_w)
     }
 
     /// Next-event estimation at a camera vertex (report eqs. 44-45).
@@ -406,10 +340,16 @@ impl Pass<'_> {
         let fwd = if li.is_delta { 0.0 } else { fwd * cont };
         let rev = material.eval_bsdf(sh, li.wi, wo).1 * cont;
         let cos = li.wi.dot(sh.n).abs();
-        let w_light = fwd / li.direct_pdf_w;
-        let w_camera = li.emission_pdf_w * cos / (li.direct_pdf_w * li.cos_at_light)
-            * (self.c.mis_vm + s.d_vcm + s.d_vc * rev);
-        let weight = 1.0 / (w_light + 1.0 + w_camera);
+        let weight = mis::next_event(
+            &self.c,
+            &s.mis,
+            li.direct_pdf_w,
+            li.emission_pdf_w,
+            li.cos_at_light,
+            fwd,
+            rev,
+            cos,
+        );
         let contribution = li.radiance * f * (weight * cos / li.direct_pdf_w);
         if contribution.max_element() <= 0.0
             || !unoccluded(self.scene, hit, sh.ng, li.wi, li.point, counter)
@@ -459,9 +399,13 @@ impl Pass<'_> {
             let cos_light = dir.dot(y.sh.n).abs();
             let camera_pdf_a = camera_fwd * camera_cont * cos_light / d2;
             let light_pdf_a = light_fwd * light_cont * cos_camera / d2;
-            let w_light = camera_pdf_a * (c.mis_vm + y.d_vcm + y.d_vc * light_rev);
-            let w_camera = light_pdf_a * (c.mis_vm + s.d_vcm + s.d_vc * camera_rev);
-            let weight = 1.0 / (w_light + 1.0 + w_camera);
+            let weight = mis::connect(
+                c,
+                &s.mis,
+                &y.mis,
+                (camera_pdf_a, camera_rev),
+                (light_pdf_a, light_rev),
+            );
             let contribution =
                 f_camera * f_light * y.throughput * (weight * cos_camera * cos_light / d2);
             if contribution.max_element() > 0.0
@@ -491,9 +435,9 @@ impl Pass<'_> {
             }
             let light_cont = continuation(self.scene.material(y.hit.material), &y.sh);
             let camera_rev = material.eval_bsdf(sh, y.wo, wo).1 * light_cont;
-            let w_light = y.d_vcm * c.mis_vc + y.d_vm * camera_fwd * camera_cont;
-            let w_camera = s.d_vcm * c.mis_vc + s.d_vm * camera_rev;
-            sum += f * y.throughput / (w_light + 1.0 + w_camera);
+            sum += f
+                * y.throughput
+                * mis::merge(c, &s.mis, &y.mis, camera_fwd * camera_cont, camera_rev);
         });
         sum * c.vm_normalisation
     }
