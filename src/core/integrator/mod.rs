@@ -6,6 +6,7 @@
 
 pub mod counters;
 pub mod density_image;
+pub mod hash_grid;
 pub mod interface;
 pub mod iterative;
 pub mod nee;

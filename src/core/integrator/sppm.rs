@@ -2,20 +2,24 @@
 //! SPPMIntegrator). Each iteration traces one camera path per pixel to its first non-delta
 //! vertex (direct light there by next-event estimation; specular bounces followed) and keeps
 //! that visible point; then traces a batch of photons, stored at every diffuse hit but the
-//! first bounce, and gathers them into each visible point within the pixel's radius (a
-//! kd-tree over the batch). Where the scene has specular objects the batch is split in
-//! half, as the photon mapper splits its maps: caustic photons aimed at those objects carry
-//! the light -> specular+ -> diffuse paths, global photons the rest (stored only after a
-//! diffuse bounce), so focused caustics get dense photons from the first iteration. The per-pixel update with gamma = 2/3 shrinks the radius so the
-//! estimate converges: N' = N + gamma M, r' = r sqrt(N' / (N + M)), tau' = (tau + Phi) r'^2 / r^2,
-//! L = Ld / iterations + tau / (iterations pi r^2), each photon's power divided by the size of
-//! its batch (pbrt's tau / (N_emitted pi r^2) when batches are equal). Memory is per pixel; photons of a batch are
+//! first bounce, and adds each to the visible points within their pixel's radius of it: a
+//! hashed grid over the visible points' balls, one lookup per photon (the first iteration,
+//! whose radii come from the batch's k nearest photons, gathers through a kd-tree over the
+//! batch instead). Where the scene has specular objects the batch is split in half, as the
+//! photon mapper splits its maps: caustic photons aimed at those objects carry the light ->
+//! specular+ -> diffuse paths, global photons the rest (stored only after a diffuse bounce),
+//! so focused caustics get dense photons from the first iteration. The per-pixel update with
+//! gamma = 2/3 shrinks the radius so the estimate converges: N' = N + gamma M,
+//! r' = r sqrt(N' / (N + M)), tau' = (tau + Phi) r'^2 / r^2, L = Ld / iterations + tau /
+//! (iterations pi r^2), each photon's power divided by the size of its batch (pbrt's tau /
+//! (N_emitted pi r^2) when batches are equal). Memory is per pixel; photons of a batch are
 //! dropped after it.
 
 use super::counters::RayCounter;
+use super::hash_grid::BallGrid;
 use super::iterative::Iterative;
 use super::nee::NextEvent;
-use super::photon::map::{PhotonMap, photon_budget};
+use super::photon::map::{Photon, PhotonMap, photon_budget};
 use super::photon::trace::{CausticTargets, MapKind, TraceOptions, trace_photons};
 use super::report::{Report, Skip};
 use super::walk::walk_to_diffuse;
@@ -47,11 +51,64 @@ struct SppmPixel {
 #[derive(Clone, Copy)]
 struct VisiblePoint {
     hit: crate::core::geometry::SurfaceHit,
+    sh: Shading,
     wo: Vec3,
     beta: Vec3,
     /// The most bounces a photon gathered here may have had (`photon_budget`).
     max_bounces: u32,
 }
+
+impl VisiblePoint {
+    /// The flux `ph` brings towards the camera from here (times the camera path's
+    /// throughput); None when it bounced more often than the path has events left.
+    fn flux(&self, scene: &Scene, ph: &Photon) -> Option<Vec3> {
+        let m = scene.material(self.hit.material);
+        (u32::from(ph.bounces) <= self.max_bounces)
+            .then(|| self.beta * m.eval_bsdf(&self.sh, self.wo, ph.incoming).0 * ph.power)
+    }
+}
+
+/// Every photon of the batch adds its flux to each visible point whose ball (of the pixel's
+/// radius, 0 for none) holds it, found in a grid over the balls (pbrt-v4's SPPM: no tree
+/// over the batch, one grid lookup per photon). The batch is cut into SPLAT_CHUNKS runs,
+/// each summed into its own image, and those are added in order: no atomics, and the same
+/// sums whatever the number of threads. Returns each pixel's flux and photon count.
+fn splat(
+    scene: &Scene,
+    points: &[Option<VisiblePoint>],
+    radii: &[f32],
+    photons: &[Photon],
+) -> Vec<(Vec3, u32)> {
+    let centers: Vec<Vec3> = points.iter().map(|v| v.map_or(Vec3::ZERO, |v| v.hit.p)).collect();
+    let grid = BallGrid::build(&centers, radii);
+    let run = photons.len().div_ceil(SPLAT_CHUNKS).max(1);
+    let parts: Vec<Vec<(Vec3, u32)>> = photons
+        .par_chunks(run)
+        .map(|chunk| {
+            let mut sums = vec![(Vec3::ZERO, 0u32); points.len()];
+            for ph in chunk {
+                grid.for_each_containing(&centers, radii, ph.position, |i| {
+                    if let Some(f) = points[i].as_ref().and_then(|vp| vp.flux(scene, ph)) {
+                        sums[i].0 += f;
+                        sums[i].1 += 1;
+                    }
+                });
+            }
+            sums
+        })
+        .collect();
+    let mut total = vec![(Vec3::ZERO, 0u32); points.len()];
+    for part in parts {
+        for (t, p) in total.iter_mut().zip(part) {
+            t.0 += p.0;
+            t.1 += p.1;
+        }
+    }
+    total
+}
+
+/// Runs the photon batch is splatted in (fixed, so the sums do not depend on the threads).
+const SPLAT_CHUNKS: usize = 8;
 
 pub struct Sppm {
     pub width: u32,
@@ -165,7 +222,13 @@ impl Iterative for Sppm {
                                 sampler,
                                 &mut counter,
                             );
-                        Some(VisiblePoint { hit: v.hit, wo: v.wo, beta: v.beta, max_bounces })
+                        Some(VisiblePoint {
+                            hit: v.hit,
+                            sh: v.sh,
+                            wo: v.wo,
+                            beta: v.beta,
+                            max_bounces,
+                        })
                     });
                     let ld = counter.finite_or_counted(ld);
                     (vp, ld, end.distance, counter)
@@ -204,7 +267,6 @@ impl Iterative for Sppm {
         // Each photon's power is already divided by its batch's size: one iteration's
         // gathered flux is an estimate on its own, and the estimate averages iterations.
         let mut counter = RayCounter { rays, ..Default::default() };
-        let map = PhotonMap::new(photons);
         if cancelled() {
             return None;
         }
@@ -215,37 +277,43 @@ impl Iterative for Sppm {
         let footprints: Vec<f32> =
             camera.iter().map(|c| self.footprint_radius(scene, c.2.max(1e-3))).collect();
         let k = self.initial_photons;
-        let gathered: Vec<(Vec3, u32, f32)> = camera
-            .par_iter()
-            .zip(self.pixels.par_iter())
-            .zip(footprints.par_iter())
-            .map_init(Vec::new, |scratch, ((cam, px), &fp)| {
-                let Some(vp) = &cam.0 else {
-                    return (Vec3::ZERO, 0, px.radius);
-                };
-                let r = if first && initial <= 0.0 {
-                    // The radius holding the first batch's k nearest photons, at most the
-                    // footprint radius: small where photons crowd (a caustic), so the
-                    // estimate is sharp from the first iteration.
-                    map.nearest(vp.hit.p, k, fp, scratch).sqrt()
-                } else {
-                    let r = if first { initial } else { px.radius };
-                    map.within(vp.hit.p, r, scratch);
-                    r
-                };
-                let m = scene.material(vp.hit.material);
-                let sh = Shading::new(&vp.hit, vp.wo);
-                let (mut phi, mut found) = (Vec3::ZERO, 0);
-                for &(i, _) in scratch.iter() {
-                    let ph = &map.photons[i as usize];
-                    if u32::from(ph.bounces) <= vp.max_bounces {
-                        phi += m.eval_bsdf(&sh, vp.wo, ph.incoming).0 * ph.power;
-                        found += 1;
+        let gathered: Vec<(Vec3, u32, f32)> = if first && initial <= 0.0 {
+            // The radius holding the first batch's k nearest photons, at most the footprint
+            // radius: small where photons crowd (a caustic), so the estimate is sharp from
+            // the first iteration. This needs the batch's photons in a tree, once.
+            let map = PhotonMap::new(photons);
+            camera
+                .par_iter()
+                .zip(footprints.par_iter())
+                .map_init(Vec::new, |scratch, (cam, &fp)| {
+                    let Some(vp) = &cam.0 else {
+                        return (Vec3::ZERO, 0, 0.0);
+                    };
+                    let r = map.nearest(vp.hit.p, k, fp, scratch).sqrt();
+                    let (mut phi, mut found) = (Vec3::ZERO, 0);
+                    for &(i, _) in scratch.iter() {
+                        if let Some(f) = vp.flux(scene, &map.photons[i as usize]) {
+                            phi += f;
+                            found += 1;
+                        }
                     }
-                }
-                (vp.beta * phi, found, r)
-            })
-            .collect();
+                    (phi, found, r)
+                })
+                .collect()
+        } else {
+            let radii: Vec<f32> = camera
+                .iter()
+                .zip(&self.pixels)
+                .map(|(c, px)| match c.0 {
+                    None => 0.0,
+                    Some(_) if first => initial,
+                    Some(_) => px.radius,
+                })
+                .collect();
+            let points: Vec<Option<VisiblePoint>> = camera.iter().map(|c| c.0).collect();
+            let splats = splat(scene, &points, &radii, &photons);
+            splats.into_iter().zip(radii).map(|((phi, m), r)| (phi, m, r)).collect()
+        };
         for (i, px) in self.pixels.iter_mut().enumerate() {
             counter.add(&camera[i].3);
             px.ld += camera[i].1;
@@ -327,5 +395,65 @@ mod tests {
         let counted = sppm.iterate_once(&scene, &never).unwrap();
         assert!(counted.non_finite > 0, "{counted:?}");
         assert_eq!(sppm.film().non_finite_count(), 0);
+    }
+
+    /// The grid splat gives every visible point the flux and count a brute-force scan of
+    /// the batch gives it: radii from 0 (no visible point) to a hundredfold apart, photons
+    /// of several bounce counts against the points' budgets.
+    #[test]
+    fn the_grid_splat_matches_a_brute_force_gather() {
+        use crate::core::math::Pcg32;
+        use crate::core::sampler::MostLikely;
+        let src = "[camera]\nposition = [0.0, 2.0, 2.0]\nlook_at = [0.0, 0.0, 0.0]\nfov_y = 40.0\nwidth = 24\nheight = 16\n\
+            [materials.floor]\nkind = \"diffuse\"\ncolor = [0.6, 0.5, 0.4]\n\
+            [[objects]]\nkind = \"plane\"\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 1.0, 0.0]\nmaterial = \"floor\"\n";
+        let scene =
+            Scene::compile(&parse_scene(src, None).unwrap(), std::path::Path::new(".")).unwrap();
+        let (w, h) = (24u32, 16u32);
+        let mut rng = Pcg32::new(6, 1);
+        let mut counter = RayCounter::default();
+        let points: Vec<Option<VisiblePoint>> = (0..w * h)
+            .map(|i| {
+                let ray = scene.camera.ray((i % w) as f32 + 0.5, (i / w) as f32 + 0.5);
+                let v =
+                    walk_to_diffuse(&scene, ray, Vec3::ONE, 4, &mut MostLikely, &mut counter, None)
+                        .vertex?;
+                let max_bounces = i % 3;
+                Some(VisiblePoint { hit: v.hit, sh: v.sh, wo: v.wo, beta: v.beta, max_bounces })
+            })
+            .collect();
+        let radii: Vec<f32> = (0..w * h)
+            .map(|i| if i % 11 == 0 { 0.0 } else { 0.01 + 0.3 * rng.next_f32().powi(3) })
+            .collect();
+        let photons: Vec<Photon> = (0..20_000)
+            .map(|i| Photon {
+                position: Vec3::new(rng.next_f32() * 4.0 - 2.0, 0.0, rng.next_f32() * 4.0 - 2.0),
+                incoming: Vec3::new(rng.next_f32() - 0.5, 1.0, rng.next_f32() - 0.5).normalize(),
+                power: Vec3::new(1.0, 0.5, 0.25) * 1e-3,
+                normal: Vec3::Y,
+                bounces: (i % 4) as u16,
+            })
+            .collect();
+        let splats = splat(&scene, &points, &radii, &photons);
+        for (i, vp) in points.iter().enumerate() {
+            let (mut want, mut count) = (Vec3::ZERO, 0);
+            if let Some(vp) = vp {
+                for ph in &photons {
+                    if (ph.position - vp.hit.p).length_squared() <= radii[i] * radii[i]
+                        && let Some(f) = vp.flux(&scene, ph)
+                    {
+                        want += f;
+                        count += 1;
+                    }
+                }
+            }
+            let (got, n) = splats[i];
+            assert_eq!(n, count, "pixel {i}: photons");
+            assert!(
+                (got - want).length() <= 1e-4 * want.length().max(1e-6),
+                "pixel {i}: {got} vs {want}"
+            );
+        }
+        assert!(splats.iter().filter(|s| s.1 > 0).count() > 100, "most pixels gather photons");
     }
 }

@@ -16,11 +16,11 @@
 //! albedo, a property of the vertex alone, so that the reverse densities the weights need
 //! are known.
 
-pub mod hash_grid;
 pub mod lights;
 pub mod mis;
 
 use super::counters::RayCounter;
+use super::hash_grid::HashGrid;
 use super::iterative::Iterative;
 use super::nee::unoccluded;
 use super::report::{Report, Skip};
@@ -34,7 +34,6 @@ use crate::core::sampler::{AnySampler, PixelSampler, Sampler, streams};
 use crate::core::scene::{Scene, VcmStrategies};
 use crate::core::splat_film::SplatFilm;
 use glam::Vec3;
-use hash_grid::HashGrid;
 use mis::{Constants, Mis};
 use rayon::prelude::*;
 

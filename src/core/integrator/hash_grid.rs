@@ -1,0 +1,282 @@
+//! Hashed uniform grids (Teschner et al. 2003) for the two range searches of the
+//! progressive integrators, with cells hashed into as many buckets as there are items and
+//! the items sorted by bucket (a counting sort), so a build is two passes and no tree:
+//! - [`HashGrid`] over points, for the points within a fixed radius of a query (VCM's
+//!   merging, SmallVCM's grid): cells twice the radius wide, so the ball around a query lies
+//!   in the 2 x 2 x 2 cells nearest to it;
+//! - [`BallGrid`] over balls of their own radii, for the balls that contain a point (SPPM's
+//!   visible points, which photons splat into, as in pbrt-v4): per octave of radius, cells
+//!   as wide as the octave's largest diameter, so a ball overlaps at most 2 x 2 x 2 of them.
+
+use glam::{IVec3, Vec3};
+
+#[derive(Default)]
+pub struct HashGrid {
+    origin: Vec3,
+    inv_cell: f32,
+    radius2: f32,
+    /// Bucket b holds `indices[starts[b]..starts[b + 1]]`.
+    starts: Vec<u32>,
+    indices: Vec<u32>,
+}
+
+impl HashGrid {
+    /// A grid over `points` for queries of `radius`.
+    pub fn build(points: &[Vec3], radius: f32) -> HashGrid {
+        if points.is_empty() || radius.is_nan() || radius <= 0.0 {
+            return HashGrid::default();
+        }
+        let origin = points.iter().fold(Vec3::INFINITY, |a, &p| a.min(p));
+        let inv_cell = 1.0 / (2.0 * radius);
+        let buckets = points.len();
+        let mut grid = HashGrid {
+            origin,
+            inv_cell,
+            radius2: radius * radius,
+            starts: Vec::new(),
+            indices: Vec::new(),
+        };
+        let pairs: Vec<(u32, u32)> = points
+            .iter()
+            .enumerate()
+            .map(|(i, &p)| (hash_cell(grid.cell_of(p), buckets) as u32, i as u32))
+            .collect();
+        (grid.starts, grid.indices) = counting_sort(&pairs, buckets);
+        grid
+    }
+
+    fn cell_of(&self, p: Vec3) -> IVec3 {
+        ((p - self.origin) * self.inv_cell).floor().as_ivec3()
+    }
+
+    fn bucket(&self, c: IVec3) -> usize {
+        hash_cell(c, self.starts.len() - 1)
+    }
+
+    /// Calls `visit(i)` once for every point `i` of `points` (the slice the grid was built
+    /// over) within the radius of `p`.
+    pub fn for_each_within(&self, points: &[Vec3], p: Vec3, mut visit: impl FnMut(usize)) {
+        if self.indices.is_empty() {
+            return;
+        }
+        let f = (p - self.origin) * self.inv_cell;
+        let c = f.floor();
+        let frac = f - c;
+        let c = c.as_ivec3();
+        // The neighbour on the side of the cell the query is nearer to, on each axis.
+        let step = IVec3::new(
+            if frac.x < 0.5 { -1 } else { 1 },
+            if frac.y < 0.5 { -1 } else { 1 },
+            if frac.z < 0.5 { -1 } else { 1 },
+        );
+        let mut seen = [usize::MAX; 8];
+        for (k, slot) in (0..8).zip(0..) {
+            let cell = c + IVec3::new(k & 1, (k >> 1) & 1, (k >> 2) & 1) * step;
+            let b = self.bucket(cell);
+            // Two cells may hash to one bucket: visit it once.
+            if seen[..slot].contains(&b) {
+                continue;
+            }
+            seen[slot] = b;
+            for &i in &self.indices[self.starts[b] as usize..self.starts[b + 1] as usize] {
+                if (points[i as usize] - p).length_squared() <= self.radius2 {
+                    visit(i as usize);
+                }
+            }
+        }
+    }
+}
+
+/// The bucket of cell `c` among `buckets`.
+fn hash_cell(c: IVec3, buckets: usize) -> usize {
+    let h = (c.x as u32).wrapping_mul(73_856_093)
+        ^ (c.y as u32).wrapping_mul(19_349_663)
+        ^ (c.z as u32).wrapping_mul(83_492_791);
+    h as usize % buckets
+}
+
+/// Sorts `(bucket, item)` pairs into bucket starts and items (a counting sort).
+fn counting_sort(pairs: &[(u32, u32)], buckets: usize) -> (Vec<u32>, Vec<u32>) {
+    let mut starts = vec![0u32; buckets + 1];
+    for &(b, _) in pairs {
+        starts[b as usize + 1] += 1;
+    }
+    for b in 0..buckets {
+        starts[b + 1] += starts[b];
+    }
+    let mut next = starts.clone();
+    let mut items = vec![0u32; pairs.len()];
+    for &(b, i) in pairs {
+        items[next[b as usize] as usize] = i;
+        next[b as usize] += 1;
+    }
+    (starts, items)
+}
+
+/// A grid over balls (centres and radii) for the balls that contain a point: one level per
+/// octave of radius, each with cells as wide as its largest diameter, so that a few large
+/// balls (visible points far away, or seen through glass) do not make the cells of the small
+/// ones huge. On scenes/glass_dragon.toml one level took SPPM from 268 to 26 iterations in
+/// 30 s.
+#[derive(Default)]
+pub struct BallGrid {
+    levels: Vec<BallLevel>,
+}
+
+/// The balls of one octave of radius.
+#[derive(Default)]
+struct BallLevel {
+    /// The box around the level's balls (its lower corner is the grid's origin): a point
+    /// outside it, a photon far from every visible point, costs no hash.
+    origin: Vec3,
+    upper: Vec3,
+    inv_cell: f32,
+    /// Bucket b holds `balls[starts[b]..starts[b + 1]]`, each ball at most once.
+    starts: Vec<u32>,
+    balls: Vec<u32>,
+}
+
+/// Octaves of radius kept apart; smaller balls share the last level.
+const BALL_LEVELS: usize = 12;
+
+impl BallGrid {
+    /// A grid over the balls of `centers` and `radii` (those of radius 0 or less, or not
+    /// finite, are left out).
+    pub fn build(centers: &[Vec3], radii: &[f32]) -> BallGrid {
+        let valid = |r: f32| r > 0.0 && r.is_finite();
+        let max_r = radii.iter().copied().filter(|&r| valid(r)).fold(0.0f32, f32::max);
+        if max_r <= 0.0 {
+            return BallGrid::default();
+        }
+        let mut members: Vec<Vec<u32>> = vec![Vec::new(); BALL_LEVELS];
+        for (i, &r) in radii.iter().enumerate().take(centers.len()) {
+            if valid(r) {
+                let octave = (max_r / r).log2().floor().max(0.0) as usize;
+                members[octave.min(BALL_LEVELS - 1)].push(i as u32);
+            }
+        }
+        let levels = members
+            .iter()
+            .filter(|m| !m.is_empty())
+            .map(|m| BallLevel::build(centers, radii, m))
+            .collect();
+        BallGrid { levels }
+    }
+
+    /// Calls `visit(i)` once for every ball `i` (of the slices the grid was built over)
+    /// that contains `p`.
+    pub fn for_each_containing(
+        &self,
+        centers: &[Vec3],
+        radii: &[f32],
+        p: Vec3,
+        mut visit: impl FnMut(usize),
+    ) {
+        for level in &self.levels {
+            if p.cmplt(level.origin).any() || p.cmpgt(level.upper).any() {
+                continue;
+            }
+            let b = hash_cell(level.cell_of(p), level.starts.len() - 1);
+            for &i in &level.balls[level.starts[b] as usize..level.starts[b + 1] as usize] {
+                let r = radii[i as usize];
+                if (centers[i as usize] - p).length_squared() <= r * r {
+                    visit(i as usize);
+                }
+            }
+        }
+    }
+}
+
+impl BallLevel {
+    fn build(centers: &[Vec3], radii: &[f32], members: &[u32]) -> BallLevel {
+        let max_r = members.iter().map(|&i| radii[i as usize]).fold(0.0f32, f32::max);
+        let origin = members.iter().fold(Vec3::INFINITY, |a, &i| {
+            a.min(centers[i as usize] - Vec3::splat(radii[i as usize]))
+        });
+        let upper = members.iter().fold(Vec3::NEG_INFINITY, |a, &i| {
+            a.max(centers[i as usize] + Vec3::splat(radii[i as usize]))
+        });
+        let mut level =
+            BallLevel { origin, upper, inv_cell: 1.0 / (2.0 * max_r), ..Default::default() };
+        let buckets = members.len();
+        let mut pairs = Vec::with_capacity(2 * members.len());
+        for &i in members {
+            let (c, r) = (centers[i as usize], radii[i as usize]);
+            let (lo, hi) = (level.cell_of(c - Vec3::splat(r)), level.cell_of(c + Vec3::splat(r)));
+            let mut seen = [usize::MAX; 8];
+            let mut n = 0;
+            for z in lo.z..=hi.z {
+                for y in lo.y..=hi.y {
+                    for x in lo.x..=hi.x {
+                        let b = hash_cell(IVec3::new(x, y, z), buckets);
+                        // Two cells may hash to one bucket: the ball goes in once.
+                        if !seen[..n].contains(&b) {
+                            seen[n] = b;
+                            n += 1;
+                            pairs.push((b as u32, i));
+                        }
+                    }
+                }
+            }
+        }
+        (level.starts, level.balls) = counting_sort(&pairs, buckets);
+        level
+    }
+
+    fn cell_of(&self, p: Vec3) -> IVec3 {
+        ((p - self.origin) * self.inv_cell).floor().as_ivec3()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::math::Pcg32;
+
+    /// Every query finds exactly the points a brute-force scan finds, each once.
+    #[test]
+    fn range_queries_match_brute_force() {
+        let mut rng = Pcg32::new(4, 4);
+        let mut v = || Vec3::new(rng.next_f32(), rng.next_f32() * 0.2, rng.next_f32()) * 3.0 - 1.0;
+        let points: Vec<Vec3> = (0..5000).map(|_| v()).collect();
+        let queries: Vec<Vec3> = (0..500).map(|_| v()).collect();
+        for radius in [0.01f32, 0.07, 0.4] {
+            let grid = HashGrid::build(&points, radius);
+            for &q in &queries {
+                let mut found = Vec::new();
+                grid.for_each_within(&points, q, |i| found.push(i));
+                found.sort_unstable();
+                let want: Vec<usize> = (0..points.len())
+                    .filter(|&i| (points[i] - q).length_squared() <= radius * radius)
+                    .collect();
+                assert_eq!(found, want, "radius {radius} at {q}");
+            }
+        }
+    }
+
+    /// Every point finds exactly the balls a brute-force scan finds, each once, with radii
+    /// a hundredfold apart.
+    #[test]
+    fn ball_queries_match_brute_force() {
+        let mut rng = Pcg32::new(8, 2);
+        let mut v = || Vec3::new(rng.next_f32(), rng.next_f32() * 0.3, rng.next_f32()) * 2.0;
+        let centers: Vec<Vec3> = (0..3000).map(|_| v()).collect();
+        let points: Vec<Vec3> = (0..2000).map(|_| v()).collect();
+        let mut r = Pcg32::new(1, 9);
+        let radii: Vec<f32> = (0..3000)
+            .map(|i| if i % 97 == 0 { 0.0 } else { 0.002 + 0.2 * r.next_f32().powi(3) })
+            .collect();
+        let grid = BallGrid::build(&centers, &radii);
+        for &p in &points {
+            let mut found = Vec::new();
+            grid.for_each_containing(&centers, &radii, p, |i| found.push(i));
+            found.sort_unstable();
+            let want: Vec<usize> = (0..centers.len())
+                .filter(|&i| {
+                    radii[i] > 0.0 && (centers[i] - p).length_squared() <= radii[i] * radii[i]
+                })
+                .collect();
+            assert_eq!(found, want, "at {p}");
+        }
+    }
+}
