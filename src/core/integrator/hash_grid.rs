@@ -200,19 +200,21 @@ impl BallLevel {
             BallLevel { origin, upper, inv_cell: 1.0 / (2.0 * max_r), ..Default::default() };
         let buckets = members.len();
         let mut pairs = Vec::with_capacity(2 * members.len());
+        let mut seen = Vec::with_capacity(27);
         for &i in members {
             let (c, r) = (centers[i as usize], radii[i as usize]);
             let (lo, hi) = (level.cell_of(c - Vec3::splat(r)), level.cell_of(c + Vec3::splat(r)));
-            let mut seen = [usize::MAX; 8];
-            let mut n = 0;
+            // Two cells per axis, or three where the ball is tiny beside its distance from
+            // the origin and rounding widens it (a visible point far away through glass,
+            // late in a long SPPM render).
+            seen.clear();
             for z in lo.z..=hi.z {
                 for y in lo.y..=hi.y {
                     for x in lo.x..=hi.x {
                         let b = hash_cell(IVec3::new(x, y, z), buckets);
                         // Two cells may hash to one bucket: the ball goes in once.
-                        if !seen[..n].contains(&b) {
-                            seen[n] = b;
-                            n += 1;
+                        if !seen.contains(&b) {
+                            seen.push(b);
                             pairs.push((b as u32, i));
                         }
                     }
@@ -277,6 +279,25 @@ mod tests {
                 })
                 .collect();
             assert_eq!(found, want, "at {p}");
+        }
+    }
+
+    /// Balls a micrometre wide scattered over twenty metres, where rounding widens a ball's
+    /// cell range to three cells an axis, still go in (this once overflowed an array of
+    /// eight).
+    #[test]
+    fn tiny_far_balls_are_found() {
+        let mut rng = Pcg32::new(3, 3);
+        let n = 20_000;
+        let centers: Vec<Vec3> = (0..n)
+            .map(|_| Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 20.0)
+            .collect();
+        let radii: Vec<f32> = (0..n).map(|_| 1e-6 * (1.0 + 0.9 * rng.next_f32())).collect();
+        let grid = BallGrid::build(&centers, &radii);
+        for i in 0..n {
+            let mut found = Vec::new();
+            grid.for_each_containing(&centers, &radii, centers[i], |j| found.push(j));
+            assert!(found.contains(&i), "ball {i} not found at its own centre");
         }
     }
 }
