@@ -62,6 +62,9 @@ struct LightVertex {
     throughput: Vec3,
     length: u32,
     mis: Mis,
+    /// The vertex's continuation probability (a texture lookup, read by every connection
+    /// and merge with it).
+    continuation: f32,
 }
 
 /// A non-delta vertex of a camera sub-path, where it samples a light, connects and merges.
@@ -190,6 +193,7 @@ impl Pass<'_> {
                     throughput: s.throughput,
                     length: s.length,
                     mis: s.mis,
+                    continuation: continuation(material, &sh),
                 };
                 if c.connect {
                     self.connect_to_camera(&v, material, film, counter);
@@ -224,7 +228,7 @@ impl Pass<'_> {
         if f == Vec3::ZERO {
             return;
         }
-        let rev = material.eval_bsdf(&v.sh, dir, v.wo).1 * continuation(material, &v.sh);
+        let rev = material.eval_bsdf(&v.sh, dir, v.wo).1 * v.continuation;
         let cos_camera = camera.forward().dot(-dir);
         let plane = camera.unit_pixel_plane_distance() / cos_camera;
         let image_to_surface = plane * plane / cos_camera * dir.dot(v.sh.n).abs() / d2;
@@ -369,6 +373,7 @@ impl Pass<'_> {
         let CameraVertex { s, hit, material, sh, wo } = *v;
         let c = &self.c;
         let range = self.starts[light_path] as usize..self.starts[light_path + 1] as usize;
+        let camera_cont = continuation(material, sh);
         let mut sum = Vec3::ZERO;
         for y in &self.vertices[range] {
             // Vertices are stored in increasing length: the rest are longer still.
@@ -390,8 +395,7 @@ impl Pass<'_> {
             if f_light == Vec3::ZERO {
                 continue;
             }
-            let camera_cont = continuation(material, sh);
-            let light_cont = continuation(light_material, &y.sh);
+            let light_cont = y.continuation;
             let camera_rev = material.eval_bsdf(sh, dir, wo).1 * camera_cont;
             let light_rev = light_material.eval_bsdf(&y.sh, -dir, y.wo).1 * light_cont;
             let cos_camera = dir.dot(sh.n).abs();
@@ -432,7 +436,7 @@ impl Pass<'_> {
             if f == Vec3::ZERO {
                 return;
             }
-            let light_cont = continuation(self.scene.material(y.hit.material), &y.sh);
+            let light_cont = y.continuation;
             let camera_rev = material.eval_bsdf(sh, y.wo, wo).1 * light_cont;
             sum += f
                 * y.throughput
