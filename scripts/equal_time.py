@@ -64,7 +64,14 @@ def caustic(binary, scene, out, seconds, seed, threads, integrator):
 
 
 def scene_key(path):
-    return hashlib.sha256(open(path, "rb").read()).hexdigest()[:10]
+    """The scene file's hash; with a tag when a mesh is shaded flat (references made before
+    mitsuba_render.py shaded such meshes smooth and must not be reused)."""
+    import tomllib
+    from mitsuba_render import flat_meshes
+    data = open(path, "rb").read()
+    if flat_meshes(tomllib.loads(data.decode()), os.path.dirname(os.path.abspath(path))):
+        data += b"\0flat meshes"
+    return hashlib.sha256(data).hexdigest()[:10]
 
 
 def main():

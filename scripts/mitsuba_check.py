@@ -7,7 +7,8 @@ Renders the scene twice with each renderer (independent seeds), then compares:
     mean of the two noise figures; `ratio` = cross / expected, about 1 when they agree;
   - the mean image value of each, and their difference in units of its standard error (z).
 
-Needs `pip install mitsuba numpy` and the mitsuba_reference.py tool (path below). Usage:
+Needs `pip install mitsuba numpy` and the shared mitsuba_reference.py tool, run through
+scripts/mitsuba_render.py. Usage:
     python3 scripts/mitsuba_check.py scenes/cornell.toml --spp 2048 [--out /tmp/check]
 """
 import argparse, os, subprocess, sys
@@ -15,7 +16,8 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-MITSUBA_TOOL = os.environ.get("MITSUBA_REFERENCE", os.path.join(ROOT, "..", "shared", "tools", "mitsuba_reference.py"))
+# The shared tool, with meshes whose OBJ has no normals shaded flat as caustic shades them.
+MITSUBA_TOOL = os.path.join(HERE, "mitsuba_render.py")
 
 
 def read_exr(path):
