@@ -2,13 +2,17 @@
 //! progressive integrators, with cells hashed into as many buckets as there are items and
 //! the items sorted by bucket (a counting sort), so a build is two passes and no tree:
 //! - [`HashGrid`] over points, for the points within a fixed radius of a query (VCM's
-//!   merging, SmallVCM's grid): cells twice the radius wide, so the ball around a query lies
-//!   in the 2 x 2 x 2 cells nearest to it;
+//!   merging, SmallVCM's grid; the sparse queries of the final gather's photon map): cells
+//!   twice the radius wide, so the ball around a query lies in the 2 x 2 x 2 cells nearest
+//!   to it;
 //! - [`BallGrid`] over balls of their own radii, for the balls that contain a point (SPPM's
-//!   visible points, which photons splat into, as in pbrt-v4): per octave of radius, cells
-//!   as wide as the octave's largest diameter, so a ball overlaps at most 2 x 2 x 2 of them.
+//!   visible points, which photons splat into, as in pbrt-v4; the sites of the photon
+//!   integrator's irradiance caches): per octave of radius, cells as wide as the octave's
+//!   largest diameter, so a ball overlaps at most 2 x 2 x 2 of them. Buckets hold the balls
+//!   themselves (centre, squared radius, index), so a scan reads one stream of memory.
 
 use glam::{IVec3, Vec3};
+use std::ops::ControlFlow;
 
 #[derive(Default)]
 pub struct HashGrid {
@@ -56,8 +60,22 @@ impl HashGrid {
     /// Calls `visit(i)` once for every point `i` of `points` (the slice the grid was built
     /// over) within the radius of `p`.
     pub fn for_each_within(&self, points: &[Vec3], p: Vec3, mut visit: impl FnMut(usize)) {
+        let _ = self.try_for_each_within(points, p, |i, _| {
+            visit(i);
+            ControlFlow::Continue(())
+        });
+    }
+
+    /// Like `for_each_within`, with each point's squared distance, until `visit` breaks
+    /// (then returns `Break`).
+    pub fn try_for_each_within(
+        &self,
+        points: &[Vec3],
+        p: Vec3,
+        mut visit: impl FnMut(usize, f32) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
         if self.indices.is_empty() {
-            return;
+            return ControlFlow::Continue(());
         }
         let f = (p - self.origin) * self.inv_cell;
         let c = f.floor();
@@ -79,11 +97,18 @@ impl HashGrid {
             }
             seen[slot] = b;
             for &i in &self.indices[self.starts[b] as usize..self.starts[b + 1] as usize] {
-                if (points[i as usize] - p).length_squared() <= self.radius2 {
-                    visit(i as usize);
+                let d2 = (points[i as usize] - p).length_squared();
+                if d2 <= self.radius2 {
+                    visit(i as usize, d2)?;
                 }
             }
         }
+        ControlFlow::Continue(())
+    }
+
+    /// The radius it was built for.
+    pub fn radius(&self) -> f32 {
+        self.radius2.sqrt()
     }
 }
 
@@ -133,7 +158,17 @@ struct BallLevel {
     inv_cell: f32,
     /// Bucket b holds `balls[starts[b]..starts[b + 1]]`, each ball at most once.
     starts: Vec<u32>,
-    balls: Vec<u32>,
+    /// The balls themselves, not indices: a bucket is scanned as one stream of memory.
+    balls: Vec<Ball>,
+}
+
+/// A ball as a bucket stores it.
+#[derive(Clone, Copy, Default)]
+struct Ball {
+    center: Vec3,
+    radius2: f32,
+    /// The caller's index of the ball.
+    index: u32,
 }
 
 /// Octaves of radius kept apart; smaller balls share the last level.
@@ -163,24 +198,18 @@ impl BallGrid {
         BallGrid { levels }
     }
 
-    /// Calls `visit(i)` once for every ball `i` (of the slices the grid was built over)
-    /// that contains `p`.
-    pub fn for_each_containing(
-        &self,
-        centers: &[Vec3],
-        radii: &[f32],
-        p: Vec3,
-        mut visit: impl FnMut(usize),
-    ) {
+    /// Calls `visit(i, d2)` once for every ball `i` (of the slices the grid was built over)
+    /// that contains `p`, `d2` the squared distance from its centre.
+    pub fn for_each_containing(&self, p: Vec3, mut visit: impl FnMut(usize, f32)) {
         for level in &self.levels {
             if p.cmplt(level.origin).any() || p.cmpgt(level.upper).any() {
                 continue;
             }
             let b = hash_cell(level.cell_of(p), level.starts.len() - 1);
-            for &i in &level.balls[level.starts[b] as usize..level.starts[b + 1] as usize] {
-                let r = radii[i as usize];
-                if (centers[i as usize] - p).length_squared() <= r * r {
-                    visit(i as usize);
+            for ball in &level.balls[level.starts[b] as usize..level.starts[b + 1] as usize] {
+                let d2 = (ball.center - p).length_squared();
+                if d2 <= ball.radius2 {
+                    visit(ball.index as usize, d2);
                 }
             }
         }
@@ -221,7 +250,15 @@ impl BallLevel {
                 }
             }
         }
-        (level.starts, level.balls) = counting_sort(&pairs, buckets);
+        let indices;
+        (level.starts, indices) = counting_sort(&pairs, buckets);
+        level.balls = indices
+            .into_iter()
+            .map(|i| {
+                let r = radii[i as usize];
+                Ball { center: centers[i as usize], radius2: r * r, index: i }
+            })
+            .collect();
         level
     }
 
@@ -271,7 +308,7 @@ mod tests {
         let grid = BallGrid::build(&centers, &radii);
         for &p in &points {
             let mut found = Vec::new();
-            grid.for_each_containing(&centers, &radii, p, |i| found.push(i));
+            grid.for_each_containing(p, |i, _| found.push(i));
             found.sort_unstable();
             let want: Vec<usize> = (0..centers.len())
                 .filter(|&i| {
@@ -294,9 +331,9 @@ mod tests {
             .collect();
         let radii: Vec<f32> = (0..n).map(|_| 1e-6 * (1.0 + 0.9 * rng.next_f32())).collect();
         let grid = BallGrid::build(&centers, &radii);
-        for i in 0..n {
+        for (i, &c) in centers.iter().enumerate() {
             let mut found = Vec::new();
-            grid.for_each_containing(&centers, &radii, centers[i], |j| found.push(j));
+            grid.for_each_containing(c, |j, _| found.push(j));
             assert!(found.contains(&i), "ball {i} not found at its own centre");
         }
     }

@@ -87,7 +87,7 @@ fn splat(
         .map(|chunk| {
             let mut sums = vec![(Vec3::ZERO, 0u32); points.len()];
             for ph in chunk {
-                grid.for_each_containing(&centers, radii, ph.position, |i| {
+                grid.for_each_containing(ph.position, |i, _| {
                     if let Some(f) = points[i].as_ref().and_then(|vp| vp.flux(scene, ph)) {
                         sums[i].0 += f;
                         sums[i].1 += 1;

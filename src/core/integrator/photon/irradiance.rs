@@ -12,7 +12,7 @@
 
 use super::kernel::Kernel;
 use super::map::{Photon, PhotonMap, sort_by_morton_code};
-use super::site_tree::SiteTree;
+use super::site_grid::SiteGrid;
 use crate::core::color::luminance;
 use glam::Vec3;
 use rayon::prelude::*;
@@ -100,7 +100,7 @@ pub struct IrradianceCache {
     /// `deepest - 1` bounces (a lookup allowed `deepest` or more reads the whole estimate).
     shallow: Vec<Vec3>,
     /// The sites, each reaching as far as its estimate's disc.
-    tree: SiteTree,
+    grid: SiteGrid,
 }
 
 impl IrradianceCache {
@@ -157,7 +157,7 @@ impl IrradianceCache {
         }
         let positions: Vec<Vec3> = sites.iter().map(|s| s.position).collect();
         let reach2: Vec<f32> = points.iter().map(|c| reach * reach * c.radius2).collect();
-        IrradianceCache { tree: SiteTree::new(&positions, &reach2), points, deepest, shallow }
+        IrradianceCache { grid: SiteGrid::new(&positions, &reach2), points, deepest, shallow }
     }
 
     pub fn len(&self) -> usize {
@@ -179,7 +179,7 @@ impl IrradianceCache {
         max_bounces: u32,
         mut visible: impl FnMut(Vec3, Vec3) -> bool,
     ) -> Option<Irradiance> {
-        let found = self.tree.nearest(p, |i| {
+        let found = self.grid.nearest(p, |i| {
             let c = &self.points[i as usize];
             c.normal.dot(n) >= SAME_SURFACE_COS && visible(c.position, c.normal)
         })? as usize;

@@ -1,10 +1,12 @@
 //! A photon map: the stored photons and a `kiddo` kd-tree over their positions, built once
 //! per photon pass and queried for the k nearest photons within a maximum radius.
 
+use crate::core::integrator::hash_grid::HashGrid;
 use glam::Vec3;
 use kiddo::SquaredEuclidean;
 use rayon::slice::ParallelSliceMut;
 use std::num::NonZeroUsize;
+use std::ops::ControlFlow;
 use std::sync::OnceLock;
 
 /// kiddo's immutable kd-tree with leaves of 8 photons instead of its default 32: measured
@@ -55,6 +57,10 @@ pub struct PhotonMap {
     pub stands_for: f32,
     /// Built by `new`, or on the first query for a map made by `new_lazy`.
     tree: OnceLock<Option<PhotonTree>>,
+    /// For a map queried mostly where photons are sparse (`with_sparse_grid`): a grid of
+    /// the photon positions at the maximum radius, which answers a query with at most k
+    /// photons within it without the tree.
+    sparse: Option<(HashGrid, Vec<Vec3>)>,
 }
 
 impl PhotonMap {
@@ -78,7 +84,17 @@ impl PhotonMap {
     /// A map whose tree is built only if it is ever queried (a map the current settings do
     /// not read, kept for an edit that may): no sort, no tree until then.
     pub fn new_lazy(photons: Vec<Photon>) -> PhotonMap {
-        PhotonMap { photons, stands_for: 1.0, tree: OnceLock::new() }
+        PhotonMap { photons, stands_for: 1.0, tree: OnceLock::new(), sparse: None }
+    }
+
+    /// Adds a grid at `max_radius` for the queries that find few photons: the final
+    /// gather's map is queried only where no cached site reaches, and on the default scene
+    /// 55% of those queries found no photon and 43% fewer than 16 (k = 64), each a tree
+    /// descent before.
+    pub fn with_sparse_grid(mut self, max_radius: f32) -> PhotonMap {
+        let positions: Vec<Vec3> = self.photons.iter().map(|p| p.position).collect();
+        self.sparse = Some((HashGrid::build(&positions, max_radius), positions));
+        self
     }
 
     /// Whether the tree has been built.
@@ -131,6 +147,18 @@ impl PhotonMap {
     pub fn nearest(&self, p: Vec3, k: usize, max_radius: f32, out: &mut Vec<(u32, f32)>) -> f32 {
         out.clear();
         let max_r2 = max_radius * max_radius;
+        if let Some((grid, positions)) = &self.sparse
+            && grid.radius() == max_radius
+        {
+            let flow = grid.try_for_each_within(positions, p, |i, d2| {
+                out.push((i as u32, d2));
+                if out.len() > k { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
+            });
+            if flow.is_continue() {
+                return max_r2; // at most k within the maximum radius: all of them
+            }
+            out.clear();
+        }
         let Some(tree) = self.tree() else {
             return max_r2;
         };
@@ -202,5 +230,57 @@ mod tests {
         assert_eq!(code(0, 1, 0), 2);
         assert_eq!(code(0, 0, 1), 4);
         assert_eq!(code(2, 0, 0), 8);
+    }
+
+    /// A map with the sparse grid answers every query as the tree alone does: in an empty
+    /// region, among a few photons, and in a dense cluster (where the grid gives up).
+    #[test]
+    fn the_sparse_grid_gives_the_trees_nearest_photons() {
+        let mut rng = crate::core::math::Pcg32::new(2, 5);
+        let photon = |p: Vec3| Photon {
+            position: p,
+            incoming: Vec3::Y,
+            power: Vec3::ONE,
+            normal: Vec3::Y,
+            bounces: 0,
+        };
+        let mut photons = Vec::new();
+        for i in 0..6000 {
+            let (u, v) = (rng.next_f32(), rng.next_f32());
+            // A dense cluster near the origin; over 3 x 3 beside it, about k within the
+            // maximum radius (67 per unit area); the rest thin over 10 x 10.
+            let p = match i % 10 {
+                0..5 => Vec3::new(u, 0.0, v) * 0.2,
+                5 => Vec3::new(u, 0.0, v) * 3.0 + Vec3::new(12.0, 0.0, 0.0),
+                _ => Vec3::new(u, 0.0, v) * 10.0,
+            };
+            photons.push(photon(p));
+        }
+        let (k, max_radius) = (16, 0.3);
+        let plain = PhotonMap::new(photons.clone());
+        let gridded = PhotonMap::new(photons).with_sparse_grid(max_radius);
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        let mut counts = [0usize; 3];
+        for q in 0..2000 {
+            let (u, v) = (rng.next_f32(), rng.next_f32());
+            let p = match q % 4 {
+                0 => Vec3::new(u, 0.01, v) * 0.3,
+                1 => Vec3::new(u, 0.01, v) * 3.0 + Vec3::new(12.0, 0.0, 0.0),
+                _ => Vec3::new(u, 0.01, v) * 12.0,
+            };
+            let ra = plain.nearest(p, k, max_radius, &mut a);
+            let rb = gridded.nearest(p, k, max_radius, &mut b);
+            a.sort_by_key(|x| x.0);
+            b.sort_by_key(|x| x.0);
+            assert_eq!((ra, &a), (rb, &b), "at {p}");
+            counts[if a.is_empty() {
+                0
+            } else if a.len() < k {
+                1
+            } else {
+                2
+            }] += 1;
+        }
+        assert!(counts.iter().all(|&c| c > 50), "empty, sparse, dense queries: {counts:?}");
     }
 }

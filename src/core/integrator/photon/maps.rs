@@ -126,7 +126,7 @@ impl PhotonMaps {
             },
             || {
                 rayon::join(
-                    || estimator_map(all),
+                    || estimator_map(all).with_sparse_grid(s.max_radius),
                     || {
                         rayon::join(
                             || estimator_map(caustic),

@@ -10,7 +10,7 @@ pub mod kernel;
 pub mod map;
 pub mod maps;
 pub mod settings;
-pub mod site_tree;
+pub mod site_grid;
 pub mod trace;
 pub mod visibility;
 
