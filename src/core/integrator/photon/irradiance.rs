@@ -66,10 +66,11 @@ pub fn estimator_map(estimators: Vec<Photon>) -> PhotonMap {
 }
 
 /// Photons whose surface normal is further than this (cosine) from the estimate's normal
-/// belong to another surface (a corner, the far side of a thin wall) and are left out. At
-/// 0.9 (25 degrees) the curved parts of a mesh lost photons of their own surface and the
-/// diffuse dragon's mean was 0.7% low; at 0.5 it is within 0.15% of the path tracer's, and
-/// with no limit 0.5% high (light from the walls at corners).
+/// belong to another surface (a corner, the far side of a thin wall) and are left out; the
+/// nearest of them marks where the estimate's own surface ends. At 0.9 (25 degrees) the
+/// curved parts of a mesh lost photons of their own surface and the diffuse dragon's mean was
+/// 0.7% low; with no limit it was 0.5% high (light from the walls at corners); at 0.5 with the
+/// whole disc's area counted, 0.45% low (three seeds at 15 s against Mitsuba twins).
 const SAME_SURFACE_COS: f32 = 0.5;
 
 /// What a lookup reads: the irradiance and the mean direction it arrived from (weighted by
@@ -198,6 +199,12 @@ const SITES_PER_TASK: usize = 256;
 /// surfaces facing the same way (sum of flux times kernel weight over the kernel's area),
 /// with the mean direction it came from, and the squared radius of the disc; `by_bounces[b]`
 /// is set to the part of the irradiance that photons of `b` bounces brought.
+///
+/// Where the disc reaches past the edge of its surface (a corner, a crease: photons of
+/// another surface in it), only part of it is surface, and counting its whole area made the
+/// estimate low there. The edge is taken where the nearest other surface's plane (through its
+/// photon, across its normal) meets this one; only the photons on `p`'s side of that plane
+/// count, and the kernel's area is scaled by the share of it before that chord.
 fn irradiance(
     map: &PhotonMap,
     p: Vec3,
@@ -207,17 +214,38 @@ fn irradiance(
     by_bounces: &mut [Vec3],
 ) -> (Irradiance, f32) {
     let r2 = map.nearest(p, k, max_radius, scratch);
+    let same_surface = |ph: &Photon| ph.normal.dot(n) >= SAME_SURFACE_COS;
+    // The nearest edge: the distance, in this surface, to the line where another surface's
+    // plane meets it (no nearer than that surface's photon), and that plane.
+    let mut edge = (r2, None);
+    for &(i, d2) in scratch.iter() {
+        let ph = &map.photons[i as usize];
+        if !same_surface(ph) {
+            let sin2 = 1.0 - ph.normal.dot(n).powi(2);
+            let across = ph.normal.dot(p - ph.position);
+            let e2 = d2.min(if sin2 > 0.0 { across * across / sin2 } else { d2 });
+            if e2 < edge.0 {
+                edge = (e2, Some((ph.position, ph.normal, across >= 0.0)));
+            }
+        }
+    }
+    // Past the edge this surface ends (a corner), or goes on beyond the other surface (a
+    // wall standing on a floor): either way only the photons on this side count.
+    let this_side =
+        |ph: &Photon| edge.1.is_none_or(|(q, nq, front)| (nq.dot(ph.position - q) >= 0.0) == front);
     by_bounces.fill(Vec3::ZERO);
     let mut direction = Vec3::ZERO;
     for &(i, d2) in scratch.iter() {
         let ph = &map.photons[i as usize];
-        if ph.normal.dot(n) >= SAME_SURFACE_COS {
+        if same_surface(ph) && this_side(ph) {
             let flux = ph.power * kernel.weight(d2, r2);
             by_bounces[ph.bounces as usize] += flux;
             direction += ph.incoming * luminance(flux);
         }
     }
-    let scale = if r2 > 0.0 { 1.0 / (kernel.normalisation() * PI * r2) } else { 0.0 };
+    let edge2 = edge.0;
+    let share = if edge2 < r2 { kernel.share_before_chord((edge2 / r2).sqrt()) } else { 1.0 };
+    let scale = if r2 > 0.0 { 1.0 / (kernel.normalisation() * PI * r2 * share) } else { 0.0 };
     let mut value = Vec3::ZERO;
     for e in by_bounces.iter_mut() {
         *e *= scale;
@@ -332,5 +360,44 @@ mod tests {
             let mean = sum / lookups as f64;
             assert!((mean - want).abs() < 0.02 * want, "budget {budget}: {mean}, want {want}");
         }
+    }
+
+    /// A floor meeting a wall at x = 0, both uniformly lit: floor points within two disc
+    /// radii of the corner read the floor's irradiance. Counting the whole disc there, half
+    /// of which lies beyond the floor's edge next to the corner, read it about 10% low.
+    #[test]
+    fn irradiance_next_to_a_corner_is_not_darkened() {
+        let n = 200_000;
+        let mut rng = Pcg32::new(9, 4);
+        // Floor photons first, then the wall's: which become sites must not depend on
+        // where they are.
+        let (mut photons, mut wall) = (Vec::new(), Vec::new());
+        for _ in 0..n {
+            photons.push(floor_photon(&mut rng, 1.0 / n as f32));
+            let (u, v) = (rng.next_f32(), rng.next_f32());
+            wall.push(Photon {
+                position: Vec3::new(0.0, u, v),
+                incoming: Vec3::X,
+                power: Vec3::splat(1.0 / n as f32),
+                normal: Vec3::X,
+                bounces: 0,
+            });
+        }
+        photons.extend(wall);
+        let k = 64;
+        let cache = cache_of(photons, k, Kernel::Gaussian);
+        // The disc holding k photons of a density of n per unit area.
+        let r = (k as f32 / (std::f32::consts::PI * n as f32)).sqrt();
+        let (mut sum, mut count) = (0.0, 0);
+        for _ in 0..4000 {
+            let p = Vec3::new(2.0 * r * rng.next_f32(), 0.0, 0.1 + 0.8 * rng.next_f32());
+            if let Some(e) = cache.lookup(p, Vec3::Y, u32::MAX, |_, _| true) {
+                sum += e.value.x;
+                count += 1;
+            }
+        }
+        assert!(count > 3900, "{count} of 4000 lookups found a site");
+        let mean = sum / count as f32;
+        assert!((mean - 1.0).abs() < 0.03, "mean floor irradiance {mean} next to the corner");
     }
 }

@@ -45,6 +45,46 @@ impl Kernel {
     }
 }
 
+/// Entries of each kernel's table of [`Kernel::share_before_chord`].
+const CHORD_TABLE: usize = 64;
+
+impl Kernel {
+    /// The share of the kernel's weight over the unit disk that lies on the centre's side of
+    /// a chord at distance `t` (0..1) from the centre: 1/2 at 0, 1 at 1 and beyond. A disc
+    /// that crosses the edge of its surface (a corner, a crease) covers only that share of
+    /// the kernel, so an estimate's normalisation is scaled by it.
+    pub fn share_before_chord(self, t: f32) -> f32 {
+        static TABLES: std::sync::OnceLock<[[f32; CHORD_TABLE + 1]; 3]> =
+            std::sync::OnceLock::new();
+        let tables = TABLES.get_or_init(|| Kernel::ALL.map(|k| k.chord_table()));
+        let table = &tables[Kernel::ALL.iter().position(|&k| k == self).unwrap_or(0)];
+        let x = t.clamp(0.0, 1.0) * CHORD_TABLE as f32;
+        let i = (x as usize).min(CHORD_TABLE - 1);
+        let f = x - i as f32;
+        table[i] * (1.0 - f) + table[i + 1] * f
+    }
+
+    /// `share_before_chord` at CHORD_TABLE + 1 even steps of t, integrated in polar
+    /// coordinates: at radius s the arc beyond the chord spans 2 acos(t / s).
+    fn chord_table(self) -> [f32; CHORD_TABLE + 1] {
+        let steps = 4096;
+        let ring = |i: usize| {
+            let s = (i as f64 + 0.5) / steps as f64;
+            (s, self.weight((s * s) as f32, 1.0) as f64 * s / steps as f64)
+        };
+        let total: f64 = (0..steps).map(|i| 2.0 * std::f64::consts::PI * ring(i).1).sum();
+        std::array::from_fn(|j| {
+            let t = j as f64 / CHORD_TABLE as f64;
+            let beyond: f64 = (0..steps)
+                .map(ring)
+                .filter(|&(s, _)| s > t)
+                .map(|(s, w)| 2.0 * (t / s).acos() * w)
+                .sum();
+            (1.0 - beyond / total) as f32
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -142,6 +182,35 @@ mod tests {
                     kernel.name()
                 );
             }
+        }
+    }
+
+    /// Against a brute-force count on a fine grid over the unit disk.
+    #[test]
+    fn share_before_chord_matches_a_grid_count() {
+        let n = 800;
+        for kernel in Kernel::ALL {
+            for t in [0.0f32, 0.3, 0.71, 0.95, 1.0] {
+                let (mut before, mut all) = (0.0f64, 0.0f64);
+                for i in 0..n {
+                    for j in 0..n {
+                        let x = -1.0 + 2.0 * (i as f32 + 0.5) / n as f32;
+                        let y = -1.0 + 2.0 * (j as f32 + 0.5) / n as f32;
+                        let d2 = x * x + y * y;
+                        if d2 <= 1.0 {
+                            let w = kernel.weight(d2, 1.0) as f64;
+                            all += w;
+                            if x <= t {
+                                before += w;
+                            }
+                        }
+                    }
+                }
+                let want = (before / all) as f32;
+                let got = kernel.share_before_chord(t);
+                assert!((got - want).abs() < 2e-3, "{} at {t}: {got} vs {want}", kernel.name());
+            }
+            assert!((kernel.share_before_chord(0.0) - 0.5).abs() < 1e-3);
         }
     }
 }
