@@ -327,3 +327,25 @@ fn photon_integrators_keep_the_path_tracers_depth() {
         assert!((m / path - 1.0).abs() < 0.012, "{name} mean {m}, path {path}");
     }
 }
+
+/// A floor and a wall under a small lamp, open to the sky: the light the wall gathers from
+/// the floor. Read from photons at the gather rays' ends, the floor's direct light was blurred
+/// over each estimate's disc, and the image came out darker than the path tracer's (by 0.5%
+/// on scenes/glass_dragon.toml without the dragon, more with fewer photons); direct light
+/// there is now estimated by sampling the lamp.
+#[test]
+fn final_gathering_under_a_lamp_keeps_the_path_tracers_mean() {
+    let src = "[camera]\nposition = [0.0, 0.9, 2.6]\nlook_at = [0.0, 0.5, 0.0]\nfov_y = 40.0\nwidth = 32\nheight = 32\n\
+        [render]\nmax_depth = 4\nphotons = 50000\nfinal_gather = 1\n\
+        [materials.floor]\nkind = \"diffuse\"\ncolor = [0.7, 0.7, 0.7]\n\
+        [materials.wall]\nkind = \"diffuse\"\ncolor = [0.6, 0.55, 0.5]\n\
+        [materials.lamp]\nkind = \"emissive\"\nradiance = [600.0, 570.0, 510.0]\n\
+        [[objects]]\nkind = \"plane\"\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 1.0, 0.0]\nmaterial = \"floor\"\n\
+        [[objects]]\nkind = \"plane\"\npoint = [0.0, 0.0, -1.5]\nnormal = [0.0, 0.0, 1.0]\nmaterial = \"wall\"\n\
+        [[objects]]\nkind = \"sphere\"\ncenter = [0.8, 2.4, 1.0]\nradius = 0.06\nmaterial = \"lamp\"\n";
+    let scene = common::scene_from_str(src);
+    let mean = |img: &[Vec3]| img.iter().map(|p| p.x as f64).sum::<f64>() / img.len() as f64;
+    let path = mean(&image(&scene, IntegratorKind::Path, 1024).0);
+    let photon = mean(&image(&scene, IntegratorKind::Photon, 64).0);
+    assert!((photon / path - 1.0).abs() < 0.004, "photon mean {photon}, path {path}");
+}

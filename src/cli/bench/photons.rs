@@ -59,7 +59,7 @@ fn time_estimates(
     for (hit, wo) in points {
         let sh = Shading::new(hit, *wo);
         let material = scene.material(hit.material);
-        sum += PhotonMaps::estimate(map, s, hit, material, &sh, *wo, u32::MAX, &mut scratch)
+        sum += PhotonMaps::estimate(map, s, hit, material, &sh, *wo, 0..=u32::MAX, &mut scratch)
             .element_sum();
     }
     (t0.elapsed(), sum)

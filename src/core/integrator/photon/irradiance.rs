@@ -17,6 +17,7 @@ use crate::core::color::luminance;
 use glam::Vec3;
 use rayon::prelude::*;
 use std::f32::consts::PI;
+use std::ops::RangeInclusive;
 
 /// One photon in this many carries a precomputed irradiance (Christensen used four). At
 /// eight, reaching one radius, a uniform field had points no site reached (a site's disc holds
@@ -25,12 +26,16 @@ pub const STRIDE: usize = 4;
 
 /// How far a caustic site serves lookups, in radii of its estimate's disc (k photons, while
 /// sites are about sqrt(STRIDE / density) apart: at 0.75 a point of a uniform field finds
-/// no site in about 1e-4 of lookups, at 0.5 in 2%, and reads no caustic then). Further, a
-/// caustic spreads past its edge and brightens: on scenes/quadric_ring.toml at 150 spp
-/// against Mitsuba twins of 8192 spp, the image mean over the reference's was 1.0071 at 1.0
-/// (relMSE 0.0067), 1.0033 at 0.75 (0.0035) and 0.9981 at 0.5 (0.0015, darker from its
-/// misses); 21% too bright with no limit and no visibility test.
-pub const CAUSTIC_REACH: f32 = 0.75;
+/// no site in about 1e-4 of lookups, at 0.6 in 3e-3, at 0.5 in 2%, and reads no caustic
+/// then). Further, a caustic spreads past its edge and brightens. On
+/// scenes/quadric_ring.toml against Mitsuba twins of 8192 spp, the image mean over the
+/// reference's at 150 spp was 1.0071 at 1.0 (relMSE 0.0067), 1.0033 at 0.75 (0.0035) and
+/// 0.9981 at 0.5 (0.0015, darker from its misses); 21% too bright with no limit and no
+/// visibility test. Once gather rays took direct light by shadow rays (which had darkened
+/// the ring by about as much), 0.75 read 1.0025-1.0041 over six seeds at 15 s; 0.6 reads
+/// 1.0000-1.0003 (three seeds, raw relMSE 0.0049 against 0.0062), and the box 0.9999
+/// against 1.0002 (relMSE 0.00449 against 0.00472, 20 s).
+pub const CAUSTIC_REACH: f32 = 0.6;
 
 /// How far a site of the final gather's cache serves lookups: indirect light has no sharp
 /// edges to spread, and a lookup no site reaches falls back to a k-nearest estimate, which
@@ -172,12 +177,12 @@ impl IrradianceCache {
     /// The irradiance stored nearest to `p` on a surface facing `n` (unit, on the side the
     /// light is gathered from), within the cache's reach times the radius of that point's own
     /// estimate and that `visible(position, normal)` of the site accepts, from the photons
-    /// of at most `max_bounces` bounces; None when there is none.
+    /// whose bounce count is in `bounces`; None when there is none.
     pub fn lookup(
         &self,
         p: Vec3,
         n: Vec3,
-        max_bounces: u32,
+        bounces: RangeInclusive<u32>,
         mut visible: impl FnMut(Vec3, Vec3) -> bool,
     ) -> Option<Irradiance> {
         let found = self.grid.nearest(p, |i| {
@@ -185,9 +190,22 @@ impl IrradianceCache {
             c.normal.dot(n) >= SAME_SURFACE_COS && visible(c.position, c.normal)
         })? as usize;
         let mut e = self.points[found].irradiance;
-        if max_bounces < self.deepest {
-            e.value = self.shallow[found * self.deepest as usize + max_bounces as usize];
-        }
+        // The irradiance from photons of at most b bounces.
+        let up_to = |b: u32| {
+            if b < self.deepest {
+                self.shallow[found * self.deepest as usize + b as usize]
+            } else {
+                e.value
+            }
+        };
+        let (lo, hi) = (*bounces.start(), *bounces.end());
+        e.value = if lo > hi {
+            Vec3::ZERO
+        } else if lo == 0 {
+            up_to(hi)
+        } else {
+            (up_to(hi) - up_to(lo - 1)).max(Vec3::ZERO)
+        };
         Some(e)
     }
 }
@@ -298,17 +316,19 @@ mod tests {
         assert!(cache.len() >= 2 * n / STRIDE);
         for &(x, z) in &[(0.25f32, 0.5f32), (0.5, 0.5), (0.75, 0.3)] {
             let e = cache
-                .lookup(Vec3::new(x, 0.0, z), Vec3::Y, u32::MAX, |_, _| true)
+                .lookup(Vec3::new(x, 0.0, z), Vec3::Y, 0..=u32::MAX, |_, _| true)
                 .expect("a floor point");
             assert!((e.value.x - 1.0).abs() < 0.15, "floor irradiance {e:?} at ({x}, {z})");
             assert!(e.direction.dot(Vec3::Y) > 0.999, "floor light's direction {e:?}");
         }
         let wall = cache
-            .lookup(Vec3::new(0.5, 0.5, 0.5), Vec3::X, u32::MAX, |_, _| true)
+            .lookup(Vec3::new(0.5, 0.5, 0.5), Vec3::X, 0..=u32::MAX, |_, _| true)
             .expect("a wall point");
         assert!((wall.value.x - 5.0).abs() < 0.75, "wall irradiance {wall:?}");
         assert!(wall.direction.dot(Vec3::X) > 0.999, "wall light's direction {wall:?}");
-        assert!(cache.lookup(Vec3::new(0.5, 0.5, 0.5), -Vec3::Z, u32::MAX, |_, _| true).is_none());
+        assert!(
+            cache.lookup(Vec3::new(0.5, 0.5, 0.5), -Vec3::Z, 0..=u32::MAX, |_, _| true).is_none()
+        );
     }
 
     /// Lookups at random points of a uniformly lit floor read 1 W/m^2 on average (the noise
@@ -327,7 +347,7 @@ mod tests {
             let (mut sum, mut misses) = (0.0f64, 0);
             for _ in 0..lookups {
                 let p = Vec3::new(0.05 + 0.9 * rng.next_f32(), 0.0, 0.05 + 0.9 * rng.next_f32());
-                match cache.lookup(p, Vec3::Y, u32::MAX, |_, _| true) {
+                match cache.lookup(p, Vec3::Y, 0..=u32::MAX, |_, _| true) {
                     Some(e) => sum += e.value.x as f64,
                     None => misses += 1,
                 }
@@ -354,8 +374,8 @@ mod tests {
             let lookups = 20_000;
             for _ in 0..lookups {
                 let p = Vec3::new(0.05 + 0.9 * rng.next_f32(), 0.0, 0.05 + 0.9 * rng.next_f32());
-                sum +=
-                    cache.lookup(p, Vec3::Y, budget, |_, _| true).map_or(0.0, |e| e.value.x) as f64;
+                sum += cache.lookup(p, Vec3::Y, 0..=budget, |_, _| true).map_or(0.0, |e| e.value.x)
+                    as f64;
             }
             let mean = sum / lookups as f64;
             assert!((mean - want).abs() < 0.02 * want, "budget {budget}: {mean}, want {want}");
@@ -391,7 +411,7 @@ mod tests {
         let (mut sum, mut count) = (0.0, 0);
         for _ in 0..4000 {
             let p = Vec3::new(2.0 * r * rng.next_f32(), 0.0, 0.1 + 0.8 * rng.next_f32());
-            if let Some(e) = cache.lookup(p, Vec3::Y, u32::MAX, |_, _| true) {
+            if let Some(e) = cache.lookup(p, Vec3::Y, 0..=u32::MAX, |_, _| true) {
                 sum += e.value.x;
                 count += 1;
             }

@@ -15,6 +15,7 @@ use crate::core::material::bsdf::Shading;
 use crate::core::scene::Scene;
 use glam::Vec3;
 use std::f32::consts::PI;
+use std::ops::RangeInclusive;
 use std::time::{Duration, Instant};
 
 #[derive(Clone, Debug, Default)]
@@ -172,8 +173,8 @@ impl PhotonMaps {
         }
     }
 
-    /// Radiance towards `wo` at `hit` from the photons of `map` near it that bounced at
-    /// most `max_bounces` times.
+    /// Radiance towards `wo` at `hit` from the photons of `map` near it whose bounce count
+    /// is in `bounces`.
     #[allow(clippy::too_many_arguments)]
     pub fn estimate(
         map: &PhotonMap,
@@ -182,7 +183,7 @@ impl PhotonMaps {
         material: &Material,
         sh: &Shading,
         wo: Vec3,
-        max_bounces: u32,
+        bounces: RangeInclusive<u32>,
         scratch: &mut Vec<(u32, f32)>,
     ) -> Vec3 {
         if map.is_empty() {
@@ -200,7 +201,7 @@ impl PhotonMaps {
                 let ph = &map.photons[i as usize];
                 if ph.incoming.dot(sh.ng) > 0.0
                     && ph.incoming.dot(sh.n) > 0.0
-                    && u32::from(ph.bounces) <= max_bounces
+                    && bounces.contains(&u32::from(ph.bounces))
                 {
                     sum += ph.power * s.kernel.weight(d2, r2);
                 }
@@ -210,7 +211,7 @@ impl PhotonMaps {
         let mut sum = Vec3::ZERO;
         for &(i, d2) in scratch.iter() {
             let ph = &map.photons[i as usize];
-            if u32::from(ph.bounces) > max_bounces {
+            if !bounces.contains(&u32::from(ph.bounces)) {
                 continue;
             }
             let f = material.eval_bsdf(sh, wo, ph.incoming).0;

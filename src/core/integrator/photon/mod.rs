@@ -2,7 +2,8 @@
 //! photons aimed at the specular objects and a global map; pass 2 (`PhotonMapper::radiance`)
 //! follows camera rays through specular bounces to the first diffuse hit and sums direct
 //! light (shadow rays, skipped where shadow photons agree), caustics from the caustic map and
-//! indirect light from the global map, read directly or by final gathering.
+//! indirect light from the global map, read directly or by final gathering (whose rays'
+//! ends take direct light by shadow rays too, and the rest from photons).
 
 pub mod density;
 pub mod irradiance;
@@ -32,6 +33,7 @@ use crate::core::scene::edit::Invalidation;
 use glam::Vec3;
 use irradiance::IrradianceCache;
 use map::{PhotonMap, photon_budget};
+use std::ops::RangeInclusive;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -105,17 +107,13 @@ impl PhotonMapper {
         scratch: &mut Vec<(u32, f32)>,
     ) -> Vec3 {
         let material = scene.material(v.hit.material);
-        let nee = NextEvent {
-            strategy: LightStrategy::LightSamplingOnly,
-            shadow_photons: self.maps.visibility.as_ref(),
-        };
-        let direct = nee.estimate(scene, &v.hit, material, &v.sh, v.wo, sampler, counter);
+        let direct = self.direct(scene, v, material, sampler, counter);
         // The caustic is read from the cache (no k-nearest estimate, so none is counted):
         // outside every cached caustic disc there is none, and a site counts only if no wall
         // stands between it and the vertex.
         let visible = |q: Vec3, nq: Vec3| site_visible(scene, v, q, nq, counter);
         let caustic = self
-            .cached(&self.maps.caustic_irradiance, v, material, budget, visible)
+            .cached(&self.maps.caustic_irradiance, v, material, 0..=budget, visible)
             .unwrap_or(Vec3::ZERO);
         let indirect = self.indirect(scene, v, material, budget, sampler, counter, scratch);
         direct + caustic + indirect
@@ -138,7 +136,7 @@ impl PhotonMapper {
         let s = &self.settings;
         if s.final_gather == 0 {
             counter.estimates += 1;
-            return self.estimate(&self.maps.global, v, material, budget, scratch);
+            return self.estimate(&self.maps.global, v, material, 0..=budget, scratch);
         }
         if budget == 0 {
             return Vec3::ZERO; // no event left for a gather ray's vertex
@@ -154,63 +152,86 @@ impl PhotonMapper {
             let end = walk_to_diffuse(scene, ray, bs.weight, budget, sampler, counter, None);
             if let Some(g) = end.vertex {
                 let left = budget - 1 - g.index;
-                sum += g.beta * self.gathered(scene, &g, left, counter, scratch);
+                sum += g.beta * self.gathered(scene, &g, left, sampler, counter, scratch);
             }
         }
         sum / s.final_gather as f32
     }
 
-    /// Radiance leaving a diffuse-like surface where a final-gather ray landed: read from
-    /// the precomputed irradiance, else (no cached point on this surface nearby) a
-    /// k-nearest estimate from the full map; photons of at most `budget` bounces.
+    /// Radiance leaving a diffuse-like surface where a final-gather ray landed, with photons
+    /// of at most `budget` bounces: direct light by next-event estimation, the rest read from
+    /// the precomputed irradiance, else (no cached point on this surface nearby) by a
+    /// k-nearest estimate from the full map. Read from photons, direct light was blurred
+    /// over the estimate's disc, and on a floor under a lamp that blur lowered the light a
+    /// wall gathered from it: 0.5% of the image (scenes/glass_dragon.toml without its dragon,
+    /// against the path tracer), growing with k.
     fn gathered(
         &self,
         scene: &Scene,
         g: &DiffuseVertex,
         budget: u32,
+        sampler: &mut AnySampler,
         counter: &mut RayCounter,
         scratch: &mut Vec<(u32, f32)>,
     ) -> Vec3 {
         let m = scene.material(g.hit.material);
-        if let Some(l) = self.cached(&self.maps.irradiance, g, m, budget, |_, _| true) {
-            return l;
+        let direct = self.direct(scene, g, m, sampler, counter);
+        if let Some(l) = self.cached(&self.maps.irradiance, g, m, 1..=budget, |_, _| true) {
+            return direct + l;
         }
         counter.estimates += 1;
-        self.estimate(&self.maps.global_all, g, m, budget, scratch)
+        direct + self.estimate(&self.maps.global_all, g, m, 1..=budget, scratch)
+    }
+
+    /// Direct light leaving `v` towards the walk, by sampling the lights (shadow rays,
+    /// skipped where shadow photons agree).
+    fn direct(
+        &self,
+        scene: &Scene,
+        v: &DiffuseVertex,
+        material: &Material,
+        sampler: &mut AnySampler,
+        counter: &mut RayCounter,
+    ) -> Vec3 {
+        let nee = NextEvent {
+            strategy: LightStrategy::LightSamplingOnly,
+            shadow_photons: self.maps.visibility.as_ref(),
+        };
+        nee.estimate(scene, &v.hit, material, &v.sh, v.wo, sampler, counter)
     }
 
     /// Radiance towards the walk from `v` read from `cache` (None when no cached point on
     /// this surface is near enough): exact on a Lambertian surface; on a Phong surface the
     /// BSDF is evaluated once, for the mean direction the light arrived from, which is exact
     /// when it all came one way (a point light, a caustic from one object) and blurs the
-    /// highlight of light from many. Only photons of at most `max_bounces` bounces count.
+    /// highlight of light from many. Only photons whose bounce count is in `bounces` count.
     fn cached(
         &self,
         cache: &IrradianceCache,
         v: &DiffuseVertex,
         material: &Material,
-        max_bounces: u32,
+        bounces: RangeInclusive<u32>,
         visible: impl FnMut(Vec3, Vec3) -> bool,
     ) -> Option<Vec3> {
-        let e = cache.lookup(v.hit.p, v.sh.ng, max_bounces, visible)?;
+        let e = cache.lookup(v.hit.p, v.sh.ng, bounces, visible)?;
         let f = material
             .lambertian(&v.sh)
             .unwrap_or_else(|| material.eval_bsdf(&v.sh, v.wo, e.direction).0);
         Some(f * e.value)
     }
 
-    /// Radiance towards the walk from `v` by a k-nearest estimate in `map`, from photons of
-    /// at most `max_bounces` bounces.
+    /// Radiance towards the walk from `v` by a k-nearest estimate in `map`, from photons
+    /// whose bounce count is in `bounces`.
     fn estimate(
         &self,
         map: &PhotonMap,
         v: &DiffuseVertex,
         material: &Material,
-        max_bounces: u32,
+        bounces: RangeInclusive<u32>,
         scratch: &mut Vec<(u32, f32)>,
     ) -> Vec3 {
         let s = &self.settings;
-        PhotonMaps::estimate(map, s, &v.hit, material, &v.sh, v.wo, max_bounces, scratch)
+        PhotonMaps::estimate(map, s, &v.hit, material, &v.sh, v.wo, bounces, scratch)
     }
 }
 
