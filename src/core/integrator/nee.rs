@@ -66,25 +66,9 @@ impl NextEvent<'_> {
                 })
                 .sum()
         } else {
-            self.estimate_one_light(scene, hit, material, sh, wo, sampler, counter)
+            let ls = scene.lights.sample(hit.p, sampler.get_1d(), sampler.get_2d());
+            self.contribution(scene, ls, hit, material, sh, wo, counter)
         }
-    }
-
-    /// Like `estimate`, but always one sample of one light chosen by power (one shadow ray):
-    /// for vertices whose light is averaged over many paths anyway (a final gather's ends).
-    #[allow(clippy::too_many_arguments)]
-    pub fn estimate_one_light(
-        &self,
-        scene: &Scene,
-        hit: &SurfaceHit,
-        material: &Material,
-        sh: &Shading,
-        wo: Vec3,
-        sampler: &mut impl Sampler,
-        counter: &mut RayCounter,
-    ) -> Vec3 {
-        let ls = scene.lights.sample(hit.p, sampler.get_1d(), sampler.get_2d());
-        self.contribution(scene, ls, hit, material, sh, wo, counter)
     }
 
     /// What one light sample contributes: its shadow test and MIS weight.

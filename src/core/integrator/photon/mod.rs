@@ -107,7 +107,7 @@ impl PhotonMapper {
         scratch: &mut Vec<(u32, f32)>,
     ) -> Vec3 {
         let material = scene.material(v.hit.material);
-        let direct = self.direct(scene, v, material, false, sampler, counter);
+        let direct = self.direct(scene, v, material, sampler, counter);
         // The caustic is read from the cache (no k-nearest estimate, so none is counted):
         // outside every cached caustic disc there is none, and a site counts only if no wall
         // stands between it and the vertex.
@@ -175,7 +175,7 @@ impl PhotonMapper {
         scratch: &mut Vec<(u32, f32)>,
     ) -> Vec3 {
         let m = scene.material(g.hit.material);
-        let direct = self.direct(scene, g, m, true, sampler, counter);
+        let direct = self.direct(scene, g, m, sampler, counter);
         if let Some(l) = self.cached(&self.maps.irradiance, g, m, 1..=budget, |_, _| true) {
             return direct + l;
         }
@@ -184,14 +184,12 @@ impl PhotonMapper {
     }
 
     /// Direct light leaving `v` towards the walk, by sampling the lights (shadow rays,
-    /// skipped where shadow photons agree): each of a few lights at a camera vertex, one
-    /// light chosen by power at a gather ray's end (`one_light`).
+    /// skipped where shadow photons agree).
     fn direct(
         &self,
         scene: &Scene,
         v: &DiffuseVertex,
         material: &Material,
-        one_light: bool,
         sampler: &mut AnySampler,
         counter: &mut RayCounter,
     ) -> Vec3 {
@@ -199,11 +197,7 @@ impl PhotonMapper {
             strategy: LightStrategy::LightSamplingOnly,
             shadow_photons: self.maps.visibility.as_ref(),
         };
-        if one_light {
-            nee.estimate_one_light(scene, &v.hit, material, &v.sh, v.wo, sampler, counter)
-        } else {
-            nee.estimate(scene, &v.hit, material, &v.sh, v.wo, sampler, counter)
-        }
+        nee.estimate(scene, &v.hit, material, &v.sh, v.wo, sampler, counter)
     }
 
     /// Radiance towards the walk from `v` read from `cache` (None when no cached point on
