@@ -105,11 +105,6 @@ impl HashGrid {
         }
         ControlFlow::Continue(())
     }
-
-    /// The radius it was built for.
-    pub fn radius(&self) -> f32 {
-        self.radius2.sqrt()
-    }
 }
 
 /// The bucket of cell `c` among `buckets`.

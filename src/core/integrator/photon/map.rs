@@ -49,6 +49,14 @@ pub fn photon_budget(max_depth: u32, scatterings: u32) -> Option<u32> {
     max_depth.checked_sub(scatterings + 1)
 }
 
+/// A photon map's positions in a hashed grid built for one maximum radius.
+struct SparseGrid {
+    grid: HashGrid,
+    positions: Vec<Vec3>,
+    /// The radius the grid was built for: a query with another goes to the tree.
+    radius: f32,
+}
+
 pub struct PhotonMap {
     pub photons: Vec<Photon>,
     /// How many photons of the pass each stored one stands for in a count: more than one in
@@ -60,7 +68,7 @@ pub struct PhotonMap {
     /// For a map queried mostly where photons are sparse (`with_sparse_grid`): a grid of
     /// the photon positions at the maximum radius, which answers a query with at most k
     /// photons within it without the tree.
-    sparse: Option<(HashGrid, Vec<Vec3>)>,
+    sparse: Option<SparseGrid>,
 }
 
 impl PhotonMap {
@@ -93,7 +101,8 @@ impl PhotonMap {
     /// descent before.
     pub fn with_sparse_grid(mut self, max_radius: f32) -> PhotonMap {
         let positions: Vec<Vec3> = self.photons.iter().map(|p| p.position).collect();
-        self.sparse = Some((HashGrid::build(&positions, max_radius), positions));
+        let grid = HashGrid::build(&positions, max_radius);
+        self.sparse = Some(SparseGrid { grid, positions, radius: max_radius });
         self
     }
 
@@ -147,10 +156,10 @@ impl PhotonMap {
     pub fn nearest(&self, p: Vec3, k: usize, max_radius: f32, out: &mut Vec<(u32, f32)>) -> f32 {
         out.clear();
         let max_r2 = max_radius * max_radius;
-        if let Some((grid, positions)) = &self.sparse
-            && grid.radius() == max_radius
+        if let Some(sparse) = &self.sparse
+            && sparse.radius == max_radius
         {
-            let flow = grid.try_for_each_within(positions, p, |i, d2| {
+            let flow = sparse.grid.try_for_each_within(&sparse.positions, p, |i, d2| {
                 out.push((i as u32, d2));
                 if out.len() > k { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
             });
