@@ -49,6 +49,19 @@ pub fn run(cli: Cli) -> Result<(), String> {
 }
 
 #[cfg(feature = "gui")]
+/// The integrator a command-line flag names, or an error that names the flag and lists the
+/// integrators there are.
+pub fn parse_integrator(
+    flag: &str,
+    name: &str,
+) -> Result<crate::core::scene::IntegratorKind, String> {
+    use crate::core::scene::IntegratorKind;
+    IntegratorKind::parse(name.trim()).ok_or_else(|| {
+        let names: Vec<&str> = IntegratorKind::ALL.iter().map(|k| k.name()).collect();
+        format!("{flag}: unknown integrator {name:?} (expected one of {})", names.join(", "))
+    })
+}
+
 fn open_app(scene: Option<PathBuf>) -> Result<(), String> {
     crate::app::run(scene)
 }

@@ -3,7 +3,7 @@
 use crate::core::image_io::write_image;
 use crate::core::sampler::SamplerKind;
 use crate::core::scene::{
-    DEFAULT_SCENE, IntegratorKind, Scene, load_scene_doc, locate_error, parse_scene,
+    DEFAULT_SCENE, Scene, load_scene_doc, locate_error, parse_scene,
 };
 use crate::core::session::{Budget, Session, SessionOptions};
 use clap::Args;
@@ -103,11 +103,7 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
         doc.camera.height = h;
     }
     if let Some(name) = &args.integrator {
-        doc.render.integrator = IntegratorKind::parse(name).ok_or_else(|| {
-            format!(
-                "--integrator: unknown integrator {name:?} (expected whitted, photon, sppm or path)"
-            )
-        })?;
+        doc.render.integrator = super::parse_integrator("--integrator", name)?;
     }
     if let Some(seed) = args.seed {
         doc.render.seed = seed;

@@ -15,6 +15,9 @@ pub struct EditArgs {
     /// Camera edits to time.
     #[arg(long, default_value_t = 9)]
     pub edits: u32,
+    /// Integrator (default: the scene's `integrator`).
+    #[arg(long)]
+    pub integrator: Option<String>,
 }
 
 pub fn run(args: &EditArgs) -> Result<(), String> {
@@ -28,6 +31,10 @@ pub fn run(args: &EditArgs) -> Result<(), String> {
             crate::core::scene::default_scene_dir(),
         ),
     };
+    let mut doc = doc;
+    if let Some(name) = &args.integrator {
+        doc.render.integrator = crate::cli::parse_integrator("--integrator", name)?;
+    }
     let session = Session::new(doc.clone(), base, SessionOptions::default());
     let wait_for = |what: &dyn Fn(&crate::core::session::StageRuns) -> u32, target: u32| {
         let t0 = std::time::Instant::now();
@@ -49,7 +56,13 @@ pub fn run(args: &EditArgs) -> Result<(), String> {
         full.push(t0.elapsed().as_secs_f64() * 1e3);
     }
     let fmt = |v: &[f64]| v.iter().map(|x| format!("{x:.1}")).collect::<Vec<_>>().join(" ");
-    say!("{}x{}, {} camera edits", doc.camera.width, doc.camera.height, args.edits);
+    say!(
+        "{}x{}, {} integrator, {} camera edits",
+        doc.camera.width,
+        doc.camera.height,
+        doc.render.integrator.name(),
+        args.edits
+    );
     say!(
         "update -> first preview (8x8 blocks), ms: median {:.1}  [{}]",
         median(preview.clone()),

@@ -102,10 +102,7 @@ pub fn run(args: &ErrorArgs) -> Result<(), String> {
     let kinds: Vec<IntegratorKind> = args
         .integrators
         .iter()
-        .map(|n| {
-            IntegratorKind::parse(n.trim())
-                .ok_or_else(|| format!("--integrators: unknown integrator {n:?}"))
-        })
+        .map(|n| crate::cli::parse_integrator("--integrators", n))
         .collect::<Result<_, _>>()?;
     if args.times.iter().any(|t| !(t.is_finite() && *t > 0.0)) {
         return Err("--times must be positive numbers of seconds".into());
@@ -136,12 +133,8 @@ pub fn run(args: &ErrorArgs) -> Result<(), String> {
             }
         }
         None => {
-            let kind = IntegratorKind::parse(&args.reference_integrator).ok_or_else(|| {
-                format!(
-                    "--reference-integrator: unknown integrator {:?}",
-                    args.reference_integrator
-                )
-            })?;
+            let kind =
+                crate::cli::parse_integrator("--reference-integrator", &args.reference_integrator)?;
             make_reference(&scene, kind, args.reference_spp, &dir)?
         }
     };
