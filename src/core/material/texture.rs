@@ -64,30 +64,35 @@ impl Texture {
         self.average
     }
 
-    #[inline]
-    fn texel(&self, x: i64, y: i64) -> Vec3 {
-        let x = x.rem_euclid(self.width as i64) as usize;
-        let y = y.rem_euclid(self.height as i64) as usize;
-        self.texels[y * self.width + x]
-    }
-
     /// Bilinear lookup with repeat wrapping; v = 0 is the bottom row of the image.
     #[inline]
     pub fn sample(&self, uv: Vec2) -> Vec3 {
         if !uv.is_finite() {
             return self.average;
         }
-        let u = uv.x - uv.x.floor();
-        let v = uv.y - uv.y.floor();
-        let x = u * self.width as f32 - 0.5;
-        let y = (1.0 - v) * self.height as f32 - 0.5;
-        let (x0, y0) = (x.floor(), y.floor());
-        let (fx, fy) = (x - x0, y - y0);
-        let (x0, y0) = (x0 as i64, y0 as i64);
-        let a = self.texel(x0, y0).lerp(self.texel(x0 + 1, y0), fx);
-        let b = self.texel(x0, y0 + 1).lerp(self.texel(x0 + 1, y0 + 1), fx);
+        let (x0, x1, fx) = wrapped_pair(uv.x, self.width);
+        let (y0, y1, fy) = wrapped_pair(1.0 - uv.y, self.height);
+        let row = |y: usize| &self.texels[y * self.width..(y + 1) * self.width];
+        let (r0, r1) = (row(y0), row(y1));
+        let a = r0[x0].lerp(r0[x1], fx);
+        let b = r1[x0].lerp(r1[x1], fx);
         a.lerp(b, fy)
     }
+}
+
+/// The two texel columns (or rows) of `n` that a bilinear lookup at the repeating coordinate
+/// `t` blends, and the weight of the second: no integer division, as texture lookups are a
+/// measurable share of a photon-mapped preview.
+#[inline]
+fn wrapped_pair(t: f32, n: usize) -> (usize, usize, f32) {
+    let x = (t - t.floor()) * n as f32 - 0.5;
+    let x0 = x.floor();
+    let f = x - x0;
+    // x lies in [-0.5, n - 0.5] (t - floor(t) may round up to 1), so x0 in [-1, n - 1].
+    let x0 = (x0 as i64).clamp(-1, n as i64 - 1);
+    let first = if x0 < 0 { n - 1 } else { x0 as usize };
+    let second = if x0 + 1 >= n as i64 { 0 } else { (x0 + 1) as usize };
+    (first, second, f)
 }
 
 #[cfg(test)]
@@ -118,5 +123,42 @@ mod tests {
         assert!((t.sample(Vec2::new(-2.7, -0.4)) - a).length() < 1e-5);
         // Wrapping blends across the seam: u = 0 is halfway between the last and first texel.
         assert!((t.sample(Vec2::new(0.0, 0.75)) - Vec3::new(0.5, 0.5, 0.0)).length() < 1e-6);
+    }
+
+    /// Against the textbook lookup (integer wrap of each texel): a 5x3 texture, coordinates
+    /// from far negative to far positive, at texel centres, edges and seams, and the
+    /// coordinates whose fractional part rounds to 1.
+    #[test]
+    fn lookup_matches_integer_wrapping() {
+        let (w, h) = (5usize, 3usize);
+        let texels: Vec<Vec3> =
+            (0..w * h).map(|i| Vec3::new(i as f32, (i * i) as f32, 1.0 / (1 + i) as f32)).collect();
+        let t = Texture::from_linear(w, h, texels.clone());
+        let texel = |x: i64, y: i64| {
+            texels[y.rem_euclid(h as i64) as usize * w + x.rem_euclid(w as i64) as usize]
+        };
+        let textbook = |uv: Vec2| {
+            let x = (uv.x - uv.x.floor()) * w as f32 - 0.5;
+            let y = (1.0 - (uv.y - uv.y.floor())) * h as f32 - 0.5;
+            let (x0, y0) = (x.floor(), y.floor());
+            let (fx, fy) = (x - x0, y - y0);
+            let (x0, y0) = (x0 as i64, y0 as i64);
+            let a = texel(x0, y0).lerp(texel(x0 + 1, y0), fx);
+            let b = texel(x0, y0 + 1).lerp(texel(x0 + 1, y0 + 1), fx);
+            a.lerp(b, fy)
+        };
+        let mut rng = crate::core::math::Pcg32::new(11, 5);
+        let mut uvs: Vec<Vec2> = (0..4000)
+            .map(|_| Vec2::new(rng.next_f32() * 40.0 - 20.0, rng.next_f32() * 40.0 - 20.0))
+            .collect();
+        for k in -12..=12 {
+            let c = k as f32 / 10.0;
+            uvs.extend([Vec2::new(c, 0.5), Vec2::new(0.5, c), Vec2::splat(c)]);
+        }
+        uvs.extend([Vec2::splat(-1e-9), Vec2::new(-1e-9, 0.3), Vec2::splat(1e7)]);
+        for uv in uvs {
+            let (got, want) = (t.sample(uv), textbook(uv));
+            assert!((got - want).length() <= 1e-4 * (1.0 + want.length()), "{uv}: {got} vs {want}");
+        }
     }
 }
