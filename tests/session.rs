@@ -185,6 +185,30 @@ fn skipping_the_aa_pass_changes_no_pixel() {
     assert!(film == plain, "the session and the plain renderer differ");
 }
 
+/// The previews take each block's centre pixel's first uniform sample, which the base pass
+/// keeps: a session with previews makes the same image as one without, with no more rays.
+#[test]
+fn previews_cost_the_base_pass_no_extra_rays_and_change_no_pixel() {
+    let mut photon = photon_doc("default.toml", 52, 20_000);
+    photon.render.caustic_photons = 20_000;
+    let mut path = doc("box_glass_mirror.toml", 44);
+    path.render.integrator = IntegratorKind::Path;
+    for d in [photon, path] {
+        let run = |previews: bool| {
+            let o = SessionOptions { previews, refresh: RefreshSchedule::Never, ..options(2) };
+            let s = session_with(d.clone(), o);
+            let film = s.wait().unwrap();
+            let stats = s.stats();
+            assert_eq!(stats.runs.preview, if previews { 3 } else { 0 });
+            (film, stats.rays)
+        };
+        let ((with, rays_with), (without, rays_without)) = (run(true), run(false));
+        let name = d.render.integrator.name();
+        assert!(with == without, "{name}: the previews changed the image");
+        assert_eq!(rays_with, rays_without, "{name}: rays with and without the previews");
+    }
+}
+
 #[test]
 fn cancelling_stops_within_a_few_tiles() {
     let mut d = doc("caustic_glass.toml", 320);

@@ -2,9 +2,7 @@
 
 use crate::core::image_io::write_image;
 use crate::core::sampler::SamplerKind;
-use crate::core::scene::{
-    DEFAULT_SCENE, Scene, load_scene_doc, locate_error, parse_scene,
-};
+use crate::core::scene::{DEFAULT_SCENE, Scene, load_scene_doc, locate_error, parse_scene};
 use crate::core::session::{Budget, Session, SessionOptions};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};

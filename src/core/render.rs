@@ -171,19 +171,37 @@ pub fn shade_tile(
     seed: u64,
     counter: &mut RayCounter,
 ) -> Vec<PixelSum> {
-    let w = scene.camera.width as u64;
-    let mut sampler = AnySampler::new(scene.settings.sampler, seed ^ streams::CAMERA);
+    let mut sampler = uniform_sampler(scene, seed);
     tile.pixels()
         .map(|(x, y)| {
             let mut px = PixelSum::default();
             for s in first..first + spp {
-                sampler.start_pixel_sample(y as u64 * w + x as u64, s as u64);
-                let j = sampler.get_pixel_2d();
-                px.add(sample_at(scene, integrator, x, y, j, &mut sampler, counter));
+                px.add(uniform_sample(scene, integrator, x, y, s, &mut sampler, counter));
             }
             px
         })
         .collect()
+}
+
+/// The sampler that uniform samples draw from (`uniform_sample`), for the render's `seed`.
+pub fn uniform_sampler(scene: &Scene, seed: u64) -> AnySampler {
+    AnySampler::new(scene.settings.sampler, seed ^ streams::CAMERA)
+}
+
+/// Uniform sample `s` of pixel (x, y), stratified in the pixel: the same value whichever
+/// pass takes it, given a sampler from `uniform_sampler` with the same seed.
+pub fn uniform_sample(
+    scene: &Scene,
+    integrator: &dyn Integrator,
+    x: u32,
+    y: u32,
+    s: u32,
+    sampler: &mut AnySampler,
+    counter: &mut RayCounter,
+) -> Vec3 {
+    sampler.start_pixel_sample(y as u64 * scene.camera.width as u64 + x as u64, s as u64);
+    let j = sampler.get_pixel_2d();
+    sample_at(scene, integrator, x, y, j, sampler, counter)
 }
 
 /// Adds the sums of one tile (row-major, as `shade_tile` makes them) to `film`.

@@ -3,12 +3,11 @@
 //! the estimates it feeds). Changing a value changes every image rendered with it.
 
 /// Camera samples of the uniform passes (the film's samples: no salt, as in every earlier
-/// version, so the images of a seed stay what they were).
+/// version, so the images of a seed stay what they were). The coarse previews take the first
+/// of these at each block's centre pixel, so the base pass can keep them.
 pub const CAMERA: u64 = 0;
 /// The order in which each group of 16 camera samples visits the 4 x 4 pixel strata.
 pub const STRATA_ORDER: u64 = 0x57a7_1f1e_d000;
-/// The coarse previews (one sample per block of pixels).
-pub const PREVIEW: u64 = 0x9e37_79b9;
 /// The four extra samples of edge pixels (adaptive anti-aliasing).
 pub const ANTI_ALIAS: u64 = 0xaa5a_3b1e;
 /// The camera paths of stochastic progressive photon mapping.

@@ -9,9 +9,11 @@ use super::worker::Worker;
 use crate::core::aa::{edge_mask, quadrant_jitter};
 use crate::core::film::PixelSum;
 use crate::core::integrator::{RayCounter, Skip};
-use crate::core::render::{Tile, add_tile, for_each_tile, sample_at, shade_tile, tiles};
+use crate::core::render::{
+    Tile, add_tile, for_each_tile, sample_at, shade_tile, tiles, uniform_sample, uniform_sampler,
+};
 use crate::core::sampler::{AnySampler, PixelSampler, Sampler, streams};
-use glam::{Vec2, Vec3};
+use glam::Vec3;
 
 impl Worker {
     /// Renders `tiles` with `shade`, writing each finished tile into the shared state with
@@ -31,18 +33,28 @@ impl Worker {
     }
 
     /// One sample at the centre of each `block` x `block` block, shown over the whole block.
+    /// The sample is the centre pixel's first uniform sample, kept for the base pass.
     pub(super) fn preview_pass(&self, block: u32) {
         self.set_pass(PassKind::Preview(block));
         let scene = self.scene.as_ref().expect("compiled");
         let integ = self.integ();
         let (w, h) = (scene.camera.width, scene.camera.height);
-        let seed = scene.settings.seed ^ streams::PREVIEW;
-        {
+        let seed = scene.settings.seed;
+        // Pixels a coarser preview took already (at the image's edges, where block centres
+        // are clamped into the image, two block sizes can pick one pixel).
+        let taken: Vec<bool> = {
             let mut st = self.shared.lock();
-            if st.preview.len() != (w * h) as usize {
-                st.preview = vec![Vec3::ZERO; (w * h) as usize];
+            let n = (w * h) as usize;
+            if st.preview.len() != n {
+                st.preview = vec![Vec3::ZERO; n];
             }
-        }
+            if st.preview_samples.len() != n {
+                st.preview_samples = vec![PixelSum::default(); n];
+            }
+            st.preview_samples.iter().map(|p| p.count > 0).collect()
+        };
+        let centre =
+            move |bx: u32, by: u32| ((bx + block / 2).min(w - 1), (by + block / 2).min(h - 1));
         let blocks = |t: &Tile| {
             let b = block as usize;
             (t.y0..t.y1)
@@ -54,25 +66,30 @@ impl Worker {
         self.run_tiles(
             &list,
             |t, counter| {
-                let mut sampler = AnySampler::new(scene.settings.sampler, seed);
+                let mut sampler = uniform_sampler(scene, seed);
                 blocks(t)
                     .into_iter()
                     .map(|(bx, by)| {
-                        let (cx, cy) = ((bx + block / 2).min(w - 1), (by + block / 2).min(h - 1));
-                        sampler.start_pixel_sample((cy * w + cx) as u64, block as u64);
-                        let centre = Vec2::splat(0.5);
-                        let l = sample_at(scene, integ, cx, cy, centre, &mut sampler, counter);
+                        let (cx, cy) = centre(bx, by);
                         let mut px = PixelSum::default();
-                        px.add(l);
+                        if !taken[(cy * w + cx) as usize] {
+                            px.add(uniform_sample(scene, integ, cx, cy, 0, &mut sampler, counter));
+                        }
                         px
                     })
                     .collect()
             },
             |st, t, out| {
                 for ((bx, by), px) in blocks(t).into_iter().zip(out) {
+                    let (cx, cy) = centre(bx, by);
+                    let kept = &mut st.preview_samples[(cy * w + cx) as usize];
+                    if px.count > 0 {
+                        *kept = *px;
+                    }
+                    let value = kept.sum;
                     for y in by..(by + block).min(t.y1) {
                         for x in bx..(bx + block).min(t.x1) {
-                            st.preview[(y * w + x) as usize] = px.sum;
+                            st.preview[(y * w + x) as usize] = value;
                         }
                     }
                 }
@@ -87,9 +104,27 @@ impl Worker {
         let integ = self.integ();
         let (w, h) = (scene.camera.width, scene.camera.height);
         let seed = scene.settings.seed;
+        // The previews' samples, for the base pass (cloned: tiles run without the lock).
+        let taken = if k == 0 { self.shared.lock().preview_samples.clone() } else { Vec::new() };
         self.run_tiles(
             &tiles(w, h, self.options.tile_size),
-            |t, counter| shade_tile(scene, integ, t, k, 1, seed, counter),
+            |t, counter| {
+                if taken.is_empty() {
+                    return shade_tile(scene, integ, t, k, 1, seed, counter);
+                }
+                let mut sampler = uniform_sampler(scene, seed);
+                t.pixels()
+                    .map(|(x, y)| {
+                        let known = taken[(y * w + x) as usize];
+                        if known.count > 0 {
+                            return known;
+                        }
+                        let mut px = PixelSum::default();
+                        px.add(uniform_sample(scene, integ, x, y, 0, &mut sampler, counter));
+                        px
+                    })
+                    .collect()
+            },
             |st, t, out| add_tile(&mut st.film, t, out),
         );
     }

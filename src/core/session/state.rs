@@ -3,7 +3,7 @@
 //! tells the workers their work has gone stale.
 
 use super::progress::{Progress, SessionStats};
-use crate::core::film::Film;
+use crate::core::film::{Film, PixelSum};
 use crate::core::integrator::{DensityImage, RayCounter};
 use crate::core::scene::SceneDoc;
 use glam::Vec3;
@@ -22,6 +22,10 @@ pub(super) struct State {
     pub base: Vec<Vec3>,
     pub mask: Vec<bool>,
     pub preview: Vec<Vec3>,
+    /// The base pass's own samples of the pixels the previews sampled (count 0 elsewhere):
+    /// a preview takes its block's centre pixel's first uniform sample, so the base pass
+    /// reuses it instead of tracing it again (a third of a one-sample image).
+    pub preview_samples: Vec<PixelSum>,
     pub progress: Progress,
     pub stats: SessionStats,
     pub started: Instant,
@@ -42,6 +46,7 @@ impl State {
             base: Vec::new(),
             mask: Vec::new(),
             preview: Vec::new(),
+            preview_samples: Vec::new(),
             progress: Progress::default(),
             stats: SessionStats::default(),
             started: Instant::now(),
@@ -57,6 +62,7 @@ impl State {
         self.base.clear();
         self.mask.clear();
         self.preview.clear();
+        self.preview_samples.clear();
         self.progress.spp = 0;
         self.started = Instant::now();
     }
