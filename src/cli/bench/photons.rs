@@ -57,7 +57,7 @@ fn time_estimates(
     let t0 = Instant::now();
     let mut sum = 0.0;
     for (hit, wo) in points {
-        let sh = Shading::new(hit, *wo);
+        let sh = Shading::new(hit, *wo, scene.material(hit.material));
         let material = scene.material(hit.material);
         sum += PhotonMaps::estimate(map, s, hit, material, &sh, *wo, 0..=u32::MAX, &mut scratch)
             .element_sum();

@@ -81,7 +81,7 @@ impl Integrator for PathTracer {
             if scatterings >= self.max_depth {
                 break;
             }
-            let sh = Shading::new(&hit, wo);
+            let sh = Shading::new(&hit, wo, material);
             if material.is_diffuse_like() {
                 l += beta * nee.estimate(scene, &hit, material, &sh, wo, sampler, counter);
             }

@@ -64,7 +64,7 @@ pub fn walk_to_diffuse(
         {
             *l += beta * *radiance;
         }
-        let sh = Shading::new(&hit, wo);
+        let sh = Shading::new(&hit, wo, material);
         if material.is_diffuse_like() {
             let vertex = DiffuseVertex { hit, wo, sh, beta, index };
             return WalkEnd { vertex: Some(vertex), distance };

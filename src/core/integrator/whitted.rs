@@ -55,7 +55,7 @@ impl Whitted {
         if scatterings >= self.max_depth {
             return Vec3::ZERO;
         }
-        let sh = Shading::new(&hit, wo);
+        let sh = Shading::new(&hit, wo, material);
         match material {
             Material::Diffuse { .. } | Material::Phong { .. } | Material::Emissive { .. } => {
                 emitted + direct_point_lights(scene, &hit, material, &sh, wo, counter)

@@ -25,13 +25,25 @@ pub struct Shading {
     /// True when `wo` is on the outside (the side the geometric normal points to).
     pub outside: bool,
     pub uv: Vec2,
+    /// The material's diffuse colour here (zero for materials with none): its texture is
+    /// read once per hit, as pbrt builds a BSDF once, and not at every evaluation (a pixel
+    /// of the photon preview evaluated it about seven times).
+    pub kd: Vec3,
 }
 
 impl Shading {
-    pub fn new(hit: &SurfaceHit, wo: Vec3) -> Shading {
+    /// The frame at `hit` of `material` (the hit's own) seen from `wo`.
+    pub fn new(hit: &SurfaceHit, wo: Vec3, material: &Material) -> Shading {
         let outside = hit.n.dot(wo) > 0.0;
         let s = if outside { 1.0 } else { -1.0 };
-        Shading { n: hit.ns * s, ng: hit.n * s, n_outward: hit.ns, outside, uv: hit.uv }
+        Shading {
+            n: hit.ns * s,
+            ng: hit.n * s,
+            n_outward: hit.ns,
+            outside,
+            uv: hit.uv,
+            kd: material.diffuse_colour(hit.uv),
+        }
     }
 }
 
@@ -63,7 +75,7 @@ impl Material {
     /// directions in the upper hemisphere, where [`Material::eval_bsdf`] gives it), or None.
     pub fn lambertian(&self, sh: &Shading) -> Option<Vec3> {
         match self {
-            Material::Diffuse { albedo } => Some(albedo.eval(sh.uv) * FRAC_1_PI),
+            Material::Diffuse { .. } => Some(sh.kd * FRAC_1_PI),
             Material::Emissive { albedo, .. } if albedo.max_element() > 0.0 => {
                 Some(*albedo * FRAC_1_PI)
             }
@@ -77,14 +89,12 @@ impl Material {
         }
         let cos = wi.dot(sh.n);
         match self {
-            Material::Diffuse { albedo } => {
-                (albedo.eval(sh.uv) * FRAC_1_PI, cosine_hemisphere_pdf(cos))
-            }
+            Material::Diffuse { .. } => (sh.kd * FRAC_1_PI, cosine_hemisphere_pdf(cos)),
             Material::Emissive { albedo, .. } if albedo.max_element() > 0.0 => {
                 (*albedo * FRAC_1_PI, cosine_hemisphere_pdf(cos))
             }
-            Material::Phong { diffuse, specular, shininess } => {
-                let kd = diffuse.eval(sh.uv);
+            Material::Phong { specular, shininess, .. } => {
+                let kd = sh.kd;
                 let pd = Self::phong_diffuse_probability(kd, *specular);
                 let cos_alpha = reflect(wo, sh.n).dot(wi).max(0.0);
                 let lobe = power_cosine_pdf(cos_alpha, *shininess);
@@ -104,9 +114,8 @@ impl Material {
                     return None;
                 }
                 let wi = match self {
-                    Material::Phong { diffuse, specular, shininess }
-                        if u_lobe
-                            >= Self::phong_diffuse_probability(diffuse.eval(sh.uv), *specular) =>
+                    Material::Phong { specular, shininess, .. }
+                        if u_lobe >= Self::phong_diffuse_probability(sh.kd, *specular) =>
                     {
                         Frame::from_normal(reflect(wo, sh.n)).to_world(power_cosine(u, *shininess))
                     }
@@ -183,7 +192,7 @@ mod tests {
     /// The mean sampled weight estimates the directional albedo; it must match the
     /// albedo obtained by integrating f cos with uniform hemisphere samples.
     fn albedo_two_ways(m: &Material, wo: Vec3) -> (f32, f32) {
-        let sh = Shading::new(&flat_hit(), wo);
+        let sh = Shading::new(&flat_hit(), wo, m);
         let mut r = Pcg32::new(11, 3);
         let n = 400_000;
         let (mut a, mut b) = (0.0f64, 0.0f64);
@@ -230,7 +239,7 @@ mod tests {
     fn dielectric_splits_by_fresnel_and_conserves_energy() {
         let m = Material::Dielectric { ior: 1.5, tint: Vec3::ONE };
         let wo = Vec3::new(0.6, 0.8, 0.0);
-        let sh = Shading::new(&flat_hit(), wo);
+        let sh = Shading::new(&flat_hit(), wo, &m);
         let kr = fresnel_dielectric(0.8, 1.5);
         let mut r = Pcg32::new(1, 1);
         let (mut refl, mut n) = (0, 100_000);
@@ -246,7 +255,7 @@ mod tests {
         assert!((refl as f32 / n as f32 - kr).abs() < 0.01);
         assert!((radiance_weight / n as f64 - 1.0).abs() < 1e-6);
         // From inside beyond the critical angle: always reflected.
-        let inside = Shading::new(&flat_hit(), Vec3::new(0.9, -0.2, 0.0).normalize());
+        let inside = Shading::new(&flat_hit(), Vec3::new(0.9, -0.2, 0.0).normalize(), &m);
         n = 1000;
         for _ in 0..n {
             let s = m

@@ -71,6 +71,16 @@ impl Material {
         matches!(self, Material::Mirror { .. } | Material::Dielectric { .. })
     }
 
+    /// The diffuse colour at `uv` (Lambertian albedo, Phong's diffuse part), zero for
+    /// materials with no diffuse part.
+    pub fn diffuse_colour(&self, uv: Vec2) -> Vec3 {
+        match self {
+            Material::Diffuse { albedo } => albedo.eval(uv),
+            Material::Phong { diffuse, .. } => diffuse.eval(uv),
+            _ => Vec3::ZERO,
+        }
+    }
+
     pub fn is_textured(&self) -> bool {
         match self {
             Material::Diffuse { albedo } => albedo.is_textured(),

@@ -361,7 +361,7 @@ fn trace_one(
         } else if !material.is_specular() {
             return; // an emitter that reflects nothing absorbs the photon
         }
-        let sh = Shading::new(&hit, wo);
+        let sh = Shading::new(&hit, wo, material);
         let Some(bs) = material.sample_bsdf(&sh, wo, rng.get_1d(), rng.get_2d()) else {
             return;
         };

@@ -82,8 +82,8 @@ struct CameraVertex<'a> {
 /// there (1 for clear glass).
 fn continuation(material: &Material, sh: &Shading) -> f32 {
     let albedo = match material {
-        Material::Diffuse { albedo } => albedo.eval(sh.uv),
-        Material::Phong { diffuse, specular, .. } => diffuse.eval(sh.uv) + *specular,
+        Material::Diffuse { .. } => sh.kd,
+        Material::Phong { specular, .. } => sh.kd + *specular,
         Material::Mirror { color } => *color,
         Material::Dielectric { tint, .. } => *tint,
         Material::Emissive { albedo, .. } => *albedo,
@@ -172,7 +172,7 @@ impl Pass<'_> {
                 return; // an emitter that reflects nothing absorbs it
             }
             let wo = -s.ray.d;
-            let sh = Shading::new(&hit, wo);
+            let sh = Shading::new(&hit, wo, material);
             let cos = wo.dot(sh.n).abs();
             if cos <= 0.0 {
                 return;
@@ -274,14 +274,14 @@ impl Pass<'_> {
                 break;
             };
             let wo = -s.ray.d;
-            let sh = Shading::new(&hit, wo);
+            let material = scene.material(hit.material);
+            let sh = Shading::new(&hit, wo, material);
             let cos = wo.dot(sh.n).abs();
             if cos <= 0.0 {
                 break;
             }
             let from = s.ray.o;
             s.mis.arrive(hit.t, cos);
-            let material = scene.material(hit.material);
             if let Material::Emissive { radiance, .. } = material
                 && hit.n.dot(wo) > 0.0
             {
