@@ -11,7 +11,7 @@ For each scene:
   3. Mitsuba renders at a sample count calibrated in this run to the same wall time
      (two short runs fit its fixed cost of loading and compiling plus a cost per sample),
      in passes of at most --mitsuba-pass-spp samples (not with --no-mitsuba);
-  4. prints relMSE (mean over pixels of (x - r)^2 / (r^2 + 0.01), the worst 0.1% of
+  4. prints, for each of --seconds, relMSE (mean over pixels of (x - r)^2 / (r^2 + 0.01), the worst 0.1% of
      pixels left out), seconds, samples per pixel, efficiency caustic / Mitsuba (relMSE x
      seconds of Mitsuba over caustic's; higher is better), the same by each process's CPU
      time (steadier than wall time on a shared machine), and the image means with the
@@ -23,6 +23,8 @@ Usage:
     python3 scripts/equal_time.py scenes/box_glass_mirror.toml [...] --seconds 30
         [--reference-spp 4096] [--rounds 1] [--threads 2] [--out /tmp/caustic-equal-time]
         [--integrators path,photon,sppm] [--no-mitsuba]
+    With several budgets (--seconds 8,30,240) it also writes --out/SCENE_error_vs_time.csv and
+    its log-log plot, SCENE_error_vs_time.png (`caustic bench plot`).
 """
 import argparse, hashlib, os, re, resource, subprocess, sys, time
 import numpy as np
@@ -77,7 +79,7 @@ def scene_key(path):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("scenes", nargs="+")
-    ap.add_argument("--seconds", type=float, default=30.0)
+    ap.add_argument("--seconds", default="30", help="wall-time budgets, comma-separated (several: a CSV and a log-log plot per scene)")
     ap.add_argument("--reference-spp", type=int, default=4096)
     ap.add_argument("--rounds", type=int, default=1, help="renders per renderer (medians reported)")
     ap.add_argument("--threads", type=int, default=os.cpu_count())
@@ -89,6 +91,7 @@ def main():
                     help="caustic integrators to render, comma-separated (each against Mitsuba's path tracer)")
     ap.add_argument("--no-mitsuba", action="store_true", help="only caustic's integrators (the reference is still Mitsuba's)")
     a = ap.parse_args()
+    times = [float(t) for t in a.seconds.split(",")]
     os.makedirs(os.path.join(a.out, "refs"), exist_ok=True)
     rows = []
     for scene in a.scenes:
@@ -106,7 +109,7 @@ def main():
         ref_noise = 0.0 if a.no_twin_correction else 0.25 * rel_mse(refs[0], refs[1])
 
         integrators = a.integrators.split(",")
-        res = {i: [] for i in integrators}
+        fixed = rate = None
         if not a.no_mitsuba:
             # Mitsuba's cost model in this run: fixed + spp / rate.
             probe = os.path.join(a.out, f"{name}_mitsuba_probe.exr")
@@ -114,39 +117,64 @@ def main():
             t_hi, s_hi = mitsuba(scene, probe, 128, 8, a.mitsuba_pass_spp)
             rate = (s_hi - s_lo) / max(t_hi - t_lo, 1e-3)
             fixed = max(t_lo - s_lo / rate, 0.0)
-            m_spp = max(1, int((a.seconds - fixed) * rate))
-            res["mitsuba"] = []
-        for r in range(a.rounds):
-            for integ in integrators:
-                cpath = os.path.join(a.out, f"{name}_{integ}{r}.exr")
-                t, spp = caustic(a.caustic, scene, cpath, a.seconds, 11 + r, a.threads, integ)
-                img = read_exr(cpath)
-                res[integ].append((max(rel_mse(img, ref) - ref_noise, 0.0), t, spp, img.mean(), caustic.cpu))
+        for seconds in times:
+            res = {i: [] for i in integrators}
             if not a.no_mitsuba:
-                mpath = os.path.join(a.out, f"{name}_mitsuba{r}.exr")
-                t, spp = mitsuba(scene, mpath, m_spp, 101 + r, a.mitsuba_pass_spp)
-                img = read_exr(mpath)
-                res["mitsuba"].append((max(rel_mse(img, ref) - ref_noise, 0.0), t, spp, img.mean(), mitsuba.cpu))
-        med = {k: tuple(float(np.median([x[i] for x in v])) for i in range(5)) for k, v in res.items()}
-        rows.append((name, med, ref.mean()))
-        for k, c in med.items():
-            print(f"{name} {k}: relMSE {c[0]:.4g} in {c[1]:.1f} s ({c[2]:.0f} spp, mean {c[3]:.5f}, CPU {c[4]:.1f} s); "
-                  f"reference mean {ref.mean():.5f} (its noise {ref_noise:.2g})", file=sys.stderr)
+                m_spp = max(1, int((seconds - fixed) * rate))
+                res["mitsuba"] = []
+            tag = f"{seconds:g}s"
+            for r in range(a.rounds):
+                for integ in integrators:
+                    cpath = os.path.join(a.out, f"{name}_{integ}_{tag}_{r}.exr")
+                    t, spp = caustic(a.caustic, scene, cpath, seconds, 11 + r, a.threads, integ)
+                    img = read_exr(cpath)
+                    res[integ].append((max(rel_mse(img, ref) - ref_noise, 0.0), t, spp, img.mean(), caustic.cpu))
+                if not a.no_mitsuba:
+                    mpath = os.path.join(a.out, f"{name}_mitsuba_{tag}_{r}.exr")
+                    t, spp = mitsuba(scene, mpath, m_spp, 101 + r, a.mitsuba_pass_spp)
+                    img = read_exr(mpath)
+                    res["mitsuba"].append((max(rel_mse(img, ref) - ref_noise, 0.0), t, spp, img.mean(), mitsuba.cpu))
+            med = {k: tuple(float(np.median([x[i] for x in v])) for i in range(5)) for k, v in res.items()}
+            rows.append((name, seconds, med, ref.mean()))
+            for k, c in med.items():
+                print(f"{name} {k} {tag}: relMSE {c[0]:.4g} in {c[1]:.1f} s ({c[2]:.0f} spp, mean {c[3]:.5f}, CPU {c[4]:.1f} s); "
+                      f"reference mean {ref.mean():.5f} (its noise {ref_noise:.2g})", file=sys.stderr, flush=True)
+        if len(times) > 1:
+            plot(a, name, [row for row in rows if row[0] == name])
 
-    print(f"\n{a.seconds:g} s each, {a.threads} threads, {a.rounds} round(s), reference: Mitsuba 2 x {a.reference_spp} spp"
-          f"{'' if a.no_twin_correction else ' (its noise subtracted)'}\n")
-    print("| scene | renderer | relMSE | s | spp | relMSE / caustic path's | efficiency / Mitsuba's | by CPU time "
-          "| mean / reference's |")
-    print("|---|---|---|---|---|---|---|---|---|")
-    for name, med, ref_mean in rows:
-        m, p = med.get("mitsuba"), med.get("path")
-        for k, c in med.items():
-            eff = f"{(m[0] * m[1]) / (c[0] * c[1]):.2f}" if m and c[0] > 0 else "-"
-            eff_cpu = f"{(m[0] * m[4]) / (c[0] * c[4]):.2f}" if m and c[0] > 0 else "-"
-            vs_path = f"{c[0] / p[0]:.2f}" if p and p[0] > 0 else "-"
-            label = "Mitsuba 3 path" if k == "mitsuba" else f"caustic {k}"
-            print(f"| {name} | {label} | {c[0]:.4g} | {c[1]:.1f} | {c[2]:.0f} | {vs_path} | {eff} | {eff_cpu} "
-                  f"| {c[3] / ref_mean:.4f} |")
+    for seconds in times:
+        print(f"\n{seconds:g} s each, {a.threads} threads, {a.rounds} round(s), reference: Mitsuba 2 x {a.reference_spp} spp"
+              f"{'' if a.no_twin_correction else ' (its noise subtracted)'}\n")
+        print("| scene | renderer | relMSE | s | spp | relMSE / caustic path's | efficiency / Mitsuba's | by CPU time "
+              "| mean / reference's |")
+        print("|---|---|---|---|---|---|---|---|---|")
+        for name, sec, med, ref_mean in rows:
+            if sec != seconds:
+                continue
+            m, p = med.get("mitsuba"), med.get("path")
+            for k, c in med.items():
+                eff = f"{(m[0] * m[1]) / (c[0] * c[1]):.2f}" if m and c[0] > 0 else "-"
+                eff_cpu = f"{(m[0] * m[4]) / (c[0] * c[4]):.2f}" if m and c[0] > 0 else "-"
+                vs_path = f"{c[0] / p[0]:.2f}" if p and p[0] > 0 else "-"
+                label = "Mitsuba 3 path" if k == "mitsuba" else f"caustic {k}"
+                print(f"| {name} | {label} | {c[0]:.4g} | {c[1]:.1f} | {c[2]:.0f} | {vs_path} | {eff} | {eff_cpu} "
+                      f"| {c[3] / ref_mean:.4f} |")
+
+
+def plot(a, name, rows):
+    """Writes --out/NAME_error_vs_time.csv (every renderer's median at every budget) and its
+    log-log plot, drawn by `caustic bench plot`."""
+    csv = os.path.join(a.out, f"{name}_error_vs_time.csv")
+    with open(csv, "w") as f:
+        f.write("renderer,budget,seconds,spp,relMSE,mean_over_reference,cpu_seconds\n")
+        for _, sec, med, ref_mean in rows:
+            for k, c in med.items():
+                label = "Mitsuba 3 path" if k == "mitsuba" else f"caustic {k}"
+                f.write(f"{label},{sec:g},{c[1]:.3f},{c[2]:.0f},{c[0]:.6e},{c[3] / ref_mean:.5f},{c[4]:.2f}\n")
+    png = os.path.join(a.out, f"{name}_error_vs_time.png")
+    subprocess.run([a.caustic, "bench", "plot", csv, "-o", png, "--title", f"{name}: relMSE against time, {a.threads} threads",
+                    "--y-label", "relMSE less the reference's noise" if not a.no_twin_correction else "relMSE"],
+                   check=True)
 
 
 if __name__ == "__main__":

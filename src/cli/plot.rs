@@ -61,7 +61,13 @@ pub fn error_vs_time(
         .x_labels(12)
         .y_labels(12)
         .x_label_formatter(&|x| {
-            format!("{x:.3}").trim_end_matches('0').trim_end_matches('.').to_string()
+            // Only 1, 2 and 5 of each decade: the others crowd into each other near its end.
+            let mantissa = x / 10f64.powf(x.log10().floor());
+            if [1.0, 2.0, 5.0].iter().any(|m| (mantissa - m).abs() < 1e-6 * m) {
+                format!("{x:.3}").trim_end_matches('0').trim_end_matches('.').to_string()
+            } else {
+                String::new()
+            }
         })
         .y_label_formatter(&|y| format!("{y:.0e}"))
         .label_style(("sans-serif", 14))
@@ -82,6 +88,7 @@ pub fn error_vs_time(
     }
     chart
         .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .label_font(("sans-serif", 15))

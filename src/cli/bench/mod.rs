@@ -1,11 +1,12 @@
 //! `caustic bench`: measurements, one file each. `error` (error against render time per
 //! integrator), `edit` (latency of edits in the session), `stress` (a numerical soak),
-//! `raycast` (ray-casting throughput on a mesh) and `photons` (the photon mapper's parts
-//! timed apart).
+//! `raycast` (ray-casting throughput on a mesh), `photons` (the photon mapper's parts timed
+//! apart) and `plot` (a log-log plot of error against time from a CSV).
 
 pub mod edit;
 pub mod error;
 pub mod photons;
+pub mod plot;
 pub mod raycast;
 pub mod stress;
 
@@ -27,6 +28,8 @@ pub enum BenchCommand {
     /// The photon mapper's parts timed apart: photon pass, kd-trees, irradiance
     /// precompute, k-nearest estimates per second.
     Photons(photons::PhotonBenchArgs),
+    /// A log-log plot of error against time from a CSV (series, seconds, error columns).
+    Plot(plot::PlotArgs),
 }
 
 pub fn run(cmd: &BenchCommand) -> Result<(), String> {
@@ -36,6 +39,7 @@ pub fn run(cmd: &BenchCommand) -> Result<(), String> {
         BenchCommand::Stress(args) => stress::run(args),
         BenchCommand::Raycast(args) => raycast::run(args),
         BenchCommand::Photons(args) => photons::run(args),
+        BenchCommand::Plot(args) => plot::run(args),
     }
 }
 
