@@ -246,3 +246,64 @@ fn a_bad_edit_reports_an_error_and_a_good_one_recovers() {
     s.update(d);
     assert!(s.wait().is_ok());
 }
+
+/// Polls until `f` holds (at most `limit`); false if it never did.
+fn eventually(limit: Duration, f: impl Fn() -> bool) -> bool {
+    let start = Instant::now();
+    while start.elapsed() < limit {
+        if f() {
+            return true;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    f()
+}
+
+#[test]
+fn a_paused_render_holds_its_samples_and_clock_and_resumes_where_it_was() {
+    let s = session_with(doc("cornell.toml", 48), SessionOptions { budget: Budget::Unlimited, ..options(1) });
+    assert!(eventually(Duration::from_secs(20), || s.progress().spp >= 3), "no refinement");
+    s.pause();
+    assert!(s.progress().paused);
+    // A tile under way may finish; after that nothing moves.
+    std::thread::sleep(Duration::from_millis(300));
+    let held = (s.progress().spp, s.stats().runs.tiles, s.progress().elapsed);
+    std::thread::sleep(Duration::from_millis(400));
+    let later = (s.progress().spp, s.stats().runs.tiles, s.progress().elapsed);
+    assert_eq!(held, later, "the render moved while paused");
+    s.resume();
+    assert!(!s.progress().paused);
+    let spp = held.0;
+    assert!(eventually(Duration::from_secs(20), || s.progress().spp >= spp + 2), "no refinement after resume");
+    // Paused time is not render time.
+    assert!(s.progress().elapsed < held.2 + Duration::from_secs(20));
+}
+
+#[test]
+fn an_unlimited_render_goes_past_the_scenes_samples_and_a_budget_stops_it_later() {
+    let d = doc("cornell.toml", 32);
+    let samples = 2;
+    let s = session_with(d.clone(), options(samples));
+    s.wait().unwrap();
+    assert_eq!(s.progress().spp, samples);
+    assert!(s.progress().done);
+    // A larger budget: the stopped render goes on from where it was, not from the start.
+    let tiles = s.stats().runs.tiles;
+    s.set_budget(Budget::Samples(6));
+    s.wait().unwrap();
+    assert_eq!(s.progress().spp, 6);
+    assert_eq!(s.stats().runs.base_pass, 1, "the image started again");
+    assert!(s.stats().runs.tiles > tiles);
+    // Unlimited: it keeps refining until told otherwise.
+    s.set_budget(Budget::Unlimited);
+    assert!(eventually(Duration::from_secs(20), || s.progress().spp >= 9), "stopped at {}", s.progress().spp);
+    assert!(!s.progress().done);
+    s.set_budget(Budget::Samples(1));
+    assert!(eventually(Duration::from_secs(20), || s.progress().done));
+    let stopped = s.progress().spp;
+    std::thread::sleep(Duration::from_millis(200));
+    assert_eq!(s.progress().spp, stopped);
+    // The film equals a fresh render of as many samples (passes are deterministic).
+    let fresh = session_with(d, options(stopped)).wait().unwrap();
+    assert!(s.film() == fresh, "refining past the budget changed the samples");
+}

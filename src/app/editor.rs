@@ -10,6 +10,15 @@ use std::path::{Path, PathBuf};
 /// Most undo steps kept.
 const UNDO_LIMIT: usize = 200;
 
+/// When the window's render stops: never (the default: it refines until paused or
+/// stopped), at the scene's `samples` (the command line's budget), or after a time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum StopAt {
+    Never,
+    Samples,
+    Seconds(f32),
+}
+
 pub struct Editor {
     pub doc: SceneDoc,
     /// The file the document came from or was saved to.
@@ -30,16 +39,19 @@ pub struct Editor {
     pub recovery_path: Option<PathBuf>,
     /// The widget of the last edit: consecutive edits by one drag make one undo step.
     last_tag: Option<u64>,
+    /// When the render stops.
+    pub stop_at: StopAt,
 }
 
 impl Editor {
-    /// An editor on `doc`; rendering starts at once.
+    /// An editor on `doc`; rendering starts at once and goes on until paused or stopped.
     pub fn new(doc: SceneDoc, path: Option<PathBuf>, base_dir: PathBuf) -> Editor {
+        let stop_at = StopAt::Never;
         let session = Session::new(
             doc.clone(),
             base_dir.clone(),
             SessionOptions {
-                budget: Budget::Samples(doc.render.samples.max(1)),
+                budget: budget(stop_at, &doc),
                 previews: true,
                 photon_density: true,
                 ..Default::default()
@@ -58,6 +70,22 @@ impl Editor {
             selected_object: None,
             recovery_path: None,
             last_tag: None,
+            stop_at,
+        }
+    }
+
+    /// Changes when the render stops; a render stopped at a smaller budget goes on.
+    pub fn set_stop_at(&mut self, stop_at: StopAt) {
+        self.stop_at = stop_at;
+        self.session.set_budget(budget(stop_at, &self.doc));
+    }
+
+    /// Holds the render, or lets a held one go on.
+    pub fn toggle_pause(&self) {
+        if self.session.progress().paused {
+            self.session.resume();
+        } else {
+            self.session.pause();
         }
     }
 
@@ -99,6 +127,8 @@ impl Editor {
         self.dirty = true;
         self.error = self.doc.validate().err().map(|e| e.to_string());
         self.session.update(self.doc.clone());
+        // The scene's `samples` may be the stop condition.
+        self.session.set_budget(budget(self.stop_at, &self.doc));
         self.generation += 1;
         self.write_recovery();
     }
@@ -132,9 +162,10 @@ impl Editor {
         match load_scene_doc(path) {
             Ok((doc, _)) => {
                 let base = path.parent().unwrap_or(Path::new(".")).to_path_buf();
-                let recovery = self.recovery_path.take();
+                let (recovery, stop_at) = (self.recovery_path.take(), self.stop_at);
                 *self = Editor::new(doc, Some(path.to_path_buf()), base);
                 self.recovery_path = recovery;
+                self.set_stop_at(stop_at);
                 true
             }
             Err(e) => {
@@ -175,6 +206,15 @@ impl Editor {
             })
         });
         self.selected_object = Some(self.doc.objects.len() - 1);
+    }
+}
+
+/// The session's budget for a stop condition.
+fn budget(stop_at: StopAt, doc: &SceneDoc) -> Budget {
+    match stop_at {
+        StopAt::Never => Budget::Unlimited,
+        StopAt::Samples => Budget::Samples(doc.render.samples.max(1)),
+        StopAt::Seconds(s) => Budget::Time(std::time::Duration::from_secs_f32(s.max(0.1))),
     }
 }
 

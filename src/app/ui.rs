@@ -2,7 +2,7 @@
 //! thread; confirmation before unsaved edits are dropped; a recovery file offered at start;
 //! undo and redo with keyboard shortcuts; errors shown in the window, never fatal.
 
-use super::editor::{Editor, default_recovery_path};
+use super::editor::{Editor, StopAt, default_recovery_path};
 use super::panels::{TextureRequest, side_panel};
 use super::viewport::{Overlay, Viewport};
 use crate::core::image_io::write_image;
@@ -37,6 +37,10 @@ pub struct CausticApp {
     pub notice: Option<String>,
     /// With CAUSTIC_PROFILE_UI set: durations of the UI's frames, reported to stderr.
     frame_times: Option<Vec<f64>>,
+    /// The image's estimated relMSE, for the (generation, samples per pixel) it was taken at.
+    noise: Option<((u64, u32), Option<f64>)>,
+    /// The time the "stop after" field offers, in seconds.
+    stop_seconds: f32,
 }
 
 const RECENT_KEY: &str = "caustic.recent";
@@ -75,6 +79,8 @@ impl CausticApp {
             quitting: false,
             notice: None,
             frame_times: std::env::var_os("CAUSTIC_PROFILE_UI").map(|_| Vec::new()),
+            noise: None,
+            stop_seconds: 60.0,
         }
     }
 
@@ -148,9 +154,10 @@ impl CausticApp {
     fn perform(&mut self, action: Pending) {
         match action {
             Pending::New => {
-                let recovery = self.editor.recovery_path.clone();
+                let (recovery, stop_at) = (self.editor.recovery_path.clone(), self.editor.stop_at);
                 self.editor = Editor::default_scene();
                 self.editor.recovery_path = recovery;
+                self.editor.set_stop_at(stop_at);
             }
             Pending::Open(Some(p)) => self.open(&p),
             Pending::Open(None) => self.dialog("open"),
@@ -211,6 +218,10 @@ impl CausticApp {
         if pressed(Modifiers::COMMAND, Key::Q) {
             self.request(Pending::Quit);
         }
+        // P holds or resumes the render, unless a text field is being typed in.
+        if !ui.ctx().egui_wants_keyboard_input() && pressed(Modifiers::NONE, Key::P) {
+            self.editor.toggle_pause();
+        }
     }
 
     fn menu(&mut self, ui: &mut egui::Ui) {
@@ -263,6 +274,32 @@ impl CausticApp {
                 ui.add(egui::Slider::new(&mut self.viewport.exposure, -6.0..=6.0).text("Exposure"));
             });
             ui.menu_button("Render", |ui| {
+                let paused = self.editor.session.progress().paused;
+                if ui.button(if paused { "Resume (P)" } else { "Pause (P)" }).clicked() {
+                    self.editor.toggle_pause();
+                }
+                ui.separator();
+                ui.label("Stop refining");
+                let mut stop = self.editor.stop_at;
+                ui.radio_value(&mut stop, StopAt::Never, "never");
+                let samples = self.editor.doc.render.samples;
+                ui.radio_value(&mut stop, StopAt::Samples, format!("at the scene's samples ({samples} spp)"));
+                ui.horizontal(|ui| {
+                    let timed = matches!(stop, StopAt::Seconds(_));
+                    if ui.radio(timed, "after").clicked() {
+                        stop = StopAt::Seconds(self.stop_seconds);
+                    }
+                    let changed = ui
+                        .add(egui::DragValue::new(&mut self.stop_seconds).range(0.1..=86_400.0).suffix(" s"))
+                        .changed();
+                    if changed && timed {
+                        stop = StopAt::Seconds(self.stop_seconds);
+                    }
+                });
+                if stop != self.editor.stop_at {
+                    self.editor.set_stop_at(stop);
+                }
+                ui.separator();
                 if ui.button("Restart").clicked() {
                     let d = self.editor.doc.clone();
                     self.editor.session.cancel();
@@ -274,18 +311,34 @@ impl CausticApp {
             });
             ui.menu_button("Help", |ui| {
                 ui.label("caustic: a progressive, physically based ray tracer.");
-                ui.label("Drag in the image to orbit, scroll to zoom. Ctrl+Z / Ctrl+Shift+Z undo and redo.");
+                ui.label("Drag in the image to orbit, scroll to zoom. Ctrl+Z / Ctrl+Shift+Z undo and redo. P pauses and resumes the render.");
             });
         });
+    }
+
+    /// The image's estimated relMSE, computed again only when it has new samples.
+    fn estimated_noise(&mut self, generation: u64, spp: u32) -> Option<f64> {
+        match self.noise {
+            Some((key, value)) if key == (generation, spp) => value,
+            _ => {
+                let value = crate::core::metrics::estimated_rel_mse(&self.editor.session.film());
+                self.noise = Some(((generation, spp), value));
+                value
+            }
+        }
     }
 
     fn status(&mut self, ui: &mut egui::Ui) {
         let p = self.editor.session.progress();
         let st = self.editor.session.stats();
+        let noise = match self.estimated_noise(p.generation, p.spp) {
+            Some(e) => format!(" | noise ±{:.2}% (relMSE {e:.1e})", 100.0 * e.sqrt()),
+            None => String::new(),
+        };
+        let pass = if p.paused { "Paused".to_string() } else { format!("{:?}", p.pass) };
         ui.horizontal(|ui| {
             ui.label(format!(
-                "{:?} | {} spp | {:.1} s | {:.2} Mrays/s | edges {}",
-                p.pass,
+                "{pass} | {} spp | {:.1} s | {:.2} Mrays/s{noise} | edges {}",
                 p.spp,
                 p.elapsed.as_secs_f64(),
                 p.rays_per_second / 1e6,
@@ -392,7 +445,8 @@ impl CausticApp {
         });
         egui::CentralPanel::default().show(ui, |ui| self.viewport.show(ui, &mut self.editor));
         self.dialogs_windows(ui);
-        if !self.editor.session.progress().done {
+        let p = self.editor.session.progress();
+        if !p.done && !p.paused {
             ui.ctx().request_repaint_after(std::time::Duration::from_millis(30));
         }
     }

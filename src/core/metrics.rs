@@ -141,9 +141,56 @@ pub fn heatmap(image: &[Vec3], reference: &[Vec3]) -> Vec<u8> {
         .collect()
 }
 
+/// The relMSE an image is expected to have against the true one, estimated from its own
+/// samples with no reference: the mean over pixels of each pixel mean's variance (from the
+/// film's sums of squares) over (mean^2 + 0.01), relMSE's weighting. Pixels with fewer than
+/// two samples are left out; None when no pixel has two (integrators whose film holds one
+/// running estimate per pixel).
+pub fn estimated_rel_mse(film: &crate::core::film::Film) -> Option<f64> {
+    let (mut sum, mut n) = (0.0f64, 0usize);
+    for p in &film.pixels {
+        if p.count < 2 || !p.sum.is_finite() || !p.sum_sq.is_finite() {
+            continue;
+        }
+        let k = p.count as f32;
+        let mean = p.sum / k;
+        // Unbiased sample variance over k - 1, then the variance of the mean (over k).
+        let var = ((p.sum_sq - p.sum * mean) / (k - 1.0)).max(Vec3::ZERO) / k;
+        let e = var / (mean * mean + Vec3::splat(RELATIVE_EPSILON));
+        sum += ((e.x + e.y + e.z) / 3.0) as f64;
+        n += 1;
+    }
+    (n > 0).then(|| sum / n as f64)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_estimated_rel_mse_predicts_the_error_against_the_true_image() {
+        use crate::core::film::Film;
+        use crate::core::math::rng::Pcg32;
+        let (w, h, k) = (100u32, 100u32, 8);
+        let mut film = Film::new(w, h);
+        let mut rng = Pcg32::new(3, 7);
+        for p in &mut film.pixels {
+            for _ in 0..k {
+                p.add(Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()));
+            }
+        }
+        // Uniform samples on [0, 1): the mean's variance is 1 / (12 k) about 0.5.
+        let expected = (1.0 / (12.0 * k as f64)) / (0.25 + RELATIVE_EPSILON as f64);
+        let estimate = estimated_rel_mse(&film).unwrap();
+        assert!((estimate / expected - 1.0).abs() < 0.03, "{estimate} against {expected}");
+        let truth = vec![Vec3::splat(0.5); (w * h) as usize];
+        let actual = compare(&film.image(), &truth).unwrap().rel_mse;
+        assert!((estimate / actual - 1.0).abs() < 0.05, "{estimate} against {actual}");
+        // One sample per pixel says nothing about the noise.
+        let mut single = Film::new(2, 2);
+        single.pixels.iter_mut().for_each(|p| p.add(Vec3::ONE));
+        assert_eq!(estimated_rel_mse(&single), None);
+    }
 
     #[test]
     fn identical_images_have_zero_error() {

@@ -2,6 +2,7 @@
 //! cancels, and reads progress, stats and images without stopping the workers.
 
 use super::options::SessionOptions;
+use crate::core::render::Budget;
 use super::progress::{Progress, SessionStats, Snapshot};
 use super::state::{Shared, State};
 use super::worker::Worker;
@@ -43,7 +44,7 @@ impl Session {
         options: SessionOptions,
     ) -> Session {
         let shared = Arc::new(Shared {
-            state: Mutex::new(State::new(doc.clone())),
+            state: Mutex::new(State::new(doc.clone(), options.budget)),
             wake: Condvar::new(),
             generation: AtomicU64::new(1),
         });
@@ -94,7 +95,54 @@ impl Session {
         st.pending = Some(doc);
         st.idle = false;
         st.progress.done = false;
+        // An edit asks for a new image: a held render goes on.
+        st.paused_since = None;
+        st.progress.paused = false;
         self.shared.wake.notify_all();
+    }
+
+    /// Holds the render: no tile starts (an integrator's own iteration finishes first) and
+    /// the clock stands still, until `resume` or an edit.
+    pub fn pause(&self) {
+        let mut st = self.shared.lock();
+        if st.paused_since.is_none() {
+            st.paused_since = Some(std::time::Instant::now());
+        }
+        st.progress.paused = true;
+    }
+
+    /// Lets a held render go on; after a `cancel`, or a budget met, goes on refining if the
+    /// budget allows more.
+    pub fn resume(&self) {
+        let mut st = self.shared.lock();
+        if let Some(t) = st.paused_since.take() {
+            st.started += t.elapsed();
+        }
+        st.progress.paused = false;
+        self.go_on_if_allowed(&mut st);
+        self.shared.wake.notify_all();
+    }
+
+    /// Changes when the render stops (a sample count, a time, or never). A render that had
+    /// stopped at a smaller budget goes on.
+    pub fn set_budget(&self, budget: Budget) {
+        let mut st = self.shared.lock();
+        st.budget = budget;
+        self.go_on_if_allowed(&mut st);
+        self.shared.wake.notify_all();
+    }
+
+    /// The budget the render stops at.
+    pub fn budget(&self) -> Budget {
+        self.shared.lock().budget
+    }
+
+    fn go_on_if_allowed(&self, st: &mut State) {
+        let stopped = st.progress.done && st.pending.is_none() && st.progress.error.is_none();
+        if stopped && st.paused_since.is_none() && !st.budget.met(st.progress.spp, st.elapsed()) {
+            st.resume = true;
+            st.idle = false;
+        }
     }
 
     /// Stops the current work (the image so far stays) until the next `update`.
@@ -169,7 +217,7 @@ impl Session {
         Ok(st.combined())
     }
 
-    /// Waits until the worker has nothing to do (budget met, cancelled, or failed).
+    /// Waits until the worker has nothing to do (budget met, cancelled, paused, or failed).
     pub fn wait_idle(&self) {
         drop(self.wait_for_idle());
     }

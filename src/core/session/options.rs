@@ -5,6 +5,7 @@ use crate::core::render::Budget;
 
 #[derive(Clone, Debug)]
 pub struct SessionOptions {
+    /// When the render stops at first (`Session::set_budget` changes it).
     pub budget: Budget,
     /// Worker threads (None: all cores).
     pub threads: Option<usize>,

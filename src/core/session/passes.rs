@@ -17,13 +17,17 @@ use glam::Vec3;
 
 impl Worker {
     /// Renders `tiles` with `shade`, writing each finished tile into the shared state with
-    /// `store`; stops at the first tile of a stale generation.
+    /// `store`; stops at the first tile of a stale generation, and holds every tile while
+    /// the render is paused.
     fn run_tiles<S, F>(&self, tiles: &[Tile], shade: F, store: S)
     where
         F: Fn(&Tile, &mut RayCounter) -> Vec<PixelSum> + Sync,
         S: Fn(&mut State, &Tile, &[PixelSum]) + Sync,
     {
-        let stale = || self.stale();
+        let stale = || {
+            self.hold_while_paused();
+            self.stale()
+        };
         for_each_tile(tiles, &stale, shade, |tile, out, counter| {
             let mut st = self.shared.lock();
             store(&mut st, tile, &out);

@@ -28,6 +28,8 @@ pub struct Progress {
     pub rays_per_second: f64,
     pub remaining: Option<Duration>,
     pub done: bool,
+    /// Held by `Session::pause` (elapsed time stands still meanwhile).
+    pub paused: bool,
     pub error: Option<String>,
 }
 

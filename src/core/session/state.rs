@@ -3,13 +3,14 @@
 //! tells the workers their work has gone stale.
 
 use super::progress::{Progress, SessionStats};
+use crate::core::render::Budget;
 use crate::core::film::{Film, PixelSum};
 use crate::core::integrator::{DensityImage, RayCounter};
 use crate::core::scene::SceneDoc;
 use glam::Vec3;
 use std::sync::atomic::AtomicU64;
 use std::sync::{Condvar, Mutex, MutexGuard};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 pub(super) struct State {
     pub doc: SceneDoc,
@@ -30,12 +31,18 @@ pub(super) struct State {
     pub stats: SessionStats,
     pub started: Instant,
     pub idle: bool,
+    /// When the render stops: the options' budget, changed by `Session::set_budget`.
+    pub budget: Budget,
+    /// Since when the user has held the render (`Session::pause`); no tile starts meanwhile.
+    pub paused_since: Option<Instant>,
+    /// The worker is asked to go on after it stopped (a larger budget, a resume).
+    pub resume: bool,
     /// The photon density each pixel sees, when asked for and the integrator has photons.
     pub density: Option<DensityImage>,
 }
 
 impl State {
-    pub fn new(doc: SceneDoc) -> State {
+    pub fn new(doc: SceneDoc, budget: Budget) -> State {
         let (w, h) = (doc.camera.width, doc.camera.height);
         State {
             doc,
@@ -51,6 +58,9 @@ impl State {
             stats: SessionStats::default(),
             started: Instant::now(),
             idle: false,
+            budget,
+            paused_since: None,
+            resume: false,
             density: None,
         }
     }
@@ -65,6 +75,9 @@ impl State {
         self.preview_samples.clear();
         self.progress.spp = 0;
         self.started = Instant::now();
+        if self.paused_since.is_some() {
+            self.paused_since = Some(self.started);
+        }
     }
 
     /// The uniform samples and the anti-aliasing samples together.
@@ -80,14 +93,20 @@ impl State {
         out
     }
 
+    /// Render time of the current image, paused time left out.
+    pub fn elapsed(&self) -> Duration {
+        let paused = self.paused_since.map_or(Duration::ZERO, |t| t.elapsed());
+        self.started.elapsed().saturating_sub(paused)
+    }
+
     /// Counts `work` into the stats and updates the progress figures (elapsed time, rays
     /// per second).
     pub fn count(&mut self, work: &RayCounter) {
         self.stats.rays += work.rays;
         self.stats.estimates += work.estimates;
         self.stats.non_finite += work.non_finite;
-        let secs = self.started.elapsed().as_secs_f64().max(1e-9);
-        self.progress.elapsed = self.started.elapsed();
+        self.progress.elapsed = self.elapsed();
+        let secs = self.progress.elapsed.as_secs_f64().max(1e-9);
         self.progress.rays_per_second = self.stats.rays as f64 / secs;
     }
 }

@@ -113,7 +113,23 @@ impl Worker {
                 if st.progress.done {
                     st.idle = true;
                     shared.wake.notify_all();
-                    while st.pending.is_none() && !st.stop {
+                    while st.pending.is_none() && !st.stop && !st.resume {
+                        st = shared.wake.wait(st).unwrap_or_else(|p| p.into_inner());
+                    }
+                    if std::mem::take(&mut st.resume) && st.pending.is_none() {
+                        // Going on after a stop: a pass cut short left some pixels a
+                        // sample ahead, so that image starts again.
+                        st.progress.done = false;
+                        let doc = self.doc.clone();
+                        self.apply(Invalidation::default(), &doc, &mut st);
+                    }
+                    continue;
+                }
+                if st.paused_since.is_some() && st.pending.is_none() {
+                    // Held by the user: nothing to do until a resume or an edit.
+                    st.idle = true;
+                    shared.wake.notify_all();
+                    while st.paused_since.is_some() && st.pending.is_none() && !st.stop {
                         st = shared.wake.wait(st).unwrap_or_else(|p| p.into_inner());
                     }
                     continue;
@@ -330,14 +346,23 @@ impl Worker {
     }
 
     fn budget_met(&self, passes: u32) -> bool {
-        let elapsed = self.shared.lock().started.elapsed();
-        self.options.budget.met(passes, elapsed)
+        let st = self.shared.lock();
+        st.budget.met(passes, st.elapsed())
+    }
+
+    /// Blocks a tile from starting while the user holds the render (an edit, a resume or
+    /// the session's end lets it go).
+    pub(super) fn hold_while_paused(&self) {
+        let mut st = self.shared.lock();
+        while st.paused_since.is_some() && !st.stop && !self.stale() {
+            st = self.shared.wake.wait(st).unwrap_or_else(|p| p.into_inner());
+        }
     }
 
     pub(super) fn set_pass(&self, pass: PassKind) {
         let mut st = self.shared.lock();
         st.progress.pass = pass;
-        st.progress.elapsed = st.started.elapsed();
+        st.progress.elapsed = st.elapsed();
     }
 }
 
