@@ -95,8 +95,10 @@ impl Session {
         st.pending = Some(doc);
         st.idle = false;
         st.progress.done = false;
-        // An edit asks for a new image: a held render goes on.
-        st.paused_since = None;
+        // An edit asks for a new image: a held render goes on (its paused time left out).
+        if let Some(t) = st.paused_since.take() {
+            st.started += t.elapsed();
+        }
         st.progress.paused = false;
         self.shared.wake.notify_all();
     }
