@@ -3,7 +3,7 @@
 
 use super::options::SessionOptions;
 use crate::core::render::Budget;
-use super::progress::{Progress, SessionStats, Snapshot};
+use super::progress::{PixelInfo, Progress, SessionStats, Snapshot};
 use super::state::{Shared, State};
 use super::worker::Worker;
 use crate::core::color::to_srgb8;
@@ -178,6 +178,30 @@ impl Session {
     /// and an integrator with photon maps), once the photon pass has run.
     pub fn photon_density(&self) -> Option<DensityImage> {
         self.shared.lock().density.clone()
+    }
+
+    /// Pixel (x, y) of the current image (None outside it).
+    pub fn pixel(&self, x: u32, y: u32) -> Option<PixelInfo> {
+        let st = self.shared.lock();
+        let (w, h) = (st.film.width, st.film.height);
+        if x >= w || y >= h {
+            return None;
+        }
+        let i = (y * w + x) as usize;
+        let mut samples = st.film.pixels[i];
+        let aa = st.aa.pixels.get(i).copied().unwrap_or_default();
+        samples.sum += aa.sum;
+        samples.sum_sq += aa.sum_sq;
+        samples.count += aa.count;
+        let density = st.density.as_ref().and_then(|d| {
+            (d.width == w && d.height == h).then(|| (d.caustic[i], d.global[i]))
+        });
+        Some(PixelInfo {
+            samples,
+            aa_samples: aa.count,
+            edge: st.mask.get(i).copied().unwrap_or(false),
+            density,
+        })
     }
 
     /// The current edge mask (empty before the base pass).

@@ -20,4 +20,4 @@ mod worker;
 pub use crate::core::render::Budget;
 pub use handle::Session;
 pub use options::SessionOptions;
-pub use progress::{PassKind, Progress, SessionStats, Snapshot, StageRuns};
+pub use progress::{PassKind, PixelInfo, Progress, SessionStats, Snapshot, StageRuns};

@@ -1,7 +1,9 @@
 //! What a session tells its callers: the pass it is in, how far it has got, how many times
 //! each stage ran, what it skipped, and tone-mapped snapshots of the image.
 
+use crate::core::film::PixelSum;
 use crate::core::integrator::{Report, Skip};
+use glam::Vec3;
 use std::time::Duration;
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -79,4 +81,36 @@ pub struct Snapshot {
     /// RGBA8, row-major from the top.
     pub rgba: Vec<u8>,
     pub progress: Progress,
+}
+
+/// What the session knows of one pixel: the viewer's pixel inspector.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PixelInfo {
+    /// Uniform and anti-aliasing samples together.
+    pub samples: PixelSum,
+    /// Of those, the anti-aliasing pass's.
+    pub aa_samples: u32,
+    /// The pixel is in the edge mask.
+    pub edge: bool,
+    /// Photons per m^2 of the caustic and the global map seen there (integrators with
+    /// photon maps, once traced).
+    pub density: Option<(f32, f32)>,
+}
+
+impl PixelInfo {
+    /// The pixel's value: the mean of its samples (linear RGB).
+    pub fn mean(&self) -> Vec3 {
+        self.samples.mean()
+    }
+
+    /// The standard error of that mean per channel, from the samples' second moment (None
+    /// with fewer than two samples).
+    pub fn standard_error(&self) -> Option<Vec3> {
+        let p = &self.samples;
+        (p.count >= 2).then(|| {
+            let k = p.count as f32;
+            let var = ((p.sum_sq - p.sum * (p.sum / k)) / (k - 1.0)).max(Vec3::ZERO);
+            (var / k).map(f32::sqrt)
+        })
+    }
 }
