@@ -1,5 +1,7 @@
-//! The viewport: the session's progressive image as a texture, fitted to the panel, with an
-//! overlay (edge mask or photon density) blended over it, and the camera orbit and zoom.
+//! The viewport: the session's progressive image as a texture with an overlay (edge mask or
+//! photon density) blended over it; an image view like an HDR viewer's (fit, 1:1, up to 32x
+//! with crisp pixels, panned by the middle button or Alt-drag, zoomed by Ctrl-scroll) and a
+//! pixel inspector under the cursor; the camera's orbit, pan and dolly on the other gestures.
 
 use super::editor::Editor;
 use crate::core::integrator::density_image::false_colour_log;
@@ -22,6 +24,12 @@ pub struct Viewport {
     pub legend: Option<(f32, f32)>,
     /// Frames drawn.
     pub frames: u64,
+    /// Screen pixels per image pixel; None fits the image to the panel.
+    pub zoom: Option<f32>,
+    /// The image position (in image pixels) at the view's centre when zoomed.
+    pub centre: egui::Vec2,
+    /// The image pixel under the cursor, for the inspector.
+    pub hovered: Option<(u32, u32)>,
     /// The scene used to find the object under a click, with the objects and materials it
     /// was compiled from.
     picker: Option<(
@@ -40,13 +48,29 @@ impl Default for Viewport {
             exposure: 0.0,
             legend: None,
             frames: 0,
+            zoom: None,
+            centre: egui::Vec2::ZERO,
+            hovered: None,
             picker: None,
         }
     }
 }
 
 impl Viewport {
-    /// Draws the image and handles orbit (drag) and zoom (scroll) of the camera.
+    /// Largest zoom: 32 screen pixels per image pixel.
+    pub const MAX_ZOOM: f32 = 32.0;
+
+    /// Zooms by `factor` about image position `at` (kept under the same screen point), from
+    /// the current scale `scale` (screen pixels per image pixel), clamped between the fit and
+    /// 32x.
+    pub fn zoom_about(&mut self, factor: f32, at: egui::Vec2, scale: f32, fit: f32) {
+        let next = (scale * factor).clamp(fit.min(1.0), Self::MAX_ZOOM);
+        // The point `at` stays put: centre' = at - (at - centre) * scale / next.
+        self.centre = at - (at - self.centre) * (scale / next);
+        self.zoom = Some(next);
+    }
+
+    /// Draws the image and handles the view's and the camera's gestures.
     pub fn show(&mut self, ui: &mut egui::Ui, editor: &mut Editor) {
         let snap = editor.session.snapshot(self.exposure);
         let (w, h) = (snap.width as usize, snap.height as usize);
@@ -57,47 +81,107 @@ impl Viewport {
         self.legend = None;
         self.blend_overlay(editor, &mut rgba, w, h);
         let image = egui::ColorImage::from_rgba_unmultiplied([w, h], &rgba);
-        match &mut self.texture {
-            Some(t) if t.size() == [w, h] => t.set(image, egui::TextureOptions::LINEAR),
-            _ => {
-                self.texture =
-                    Some(ui.ctx().load_texture("render", image, egui::TextureOptions::LINEAR))
-            }
+        let (area, response) = ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
+        let ppp = ui.ctx().pixels_per_point();
+        let (iw, ih) = (w as f32, h as f32);
+        // Screen pixels per image pixel that fit the image in the panel.
+        let fit = (area.width() * ppp / iw).min(area.height() * ppp / ih).max(0.01);
+        if self.zoom.is_none() {
+            self.centre = egui::vec2(iw, ih) * 0.5;
         }
-        let avail = ui.available_size();
-        let scale = (avail.x / w as f32).min(avail.y / h as f32).max(0.05);
-        let size = egui::vec2(w as f32 * scale, h as f32 * scale);
+        let scale = self.zoom.unwrap_or(fit);
+        // Crisp pixels when magnified, smooth when shrunk.
+        let filter = if scale >= 1.0 { egui::TextureOptions::NEAREST } else { egui::TextureOptions::LINEAR };
+        match &mut self.texture {
+            Some(t) if t.size() == [w, h] => t.set(image, filter),
+            _ => self.texture = Some(ui.ctx().load_texture("render", image, filter)),
+        }
+        let points = scale / ppp;
+        let rect = egui::Rect::from_min_size(
+            area.center() - self.centre * points,
+            egui::vec2(iw, ih) * points,
+        );
         let tex = self.texture.as_ref().expect("texture set above");
-        let response = ui
-            .centered_and_justified(|ui| {
-                ui.add(egui::Image::new((tex.id(), size)).sense(egui::Sense::click_and_drag()))
-            })
-            .inner;
+        let painter = ui.painter_at(area);
+        let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+        painter.image(tex.id(), rect, uv, egui::Color32::WHITE);
+        let to_image = |pos: egui::Pos2| (pos - rect.min) / points;
+
+        self.hovered = response.hover_pos().and_then(|pos| {
+            let p = to_image(pos);
+            (p.x >= 0.0 && p.y >= 0.0 && p.x < iw && p.y < ih).then(|| (p.x as u32, p.y as u32))
+        });
         if response.clicked()
             && let Some(pos) = response.interact_pointer_pos()
         {
-            let rel = (pos - response.rect.min) / scale;
-            self.pick(editor, rel.x, rel.y);
+            let p = to_image(pos);
+            if p.x >= 0.0 && p.y >= 0.0 && p.x < iw && p.y < ih {
+                self.pick(editor, p.x, p.y);
+            }
         }
+        let (alt, shift, command) = ui.input(|i| (i.modifiers.alt, i.modifiers.shift, i.modifiers.command));
         if response.dragged() {
             let d = response.drag_delta();
-            let shift = ui.input(|i| i.modifiers.shift);
-            if shift || response.dragged_by(egui::PointerButton::Middle) {
-                editor.edit(|doc| pan(doc, -d.x / size.y, d.y / size.y));
+            if response.dragged_by(egui::PointerButton::Middle) || alt {
+                // The view pans; the camera stays.
+                self.zoom = Some(scale);
+                self.centre -= d / points;
+            } else if shift {
+                editor.edit(|doc| pan(doc, -d.x / rect.height(), d.y / rect.height()));
             } else {
                 editor.edit(|doc| orbit(doc, -d.x * 0.005, -d.y * 0.005));
             }
         }
-        if let Some((lo, hi)) = self.legend {
-            legend(ui, response.rect, lo, hi);
-        }
         if response.hovered() {
             let scroll = ui.input(|i| i.smooth_scroll_delta.y);
             if scroll != 0.0 {
-                editor.edit(|doc| dolly(doc, (-scroll * 0.002).exp()));
+                if command {
+                    let at = response.hover_pos().map_or(self.centre, to_image);
+                    self.zoom_about((scroll * 0.004).exp(), at, scale, fit);
+                } else {
+                    editor.edit(|doc| dolly(doc, (-scroll * 0.002).exp()));
+                }
             }
         }
+        self.view_keys(ui, scale, fit);
+        if let Some((lo, hi)) = self.legend {
+            legend(ui, area, lo, hi);
+        }
+        if let Some((x, y)) = self.hovered
+            && let Some(info) = editor.session.pixel(x, y)
+        {
+            inspector(ui, area, x, y, &info);
+        }
         self.frames += 1;
+    }
+
+    /// F fits the image, 1 shows it 1:1, + and - zoom in steps of two (unless a text field
+    /// takes the keys).
+    fn view_keys(&mut self, ui: &egui::Ui, scale: f32, fit: f32) {
+        if ui.ctx().egui_wants_keyboard_input() {
+            return;
+        }
+        let (f, one, plus, minus) = ui.input(|i| {
+            (
+                i.key_pressed(egui::Key::F),
+                i.key_pressed(egui::Key::Num1),
+                i.key_pressed(egui::Key::Plus) || i.key_pressed(egui::Key::Equals),
+                i.key_pressed(egui::Key::Minus),
+            )
+        });
+        if f {
+            self.zoom = None;
+        }
+        if one {
+            self.zoom = Some(1.0);
+        }
+        let centre = self.centre;
+        if plus {
+            self.zoom_about(2.0, centre, scale, fit);
+        }
+        if minus {
+            self.zoom_about(0.5, centre, scale, fit);
+        }
     }
 
     /// Selects the object under film position (x, y). The picking scene is compiled on the
@@ -232,6 +316,35 @@ fn legend(ui: &egui::Ui, rect: egui::Rect, lo: f32, hi: f32) {
         egui::FontId::proportional(11.0),
         egui::Color32::WHITE,
     );
+}
+
+/// The pixel inspector: the hovered pixel's value, samples, error, edge mask and photon
+/// densities, in the viewport's lower left corner.
+fn inspector(ui: &egui::Ui, area: egui::Rect, x: u32, y: u32, info: &crate::core::session::PixelInfo) {
+    let m = info.mean();
+    let mut lines = vec![
+        format!("pixel ({x}, {y})"),
+        format!("RGB {:.4} {:.4} {:.4}", m.x, m.y, m.z),
+        format!("{} samples ({} anti-aliasing)", info.samples.count, info.aa_samples),
+    ];
+    if let Some(e) = info.standard_error() {
+        lines.push(format!("std. error {:.4} {:.4} {:.4}", e.x, e.y, e.z));
+    }
+    lines.push(format!("edge mask: {}", if info.edge { "yes (AA samples added)" } else { "no" }));
+    if let Some((c, g)) = info.density {
+        lines.push(format!("photons/m^2: caustic {c:.3e}, global {g:.3e}"));
+    }
+    let text = lines.join("\n");
+    let painter = ui.painter_at(area);
+    let font = egui::FontId::monospace(12.0);
+    let galley = painter.layout_no_wrap(text, font, egui::Color32::WHITE);
+    let pos = egui::pos2(area.left() + 8.0, area.bottom() - galley.size().y - 8.0);
+    painter.rect_filled(
+        egui::Rect::from_min_size(pos - egui::vec2(4.0, 4.0), galley.size() + egui::vec2(8.0, 8.0)),
+        4.0,
+        egui::Color32::from_black_alpha(170),
+    );
+    painter.galley(pos, galley, egui::Color32::WHITE);
 }
 
 /// Moves the camera towards (factor < 1) or away from its look-at point.
