@@ -1,7 +1,9 @@
 //! The desktop app: an eframe/egui front end over the core's render session. `editor.rs`
 //! holds the model (document, undo, files, session), `ui.rs` the window, `panels.rs` the
-//! scene editors, `viewport.rs` the image and its overlays.
+//! scene editors, `viewport.rs` the image and its overlays, `compare.rs` the reference image
+//! and the convergence record.
 
+pub mod compare;
 pub mod editor;
 pub mod panels;
 pub mod ui;

@@ -15,6 +15,8 @@ enum Chosen {
     SaveAs(PathBuf),
     Export(PathBuf),
     Texture(String, PathBuf),
+    /// A reference image, read on the dialog's thread.
+    Reference(Result<super::compare::Reference, String>),
 }
 
 /// An action waiting for the user to confirm dropping unsaved edits.
@@ -37,8 +39,6 @@ pub struct CausticApp {
     pub notice: Option<String>,
     /// With CAUSTIC_PROFILE_UI set: durations of the UI's frames, reported to stderr.
     frame_times: Option<Vec<f64>>,
-    /// The image's estimated relMSE, for the (generation, samples per pixel) it was taken at.
-    noise: Option<((u64, u32), Option<f64>)>,
     /// The time the "stop after" field offers, in seconds.
     stop_seconds: f32,
 }
@@ -79,7 +79,6 @@ impl CausticApp {
             quitting: false,
             notice: None,
             frame_times: std::env::var_os("CAUSTIC_PROFILE_UI").map(|_| Vec::new()),
-            noise: None,
             stop_seconds: 60.0,
         }
     }
@@ -102,6 +101,10 @@ impl CausticApp {
                 "open" => d.add_filter("scene", &["toml"]).pick_file().map(Chosen::Open),
                 "save" => d.add_filter("scene", &["toml"]).save_file().map(Chosen::SaveAs),
                 "export" => d.add_filter("image", &["png", "exr"]).save_file().map(Chosen::Export),
+                "reference" => d
+                    .add_filter("image", &["exr", "png"])
+                    .pick_file()
+                    .map(|p| Chosen::Reference(super::compare::load_reference(&p))),
                 _ => None,
             };
             if let Some(c) = chosen {
@@ -129,6 +132,21 @@ impl CausticApp {
         let film = self.editor.session.film();
         match write_image(path, film.width, film.height, &film.image(), self.viewport.exposure) {
             Ok(()) => self.notice = Some(format!("exported {}", path.display())),
+            Err(e) => self.editor.error = Some(e),
+        }
+    }
+
+    /// Takes a loaded reference for the comparison views, or shows why it cannot.
+    pub fn use_reference(&mut self, loaded: Result<super::compare::Reference, String>) {
+        let (w, h) = (self.editor.doc.camera.width, self.editor.doc.camera.height);
+        match loaded.and_then(|r| {
+            let name = r.path.display().to_string();
+            self.viewport.comparison.set_reference(r, w, h).map(|()| name)
+        }) {
+            Ok(name) => {
+                self.notice = Some(format!("reference {name}"));
+                self.viewport.comparison.view = super::compare::ImageView::Split;
+            }
             Err(e) => self.editor.error = Some(e),
         }
     }
@@ -177,6 +195,7 @@ impl CausticApp {
                     }
                 }
                 Chosen::Export(p) => self.export(&p),
+                Chosen::Reference(loaded) => self.use_reference(loaded),
                 Chosen::Texture(material, p) => {
                     let file = p.to_string_lossy().to_string();
                     self.editor.edit(|d| {
@@ -249,6 +268,9 @@ impl CausticApp {
                 if ui.button("Export PNG / EXR...").clicked() {
                     self.dialog("export");
                 }
+                if ui.button("Load reference (EXR)...").clicked() {
+                    self.dialog("reference");
+                }
                 if ui.button("Quit").clicked() {
                     self.request(Pending::Quit);
                 }
@@ -272,6 +294,28 @@ impl CausticApp {
                 }
                 ui.add(egui::Slider::new(&mut self.viewport.opacity, 0.0..=1.0).text("Overlay opacity"));
                 ui.add(egui::Slider::new(&mut self.viewport.exposure, -6.0..=6.0).text("Exposure"));
+                ui.separator();
+                use super::compare::ImageView;
+                let has_reference = self.viewport.comparison.reference.is_some();
+                let c = &mut self.viewport.comparison;
+                for (v, name) in [
+                    (ImageView::Render, "Render"),
+                    (ImageView::Reference, "Reference"),
+                    (ImageView::HeatMap, "relMSE heat map"),
+                    (ImageView::Split, "Split: render | reference"),
+                ] {
+                    ui.add_enabled_ui(has_reference || v == ImageView::Render, |ui| {
+                        ui.radio_value(&mut c.view, v, name);
+                    });
+                }
+                ui.checkbox(&mut c.show_plot, "Convergence plot");
+                ui.separator();
+                if ui.button("Fit (F)").clicked() {
+                    self.viewport.zoom = None;
+                }
+                if ui.button("1:1 (1)").clicked() {
+                    self.viewport.zoom = Some(1.0);
+                }
             });
             ui.menu_button("Render", |ui| {
                 let paused = self.editor.session.progress().paused;
@@ -316,25 +360,17 @@ impl CausticApp {
         });
     }
 
-    /// The image's estimated relMSE, computed again only when it has new samples.
-    fn estimated_noise(&mut self, generation: u64, spp: u32) -> Option<f64> {
-        match self.noise {
-            Some((key, value)) if key == (generation, spp) => value,
-            _ => {
-                let value = crate::core::metrics::estimated_rel_mse(&self.editor.session.film());
-                self.noise = Some(((generation, spp), value));
-                value
-            }
-        }
-    }
-
     fn status(&mut self, ui: &mut egui::Ui) {
         let p = self.editor.session.progress();
         let st = self.editor.session.stats();
-        let noise = match self.estimated_noise(p.generation, p.spp) {
-            Some(e) => format!(" | noise ±{:.2}% (relMSE {e:.1e})", 100.0 * e.sqrt()),
-            None => String::new(),
-        };
+        let latest = self.viewport.comparison.latest().copied();
+        let mut noise = String::new();
+        if let Some(e) = latest.and_then(|l| l.estimated) {
+            noise += &format!(" | noise ±{:.2}% (relMSE {e:.1e})", 100.0 * e.sqrt());
+        }
+        if let Some(e) = latest.and_then(|l| l.rel_mse) {
+            noise += &format!(" | relMSE vs reference {e:.2e}");
+        }
         let pass = if p.paused { "Paused".to_string() } else { format!("{:?}", p.pass) };
         ui.horizontal(|ui| {
             ui.label(format!(
@@ -445,6 +481,12 @@ impl CausticApp {
         });
         egui::CentralPanel::default().show(ui, |ui| self.viewport.show(ui, &mut self.editor));
         self.dialogs_windows(ui);
+        let c = &mut self.viewport.comparison;
+        let mut open = c.show_plot;
+        egui::Window::new("Convergence").open(&mut open).default_width(360.0).show(ui.ctx(), |ui| {
+            super::compare::plot(ui, &c.history);
+        });
+        c.show_plot = open;
         let p = self.editor.session.progress();
         if !p.done && !p.paused {
             ui.ctx().request_repaint_after(std::time::Duration::from_millis(30));

@@ -3,6 +3,7 @@
 //! with crisp pixels, panned by the middle button or Alt-drag, zoomed by Ctrl-scroll) and a
 //! pixel inspector under the cursor; the camera's orbit, pan and dolly on the other gestures.
 
+use super::compare::{Comparison, ImageView};
 use super::editor::Editor;
 use crate::core::integrator::density_image::false_colour_log;
 use glam::Vec3;
@@ -30,6 +31,8 @@ pub struct Viewport {
     pub centre: egui::Vec2,
     /// The image pixel under the cursor, for the inspector.
     pub hovered: Option<(u32, u32)>,
+    /// The reference, the view switch and the convergence record.
+    pub comparison: Comparison,
     /// The scene used to find the object under a click, with the objects and materials it
     /// was compiled from.
     picker: Option<(
@@ -51,6 +54,7 @@ impl Default for Viewport {
             zoom: None,
             centre: egui::Vec2::ZERO,
             hovered: None,
+            comparison: Comparison::default(),
             picker: None,
         }
     }
@@ -80,6 +84,18 @@ impl Viewport {
         let mut rgba = snap.rgba;
         self.legend = None;
         self.blend_overlay(editor, &mut rgba, w, h);
+        let p = &snap.progress;
+        self.comparison.record(p.generation, p.spp, p.elapsed.as_secs_f64(), || editor.session.film());
+        let linear = if self.comparison.view == ImageView::HeatMap {
+            editor.session.film().image()
+        } else {
+            Vec::new()
+        };
+        if let Some(view) =
+            self.comparison.view_pixels(&rgba, &linear, w as u32, h as u32, self.exposure)
+        {
+            rgba = view;
+        }
         let image = egui::ColorImage::from_rgba_unmultiplied([w, h], &rgba);
         let (area, response) = ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
         let ppp = ui.ctx().pixels_per_point();
@@ -120,9 +136,20 @@ impl Viewport {
             }
         }
         let (alt, shift, command) = ui.input(|i| (i.modifiers.alt, i.modifiers.shift, i.modifiers.command));
+        let split = self.comparison.view == ImageView::Split && self.comparison.reference.is_some();
+        let divider_x = rect.left() + self.comparison.divider * rect.width();
+        if split {
+            painter.vline(divider_x, rect.y_range(), egui::Stroke::new(1.5, egui::Color32::WHITE));
+        }
+        let on_divider = split
+            && ui.input(|i| i.pointer.press_origin()).is_some_and(|o| (o.x - divider_x).abs() < 6.0);
         if response.dragged() {
             let d = response.drag_delta();
-            if response.dragged_by(egui::PointerButton::Middle) || alt {
+            if on_divider {
+                if let Some(pos) = response.interact_pointer_pos() {
+                    self.comparison.divider = ((pos.x - rect.left()) / rect.width()).clamp(0.0, 1.0);
+                }
+            } else if response.dragged_by(egui::PointerButton::Middle) || alt {
                 // The view pans; the camera stays.
                 self.zoom = Some(scale);
                 self.centre -= d / points;
