@@ -33,13 +33,8 @@ pub struct Viewport {
     pub hovered: Option<(u32, u32)>,
     /// The reference, the view switch and the convergence record.
     pub comparison: Comparison,
-    /// The scene used to find the object under a click, with the objects and materials it
-    /// was compiled from.
-    picker: Option<(
-        Vec<crate::core::scene::doc::ObjectDoc>,
-        std::collections::BTreeMap<String, crate::core::scene::doc::MaterialDoc>,
-        crate::core::scene::Scene,
-    )>,
+    /// Finds the object under a click, off the UI thread.
+    pub picker: super::picker::Picker,
 }
 
 impl Default for Viewport {
@@ -55,7 +50,7 @@ impl Default for Viewport {
             centre: egui::Vec2::ZERO,
             hovered: None,
             comparison: Comparison::default(),
-            picker: None,
+            picker: super::picker::Picker::new(),
         }
     }
 }
@@ -76,6 +71,14 @@ impl Viewport {
 
     /// Draws the image and handles the view's and the camera's gestures.
     pub fn show(&mut self, ui: &mut egui::Ui, editor: &mut Editor) {
+        match self.picker.poll() {
+            Some(Ok(object)) => editor.selected_object = object,
+            Some(Err(e)) => editor.error = Some(e),
+            None => {}
+        }
+        if self.picker.waiting > 0 {
+            ui.ctx().request_repaint_after(std::time::Duration::from_millis(16));
+        }
         let snap = editor.session.snapshot(self.exposure);
         let (w, h) = (snap.width as usize, snap.height as usize);
         if w == 0 || h == 0 || snap.rgba.len() != w * h * 4 {
@@ -211,27 +214,10 @@ impl Viewport {
         }
     }
 
-    /// Selects the object under film position (x, y). The picking scene is compiled on the
-    /// UI thread on the first click after a geometry edit (camera moves only move its camera).
-    fn pick(&mut self, editor: &mut Editor, x: f32, y: f32) {
-        let doc = &editor.doc;
-        let stale = self.picker.as_ref().is_none_or(|(objects, materials, _)| {
-            objects != &doc.objects || materials != &doc.materials
-        });
-        if stale {
-            let mut d = doc.clone();
-            d.render.integrator = crate::core::scene::IntegratorKind::Whitted;
-            match crate::core::scene::Scene::compile(&d, &editor.base_dir) {
-                Ok(scene) => {
-                    self.picker = Some((doc.objects.clone(), doc.materials.clone(), scene))
-                }
-                Err(_) => return,
-            }
-        }
-        if let Some((_, _, scene)) = &mut self.picker {
-            scene.camera = crate::core::scene::compile::camera_from_doc(&doc.camera);
-            editor.selected_object = scene.object_at(x, y);
-        }
+    /// Asks the picking thread for the object under film position (x, y); the answer
+    /// selects it a frame or more later (`show` polls).
+    fn pick(&mut self, editor: &Editor, x: f32, y: f32) {
+        self.picker.pick(&editor.doc, &editor.base_dir, x, y);
     }
 
     fn blend_overlay(&mut self, editor: &Editor, rgba: &mut [u8], w: usize, h: usize) {
