@@ -3,7 +3,7 @@
 //! show. No egui here: the panels, menus and viewport change it through `edit` and
 //! `edit_merging`.
 
-use crate::core::scene::{SceneDoc, load_scene_doc, parse_scene};
+use crate::core::scene::{Scene, SceneDoc, parse_scene};
 use crate::core::session::{Budget, Session, SessionOptions};
 use std::path::{Path, PathBuf};
 
@@ -46,17 +46,27 @@ pub struct Editor {
 impl Editor {
     /// An editor on `doc`; rendering starts at once and goes on until paused or stopped.
     pub fn new(doc: SceneDoc, path: Option<PathBuf>, base_dir: PathBuf) -> Editor {
+        Editor::start(doc, None, path, base_dir)
+    }
+
+    /// An editor on a scene already compiled from `doc` (loaded off the UI thread).
+    pub fn from_compiled(doc: SceneDoc, scene: Scene, path: PathBuf) -> Editor {
+        let base = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+        Editor::start(doc, Some(scene), Some(path), base)
+    }
+
+    fn start(doc: SceneDoc, scene: Option<Scene>, path: Option<PathBuf>, base_dir: PathBuf) -> Editor {
         let stop_at = StopAt::Never;
-        let session = Session::new(
-            doc.clone(),
-            base_dir.clone(),
-            SessionOptions {
-                budget: budget(stop_at, &doc),
-                previews: true,
-                photon_density: true,
-                ..Default::default()
-            },
-        );
+        let options = SessionOptions {
+            budget: budget(stop_at, &doc),
+            previews: true,
+            photon_density: true,
+            ..Default::default()
+        };
+        let session = match scene {
+            Some(scene) => Session::from_compiled(doc.clone(), scene, base_dir.clone(), options),
+            None => Session::new(doc.clone(), base_dir.clone(), options),
+        };
         Editor {
             doc,
             path,
@@ -157,19 +167,20 @@ impl Editor {
         }
     }
 
-    /// Opens a scene file. On any error the current scene stays and the error is shown.
-    pub fn open(&mut self, path: &Path) -> bool {
-        match load_scene_doc(path) {
-            Ok((doc, _)) => {
-                let base = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+    /// Takes the outcome of loading `path` (parsed and compiled, meshes and textures read:
+    /// `load_scene`, run off the UI thread). On any error the current scene stays and the
+    /// error is shown.
+    pub fn opened(&mut self, path: &Path, loaded: Result<(SceneDoc, Scene), String>) -> bool {
+        match loaded {
+            Ok((doc, scene)) => {
                 let (recovery, stop_at) = (self.recovery_path.take(), self.stop_at);
-                *self = Editor::new(doc, Some(path.to_path_buf()), base);
+                *self = Editor::from_compiled(doc, scene, path.to_path_buf());
                 self.recovery_path = recovery;
                 self.set_stop_at(stop_at);
                 true
             }
             Err(e) => {
-                self.error = Some(e.to_string());
+                self.error = Some(e);
                 false
             }
         }

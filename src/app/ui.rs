@@ -15,6 +15,8 @@ enum Chosen {
     SaveAs(PathBuf),
     Export(PathBuf),
     Texture(String, PathBuf),
+    /// A scene file read and compiled on a loader thread.
+    Loaded(PathBuf, Result<(crate::core::scene::SceneDoc, crate::core::scene::Scene), String>),
     /// A reference image, read on the dialog's thread.
     Reference(Result<super::compare::Reference, String>),
 }
@@ -41,6 +43,8 @@ pub struct CausticApp {
     frame_times: Option<Vec<f64>>,
     /// The time the "stop after" field offers, in seconds.
     stop_seconds: f32,
+    /// Scene files being read and compiled.
+    loading: usize,
 }
 
 const RECENT_KEY: &str = "caustic.recent";
@@ -80,15 +84,53 @@ impl CausticApp {
             notice: None,
             frame_times: std::env::var_os("CAUSTIC_PROFILE_UI").map(|_| Vec::new()),
             stop_seconds: 60.0,
+            loading: 0,
         }
     }
 
+    /// Opens a scene file: read and compiled (meshes, textures, BVH) on a loader thread, so
+    /// the window keeps drawing; the current scene stays until it has loaded, and stays for
+    /// good if it fails.
     pub fn open(&mut self, path: &Path) {
-        if self.editor.open(path) {
+        let tx = self.dialogs.0.clone();
+        let path = path.to_path_buf();
+        self.loading += 1;
+        self.notice = Some(format!("loading {}", path.display()));
+        std::thread::spawn(move || {
+            let loaded = crate::core::scene::load_scene(&path).map_err(|e| e.to_string());
+            let _ = tx.send(Chosen::Loaded(path, loaded));
+        });
+    }
+
+    /// Takes the unsaved work kept in `recovery` (its paths resolve as the default scene's;
+    /// the session compiles it on its own thread).
+    fn recover(&mut self, recovery: &Path) {
+        match crate::core::scene::load_scene_doc(recovery) {
+            Ok((doc, _)) => {
+                let (keep, stop_at) = (self.editor.recovery_path.clone(), self.editor.stop_at);
+                self.editor = Editor::new(doc, None, crate::core::scene::default_scene_dir());
+                self.editor.dirty = true;
+                self.editor.recovery_path = keep;
+                self.editor.set_stop_at(stop_at);
+            }
+            Err(e) => self.editor.error = Some(e.to_string()),
+        }
+    }
+
+    /// Scene files being loaded.
+    pub fn loading(&self) -> usize {
+        self.loading
+    }
+
+    fn loaded(&mut self, path: &Path, loaded: Result<(crate::core::scene::SceneDoc, crate::core::scene::Scene), String>) {
+        self.loading = self.loading.saturating_sub(1);
+        self.notice = None;
+        if self.editor.opened(path, loaded) {
             let p = path.display().to_string();
             self.recent.retain(|r| r != &p);
             self.recent.insert(0, p);
             self.recent.truncate(8);
+            self.viewport.comparison = Default::default();
         }
     }
 
@@ -187,6 +229,7 @@ impl CausticApp {
         while let Ok(c) = self.dialogs.1.try_recv() {
             match c {
                 Chosen::Open(p) => self.open(&p),
+                Chosen::Loaded(p, loaded) => self.loaded(&p, loaded),
                 Chosen::SaveAs(p) => {
                     let p = if p.extension().is_none() { p.with_extension("toml") } else { p };
                     match self.editor.save_as(&p) {
@@ -433,12 +476,7 @@ impl CausticApp {
                 ui.label(format!("A scene with unsaved edits was kept in {}.", r.display()));
                 ui.horizontal(|ui| {
                     if ui.button("Recover").clicked() {
-                        let recovery = self.editor.recovery_path.clone();
-                        self.open(&r);
-                        self.editor.base_dir = crate::core::scene::default_scene_dir();
-                        self.editor.path = None;
-                        self.editor.dirty = true;
-                        self.editor.recovery_path = recovery;
+                        self.recover(&r);
                         self.recovery_offer = None;
                     }
                     if ui.button("Discard").clicked() {
