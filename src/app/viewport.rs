@@ -347,17 +347,15 @@ fn inspector(ui: &egui::Ui, area: egui::Rect, x: u32, y: u32, info: &crate::core
     if let Some((c, g)) = info.density {
         lines.push(format!("photons/m^2: caustic {c:.3e}, global {g:.3e}"));
     }
-    let text = lines.join("\n");
-    let painter = ui.painter_at(area);
-    let font = egui::FontId::monospace(12.0);
-    let galley = painter.layout_no_wrap(text, font, egui::Color32::WHITE);
-    let pos = egui::pos2(area.left() + 8.0, area.bottom() - galley.size().y - 8.0);
-    painter.rect_filled(
-        egui::Rect::from_min_size(pos - egui::vec2(4.0, 4.0), galley.size() + egui::vec2(8.0, 8.0)),
-        4.0,
-        egui::Color32::from_black_alpha(170),
-    );
-    painter.galley(pos, galley, egui::Color32::WHITE);
+    egui::Area::new(egui::Id::new("pixel inspector"))
+        .fixed_pos(egui::pos2(area.left() + 8.0, area.bottom() - 8.0))
+        .pivot(egui::Align2::LEFT_BOTTOM)
+        .interactable(false)
+        .show(ui.ctx(), |ui| {
+            egui::Frame::popup(ui.style()).show(ui, |ui| {
+                ui.label(egui::RichText::new(lines.join("\n")).monospace());
+            });
+        });
 }
 
 /// Moves the camera towards (factor < 1) or away from its look-at point.
