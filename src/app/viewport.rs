@@ -31,6 +31,8 @@ pub struct Viewport {
     pub centre: egui::Vec2,
     /// The image pixel under the cursor, for the inspector.
     pub hovered: Option<(u32, u32)>,
+    /// Where the view was drawn in the last frame (points).
+    pub area: egui::Rect,
     /// The reference, the view switch and the convergence record.
     pub comparison: Comparison,
     /// Finds the object under a click, off the UI thread.
@@ -49,6 +51,7 @@ impl Default for Viewport {
             zoom: None,
             centre: egui::Vec2::ZERO,
             hovered: None,
+            area: egui::Rect::NOTHING,
             comparison: Comparison::default(),
             picker: super::picker::Picker::new(),
         }
@@ -101,6 +104,7 @@ impl Viewport {
         }
         let image = egui::ColorImage::from_rgba_unmultiplied([w, h], &rgba);
         let (area, response) = ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
+        self.area = area;
         let ppp = ui.ctx().pixels_per_point();
         let (iw, ih) = (w as f32, h as f32);
         // Screen pixels per image pixel that fit the image in the panel.

@@ -1,0 +1,161 @@
+//! The viewer driven through its real widgets (egui_kittest): refinement past the scene's
+//! samples, pause, zoom and the pixel inspector, the reference views and their relMSE, and
+//! every malformed scene opened in the app.
+#![cfg(feature = "gui")]
+
+use caustic::app::CausticApp;
+use caustic::app::compare::{ImageView, load_reference};
+use caustic::app::editor::Editor;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+
+/// The app on the default scene made small (the tests run on two cores).
+fn harness(width: u32) -> Harness<'static, CausticApp> {
+    let mut doc = Editor::default_scene().doc;
+    let aspect = doc.camera.height as f32 / doc.camera.width as f32;
+    doc.camera.width = width;
+    doc.camera.height = (width as f32 * aspect) as u32;
+    let editor = Editor::new(doc, None, caustic::core::scene::default_scene_dir());
+    let mut h = Harness::new_ui_state(|ui, app: &mut CausticApp| app.show(ui), CausticApp::with_editor(editor));
+    h.set_size(egui::vec2(1200.0, 800.0));
+    h.step();
+    h
+}
+
+/// Runs frames until `f` holds (at most `limit`).
+fn step_until(h: &mut Harness<'static, CausticApp>, limit: Duration, f: impl Fn(&CausticApp) -> bool) -> bool {
+    let start = Instant::now();
+    while start.elapsed() < limit {
+        h.step();
+        if f(h.state()) {
+            return true;
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    false
+}
+
+#[test]
+fn the_window_refines_past_the_scenes_samples_and_pause_holds_it() {
+    let mut h = harness(96);
+    let samples = h.state().editor.doc.render.samples;
+    let past = |app: &CausticApp| app.editor.session.progress().spp > samples + 2;
+    assert!(step_until(&mut h, Duration::from_secs(60), past), "stopped at the scene's samples");
+    assert!(!h.state().editor.session.progress().done);
+    // The status bar shows the estimated noise once pixels have two samples.
+    h.get_by_label_contains("noise ±");
+    h.key_press(egui::Key::P);
+    h.step();
+    assert!(h.state().editor.session.progress().paused);
+    h.get_by_label_contains("Paused");
+    std::thread::sleep(Duration::from_millis(400));
+    let held = h.state().editor.session.progress().spp;
+    for _ in 0..20 {
+        h.step();
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    assert_eq!(h.state().editor.session.progress().spp, held, "samples were added while paused");
+    h.key_press(egui::Key::P);
+    let resumed = move |app: &CausticApp| app.editor.session.progress().spp > held;
+    assert!(step_until(&mut h, Duration::from_secs(60), resumed), "no samples after resuming");
+}
+
+#[test]
+fn zoom_and_the_inspector_read_the_pixel_under_the_cursor() {
+    let mut h = harness(96);
+    assert!(step_until(&mut h, Duration::from_secs(60), |a| a.editor.session.progress().spp >= 2));
+    h.state_mut().editor.session.pause();
+    // 8 screen pixels per image pixel, pixel (40, 30) at the view's centre.
+    let (px, py) = (40u32, 30u32);
+    {
+        let v = &mut h.state_mut().viewport;
+        v.zoom = Some(8.0);
+        v.centre = egui::vec2(px as f32 + 0.5, py as f32 + 0.5);
+    }
+    h.step();
+    let centre = h.state().viewport.area.center();
+    h.hover_at(centre);
+    h.step();
+    h.step();
+    assert_eq!(h.state().viewport.hovered, Some((px, py)));
+    let info = h.state().editor.session.pixel(px, py).unwrap();
+    let m = info.mean();
+    h.get_by_label_contains(&format!("pixel ({px}, {py})"));
+    h.get_by_label_contains(&format!("RGB {:.4} {:.4} {:.4}", m.x, m.y, m.z));
+    // A key zooms in about the centre: the same pixel stays under it.
+    h.key_press(egui::Key::Plus);
+    h.step();
+    h.step();
+    assert_eq!(h.state().viewport.zoom, Some(16.0));
+    assert_eq!(h.state().viewport.hovered, Some((px, py)));
+    h.key_press(egui::Key::F);
+    h.step();
+    assert_eq!(h.state().viewport.zoom, None);
+}
+
+#[test]
+fn the_heat_map_and_the_relmse_read_out_match_caustic_compare() {
+    let mut h = harness(64);
+    let (w, ht) = (h.state().editor.doc.camera.width, h.state().editor.doc.camera.height);
+    // A reference: the same scene rendered headlessly at more samples.
+    let dir = tempfile::tempdir().unwrap();
+    let reference = dir.path().join("ref.exr");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_caustic"))
+        .args(["render", "-o"])
+        .arg(&reference)
+        .args(["--width", &w.to_string(), "--height", &ht.to_string(), "--spp", "16", "--threads", "1"])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let loaded = load_reference(&reference);
+    h.state_mut().use_reference(loaded);
+    h.state_mut().viewport.comparison.view = ImageView::HeatMap;
+    assert!(step_until(&mut h, Duration::from_secs(60), |a| a.editor.session.progress().spp >= 3));
+    h.state_mut().editor.session.pause();
+    std::thread::sleep(Duration::from_millis(300));
+    h.step();
+    h.step();
+    let app = h.state();
+    let film = app.editor.session.film();
+    let point = *app.viewport.comparison.latest().unwrap();
+    let (_, _, ref_px) = caustic::core::image_io::read_linear_image(&reference).unwrap();
+    let want = caustic::core::metrics::compare(&film.image(), &ref_px).unwrap().rel_mse;
+    assert_eq!(point.spp, app.editor.session.progress().spp);
+    assert!((point.rel_mse.unwrap() - want).abs() <= 1e-12 * want.max(1.0), "{point:?} against {want}");
+    h.get_by_label_contains(&format!("relMSE vs reference {want:.2e}"));
+    // The heat map the view shows is the core's.
+    let expected = caustic::core::metrics::heatmap(&film.image(), &ref_px);
+    let shown = app.viewport.comparison.view_pixels(&[0; 0], &film.image(), w, ht, 0.0).unwrap();
+    let rgb: Vec<u8> = shown.chunks(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
+    assert_eq!(rgb, expected);
+}
+
+#[test]
+fn every_malformed_scene_opened_in_the_app_shows_its_file_and_keeps_the_old_scene() {
+    let mut h = harness(48);
+    let before = h.state().editor.doc.clone();
+    let mut files: Vec<PathBuf> = std::fs::read_dir(Path::new(ROOT).join("tests/bad_input"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 10);
+    for path in files {
+        h.state_mut().open(&path);
+        assert!(step_until(&mut h, Duration::from_secs(60), |a| a.loading() == 0), "{} never loaded", path.display());
+        h.step();
+        let name = path.file_name().unwrap().to_string_lossy().to_string();
+        let err = h.state().editor.error.clone().unwrap_or_else(|| panic!("{name}: no error shown"));
+        assert!(err.contains(&name), "{name}: the error does not name the file: {err}");
+        assert_eq!(h.state().editor.doc, before, "{name}: the old scene was replaced");
+        h.get_by_label("OK").click();
+        h.step();
+        h.step();
+        assert!(h.state().editor.error.is_none(), "{name}: the error window did not close");
+    }
+}
