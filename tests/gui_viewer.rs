@@ -20,14 +20,21 @@ fn harness(width: u32) -> Harness<'static, CausticApp> {
     doc.camera.width = width;
     doc.camera.height = (width as f32 * aspect) as u32;
     let editor = Editor::new(doc, None, caustic::core::scene::default_scene_dir());
-    let mut h = Harness::new_ui_state(|ui, app: &mut CausticApp| app.show(ui), CausticApp::with_editor(editor));
+    let mut h = Harness::new_ui_state(
+        |ui, app: &mut CausticApp| app.show(ui),
+        CausticApp::with_editor(editor),
+    );
     h.set_size(egui::vec2(1200.0, 800.0));
     h.step();
     h
 }
 
 /// Runs frames until `f` holds (at most `limit`).
-fn step_until(h: &mut Harness<'static, CausticApp>, limit: Duration, f: impl Fn(&CausticApp) -> bool) -> bool {
+fn step_until(
+    h: &mut Harness<'static, CausticApp>,
+    limit: Duration,
+    f: impl Fn(&CausticApp) -> bool,
+) -> bool {
     let start = Instant::now();
     while start.elapsed() < limit {
         h.step();
@@ -107,7 +114,16 @@ fn the_heat_map_and_the_relmse_read_out_match_caustic_compare() {
     let status = std::process::Command::new(env!("CARGO_BIN_EXE_caustic"))
         .args(["render", "-o"])
         .arg(&reference)
-        .args(["--width", &w.to_string(), "--height", &ht.to_string(), "--spp", "16", "--threads", "1"])
+        .args([
+            "--width",
+            &w.to_string(),
+            "--height",
+            &ht.to_string(),
+            "--spp",
+            "16",
+            "--threads",
+            "1",
+        ])
         .status()
         .unwrap();
     assert!(status.success());
@@ -125,7 +141,10 @@ fn the_heat_map_and_the_relmse_read_out_match_caustic_compare() {
     let (_, _, ref_px) = caustic::core::image_io::read_linear_image(&reference).unwrap();
     let want = caustic::core::metrics::compare(&film.image(), &ref_px).unwrap().rel_mse;
     assert_eq!(point.spp, app.editor.session.progress().spp);
-    assert!((point.rel_mse.unwrap() - want).abs() <= 1e-12 * want.max(1.0), "{point:?} against {want}");
+    assert!(
+        (point.rel_mse.unwrap() - want).abs() <= 1e-12 * want.max(1.0),
+        "{point:?} against {want}"
+    );
     h.get_by_label_contains(&format!("relMSE vs reference {want:.2e}"));
     // The heat map the view shows is the core's.
     let expected = caustic::core::metrics::heatmap(&film.image(), &ref_px);
@@ -147,10 +166,15 @@ fn every_malformed_scene_opened_in_the_app_shows_its_file_and_keeps_the_old_scen
     assert!(files.len() >= 10);
     for path in files {
         h.state_mut().open(&path);
-        assert!(step_until(&mut h, Duration::from_secs(60), |a| a.loading() == 0), "{} never loaded", path.display());
+        assert!(
+            step_until(&mut h, Duration::from_secs(60), |a| a.loading() == 0),
+            "{} never loaded",
+            path.display()
+        );
         h.step();
         let name = path.file_name().unwrap().to_string_lossy().to_string();
-        let err = h.state().editor.error.clone().unwrap_or_else(|| panic!("{name}: no error shown"));
+        let err =
+            h.state().editor.error.clone().unwrap_or_else(|| panic!("{name}: no error shown"));
         assert!(err.contains(&name), "{name}: the error does not name the file: {err}");
         assert_eq!(h.state().editor.doc, before, "{name}: the old scene was replaced");
         h.get_by_label("OK").click();

@@ -261,7 +261,10 @@ fn eventually(limit: Duration, f: impl Fn() -> bool) -> bool {
 
 #[test]
 fn a_paused_render_holds_its_samples_and_clock_and_resumes_where_it_was() {
-    let s = session_with(doc("cornell.toml", 48), SessionOptions { budget: Budget::Unlimited, ..options(1) });
+    let s = session_with(
+        doc("cornell.toml", 48),
+        SessionOptions { budget: Budget::Unlimited, ..options(1) },
+    );
     assert!(eventually(Duration::from_secs(20), || s.progress().spp >= 3), "no refinement");
     s.pause();
     assert!(s.progress().paused);
@@ -274,7 +277,10 @@ fn a_paused_render_holds_its_samples_and_clock_and_resumes_where_it_was() {
     s.resume();
     assert!(!s.progress().paused);
     let spp = held.0;
-    assert!(eventually(Duration::from_secs(20), || s.progress().spp >= spp + 2), "no refinement after resume");
+    assert!(
+        eventually(Duration::from_secs(20), || s.progress().spp >= spp + 2),
+        "no refinement after resume"
+    );
     // Paused time is not render time.
     assert!(s.progress().elapsed < held.2 + Duration::from_secs(20));
 }
@@ -296,7 +302,11 @@ fn an_unlimited_render_goes_past_the_scenes_samples_and_a_budget_stops_it_later(
     assert!(s.stats().runs.tiles > tiles);
     // Unlimited: it keeps refining until told otherwise.
     s.set_budget(Budget::Unlimited);
-    assert!(eventually(Duration::from_secs(20), || s.progress().spp >= 9), "stopped at {}", s.progress().spp);
+    assert!(
+        eventually(Duration::from_secs(20), || s.progress().spp >= 9),
+        "stopped at {}",
+        s.progress().spp
+    );
     assert!(!s.progress().done);
     s.set_budget(Budget::Samples(1));
     assert!(eventually(Duration::from_secs(20), || s.progress().done));

@@ -163,7 +163,9 @@ pub fn plot(ui: &mut egui::Ui, history: &[ErrorPoint]) {
     let series = |f: fn(&ErrorPoint) -> Option<f64>| -> Vec<[f64; 2]> {
         history
             .iter()
-            .filter_map(|p| f(p).filter(|v| *v > 0.0 && p.seconds > 0.0).map(|v| [p.seconds.log10(), v.log10()]))
+            .filter_map(|p| {
+                f(p).filter(|v| *v > 0.0 && p.seconds > 0.0).map(|v| [p.seconds.log10(), v.log10()])
+            })
             .collect()
     };
     let measured = series(|p| p.rel_mse);
@@ -194,7 +196,7 @@ mod tests {
         for (i, p) in f.pixels.iter_mut().enumerate() {
             for s in 0..samples {
                 // Alternating about v: a known spread.
-                let d = if (i as u32 + s) % 2 == 0 { 0.1 } else { -0.1 };
+                let d = if (i as u32 + s).is_multiple_of(2) { 0.1 } else { -0.1 };
                 p.add(v + Vec3::splat(d));
             }
         }

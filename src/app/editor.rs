@@ -55,7 +55,12 @@ impl Editor {
         Editor::start(doc, Some(scene), Some(path), base)
     }
 
-    fn start(doc: SceneDoc, scene: Option<Scene>, path: Option<PathBuf>, base_dir: PathBuf) -> Editor {
+    fn start(
+        doc: SceneDoc,
+        scene: Option<Scene>,
+        path: Option<PathBuf>,
+        base_dir: PathBuf,
+    ) -> Editor {
         let stop_at = StopAt::Never;
         let options = SessionOptions {
             budget: budget(stop_at, &doc),

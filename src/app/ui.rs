@@ -16,7 +16,7 @@ enum Chosen {
     Export(PathBuf),
     Texture(String, PathBuf),
     /// A scene file read and compiled on a loader thread.
-    Loaded(PathBuf, Result<(crate::core::scene::SceneDoc, crate::core::scene::Scene), String>),
+    Loaded(PathBuf, Box<Result<(crate::core::scene::SceneDoc, crate::core::scene::Scene), String>>),
     /// A reference image, read on the dialog's thread.
     Reference(Result<super::compare::Reference, String>),
 }
@@ -98,7 +98,7 @@ impl CausticApp {
         self.notice = Some(format!("loading {}", path.display()));
         std::thread::spawn(move || {
             let loaded = crate::core::scene::load_scene(&path).map_err(|e| e.to_string());
-            let _ = tx.send(Chosen::Loaded(path, loaded));
+            let _ = tx.send(Chosen::Loaded(path, Box::new(loaded)));
         });
     }
 
@@ -122,7 +122,11 @@ impl CausticApp {
         self.loading
     }
 
-    fn loaded(&mut self, path: &Path, loaded: Result<(crate::core::scene::SceneDoc, crate::core::scene::Scene), String>) {
+    fn loaded(
+        &mut self,
+        path: &Path,
+        loaded: Result<(crate::core::scene::SceneDoc, crate::core::scene::Scene), String>,
+    ) {
         self.loading = self.loading.saturating_sub(1);
         self.notice = None;
         if self.editor.opened(path, loaded) {
@@ -229,7 +233,7 @@ impl CausticApp {
         while let Ok(c) = self.dialogs.1.try_recv() {
             match c {
                 Chosen::Open(p) => self.open(&p),
-                Chosen::Loaded(p, loaded) => self.loaded(&p, loaded),
+                Chosen::Loaded(p, loaded) => self.loaded(&p, *loaded),
                 Chosen::SaveAs(p) => {
                     let p = if p.extension().is_none() { p.with_extension("toml") } else { p };
                     match self.editor.save_as(&p) {
@@ -521,9 +525,12 @@ impl CausticApp {
         self.dialogs_windows(ui);
         let c = &mut self.viewport.comparison;
         let mut open = c.show_plot;
-        egui::Window::new("Convergence").open(&mut open).default_width(360.0).show(ui.ctx(), |ui| {
-            super::compare::plot(ui, &c.history);
-        });
+        egui::Window::new("Convergence").open(&mut open).default_width(360.0).show(
+            ui.ctx(),
+            |ui| {
+                super::compare::plot(ui, &c.history);
+            },
+        );
         c.show_plot = open;
         let p = self.editor.session.progress();
         if !p.done && !p.paused {

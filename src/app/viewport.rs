@@ -91,7 +91,8 @@ impl Viewport {
         self.legend = None;
         self.blend_overlay(editor, &mut rgba, w, h);
         let p = &snap.progress;
-        self.comparison.record(p.generation, p.spp, p.elapsed.as_secs_f64(), || editor.session.film());
+        self.comparison
+            .record(p.generation, p.spp, p.elapsed.as_secs_f64(), || editor.session.film());
         let linear = if self.comparison.view == ImageView::HeatMap {
             editor.session.film().image()
         } else {
@@ -103,7 +104,8 @@ impl Viewport {
             rgba = view;
         }
         let image = egui::ColorImage::from_rgba_unmultiplied([w, h], &rgba);
-        let (area, response) = ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
+        let (area, response) =
+            ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
         self.area = area;
         let ppp = ui.ctx().pixels_per_point();
         let (iw, ih) = (w as f32, h as f32);
@@ -114,7 +116,8 @@ impl Viewport {
         }
         let scale = self.zoom.unwrap_or(fit);
         // Crisp pixels when magnified, smooth when shrunk.
-        let filter = if scale >= 1.0 { egui::TextureOptions::NEAREST } else { egui::TextureOptions::LINEAR };
+        let filter =
+            if scale >= 1.0 { egui::TextureOptions::NEAREST } else { egui::TextureOptions::LINEAR };
         match &mut self.texture {
             Some(t) if t.size() == [w, h] => t.set(image, filter),
             _ => self.texture = Some(ui.ctx().load_texture("render", image, filter)),
@@ -132,7 +135,7 @@ impl Viewport {
 
         self.hovered = response.hover_pos().and_then(|pos| {
             let p = to_image(pos);
-            (p.x >= 0.0 && p.y >= 0.0 && p.x < iw && p.y < ih).then(|| (p.x as u32, p.y as u32))
+            (p.x >= 0.0 && p.y >= 0.0 && p.x < iw && p.y < ih).then_some((p.x as u32, p.y as u32))
         });
         if response.clicked()
             && let Some(pos) = response.interact_pointer_pos()
@@ -142,19 +145,23 @@ impl Viewport {
                 self.pick(editor, p.x, p.y);
             }
         }
-        let (alt, shift, command) = ui.input(|i| (i.modifiers.alt, i.modifiers.shift, i.modifiers.command));
+        let (alt, shift, command) =
+            ui.input(|i| (i.modifiers.alt, i.modifiers.shift, i.modifiers.command));
         let split = self.comparison.view == ImageView::Split && self.comparison.reference.is_some();
         let divider_x = rect.left() + self.comparison.divider * rect.width();
         if split {
             painter.vline(divider_x, rect.y_range(), egui::Stroke::new(1.5, egui::Color32::WHITE));
         }
         let on_divider = split
-            && ui.input(|i| i.pointer.press_origin()).is_some_and(|o| (o.x - divider_x).abs() < 6.0);
+            && ui
+                .input(|i| i.pointer.press_origin())
+                .is_some_and(|o| (o.x - divider_x).abs() < 6.0);
         if response.dragged() {
             let d = response.drag_delta();
             if on_divider {
                 if let Some(pos) = response.interact_pointer_pos() {
-                    self.comparison.divider = ((pos.x - rect.left()) / rect.width()).clamp(0.0, 1.0);
+                    self.comparison.divider =
+                        ((pos.x - rect.left()) / rect.width()).clamp(0.0, 1.0);
                 }
             } else if response.dragged_by(egui::PointerButton::Middle) || alt {
                 // The view pans; the camera stays.
@@ -337,7 +344,13 @@ fn legend(ui: &egui::Ui, rect: egui::Rect, lo: f32, hi: f32) {
 
 /// The pixel inspector: the hovered pixel's value, samples, error, edge mask and photon
 /// densities, in the viewport's lower left corner.
-fn inspector(ui: &egui::Ui, area: egui::Rect, x: u32, y: u32, info: &crate::core::session::PixelInfo) {
+fn inspector(
+    ui: &egui::Ui,
+    area: egui::Rect,
+    x: u32,
+    y: u32,
+    info: &crate::core::session::PixelInfo,
+) {
     let m = info.mean();
     let mut lines = vec![
         format!("pixel ({x}, {y})"),
@@ -351,7 +364,7 @@ fn inspector(ui: &egui::Ui, area: egui::Rect, x: u32, y: u32, info: &crate::core
     if let Some((c, g)) = info.density {
         lines.push(format!("photons/m^2: caustic {c:.3e}, global {g:.3e}"));
     }
-    egui::Area::new(egui::Id::new("pixel inspector"))
+    egui::Area::new(egui::Id::unique("pixel inspector"))
         .fixed_pos(egui::pos2(area.left() + 8.0, area.bottom() - 8.0))
         .pivot(egui::Align2::LEFT_BOTTOM)
         .interactable(false)

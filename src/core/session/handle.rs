@@ -2,13 +2,13 @@
 //! cancels, and reads progress, stats and images without stopping the workers.
 
 use super::options::SessionOptions;
-use crate::core::render::Budget;
 use super::progress::{PixelInfo, Progress, SessionStats, Snapshot};
 use super::state::{Shared, State};
 use super::worker::Worker;
 use crate::core::color::to_srgb8;
 use crate::core::film::Film;
 use crate::core::integrator::DensityImage;
+use crate::core::render::Budget;
 use crate::core::scene::{Scene, SceneDoc};
 use glam::Vec3;
 use std::path::PathBuf;
@@ -193,9 +193,10 @@ impl Session {
         samples.sum += aa.sum;
         samples.sum_sq += aa.sum_sq;
         samples.count += aa.count;
-        let density = st.density.as_ref().and_then(|d| {
-            (d.width == w && d.height == h).then(|| (d.caustic[i], d.global[i]))
-        });
+        let density = st
+            .density
+            .as_ref()
+            .and_then(|d| (d.width == w && d.height == h).then(|| (d.caustic[i], d.global[i])));
         Some(PixelInfo {
             samples,
             aa_samples: aa.count,

@@ -3,9 +3,9 @@
 //! tells the workers their work has gone stale.
 
 use super::progress::{Progress, SessionStats};
-use crate::core::render::Budget;
 use crate::core::film::{Film, PixelSum};
 use crate::core::integrator::{DensityImage, RayCounter};
+use crate::core::render::Budget;
 use crate::core::scene::SceneDoc;
 use glam::Vec3;
 use std::sync::atomic::AtomicU64;
