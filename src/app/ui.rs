@@ -2,7 +2,7 @@
 //! thread; confirmation before unsaved edits are dropped; a recovery file offered at start;
 //! undo and redo with keyboard shortcuts; errors shown in the window, never fatal.
 
-use super::editor::{Editor, default_recovery_path};
+use super::editor::{Editor, StopAt, default_recovery_path};
 use super::panels::{TextureRequest, side_panel};
 use super::viewport::{Overlay, Viewport};
 use crate::core::image_io::write_image;
@@ -15,6 +15,10 @@ enum Chosen {
     SaveAs(PathBuf),
     Export(PathBuf),
     Texture(String, PathBuf),
+    /// A scene file read and compiled on a loader thread.
+    Loaded(PathBuf, Box<Result<(crate::core::scene::SceneDoc, crate::core::scene::Scene), String>>),
+    /// A reference image, read on the dialog's thread.
+    Reference(Result<super::compare::Reference, String>),
 }
 
 /// An action waiting for the user to confirm dropping unsaved edits.
@@ -37,6 +41,10 @@ pub struct CausticApp {
     pub notice: Option<String>,
     /// With CAUSTIC_PROFILE_UI set: durations of the UI's frames, reported to stderr.
     frame_times: Option<Vec<f64>>,
+    /// The time the "stop after" field offers, in seconds.
+    stop_seconds: f32,
+    /// Scene files being read and compiled.
+    loading: usize,
 }
 
 const RECENT_KEY: &str = "caustic.recent";
@@ -75,15 +83,58 @@ impl CausticApp {
             quitting: false,
             notice: None,
             frame_times: std::env::var_os("CAUSTIC_PROFILE_UI").map(|_| Vec::new()),
+            stop_seconds: 60.0,
+            loading: 0,
         }
     }
 
+    /// Opens a scene file: read and compiled (meshes, textures, BVH) on a loader thread, so
+    /// the window keeps drawing; the current scene stays until it has loaded, and stays for
+    /// good if it fails.
     pub fn open(&mut self, path: &Path) {
-        if self.editor.open(path) {
+        let tx = self.dialogs.0.clone();
+        let path = path.to_path_buf();
+        self.loading += 1;
+        self.notice = Some(format!("loading {}", path.display()));
+        std::thread::spawn(move || {
+            let loaded = crate::core::scene::load_scene(&path).map_err(|e| e.to_string());
+            let _ = tx.send(Chosen::Loaded(path, Box::new(loaded)));
+        });
+    }
+
+    /// Takes the unsaved work kept in `recovery` (its paths resolve as the default scene's;
+    /// the session compiles it on its own thread).
+    fn recover(&mut self, recovery: &Path) {
+        match crate::core::scene::load_scene_doc(recovery) {
+            Ok((doc, _)) => {
+                let (keep, stop_at) = (self.editor.recovery_path.clone(), self.editor.stop_at);
+                self.editor = Editor::new(doc, None, crate::core::scene::default_scene_dir());
+                self.editor.dirty = true;
+                self.editor.recovery_path = keep;
+                self.editor.set_stop_at(stop_at);
+            }
+            Err(e) => self.editor.error = Some(e.to_string()),
+        }
+    }
+
+    /// Scene files being loaded.
+    pub fn loading(&self) -> usize {
+        self.loading
+    }
+
+    fn loaded(
+        &mut self,
+        path: &Path,
+        loaded: Result<(crate::core::scene::SceneDoc, crate::core::scene::Scene), String>,
+    ) {
+        self.loading = self.loading.saturating_sub(1);
+        self.notice = None;
+        if self.editor.opened(path, loaded) {
             let p = path.display().to_string();
             self.recent.retain(|r| r != &p);
             self.recent.insert(0, p);
             self.recent.truncate(8);
+            self.viewport.comparison = Default::default();
         }
     }
 
@@ -96,6 +147,10 @@ impl CausticApp {
                 "open" => d.add_filter("scene", &["toml"]).pick_file().map(Chosen::Open),
                 "save" => d.add_filter("scene", &["toml"]).save_file().map(Chosen::SaveAs),
                 "export" => d.add_filter("image", &["png", "exr"]).save_file().map(Chosen::Export),
+                "reference" => d
+                    .add_filter("image", &["exr", "png"])
+                    .pick_file()
+                    .map(|p| Chosen::Reference(super::compare::load_reference(&p))),
                 _ => None,
             };
             if let Some(c) = chosen {
@@ -127,6 +182,21 @@ impl CausticApp {
         }
     }
 
+    /// Takes a loaded reference for the comparison views, or shows why it cannot.
+    pub fn use_reference(&mut self, loaded: Result<super::compare::Reference, String>) {
+        let (w, h) = (self.editor.doc.camera.width, self.editor.doc.camera.height);
+        match loaded.and_then(|r| {
+            let name = r.path.display().to_string();
+            self.viewport.comparison.set_reference(r, w, h).map(|()| name)
+        }) {
+            Ok(name) => {
+                self.notice = Some(format!("reference {name}"));
+                self.viewport.comparison.view = super::compare::ImageView::Split;
+            }
+            Err(e) => self.editor.error = Some(e),
+        }
+    }
+
     fn save(&mut self) {
         match self.editor.path.clone() {
             Some(p) => match self.editor.save_as(&p) {
@@ -148,9 +218,10 @@ impl CausticApp {
     fn perform(&mut self, action: Pending) {
         match action {
             Pending::New => {
-                let recovery = self.editor.recovery_path.clone();
+                let (recovery, stop_at) = (self.editor.recovery_path.clone(), self.editor.stop_at);
                 self.editor = Editor::default_scene();
                 self.editor.recovery_path = recovery;
+                self.editor.set_stop_at(stop_at);
             }
             Pending::Open(Some(p)) => self.open(&p),
             Pending::Open(None) => self.dialog("open"),
@@ -162,6 +233,7 @@ impl CausticApp {
         while let Ok(c) = self.dialogs.1.try_recv() {
             match c {
                 Chosen::Open(p) => self.open(&p),
+                Chosen::Loaded(p, loaded) => self.loaded(&p, *loaded),
                 Chosen::SaveAs(p) => {
                     let p = if p.extension().is_none() { p.with_extension("toml") } else { p };
                     match self.editor.save_as(&p) {
@@ -170,6 +242,7 @@ impl CausticApp {
                     }
                 }
                 Chosen::Export(p) => self.export(&p),
+                Chosen::Reference(loaded) => self.use_reference(loaded),
                 Chosen::Texture(material, p) => {
                     let file = p.to_string_lossy().to_string();
                     self.editor.edit(|d| {
@@ -211,6 +284,10 @@ impl CausticApp {
         if pressed(Modifiers::COMMAND, Key::Q) {
             self.request(Pending::Quit);
         }
+        // P holds or resumes the render, unless a text field is being typed in.
+        if !ui.ctx().egui_wants_keyboard_input() && pressed(Modifiers::NONE, Key::P) {
+            self.editor.toggle_pause();
+        }
     }
 
     fn menu(&mut self, ui: &mut egui::Ui) {
@@ -238,6 +315,9 @@ impl CausticApp {
                 if ui.button("Export PNG / EXR...").clicked() {
                     self.dialog("export");
                 }
+                if ui.button("Load reference (EXR)...").clicked() {
+                    self.dialog("reference");
+                }
                 if ui.button("Quit").clicked() {
                     self.request(Pending::Quit);
                 }
@@ -261,8 +341,56 @@ impl CausticApp {
                 }
                 ui.add(egui::Slider::new(&mut self.viewport.opacity, 0.0..=1.0).text("Overlay opacity"));
                 ui.add(egui::Slider::new(&mut self.viewport.exposure, -6.0..=6.0).text("Exposure"));
+                ui.separator();
+                use super::compare::ImageView;
+                let has_reference = self.viewport.comparison.reference.is_some();
+                let c = &mut self.viewport.comparison;
+                for (v, name) in [
+                    (ImageView::Render, "Render"),
+                    (ImageView::Reference, "Reference"),
+                    (ImageView::HeatMap, "relMSE heat map"),
+                    (ImageView::Split, "Split: render | reference"),
+                ] {
+                    ui.add_enabled_ui(has_reference || v == ImageView::Render, |ui| {
+                        ui.radio_value(&mut c.view, v, name);
+                    });
+                }
+                ui.checkbox(&mut c.show_plot, "Convergence plot");
+                ui.separator();
+                if ui.button("Fit (F)").clicked() {
+                    self.viewport.zoom = None;
+                }
+                if ui.button("1:1 (1)").clicked() {
+                    self.viewport.zoom = Some(1.0);
+                }
             });
             ui.menu_button("Render", |ui| {
+                let paused = self.editor.session.progress().paused;
+                if ui.button(if paused { "Resume (P)" } else { "Pause (P)" }).clicked() {
+                    self.editor.toggle_pause();
+                }
+                ui.separator();
+                ui.label("Stop refining");
+                let mut stop = self.editor.stop_at;
+                ui.radio_value(&mut stop, StopAt::Never, "never");
+                let samples = self.editor.doc.render.samples;
+                ui.radio_value(&mut stop, StopAt::Samples, format!("at the scene's samples ({samples} spp)"));
+                ui.horizontal(|ui| {
+                    let timed = matches!(stop, StopAt::Seconds(_));
+                    if ui.radio(timed, "after").clicked() {
+                        stop = StopAt::Seconds(self.stop_seconds);
+                    }
+                    let changed = ui
+                        .add(egui::DragValue::new(&mut self.stop_seconds).range(0.1..=86_400.0).suffix(" s"))
+                        .changed();
+                    if changed && timed {
+                        stop = StopAt::Seconds(self.stop_seconds);
+                    }
+                });
+                if stop != self.editor.stop_at {
+                    self.editor.set_stop_at(stop);
+                }
+                ui.separator();
                 if ui.button("Restart").clicked() {
                     let d = self.editor.doc.clone();
                     self.editor.session.cancel();
@@ -274,7 +402,7 @@ impl CausticApp {
             });
             ui.menu_button("Help", |ui| {
                 ui.label("caustic: a progressive, physically based ray tracer.");
-                ui.label("Drag in the image to orbit, scroll to zoom. Ctrl+Z / Ctrl+Shift+Z undo and redo.");
+                ui.label("Drag in the image to orbit, scroll to zoom. Ctrl+Z / Ctrl+Shift+Z undo and redo. P pauses and resumes the render.");
             });
         });
     }
@@ -282,10 +410,18 @@ impl CausticApp {
     fn status(&mut self, ui: &mut egui::Ui) {
         let p = self.editor.session.progress();
         let st = self.editor.session.stats();
+        let latest = self.viewport.comparison.latest().copied();
+        let mut noise = String::new();
+        if let Some(e) = latest.and_then(|l| l.estimated) {
+            noise += &format!(" | noise ±{:.2}% (relMSE {e:.1e})", 100.0 * e.sqrt());
+        }
+        if let Some(e) = latest.and_then(|l| l.rel_mse) {
+            noise += &format!(" | relMSE vs reference {e:.2e}");
+        }
+        let pass = if p.paused { "Paused".to_string() } else { format!("{:?}", p.pass) };
         ui.horizontal(|ui| {
             ui.label(format!(
-                "{:?} | {} spp | {:.1} s | {:.2} Mrays/s | edges {}",
-                p.pass,
+                "{pass} | {} spp | {:.1} s | {:.2} Mrays/s{noise} | edges {}",
                 p.spp,
                 p.elapsed.as_secs_f64(),
                 p.rays_per_second / 1e6,
@@ -344,12 +480,7 @@ impl CausticApp {
                 ui.label(format!("A scene with unsaved edits was kept in {}.", r.display()));
                 ui.horizontal(|ui| {
                     if ui.button("Recover").clicked() {
-                        let recovery = self.editor.recovery_path.clone();
-                        self.open(&r);
-                        self.editor.base_dir = crate::core::scene::default_scene_dir();
-                        self.editor.path = None;
-                        self.editor.dirty = true;
-                        self.editor.recovery_path = recovery;
+                        self.recover(&r);
                         self.recovery_offer = None;
                     }
                     if ui.button("Discard").clicked() {
@@ -392,7 +523,17 @@ impl CausticApp {
         });
         egui::CentralPanel::default().show(ui, |ui| self.viewport.show(ui, &mut self.editor));
         self.dialogs_windows(ui);
-        if !self.editor.session.progress().done {
+        let c = &mut self.viewport.comparison;
+        let mut open = c.show_plot;
+        egui::Window::new("Convergence").open(&mut open).default_width(360.0).show(
+            ui.ctx(),
+            |ui| {
+                super::compare::plot(ui, &c.history);
+            },
+        );
+        c.show_plot = open;
+        let p = self.editor.session.progress();
+        if !p.done && !p.paused {
             ui.ctx().request_repaint_after(std::time::Duration::from_millis(30));
         }
     }
