@@ -63,7 +63,12 @@ fn a_malformed_scene_shows_its_error_and_the_old_scene_stays() {
     let before = h.state().editor.doc.clone();
     let bad = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad_input/negative_radius.toml");
     h.state_mut().open(&bad);
-    h.step();
+    // The file is read and compiled on a loader thread.
+    let start = std::time::Instant::now();
+    while h.state().loading() > 0 && start.elapsed() < std::time::Duration::from_secs(30) {
+        h.step();
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
     h.step();
     assert_eq!(h.state().editor.doc, before, "the old scene was replaced");
     let err = h.state().editor.error.clone().expect("an error is shown");
