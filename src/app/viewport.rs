@@ -370,7 +370,8 @@ fn inspector(
         .interactable(false)
         .show(ui.ctx(), |ui| {
             egui::Frame::popup(ui.style()).show(ui, |ui| {
-                ui.label(egui::RichText::new(lines.join("\n")).monospace());
+                let text = egui::RichText::new(lines.join("\n")).monospace();
+                ui.add(egui::Label::new(text).wrap_mode(egui::TextWrapMode::Extend));
             });
         });
 }
