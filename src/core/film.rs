@@ -22,6 +22,23 @@ impl PixelSum {
     pub fn mean(&self) -> Vec3 {
         if self.count == 0 { Vec3::ZERO } else { self.sum / self.count as f32 }
     }
+
+    /// The variance of the mean per channel: the samples' unbiased variance over their
+    /// count (None with fewer than two samples).
+    pub fn mean_variance(&self) -> Option<Vec3> {
+        (self.count >= 2).then(|| {
+            let k = self.count as f32;
+            ((self.sum_sq - self.sum * (self.sum / k)) / (k - 1.0)).max(Vec3::ZERO) / k
+        })
+    }
+
+    /// Adds another pixel's samples to these.
+    #[inline]
+    pub fn merge(&mut self, other: &PixelSum) {
+        self.sum += other.sum;
+        self.sum_sq += other.sum_sq;
+        self.count += other.count;
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]

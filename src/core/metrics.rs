@@ -150,13 +150,11 @@ pub fn heatmap(image: &[Vec3], reference: &[Vec3]) -> Vec<u8> {
 pub fn estimated_rel_mse(film: &crate::core::film::Film) -> Option<f64> {
     let (mut sum, mut n) = (0.0f64, 0usize);
     for p in &film.pixels {
-        if p.count < 2 || !p.sum.is_finite() || !p.sum_sq.is_finite() {
+        if !p.sum.is_finite() || !p.sum_sq.is_finite() {
             continue;
         }
-        let k = p.count as f32;
-        let mean = p.sum / k;
-        // Unbiased sample variance over k - 1, then the variance of the mean (over k).
-        let var = ((p.sum_sq - p.sum * mean) / (k - 1.0)).max(Vec3::ZERO) / k;
+        let Some(var) = p.mean_variance() else { continue };
+        let mean = p.mean();
         let e = var / (mean * mean + Vec3::splat(RELATIVE_EPSILON));
         sum += ((e.x + e.y + e.z) / 3.0) as f64;
         n += 1;

@@ -207,10 +207,7 @@ pub fn uniform_sample(
 /// Adds the sums of one tile (row-major, as `shade_tile` makes them) to `film`.
 pub fn add_tile(film: &mut Film, tile: &Tile, sums: &[PixelSum]) {
     for ((x, y), s) in tile.pixels().zip(sums) {
-        let p = film.pixel_mut(x, y);
-        p.sum += s.sum;
-        p.sum_sq += s.sum_sq;
-        p.count += s.count;
+        film.pixel_mut(x, y).merge(s);
     }
 }
 

@@ -190,9 +190,7 @@ impl Session {
         let i = (y * w + x) as usize;
         let mut samples = st.film.pixels[i];
         let aa = st.aa.pixels.get(i).copied().unwrap_or_default();
-        samples.sum += aa.sum;
-        samples.sum_sq += aa.sum_sq;
-        samples.count += aa.count;
+        samples.merge(&aa);
         let density = st
             .density
             .as_ref()

@@ -106,11 +106,6 @@ impl PixelInfo {
     /// The standard error of that mean per channel, from the samples' second moment (None
     /// with fewer than two samples).
     pub fn standard_error(&self) -> Option<Vec3> {
-        let p = &self.samples;
-        (p.count >= 2).then(|| {
-            let k = p.count as f32;
-            let var = ((p.sum_sq - p.sum * (p.sum / k)) / (k - 1.0)).max(Vec3::ZERO);
-            (var / k).map(f32::sqrt)
-        })
+        self.samples.mean_variance().map(|v| v.map(f32::sqrt))
     }
 }

@@ -85,9 +85,7 @@ impl State {
         let mut out = self.film.clone();
         if self.aa.pixels.len() == out.pixels.len() {
             for (p, a) in out.pixels.iter_mut().zip(&self.aa.pixels) {
-                p.sum += a.sum;
-                p.sum_sq += a.sum_sq;
-                p.count += a.count;
+                p.merge(a);
             }
         }
         out
