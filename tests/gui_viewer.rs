@@ -183,3 +183,45 @@ fn every_malformed_scene_opened_in_the_app_shows_its_file_and_keeps_the_old_scen
         assert!(h.state().editor.error.is_none(), "{name}: the error window did not close");
     }
 }
+
+#[test]
+fn the_recovery_window_lets_the_view_refine_and_a_finished_render_is_shown_finished() {
+    let mut h = harness(96);
+    h.state_mut().offer_recovery(&std::env::temp_dir().join("caustic-test-recovery.toml"));
+    h.state_mut().editor.set_stop_at(caustic::app::editor::StopAt::Samples);
+    let samples = h.state().editor.doc.render.samples;
+    // The status bar moves while the window is open (it once sat at "Refine(3) | 3 spp").
+    let mut counts_shown = std::collections::BTreeSet::new();
+    let start = Instant::now();
+    while !h.state().editor.session.progress().done && start.elapsed() < Duration::from_secs(60) {
+        h.step();
+        let window_open = h.query_by_label_contains("unsaved edits was kept in").is_some();
+        for spp in 1..=samples {
+            if window_open && h.query_by_label_contains(&format!("| {spp} spp |")).is_some() {
+                counts_shown.insert(spp);
+            }
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    assert!(h.state().editor.session.progress().done, "the render did not finish");
+    assert!(
+        counts_shown.len() >= 2,
+        "with the window open the status bar showed only {counts_shown:?} spp"
+    );
+    // Without input, frames go on until the finished render is on screen, then stop.
+    h.run();
+    h.get_by_label_contains(&format!("Done | {samples} spp |"));
+    assert!(h.state().recovery_offered());
+    assert!(!h.ctx.has_requested_repaint(), "an idle window keeps drawing");
+    // A scene loaded meanwhile wakes the idle window by itself.
+    let ring = Path::new(ROOT).join("scenes/quadric_ring.toml");
+    h.state_mut().open(&ring);
+    let start = Instant::now();
+    while !h.ctx.has_requested_repaint() && start.elapsed() < Duration::from_secs(60) {
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    assert!(h.ctx.has_requested_repaint(), "the loaded scene waits for the mouse to move");
+    h.step();
+    assert_eq!(h.state().loading(), 0);
+    assert_eq!(h.state().editor.path.as_deref(), Some(ring.as_path()));
+}

@@ -21,6 +21,23 @@ enum Chosen {
     Reference(Result<super::compare::Reference, String>),
 }
 
+/// Where dialog and loader threads send what they found; a send wakes the window, which
+/// may be drawing no frames (render finished or paused).
+#[derive(Clone)]
+struct Mailbox {
+    tx: Sender<Chosen>,
+    ctx: Option<egui::Context>,
+}
+
+impl Mailbox {
+    fn send(&self, chosen: Chosen) {
+        let _ = self.tx.send(chosen);
+        if let Some(ctx) = &self.ctx {
+            ctx.request_repaint();
+        }
+    }
+}
+
 /// An action waiting for the user to confirm dropping unsaved edits.
 #[derive(Clone, Debug, PartialEq)]
 enum Pending {
@@ -33,6 +50,8 @@ pub struct CausticApp {
     pub editor: Editor,
     pub viewport: Viewport,
     dialogs: (Sender<Chosen>, Receiver<Chosen>),
+    /// The window's context once known, for threads to wake it.
+    ctx: Option<egui::Context>,
     pending: Option<Pending>,
     recovery_offer: Option<PathBuf>,
     recent: Vec<String>,
@@ -57,12 +76,13 @@ impl CausticApp {
             .map(|v| v.lines().map(str::to_string).collect())
             .unwrap_or_default();
         let mut app = CausticApp::with_editor(Editor::default_scene());
+        app.ctx = Some(cc.egui_ctx.clone());
         app.recent = recent;
         let recovery = default_recovery_path();
         if let Some(r) = &recovery
             && r.exists()
         {
-            app.recovery_offer = Some(r.clone());
+            app.offer_recovery(r);
         }
         app.editor.recovery_path = recovery;
         if let Some(path) = scene {
@@ -77,6 +97,7 @@ impl CausticApp {
             editor,
             viewport: Viewport::default(),
             dialogs: channel(),
+            ctx: None,
             pending: None,
             recovery_offer: None,
             recent: Vec::new(),
@@ -88,17 +109,32 @@ impl CausticApp {
         }
     }
 
+    /// Shows the "Recover unsaved work?" window for the scene kept in `recovery` (the render
+    /// goes on behind it).
+    pub fn offer_recovery(&mut self, recovery: &Path) {
+        self.recovery_offer = Some(recovery.to_path_buf());
+    }
+
+    /// Whether the recovery window is showing.
+    pub fn recovery_offered(&self) -> bool {
+        self.recovery_offer.is_some()
+    }
+
+    fn mailbox(&self) -> Mailbox {
+        Mailbox { tx: self.dialogs.0.clone(), ctx: self.ctx.clone() }
+    }
+
     /// Opens a scene file: read and compiled (meshes, textures, BVH) on a loader thread, so
     /// the window keeps drawing; the current scene stays until it has loaded, and stays for
     /// good if it fails.
     pub fn open(&mut self, path: &Path) {
-        let tx = self.dialogs.0.clone();
+        let mailbox = self.mailbox();
         let path = path.to_path_buf();
         self.loading += 1;
         self.notice = Some(format!("loading {}", path.display()));
         std::thread::spawn(move || {
             let loaded = crate::core::scene::load_scene(&path).map_err(|e| e.to_string());
-            let _ = tx.send(Chosen::Loaded(path, Box::new(loaded)));
+            mailbox.send(Chosen::Loaded(path, Box::new(loaded)));
         });
     }
 
@@ -139,7 +175,7 @@ impl CausticApp {
     }
 
     fn dialog(&self, kind: &'static str) {
-        let tx = self.dialogs.0.clone();
+        let mailbox = self.mailbox();
         let dir = self.editor.base_dir.clone();
         std::thread::spawn(move || {
             let d = rfd::FileDialog::new().set_directory(&dir);
@@ -154,13 +190,13 @@ impl CausticApp {
                 _ => None,
             };
             if let Some(c) = chosen {
-                let _ = tx.send(c);
+                mailbox.send(c);
             }
         });
     }
 
     fn texture_dialog(&self, request: TextureRequest) {
-        let tx = self.dialogs.0.clone();
+        let mailbox = self.mailbox();
         let dir = self.editor.base_dir.clone();
         std::thread::spawn(move || {
             if let Some(p) = rfd::FileDialog::new()
@@ -168,7 +204,7 @@ impl CausticApp {
                 .add_filter("image", &["png", "jpg", "jpeg"])
                 .pick_file()
             {
-                let _ = tx.send(Chosen::Texture(request.0, p));
+                mailbox.send(Chosen::Texture(request.0, p));
             }
         });
     }
@@ -494,6 +530,12 @@ impl CausticApp {
 
     /// The whole UI for one frame (eframe calls it; tests call it through kittest).
     pub fn show(&mut self, ui: &mut egui::Ui) {
+        if self.ctx.is_none() {
+            self.ctx = Some(ui.ctx().clone());
+        }
+        // The progress as this frame starts: what the status bar and the image will show at
+        // the least.
+        let shown = self.editor.session.progress();
         self.handle_dialogs();
         self.shortcuts(ui);
         let dropped: Vec<PathBuf> = ui.input(|i| {
@@ -532,8 +574,7 @@ impl CausticApp {
             },
         );
         c.show_plot = open;
-        let p = self.editor.session.progress();
-        if !p.done && !p.paused {
+        if keep_drawing(&shown, &self.editor.session.progress()) {
             ui.ctx().request_repaint_after(std::time::Duration::from_millis(30));
         }
     }
@@ -566,5 +607,34 @@ impl eframe::App for CausticApp {
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         storage.set_string(RECENT_KEY, self.recent.join("\n"));
+    }
+}
+
+/// Whether a frame that started with the render at `shown` and ended with it at `now` asks
+/// for another. Only when both were idle: a render that finished while the frame was drawn
+/// was shown unfinished, and its final image needs one more frame (it once sat at "Refine(3)
+/// | 3 spp" until the mouse moved).
+fn keep_drawing(
+    shown: &crate::core::session::Progress,
+    now: &crate::core::session::Progress,
+) -> bool {
+    !(shown.idle() && now.idle())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::keep_drawing;
+    use crate::core::session::Progress;
+
+    #[test]
+    fn a_render_that_finishes_during_a_frame_gets_one_more() {
+        let running = Progress::default();
+        let done = Progress { done: true, ..Progress::default() };
+        let paused = Progress { paused: true, ..Progress::default() };
+        assert!(keep_drawing(&running, &done), "the frame showed the render unfinished");
+        assert!(keep_drawing(&running, &running));
+        assert!(keep_drawing(&paused, &running), "resumed during the frame");
+        assert!(!keep_drawing(&done, &done));
+        assert!(!keep_drawing(&paused, &paused));
     }
 }

@@ -35,6 +35,14 @@ pub struct Progress {
     pub error: Option<String>,
 }
 
+impl Progress {
+    /// Nothing more will change without a call from the caller (finished or paused): a
+    /// viewer can stop drawing frames.
+    pub fn idle(&self) -> bool {
+        self.done || self.paused
+    }
+}
+
 /// How many times each stage ran: what makes "an edit redoes only what it touches" testable.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct StageRuns {
