@@ -106,3 +106,43 @@ fn pan_moves_camera_and_target_together_orbit_keeps_the_distance() {
     let p2 = glam::Vec3::from(doc.camera.position);
     assert!(((p2 - t1).length() - (p1 - t1).length()).abs() < 1e-4);
 }
+
+#[test]
+fn looking_at_every_editor_of_every_scene_changes_nothing() {
+    // Widgets that convert a value to show it (a colour through HSV) must not write it back:
+    // a selection would restart the render and mark the scene unsaved.
+    let mut files: Vec<_> = std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    for file in files {
+        let (mut doc, _) = caustic::core::scene::load_scene_doc(&file).unwrap();
+        // Small, so the sessions started here cost little.
+        (doc.camera.width, doc.camera.height) = (32, 24);
+        let n = doc.objects.len();
+        let base = file.parent().unwrap().to_path_buf();
+        let mut h = Harness::new_ui_state(
+            |ui, app: &mut CausticApp| app.show(ui),
+            CausticApp::with_editor(Editor::new(doc, Some(file.clone()), base)),
+        );
+        h.set_size(egui::vec2(1200.0, 4000.0));
+        h.step();
+        h.get_by_label("Materials").click();
+        h.get_by_label("Lights").click();
+        h.step();
+        let generation = h.state().editor.generation;
+        for i in 0..n {
+            h.state_mut().editor.selected_object = Some(i);
+            h.step();
+            h.step();
+            let ed = &h.state().editor;
+            assert!(
+                ed.generation == generation && !ed.dirty,
+                "{}: showing object {i}'s editors edited the scene",
+                file.display()
+            );
+        }
+    }
+}

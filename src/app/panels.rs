@@ -244,7 +244,12 @@ fn material_editor(ui: &mut egui::Ui, doc: &mut SceneDoc, name: &str) -> Option<
     let colour = |ui: &mut egui::Ui, label: &str, c: &mut [f32; 3]| {
         ui.horizontal(|ui| {
             ui.label(label);
-            ui.color_edit_button_rgb(c);
+            // The button shows the colour through HSV; the round trip can move the last bits,
+            // so the value is written back only when the user changed it.
+            let mut shown = *c;
+            if ui.color_edit_button_rgb(&mut shown).changed() {
+                *c = shown;
+            }
         });
     };
     let mut texture = |ui: &mut egui::Ui, t: &mut Option<String>| {
