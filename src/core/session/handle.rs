@@ -5,7 +5,7 @@ use super::options::SessionOptions;
 use super::progress::{PixelInfo, Progress, SessionStats, Snapshot};
 use super::state::{Shared, State};
 use super::worker::Worker;
-use crate::core::color::to_srgb8;
+use crate::core::color::to_srgba8;
 use crate::core::film::Film;
 use crate::core::integrator::DensityImage;
 use crate::core::render::Budget;
@@ -188,9 +188,8 @@ impl Session {
             return None;
         }
         let i = (y * w + x) as usize;
-        let mut samples = st.film.pixels[i];
+        let samples = st.combined_pixel(i);
         let aa = st.aa.pixels.get(i).copied().unwrap_or_default();
-        samples.merge(&aa);
         let density = st
             .density
             .as_ref()
@@ -211,26 +210,23 @@ impl Session {
     /// A tone-mapped RGBA8 copy of the image: rendered pixels where the base pass has
     /// reached them, the coarse preview elsewhere.
     pub fn snapshot(&self, exposure: f32) -> Snapshot {
-        let st = self.shared.lock();
-        let film = st.combined();
-        let pixels: Vec<Vec3> = film
-            .pixels
-            .iter()
-            .enumerate()
-            .map(|(i, p)| {
-                if p.count > 0 {
-                    p.mean()
-                } else {
-                    st.preview.get(i).copied().unwrap_or(Vec3::ZERO)
-                }
-            })
-            .collect();
-        let rgb = to_srgb8(&pixels, exposure);
-        let mut rgba = Vec::with_capacity(pixels.len() * 4);
-        for c in rgb.chunks_exact(3) {
-            rgba.extend_from_slice(&[c[0], c[1], c[2], 255]);
-        }
-        Snapshot { width: film.width, height: film.height, rgba, progress: st.progress.clone() }
+        // Only the means are read under the lock (the render threads wait on it to add their
+        // tiles); they are encoded after it is let go.
+        let (width, height, means, progress) = {
+            let st = self.shared.lock();
+            let means: Vec<Vec3> = (0..st.film.pixels.len())
+                .map(|i| {
+                    let p = st.combined_pixel(i);
+                    if p.count > 0 {
+                        p.mean()
+                    } else {
+                        st.preview.get(i).copied().unwrap_or(Vec3::ZERO)
+                    }
+                })
+                .collect();
+            (st.film.width, st.film.height, means, st.progress.clone())
+        };
+        Snapshot { width, height, rgba: to_srgba8(&means, exposure), progress }
     }
 
     /// Blocks until the budget is met (or an error), then returns the film.

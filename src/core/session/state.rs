@@ -83,12 +83,20 @@ impl State {
     /// The uniform samples and the anti-aliasing samples together.
     pub fn combined(&self) -> Film {
         let mut out = self.film.clone();
-        if self.aa.pixels.len() == out.pixels.len() {
-            for (p, a) in out.pixels.iter_mut().zip(&self.aa.pixels) {
-                p.merge(a);
-            }
+        for (i, p) in out.pixels.iter_mut().enumerate() {
+            *p = self.combined_pixel(i);
         }
         out
+    }
+
+    /// Pixel `i`'s uniform and anti-aliasing samples together.
+    #[inline]
+    pub fn combined_pixel(&self, i: usize) -> PixelSum {
+        let mut p = self.film.pixels[i];
+        if self.aa.pixels.len() == self.film.pixels.len() {
+            p.merge(&self.aa.pixels[i]);
+        }
+        p
     }
 
     /// Render time of the current image, paused time left out.
