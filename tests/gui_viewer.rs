@@ -130,10 +130,10 @@ fn the_heat_map_and_the_relmse_read_out_match_caustic_compare() {
     let loaded = load_reference(&reference);
     h.state_mut().use_reference(loaded);
     h.state_mut().viewport.comparison.view = ImageView::HeatMap;
-    assert!(step_until(&mut h, Duration::from_secs(60), |a| a.editor.session.progress().spp >= 3));
-    h.state_mut().editor.session.pause();
-    std::thread::sleep(Duration::from_millis(300));
-    h.step();
+    // Stopped at the scene's samples, so the film read when the last count appears is final
+    // (a pause can land mid-pass, after the count was recorded but before all its tiles).
+    h.state_mut().editor.set_stop_at(caustic::app::editor::StopAt::Samples);
+    assert!(step_until(&mut h, Duration::from_secs(60), |a| a.editor.session.progress().done));
     h.step();
     let app = h.state();
     let film = app.editor.session.film();
