@@ -1,10 +1,12 @@
 //! The desktop app: an eframe/egui front end over the core's render session. `editor.rs`
 //! holds the model (document, undo, files, session), `ui.rs` the window, `panels.rs` the
 //! scene editors, `viewport.rs` the image and its overlays, `compare.rs` the reference image
-//! and the convergence record, `picker.rs` the object under a click (off the UI thread).
+//! and the convergence record, `picker.rs` the object under a click (off the UI thread), `frame_profile.rs` the
+//! frame times `CAUSTIC_PROFILE_UI` reports.
 
 pub mod compare;
 pub mod editor;
+pub mod frame_profile;
 pub mod panels;
 pub mod picker;
 pub mod ui;

@@ -58,8 +58,8 @@ pub struct CausticApp {
     quitting: bool,
     /// Messages shown briefly in the status bar.
     pub notice: Option<String>,
-    /// With CAUSTIC_PROFILE_UI set: durations of the UI's frames, reported to stderr.
-    frame_times: Option<Vec<f64>>,
+    /// With CAUSTIC_PROFILE_UI set: the frame times, reported to stderr.
+    frame_profile: Option<super::frame_profile::FrameProfile>,
     /// The time the "stop after" field offers, in seconds.
     stop_seconds: f32,
     /// Scene files being read and compiled.
@@ -103,7 +103,7 @@ impl CausticApp {
             recent: Vec::new(),
             quitting: false,
             notice: None,
-            frame_times: std::env::var_os("CAUSTIC_PROFILE_UI").map(|_| Vec::new()),
+            frame_profile: super::frame_profile::FrameProfile::from_env(),
             stop_seconds: 60.0,
             loading: 0,
         }
@@ -589,15 +589,10 @@ impl eframe::App for CausticApp {
         }
         let t0 = std::time::Instant::now();
         self.show(ui);
-        if let Some(times) = &mut self.frame_times {
-            times.push(t0.elapsed().as_secs_f64() * 1e3);
-            if times.len() == 50 {
-                let mut v = std::mem::take(times);
-                v.sort_by(|a, b| a.total_cmp(b));
-                eprintln!(
-                    "ui frame time over 50 frames: median {:.2} ms, worst {:.2} ms",
-                    v[25], v[49]
-                );
+        if let Some(profile) = &mut self.frame_profile {
+            let pass = format!("{:?}", self.editor.session.progress().pass);
+            if let Some(line) = profile.record(t0, pass) {
+                eprintln!("{line}");
             }
         }
         if self.quitting {
