@@ -48,7 +48,6 @@ pub fn run(cli: Cli) -> Result<(), String> {
     }
 }
 
-#[cfg(feature = "gui")]
 /// The integrator a command-line flag names, or an error that names the flag and lists the
 /// integrators there are.
 pub fn parse_integrator(
@@ -62,6 +61,7 @@ pub fn parse_integrator(
     })
 }
 
+#[cfg(feature = "gui")]
 fn open_app(scene: Option<PathBuf>) -> Result<(), String> {
     crate::app::run(scene)
 }
