@@ -49,6 +49,16 @@ pub fn twin_reference(a: &[Vec3], b: &[Vec3]) -> Result<(Vec<Vec3>, Vec<Vec3>), 
         .unzip())
 }
 
+/// The per-pixel values relMSE averages: all but the largest `DISCARD_FRACTION` of them (by
+/// `key`), moved to the front of `v` and returned.
+fn kept<T>(v: &mut [T], key: impl Fn(&T) -> f32) -> &[T] {
+    let keep = v.len() - ((v.len() as f64 * DISCARD_FRACTION).floor() as usize);
+    if keep > 0 && keep < v.len() {
+        v.select_nth_unstable_by(keep - 1, |a, b| key(a).total_cmp(&key(b)));
+    }
+    &v[..keep]
+}
+
 /// Per-pixel relMSE (mean over the three channels).
 pub fn pixel_rel_mse(x: Vec3, r: Vec3) -> f32 {
     let d = x - r;
@@ -110,11 +120,9 @@ pub fn compare_with_noise(
             reference_noise: 0.0,
         });
     }
-    let keep = rel.len() - ((rel.len() as f64 * DISCARD_FRACTION).floor() as usize);
-    rel.select_nth_unstable_by(keep.saturating_sub(1), |a, b| a.0.total_cmp(&b.0));
-    let mean = |f: fn(&(f32, f32)) -> f32| {
-        rel[..keep].iter().map(|e| f(e) as f64).sum::<f64>() / keep as f64
-    };
+    let rel = kept(&mut rel, |e| e.0);
+    let mean =
+        |f: fn(&(f32, f32)) -> f32| rel.iter().map(|e| f(e) as f64).sum::<f64>() / rel.len() as f64;
     Ok(ErrorMetrics {
         rel_mse: mean(|e| e.0),
         rmse: (se / (3 * n) as f64).sqrt(),
@@ -143,23 +151,25 @@ pub fn heatmap(image: &[Vec3], reference: &[Vec3]) -> Vec<u8> {
 
 /// The relMSE an image is expected to have against the true one, estimated from its own
 /// samples with no reference: the mean over pixels of each pixel mean's variance (from the
-/// film's sums of squares) over (mean^2 + 0.01), relMSE's weighting. Pixels with fewer than
-/// two samples are left out; None when no pixel has two (integrators whose film holds one
-/// running estimate per pixel). It divides by the sample mean's square, not the true one's,
-/// so with few samples it reads high (11% at 8 samples of a uniform variable, 2% at 64).
+/// film's sums of squares) over (mean^2 + 0.01), relMSE's weighting, the largest 0.1% left
+/// out as `compare` leaves them. Pixels with fewer than two samples are left out; None when
+/// no pixel has two (integrators whose film holds one running estimate per pixel). It
+/// divides by the sample mean's square, not the true one's, so with few samples it reads
+/// high (11% at 8 samples of a uniform variable, 2% at 64).
 pub fn estimated_rel_mse(film: &crate::core::film::Film) -> Option<f64> {
-    let (mut sum, mut n) = (0.0f64, 0usize);
-    for p in &film.pixels {
-        if !p.sum.is_finite() || !p.sum_sq.is_finite() {
-            continue;
-        }
-        let Some(var) = p.mean_variance() else { continue };
-        let mean = p.mean();
-        let e = var / (mean * mean + Vec3::splat(RELATIVE_EPSILON));
-        sum += ((e.x + e.y + e.z) / 3.0) as f64;
-        n += 1;
-    }
-    (n > 0).then(|| sum / n as f64)
+    let mut per_pixel: Vec<f32> = film
+        .pixels
+        .iter()
+        .filter(|p| p.sum.is_finite() && p.sum_sq.is_finite())
+        .filter_map(|p| {
+            let var = p.mean_variance()?;
+            let mean = p.mean();
+            let e = var / (mean * mean + Vec3::splat(RELATIVE_EPSILON));
+            Some((e.x + e.y + e.z) / 3.0)
+        })
+        .collect();
+    let kept = kept(&mut per_pixel, |&e| e);
+    (!kept.is_empty()).then(|| kept.iter().map(|&e| e as f64).sum::<f64>() / kept.len() as f64)
 }
 
 #[cfg(test)]
@@ -185,6 +195,14 @@ mod tests {
         let truth = vec![Vec3::splat(0.5); (w * h) as usize];
         let actual = compare(&film.image(), &truth).unwrap().rel_mse;
         assert!((estimate / actual - 1.0).abs() < 0.05, "{estimate} against {actual}");
+        // Fireflies in three pixels of 3600 (under 0.1%): compare leaves them out, and so
+        // must the estimate.
+        let mut fireflies = film.clone();
+        for i in [5, 700, 2900] {
+            fireflies.pixels[i].add(Vec3::splat(1e4));
+        }
+        let with = estimated_rel_mse(&fireflies).unwrap();
+        assert!((with / estimate - 1.0).abs() < 0.01, "{with} against {estimate}");
         // One sample per pixel says nothing about the noise.
         let mut single = Film::new(2, 2);
         single.pixels.iter_mut().for_each(|p| p.add(Vec3::ONE));
