@@ -102,6 +102,28 @@ fn zoom_and_the_inspector_read_the_pixel_under_the_cursor() {
     h.key_press(egui::Key::F);
     h.step();
     assert_eq!(h.state().viewport.zoom, None);
+    // Ctrl+wheel over the image zooms the view (egui makes it a zoom factor), the camera
+    // stays; a plain wheel dollies the camera and leaves the view's zoom.
+    let camera = h.state().editor.doc.camera.clone();
+    let wheel = |h: &mut Harness<'static, CausticApp>, modifiers| {
+        h.event(egui::Event::MouseWheel {
+            unit: egui::MouseWheelUnit::Line,
+            delta: egui::vec2(0.0, 2.0),
+            phase: egui::TouchPhase::Move,
+            source: egui::MouseWheelSource::Wheel,
+            modifiers,
+        });
+        for _ in 0..30 {
+            h.step();
+        }
+    };
+    wheel(&mut h, egui::Modifiers::COMMAND);
+    let zoomed = h.state().viewport.zoom;
+    assert!(zoomed.is_some(), "Ctrl+wheel did not zoom the view");
+    assert_eq!(h.state().editor.doc.camera, camera, "Ctrl+wheel moved the camera");
+    wheel(&mut h, egui::Modifiers::NONE);
+    assert_eq!(h.state().viewport.zoom, zoomed, "the wheel zoomed the view");
+    assert_ne!(h.state().editor.doc.camera, camera, "the wheel did not dolly the camera");
 }
 
 #[test]

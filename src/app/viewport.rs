@@ -145,8 +145,7 @@ impl Viewport {
                 self.pick(editor, p.x, p.y);
             }
         }
-        let (alt, shift, command) =
-            ui.input(|i| (i.modifiers.alt, i.modifiers.shift, i.modifiers.command));
+        let (alt, shift) = ui.input(|i| (i.modifiers.alt, i.modifiers.shift));
         let split = self.comparison.view == ImageView::Split && self.comparison.reference.is_some();
         let divider_x = rect.left() + self.comparison.divider * rect.width();
         if split {
@@ -174,14 +173,14 @@ impl Viewport {
             }
         }
         if response.hovered() {
-            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
-            if scroll != 0.0 {
-                if command {
-                    let at = response.hover_pos().map_or(self.centre, to_image);
-                    self.zoom_about((scroll * 0.004).exp(), at, scale, fit);
-                } else {
-                    editor.edit(|doc| dolly(doc, (-scroll * 0.002).exp()));
-                }
+            // egui turns Ctrl+scroll (and a pinch) into a zoom factor, a plain scroll into a
+            // scroll delta: the first zooms the view, the second dollies the camera.
+            let (zoom, scroll) = ui.input(|i| (i.zoom_delta(), i.smooth_scroll_delta.y));
+            if zoom != 1.0 {
+                let at = response.hover_pos().map_or(self.centre, to_image);
+                self.zoom_about(zoom, at, scale, fit);
+            } else if scroll != 0.0 {
+                editor.edit(|doc| dolly(doc, (-scroll * 0.002).exp()));
             }
         }
         self.view_keys(ui, scale, fit);
