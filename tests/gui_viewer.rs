@@ -247,3 +247,27 @@ fn the_recovery_window_lets_the_view_refine_and_a_finished_render_is_shown_finis
     assert_eq!(h.state().loading(), 0);
     assert_eq!(h.state().editor.path.as_deref(), Some(ring.as_path()));
 }
+
+#[test]
+fn a_scene_opened_with_a_reference_shows_the_split_view_once_loaded() {
+    let mut h = harness(48);
+    let ring = Path::new(ROOT).join("scenes/quadric_ring.toml");
+    let dir = tempfile::tempdir().unwrap();
+    let reference = dir.path().join("ring.exr");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_caustic"))
+        .args(["render"])
+        .arg(&ring)
+        .arg("-o")
+        .arg(&reference)
+        .args(["--spp", "1", "--integrator", "whitted", "--threads", "1"])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    h.state_mut().open_with_reference(&ring, &reference);
+    assert!(step_until(&mut h, Duration::from_secs(60), |a| a.loading() == 0));
+    let app = h.state();
+    assert_eq!(app.editor.path.as_deref(), Some(ring.as_path()));
+    assert_eq!(app.editor.error, None);
+    assert!(app.viewport.comparison.reference.is_some(), "the reference was not taken");
+    assert_eq!(app.viewport.comparison.view, ImageView::Split);
+}

@@ -181,7 +181,10 @@ pub fn plot(ui: &mut egui::Ui, history: &[ErrorPoint]) {
                 p.line(Line::new("relMSE against the reference", PlotPoints::from(measured)));
             }
             if !estimated.is_empty() {
-                p.line(Line::new("estimated from the samples", PlotPoints::from(estimated)));
+                p.line(Line::new(
+                    "estimated from the samples (as if independent)",
+                    PlotPoints::from(estimated),
+                ));
             }
         });
 }

@@ -16,8 +16,9 @@ pub use ui::CausticApp;
 
 use std::path::PathBuf;
 
-/// Opens the window on `scene` (or the built-in default scene) and runs until it closes.
-pub fn run(scene: Option<PathBuf>) -> Result<(), String> {
+/// Opens the window on `scene` (or the built-in default scene), with `reference` in the
+/// comparison views once the scene is in, and runs until it closes.
+pub fn run(scene: Option<PathBuf>, reference: Option<PathBuf>) -> Result<(), String> {
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title("caustic")
@@ -28,7 +29,7 @@ pub fn run(scene: Option<PathBuf>) -> Result<(), String> {
     eframe::run_native(
         "caustic",
         options,
-        Box::new(move |cc| Ok(Box::new(CausticApp::new(cc, scene)))),
+        Box::new(move |cc| Ok(Box::new(CausticApp::new(cc, scene, reference)))),
     )
     .map_err(|e| format!("cannot open the window: {e}"))
 }

@@ -64,12 +64,18 @@ pub struct CausticApp {
     stop_seconds: f32,
     /// Scene files being read and compiled.
     loading: usize,
+    /// A reference to load once the scene being loaded is in (the command line's).
+    reference_after_load: Option<PathBuf>,
 }
 
 const RECENT_KEY: &str = "caustic.recent";
 
 impl CausticApp {
-    pub fn new(cc: &eframe::CreationContext<'_>, scene: Option<PathBuf>) -> CausticApp {
+    pub fn new(
+        cc: &eframe::CreationContext<'_>,
+        scene: Option<PathBuf>,
+        reference: Option<PathBuf>,
+    ) -> CausticApp {
         let recent = cc
             .storage
             .and_then(|s| s.get_string(RECENT_KEY))
@@ -85,8 +91,11 @@ impl CausticApp {
             app.offer_recovery(r);
         }
         app.editor.recovery_path = recovery;
-        if let Some(path) = scene {
-            app.open(&path);
+        match (scene, reference) {
+            (Some(path), Some(r)) => app.open_with_reference(&path, &r),
+            (Some(path), None) => app.open(&path),
+            (None, Some(r)) => app.use_reference(super::compare::load_reference(&r)),
+            (None, None) => {}
         }
         app
     }
@@ -106,6 +115,7 @@ impl CausticApp {
             frame_profile: super::frame_profile::FrameProfile::from_env(),
             stop_seconds: 60.0,
             loading: 0,
+            reference_after_load: None,
         }
     }
 
@@ -122,6 +132,13 @@ impl CausticApp {
 
     fn mailbox(&self) -> Mailbox {
         Mailbox { tx: self.dialogs.0.clone(), ctx: self.ctx.clone() }
+    }
+
+    /// Opens a scene file, then takes `reference` into the comparison views once it is in
+    /// (the command line's `--reference`).
+    pub fn open_with_reference(&mut self, scene: &Path, reference: &Path) {
+        self.open(scene);
+        self.reference_after_load = Some(reference.to_path_buf());
     }
 
     /// Opens a scene file: read and compiled (meshes, textures, BVH) on a loader thread, so
@@ -171,6 +188,9 @@ impl CausticApp {
             self.recent.insert(0, p);
             self.recent.truncate(8);
             self.viewport.comparison = Default::default();
+        }
+        if let Some(r) = self.reference_after_load.take() {
+            self.use_reference(super::compare::load_reference(&r));
         }
     }
 

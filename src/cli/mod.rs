@@ -25,6 +25,9 @@ pub struct Cli {
     pub command: Option<Command>,
     /// A scene to open in the app (without a subcommand).
     pub scene: Option<PathBuf>,
+    /// A reference image (EXR or PNG, the scene's size) for the app's comparison views.
+    #[arg(long, value_name = "IMAGE")]
+    pub reference: Option<PathBuf>,
 }
 
 #[derive(Subcommand, Debug)]
@@ -44,7 +47,7 @@ pub fn run(cli: Cli) -> Result<(), String> {
         Some(Command::Render(args)) => render::run(&args),
         Some(Command::Compare(args)) => compare::run(&args),
         Some(Command::Bench(cmd)) => bench::run(&cmd),
-        None => open_app(cli.scene),
+        None => open_app(cli.scene, cli.reference),
     }
 }
 
@@ -62,14 +65,17 @@ pub fn parse_integrator(
 }
 
 #[cfg(feature = "gui")]
-fn open_app(scene: Option<PathBuf>) -> Result<(), String> {
-    crate::app::run(scene)
+fn open_app(scene: Option<PathBuf>, reference: Option<PathBuf>) -> Result<(), String> {
+    crate::app::run(scene, reference)
 }
 
 /// Without the GUI feature, no subcommand renders the scene given (or the built-in default
 /// one) to `caustic-default.png`.
 #[cfg(not(feature = "gui"))]
-fn open_app(scene: Option<PathBuf>) -> Result<(), String> {
+fn open_app(scene: Option<PathBuf>, reference: Option<PathBuf>) -> Result<(), String> {
+    if reference.is_some() {
+        return Err("--reference: the comparison views are the app's (built without it)".into());
+    }
     let args = render::RenderArgs {
         scene,
         output: PathBuf::from("caustic-default.png"),
