@@ -4,7 +4,7 @@
 //! noise without one) recorded as the image refines, and its log-log plot.
 
 use crate::core::color::to_srgb8;
-use crate::core::metrics::{compare, estimated_rel_mse, heatmap};
+use crate::core::metrics::{compare, heatmap};
 use glam::Vec3;
 use std::path::PathBuf;
 
@@ -90,14 +90,14 @@ impl Comparison {
             .map(|r| r.pixels.as_slice())
     }
 
-    /// Records a point for the image `film` at (generation, spp) if it has new samples;
-    /// a new generation starts a new record.
+    /// Records a point at (generation, spp) if it has new samples, from `image`: the
+    /// `width` x `height` image's pixel means and its estimated relMSE (read only then); a
+    /// new generation starts a new record.
     pub fn record(
         &mut self,
-        generation: u64,
-        spp: u32,
-        seconds: f64,
-        film: impl FnOnce() -> crate::core::film::Film,
+        (generation, spp, seconds): (u64, u32, f64),
+        (width, height): (u32, u32),
+        image: impl FnOnce() -> (Vec<Vec3>, Option<f64>),
     ) {
         if self.taken == Some((generation, spp)) || spp == 0 {
             return;
@@ -106,12 +106,9 @@ impl Comparison {
             self.history.clear();
         }
         self.taken = Some((generation, spp));
-        let film = film();
-        let rel_mse = self
-            .matching(film.width, film.height)
-            .and_then(|r| compare(&film.image(), r).ok())
-            .map(|m| m.rel_mse);
-        let estimated = estimated_rel_mse(&film);
+        let (image, estimated) = image();
+        let rel_mse =
+            self.matching(width, height).and_then(|r| compare(&image, r).ok()).map(|m| m.rel_mse);
         self.history.push(ErrorPoint { seconds, spp, rel_mse, estimated });
     }
 
@@ -193,6 +190,7 @@ pub fn plot(ui: &mut egui::Ui, history: &[ErrorPoint]) {
 mod tests {
     use super::*;
     use crate::core::film::Film;
+    use crate::core::metrics::estimated_rel_mse;
 
     fn film(w: u32, h: u32, v: Vec3, samples: u32) -> Film {
         let mut f = Film::new(w, h);
@@ -222,14 +220,15 @@ mod tests {
         let r = Reference { path: "r.exr".into(), width: 4, height: 4, pixels: truth.clone() };
         c.set_reference(r, 4, 4).unwrap();
         let f = film(4, 4, Vec3::splat(0.6), 3);
-        c.record(1, 3, 1.0, || f.clone());
-        c.record(1, 3, 1.5, || panic!("the same samples are not measured twice"));
+        let image = || (f.image(), estimated_rel_mse(&f));
+        c.record((1, 3, 1.0), (4, 4), image);
+        c.record((1, 3, 1.5), (4, 4), || panic!("the same samples are not measured twice"));
         let want = compare(&f.image(), &truth).unwrap().rel_mse;
         assert_eq!(c.latest().unwrap().rel_mse, Some(want));
         assert_eq!(c.latest().unwrap().estimated, estimated_rel_mse(&f));
-        c.record(1, 4, 2.0, || f.clone());
+        c.record((1, 4, 2.0), (4, 4), image);
         assert_eq!(c.history.len(), 2);
-        c.record(2, 1, 0.1, || f.clone());
+        c.record((2, 1, 0.1), (4, 4), image);
         assert_eq!(c.history.len(), 1, "a new image keeps the old image's points");
     }
 

@@ -91,10 +91,13 @@ impl Viewport {
         self.legend = None;
         self.blend_overlay(editor, &mut rgba, w, h);
         let p = &snap.progress;
-        self.comparison
-            .record(p.generation, p.spp, p.elapsed.as_secs_f64(), || editor.session.film());
+        self.comparison.record(
+            (p.generation, p.spp, p.elapsed.as_secs_f64()),
+            (snap.width, snap.height),
+            || editor.session.image(true),
+        );
         let linear = if self.comparison.view == ImageView::HeatMap {
-            editor.session.film().image()
+            editor.session.image(false).0
         } else {
             Vec::new()
         };

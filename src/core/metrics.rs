@@ -157,17 +157,23 @@ pub fn heatmap(image: &[Vec3], reference: &[Vec3]) -> Vec<u8> {
 /// divides by the sample mean's square, not the true one's, so with few samples it reads
 /// high (11% at 8 samples of a uniform variable, 2% at 64).
 pub fn estimated_rel_mse(film: &crate::core::film::Film) -> Option<f64> {
-    let mut per_pixel: Vec<f32> = film
-        .pixels
-        .iter()
-        .filter(|p| p.sum.is_finite() && p.sum_sq.is_finite())
-        .filter_map(|p| {
-            let var = p.mean_variance()?;
-            let mean = p.mean();
-            let e = var / (mean * mean + Vec3::splat(RELATIVE_EPSILON));
-            Some((e.x + e.y + e.z) / 3.0)
-        })
-        .collect();
+    estimated_rel_mse_of(film.pixels.iter().filter_map(pixel_noise).collect())
+}
+
+/// One pixel's share of `estimated_rel_mse` (None with fewer than two samples or non-finite
+/// sums).
+pub fn pixel_noise(p: &crate::core::film::PixelSum) -> Option<f32> {
+    if !(p.sum.is_finite() && p.sum_sq.is_finite()) {
+        return None;
+    }
+    let var = p.mean_variance()?;
+    let mean = p.mean();
+    let e = var / (mean * mean + Vec3::splat(RELATIVE_EPSILON));
+    Some((e.x + e.y + e.z) / 3.0)
+}
+
+/// `estimated_rel_mse` from the pixels' `pixel_noise` values.
+pub fn estimated_rel_mse_of(mut per_pixel: Vec<f32>) -> Option<f64> {
     let kept = kept(&mut per_pixel, |&e| e);
     (!kept.is_empty()).then(|| kept.iter().map(|&e| e as f64).sum::<f64>() / kept.len() as f64)
 }

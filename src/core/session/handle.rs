@@ -174,6 +174,28 @@ impl Session {
         self.shared.lock().combined()
     }
 
+    /// The current image's pixel means (`film().image()` without copying the sums), and,
+    /// with `noise`, `metrics::estimated_rel_mse` of it: one pass under the lock.
+    pub fn image(&self, noise: bool) -> (Vec<Vec3>, Option<f64>) {
+        let (image, per_pixel) = {
+            let st = self.shared.lock();
+            let n = st.film.pixels.len();
+            let mut image = Vec::with_capacity(n);
+            let mut per_pixel = Vec::with_capacity(if noise { n } else { 0 });
+            for i in 0..n {
+                let p = st.combined_pixel(i);
+                image.push(p.mean());
+                if noise && let Some(e) = crate::core::metrics::pixel_noise(&p) {
+                    per_pixel.push(e);
+                }
+            }
+            (image, per_pixel)
+        };
+        let estimate =
+            if noise { crate::core::metrics::estimated_rel_mse_of(per_pixel) } else { None };
+        (image, estimate)
+    }
+
     /// The photon-density view of the current image (with `SessionOptions::photon_density`
     /// and an integrator with photon maps), once the photon pass has run.
     pub fn photon_density(&self) -> Option<DensityImage> {
