@@ -3,7 +3,7 @@
 # while it loads and renders, then while it recompiles after a geometry edit (the dragon
 # selected in the scene tree and its Translate Y dragged, as a user would with the mouse).
 # The app's CAUSTIC_PROFILE_UI lines are printed with the moments of the edit.
-# Needs Xvfb, xdotool and ImageMagick. Usage: scripts/ui_frame_times.sh BINARY [OUT_DIR]
+# Needs Xvfb, xdotool, bc and ImageMagick. Usage: scripts/ui_frame_times.sh BINARY [OUT_DIR]
 set -euo pipefail
 bin=${1:?binary}
 out=${2:-/tmp/caustic-ui-frames}
@@ -14,7 +14,7 @@ export XDG_STATE_HOME="$state" XDG_DATA_HOME="$state" XDG_CONFIG_HOME="$state"
 export DISPLAY=:$((80 + RANDOM % 9))
 Xvfb "$DISPLAY" -screen 0 1280x800x24 -nolisten tcp >/dev/null 2>&1 &
 xvfb=$!
-trap 'kill $app $xvfb 2>/dev/null || true; rm -rf "$state"' EXIT
+trap 'kill ${app:-} $xvfb 2>/dev/null || true; rm -rf "$state"' EXIT
 sleep 1
 start=$(date +%s.%N)
 CAUSTIC_PROFILE_UI=1 LIBGL_ALWAYS_SOFTWARE=1 "$bin" "$scene" > "$out/app.log" 2>&1 &

@@ -19,7 +19,7 @@ scene=${SCENE:-$root/scenes/default.toml}
 export DISPLAY=:$((80 + RANDOM % 9))
 Xvfb "$DISPLAY" -screen 0 1280x800x24 -nolisten tcp >/dev/null 2>&1 &
 xvfb=$!
-trap 'kill $app $xvfb 2>/dev/null || true; rm -rf "$state"' EXIT
+trap 'kill ${app:-} $xvfb 2>/dev/null || true; rm -rf "$state"' EXIT
 sleep 1
 LIBGL_ALWAYS_SOFTWARE=1 "$bin" "$scene" --reference "$state/reference.exr" \
     > "$state/app.log" 2>&1 &

@@ -319,14 +319,16 @@ fn an_unlimited_render_goes_past_the_scenes_samples_and_a_budget_stops_it_later(
 }
 
 #[test]
-fn the_image_and_its_noise_read_under_the_lock_equal_the_films() {
+fn the_snapshots_image_and_noise_equal_the_films() {
     // With anti-aliasing samples (the default scene's edges), so both films are merged.
     let s = session_with(doc("default.toml", 48), options(3));
     let film = s.wait().unwrap();
     assert!(film.pixels.iter().any(|p| p.count > 3), "no anti-aliasing samples to merge");
-    let (image, noise) = s.image(true);
-    assert_eq!(image, film.image());
-    assert_eq!(noise, caustic::core::metrics::estimated_rel_mse(&film));
-    assert!(noise.is_some());
-    assert_eq!(s.image(false), (film.image(), None));
+    let snap = s.snapshot(0.0);
+    assert_eq!(snap.linear, film.image());
+    assert_eq!(snap.noise, caustic::core::metrics::estimated_rel_mse(&film));
+    assert!(snap.noise.is_some());
+    // The second snapshot at the same sample count reads the noise kept by the first.
+    assert_eq!(s.snapshot(0.0).noise, snap.noise);
+    assert_eq!(snap.rgba, caustic::core::color::to_srgba8(&snap.linear, 0.0));
 }

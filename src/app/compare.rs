@@ -3,7 +3,7 @@
 //! with a draggable divider, the relMSE against the reference (or the image's estimated
 //! noise without one) recorded as the image refines, and its log-log plot.
 
-use crate::core::color::to_srgb8;
+use crate::core::color::to_srgba8;
 use crate::core::metrics::{compare, heatmap};
 use glam::Vec3;
 use std::path::PathBuf;
@@ -90,14 +90,15 @@ impl Comparison {
             .map(|r| r.pixels.as_slice())
     }
 
-    /// Records a point at (generation, spp) if it has new samples, from `image`: the
-    /// `width` x `height` image's pixel means and its estimated relMSE (read only then); a
-    /// new generation starts a new record.
+    /// Records a point at (generation, spp) if it has new samples: the `width` x `height`
+    /// `image`'s relMSE against the reference and the `estimated` one; a new generation
+    /// starts a new record.
     pub fn record(
         &mut self,
         (generation, spp, seconds): (u64, u32, f64),
         (width, height): (u32, u32),
-        image: impl FnOnce() -> (Vec<Vec3>, Option<f64>),
+        image: &[Vec3],
+        estimated: Option<f64>,
     ) {
         if self.taken == Some((generation, spp)) || spp == 0 {
             return;
@@ -106,10 +107,14 @@ impl Comparison {
             self.history.clear();
         }
         self.taken = Some((generation, spp));
-        let (image, estimated) = image();
         let rel_mse =
-            self.matching(width, height).and_then(|r| compare(&image, r).ok()).map(|m| m.rel_mse);
+            self.matching(width, height).and_then(|r| compare(image, r).ok()).map(|m| m.rel_mse);
         self.history.push(ErrorPoint { seconds, spp, rel_mse, estimated });
+    }
+
+    /// The (generation, spp) of the last point recorded.
+    pub fn recorded(&self) -> Option<(u64, u32)> {
+        self.taken
     }
 
     /// The latest point.
@@ -128,23 +133,30 @@ impl Comparison {
         exposure: f32,
     ) -> Option<Vec<u8>> {
         let reference = self.matching(w, h)?;
-        let rgb = match self.view {
-            ImageView::Render => return None,
-            ImageView::Reference => to_srgb8(reference, exposure),
-            ImageView::HeatMap => heatmap(image, reference),
+        match self.view {
+            ImageView::Render => None,
+            ImageView::Reference => Some(to_srgba8(reference, exposure)),
+            // An image of another size (a frame that raced an edit of the size) shows as it is.
+            ImageView::HeatMap if image.len() != reference.len() => None,
+            ImageView::HeatMap => Some(
+                heatmap(image, reference)
+                    .chunks_exact(3)
+                    .flat_map(|c| [c[0], c[1], c[2], 255])
+                    .collect(),
+            ),
+            ImageView::Split if rgba.len() != reference.len() * 4 => None,
             ImageView::Split => {
                 let cut = (self.divider.clamp(0.0, 1.0) * w as f32) as usize;
-                let right = to_srgb8(reference, exposure);
+                let right = to_srgba8(reference, exposure);
                 let mut out = rgba.to_vec();
-                for (i, px) in out.chunks_exact_mut(4).enumerate() {
+                for (i, (px, r)) in out.chunks_exact_mut(4).zip(right.chunks_exact(4)).enumerate() {
                     if i % w as usize >= cut {
-                        px[..3].copy_from_slice(&right[i * 3..i * 3 + 3]);
+                        px.copy_from_slice(r);
                     }
                 }
-                return Some(out);
+                Some(out)
             }
-        };
-        Some(rgb.chunks_exact(3).flat_map(|c| [c[0], c[1], c[2], 255]).collect())
+        }
     }
 }
 
@@ -220,15 +232,16 @@ mod tests {
         let r = Reference { path: "r.exr".into(), width: 4, height: 4, pixels: truth.clone() };
         c.set_reference(r, 4, 4).unwrap();
         let f = film(4, 4, Vec3::splat(0.6), 3);
-        let image = || (f.image(), estimated_rel_mse(&f));
-        c.record((1, 3, 1.0), (4, 4), image);
-        c.record((1, 3, 1.5), (4, 4), || panic!("the same samples are not measured twice"));
+        let (image, noise) = (f.image(), estimated_rel_mse(&f));
+        c.record((1, 3, 1.0), (4, 4), &image, noise);
+        c.record((1, 3, 1.5), (4, 4), &[], None);
+        assert_eq!(c.history.len(), 1, "the same samples were measured twice");
         let want = compare(&f.image(), &truth).unwrap().rel_mse;
         assert_eq!(c.latest().unwrap().rel_mse, Some(want));
         assert_eq!(c.latest().unwrap().estimated, estimated_rel_mse(&f));
-        c.record((1, 4, 2.0), (4, 4), image);
+        c.record((1, 4, 2.0), (4, 4), &image, noise);
         assert_eq!(c.history.len(), 2);
-        c.record((2, 1, 0.1), (4, 4), image);
+        c.record((2, 1, 0.1), (4, 4), &image, noise);
         assert_eq!(c.history.len(), 1, "a new image keeps the old image's points");
     }
 

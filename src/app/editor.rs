@@ -4,8 +4,9 @@
 //! `edit_merging`.
 
 use crate::core::scene::{Scene, SceneDoc, parse_scene};
-use crate::core::session::{Budget, Session, SessionOptions};
+use crate::core::session::{Budget, ChangeNotifier, Session, SessionOptions};
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, OnceLock};
 
 /// Most undo steps kept.
 const UNDO_LIMIT: usize = 200;
@@ -41,6 +42,8 @@ pub struct Editor {
     last_tag: Option<u64>,
     /// When the render stops.
     pub stop_at: StopAt,
+    /// How to wake the window when the render changes (the app sets it at its first frame).
+    pub wake_window: Arc<OnceLock<ChangeNotifier>>,
 }
 
 impl Editor {
@@ -62,10 +65,20 @@ impl Editor {
         base_dir: PathBuf,
     ) -> Editor {
         let stop_at = StopAt::Never;
+        // Tiles stored after a pause, a render finishing during a frame: the session wakes
+        // the window through whatever the app has set by then.
+        let wake_window: Arc<OnceLock<ChangeNotifier>> = Arc::default();
+        let wake = wake_window.clone();
+        let on_change = ChangeNotifier(Arc::new(move || {
+            if let Some(w) = wake.get() {
+                (w.0)();
+            }
+        }));
         let options = SessionOptions {
             budget: budget(stop_at, &doc),
             previews: true,
             photon_density: true,
+            on_change: Some(on_change),
             ..Default::default()
         };
         let session = match scene {
@@ -86,6 +99,7 @@ impl Editor {
             recovery_path: None,
             last_tag: None,
             stop_at,
+            wake_window,
         }
     }
 

@@ -556,6 +556,7 @@ impl CausticApp {
         // The progress as this frame starts: what the status bar and the image will show at
         // the least.
         let shown = self.editor.session.progress();
+        let recorded = self.viewport.comparison.recorded();
         self.handle_dialogs();
         self.shortcuts(ui);
         let dropped: Vec<PathBuf> = ui.input(|i| {
@@ -594,7 +595,20 @@ impl CausticApp {
             },
         );
         c.show_plot = open;
-        if keep_drawing(&shown, &self.editor.session.progress()) {
+        // From now on (and for an editor made during this frame) the render wakes the window
+        // itself within 30 ms of a change (egui merges the requests).
+        if self.editor.wake_window.get().is_none() {
+            let ctx = ui.ctx().clone();
+            let _ = self.editor.wake_window.set(crate::core::session::ChangeNotifier(
+                std::sync::Arc::new(move || {
+                    ctx.request_repaint_after(std::time::Duration::from_millis(30))
+                }),
+            ));
+        }
+        // The status bar is drawn before the viewport records a new point: one more frame
+        // shows it.
+        let recorded_now = self.viewport.comparison.recorded() != recorded;
+        if recorded_now || keep_drawing(&shown, &self.editor.session.progress()) {
             ui.ctx().request_repaint_after(std::time::Duration::from_millis(30));
         }
     }

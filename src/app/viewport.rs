@@ -94,15 +94,11 @@ impl Viewport {
         self.comparison.record(
             (p.generation, p.spp, p.elapsed.as_secs_f64()),
             (snap.width, snap.height),
-            || editor.session.image(true),
+            &snap.linear,
+            snap.noise,
         );
-        let linear = if self.comparison.view == ImageView::HeatMap {
-            editor.session.image(false).0
-        } else {
-            Vec::new()
-        };
         if let Some(view) =
-            self.comparison.view_pixels(&rgba, &linear, w as u32, h as u32, self.exposure)
+            self.comparison.view_pixels(&rgba, &snap.linear, w as u32, h as u32, self.exposure)
         {
             rgba = view;
         }

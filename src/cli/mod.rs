@@ -19,7 +19,12 @@ use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 
 #[derive(Parser, Debug)]
-#[command(name = "caustic", version, about = "A progressive, physically based ray tracer")]
+#[command(
+    name = "caustic",
+    version,
+    about = "A progressive, physically based ray tracer",
+    args_conflicts_with_subcommands = true
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,

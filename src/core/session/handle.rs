@@ -47,6 +47,7 @@ impl Session {
             state: Mutex::new(State::new(doc.clone(), options.budget)),
             wake: Condvar::new(),
             generation: AtomicU64::new(1),
+            on_change: options.on_change.clone(),
         });
         let worker_shared = shared.clone();
         let worker = std::thread::Builder::new()
@@ -82,6 +83,8 @@ impl Session {
                     st.progress.done = true;
                     st.idle = true;
                     worker_shared.wake.notify_all();
+                    drop(st);
+                    worker_shared.changed();
                 }
             })
             .expect("spawn the render thread");
@@ -174,28 +177,6 @@ impl Session {
         self.shared.lock().combined()
     }
 
-    /// The current image's pixel means (`film().image()` without copying the sums), and,
-    /// with `noise`, `metrics::estimated_rel_mse` of it: one pass under the lock.
-    pub fn image(&self, noise: bool) -> (Vec<Vec3>, Option<f64>) {
-        let (image, per_pixel) = {
-            let st = self.shared.lock();
-            let n = st.film.pixels.len();
-            let mut image = Vec::with_capacity(n);
-            let mut per_pixel = Vec::with_capacity(if noise { n } else { 0 });
-            for i in 0..n {
-                let p = st.combined_pixel(i);
-                image.push(p.mean());
-                if noise && let Some(e) = crate::core::metrics::pixel_noise(&p) {
-                    per_pixel.push(e);
-                }
-            }
-            (image, per_pixel)
-        };
-        let estimate =
-            if noise { crate::core::metrics::estimated_rel_mse_of(per_pixel) } else { None };
-        (image, estimate)
-    }
-
     /// The photon-density view of the current image (with `SessionOptions::photon_density`
     /// and an integrator with photon maps), once the photon pass has run.
     pub fn photon_density(&self) -> Option<DensityImage> {
@@ -229,26 +210,49 @@ impl Session {
         self.shared.lock().mask.clone()
     }
 
-    /// A tone-mapped RGBA8 copy of the image: rendered pixels where the base pass has
-    /// reached them, the coarse preview elsewhere.
+    /// A tone-mapped RGBA8 copy of the image (rendered pixels where the base pass has
+    /// reached them, the coarse preview elsewhere), its linear means, and the estimated
+    /// relMSE of its samples (`metrics::estimated_rel_mse`, computed once per sample count).
+    /// All from one look under the lock, so they agree with each other and the progress.
     pub fn snapshot(&self, exposure: f32) -> Snapshot {
-        // Only the means are read under the lock (the render threads wait on it to add their
-        // tiles); they are encoded after it is let go.
-        let (width, height, means, progress) = {
+        // Only the means (and once per sample count the pixels' noise) are read under the
+        // lock (the render threads wait on it to add their tiles); the rest comes after.
+        let (width, height, linear, fresh_noise, noise, progress) = {
             let st = self.shared.lock();
-            let means: Vec<Vec3> = (0..st.film.pixels.len())
-                .map(|i| {
-                    let p = st.combined_pixel(i);
-                    if p.count > 0 {
-                        p.mean()
-                    } else {
-                        st.preview.get(i).copied().unwrap_or(Vec3::ZERO)
-                    }
-                })
-                .collect();
-            (st.film.width, st.film.height, means, st.progress.clone())
+            let key = (st.progress.generation, st.progress.spp);
+            let cached = st.noise.filter(|(k, _)| *k == key).map(|(_, e)| e);
+            let n = st.film.pixels.len();
+            let mut linear = Vec::with_capacity(n);
+            let mut per_pixel = Vec::with_capacity(if cached.is_none() { n } else { 0 });
+            for i in 0..n {
+                let p = st.combined_pixel(i);
+                if p.count > 0 {
+                    linear.push(p.mean());
+                } else {
+                    linear.push(st.preview.get(i).copied().unwrap_or(Vec3::ZERO));
+                }
+                if cached.is_none()
+                    && let Some(e) = crate::core::metrics::pixel_noise(&p)
+                {
+                    per_pixel.push(e);
+                }
+            }
+            let fresh = cached.is_none().then_some((key, per_pixel));
+            (st.film.width, st.film.height, linear, fresh, cached, st.progress.clone())
         };
-        Snapshot { width, height, rgba: to_srgba8(&means, exposure), progress }
+        let noise = match fresh_noise {
+            Some((key, per_pixel)) => {
+                let e = crate::core::metrics::estimated_rel_mse_of(per_pixel);
+                let mut st = self.shared.lock();
+                if (st.progress.generation, st.progress.spp) == key {
+                    st.noise = Some((key, e));
+                }
+                e
+            }
+            None => noise.flatten(),
+        };
+        let rgba = to_srgba8(&linear, exposure);
+        Snapshot { width, height, rgba, linear, noise, progress }
     }
 
     /// Blocks until the budget is met (or an error), then returns the film.

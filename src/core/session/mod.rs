@@ -19,5 +19,5 @@ mod worker;
 
 pub use crate::core::render::Budget;
 pub use handle::Session;
-pub use options::SessionOptions;
+pub use options::{ChangeNotifier, SessionOptions};
 pub use progress::{PassKind, PixelInfo, Progress, SessionStats, Snapshot, StageRuns};

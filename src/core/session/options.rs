@@ -17,6 +17,20 @@ pub struct SessionOptions {
     /// When integrators with view-independent random state (photon maps) redraw it between
     /// uniform passes.
     pub refresh: RefreshSchedule,
+    /// Called from the render threads whenever the image or the progress changed (a tile
+    /// stored, a pass or an iteration done, the render finished, held or failed): a viewer
+    /// that draws no frames while the render is idle wakes on it.
+    pub on_change: Option<ChangeNotifier>,
+}
+
+/// A callback for `SessionOptions::on_change`.
+#[derive(Clone)]
+pub struct ChangeNotifier(pub std::sync::Arc<dyn Fn() + Send + Sync>);
+
+impl std::fmt::Debug for ChangeNotifier {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("ChangeNotifier")
+    }
 }
 
 impl Default for SessionOptions {
@@ -28,6 +42,7 @@ impl Default for SessionOptions {
             tile_size: 32,
             photon_density: false,
             refresh: RefreshSchedule::Balanced,
+            on_change: None,
         }
     }
 }

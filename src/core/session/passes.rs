@@ -33,6 +33,8 @@ impl Worker {
             store(&mut st, tile, &out);
             st.stats.runs.tiles += 1;
             st.count(counter);
+            drop(st);
+            self.shared.changed();
         });
     }
 

@@ -36,8 +36,8 @@ pub struct Progress {
 }
 
 impl Progress {
-    /// Nothing more will change without a call from the caller (finished or paused): a
-    /// viewer can stop drawing frames.
+    /// Finished, or held by the user: a viewer can stop drawing frames. (Tiles already being
+    /// shaded when a pause came still land; `SessionOptions::on_change` tells of them.)
     pub fn idle(&self) -> bool {
         self.done || self.paused
     }
@@ -88,6 +88,10 @@ pub struct Snapshot {
     pub height: u32,
     /// RGBA8, row-major from the top.
     pub rgba: Vec<u8>,
+    /// The linear pixel means the RGBA shows (the preview's where no sample is in yet).
+    pub linear: Vec<Vec3>,
+    /// `metrics::estimated_rel_mse` of the samples (None below two a pixel).
+    pub noise: Option<f64>,
     pub progress: Progress,
 }
 

@@ -39,6 +39,8 @@ pub(super) struct State {
     pub resume: bool,
     /// The photon density each pixel sees, when asked for and the integrator has photons.
     pub density: Option<DensityImage>,
+    /// The estimated relMSE at (generation, spp), computed by the first snapshot there.
+    pub noise: Option<((u64, u32), Option<f64>)>,
 }
 
 impl State {
@@ -62,6 +64,7 @@ impl State {
             paused_since: None,
             resume: false,
             density: None,
+            noise: None,
         }
     }
 
@@ -121,10 +124,18 @@ pub(super) struct Shared {
     pub state: Mutex<State>,
     pub wake: Condvar,
     pub generation: AtomicU64,
+    pub on_change: Option<super::options::ChangeNotifier>,
 }
 
 impl Shared {
     pub fn lock(&self) -> MutexGuard<'_, State> {
         self.state.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    /// Tells the caller's `SessionOptions::on_change` that the image or progress changed.
+    pub fn changed(&self) {
+        if let Some(notify) = &self.on_change {
+            (notify.0)();
+        }
     }
 }

@@ -113,6 +113,10 @@ impl Worker {
                 if st.progress.done {
                     st.idle = true;
                     shared.wake.notify_all();
+                    // The callback runs unlocked (it may take the caller's own locks).
+                    drop(st);
+                    shared.changed();
+                    st = shared.lock();
                     while st.pending.is_none() && !st.stop && !st.resume {
                         st = shared.wake.wait(st).unwrap_or_else(|p| p.into_inner());
                     }
@@ -129,6 +133,9 @@ impl Worker {
                     // Held by the user: nothing to do until a resume or an edit.
                     st.idle = true;
                     shared.wake.notify_all();
+                    drop(st);
+                    shared.changed();
+                    st = shared.lock();
                     while st.paused_since.is_some() && st.pending.is_none() && !st.stop {
                         st = shared.wake.wait(st).unwrap_or_else(|p| p.into_inner());
                     }
@@ -332,6 +339,8 @@ impl Worker {
             st.stats.runs.refine_pass += 1;
         }
         st.count(&counter);
+        drop(st);
+        self.shared.changed();
     }
 
     pub(super) fn integ(&self) -> &dyn Integrator {
