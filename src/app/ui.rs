@@ -52,6 +52,8 @@ pub struct CausticApp {
     dialogs: (Sender<Chosen>, Receiver<Chosen>),
     /// The window's context once known, for threads to wake it.
     ctx: Option<egui::Context>,
+    /// The render has asked for a frame since this one began (it asks once a frame).
+    repaint_asked: std::sync::Arc<std::sync::atomic::AtomicBool>,
     pending: Option<Pending>,
     recovery_offer: Option<PathBuf>,
     recent: Vec<String>,
@@ -107,6 +109,7 @@ impl CausticApp {
             viewport: Viewport::default(),
             dialogs: channel(),
             ctx: None,
+            repaint_asked: Default::default(),
             pending: None,
             recovery_offer: None,
             recent: Vec::new(),
@@ -555,6 +558,7 @@ impl CausticApp {
         }
         // The progress as this frame starts: what the status bar and the image will show at
         // the least.
+        self.repaint_asked.store(false, std::sync::atomic::Ordering::Release);
         let shown = self.editor.session.progress();
         let recorded = self.viewport.comparison.recorded();
         self.handle_dialogs();
@@ -596,12 +600,17 @@ impl CausticApp {
         );
         c.show_plot = open;
         // From now on (and for an editor made during this frame) the render wakes the window
-        // itself within 30 ms of a change (egui merges the requests).
+        // itself within 60 ms of a change (egui merges the requests).
         if self.editor.wake_window.get().is_none() {
-            let ctx = ui.ctx().clone();
+            let (ctx, asked) = (ui.ctx().clone(), self.repaint_asked.clone());
             let _ = self.editor.wake_window.set(crate::core::session::ChangeNotifier(
                 std::sync::Arc::new(move || {
-                    ctx.request_repaint_after(std::time::Duration::from_millis(30))
+                    // Once a frame: each request wakes the event loop, and tiles land by
+                    // the thousand a second. Later than the running render's own 30 ms
+                    // after each frame (egui keeps the earlier), so it adds no frames then.
+                    if !asked.swap(true, std::sync::atomic::Ordering::AcqRel) {
+                        ctx.request_repaint_after(std::time::Duration::from_millis(60))
+                    }
                 }),
             ));
         }
