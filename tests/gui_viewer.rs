@@ -251,6 +251,23 @@ fn a_scene_opened_with_a_reference_shows_the_split_view_once_loaded() {
         .status()
         .unwrap();
     assert!(status.success());
+    // A scene that fails to load takes no reference, not even one that fits the old scene.
+    let (w, ht) = (h.state().editor.doc.camera.width, h.state().editor.doc.camera.height);
+    let fits_old = dir.path().join("default.exr");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_caustic"))
+        .args(["render", "-o"])
+        .arg(&fits_old)
+        .args(["--width", &w.to_string(), "--height", &ht.to_string(), "--spp", "1"])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let bad = Path::new(ROOT).join("tests/bad_input/duplicate_key.toml");
+    assert!(bad.exists());
+    h.state_mut().open_with_reference(&bad, &fits_old);
+    assert!(step_until(&mut h, Duration::from_secs(60), |a| a.loading() == 0));
+    assert!(h.state().editor.error.is_some());
+    assert!(h.state().viewport.comparison.reference.is_none(), "a failed load took the reference");
+    h.state_mut().editor.error = None;
     h.state_mut().open_with_reference(&ring, &reference);
     assert!(step_until(&mut h, Duration::from_secs(60), |a| a.loading() == 0));
     let app = h.state();

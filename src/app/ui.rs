@@ -66,8 +66,9 @@ pub struct CausticApp {
     stop_seconds: f32,
     /// Scene files being read and compiled.
     loading: usize,
-    /// A reference to load once the scene being loaded is in (the command line's).
-    reference_after_load: Option<PathBuf>,
+    /// The command line's (scene, reference): the reference is taken once that scene has
+    /// loaded (and not if it fails).
+    reference_after_load: Option<(PathBuf, PathBuf)>,
 }
 
 const RECENT_KEY: &str = "caustic.recent";
@@ -141,7 +142,7 @@ impl CausticApp {
     /// (the command line's `--reference`).
     pub fn open_with_reference(&mut self, scene: &Path, reference: &Path) {
         self.open(scene);
-        self.reference_after_load = Some(reference.to_path_buf());
+        self.reference_after_load = Some((scene.to_path_buf(), reference.to_path_buf()));
     }
 
     /// Opens a scene file: read and compiled (meshes, textures, BVH) on a loader thread, so
@@ -185,15 +186,17 @@ impl CausticApp {
     ) {
         self.loading = self.loading.saturating_sub(1);
         self.notice = None;
+        let waiting_for = self.reference_after_load.take_if(|(scene, _)| scene == path);
         if self.editor.opened(path, loaded) {
             let p = path.display().to_string();
             self.recent.retain(|r| r != &p);
             self.recent.insert(0, p);
             self.recent.truncate(8);
             self.viewport.comparison = Default::default();
-        }
-        if let Some(r) = self.reference_after_load.take() {
-            self.use_reference(super::compare::load_reference(&r));
+            // The command line's reference, for this scene only (not if it failed to load).
+            if let Some((_, r)) = waiting_for {
+                self.use_reference(super::compare::load_reference(&r));
+            }
         }
     }
 
