@@ -112,11 +112,6 @@ impl Comparison {
         self.history.push(ErrorPoint { seconds, spp, rel_mse, estimated });
     }
 
-    /// The (generation, spp) of the last point recorded.
-    pub fn recorded(&self) -> Option<(u64, u32)> {
-        self.taken
-    }
-
     /// The latest point.
     pub fn latest(&self) -> Option<&ErrorPoint> {
         self.history.last()

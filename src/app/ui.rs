@@ -469,8 +469,7 @@ impl CausticApp {
         });
     }
 
-    fn status(&mut self, ui: &mut egui::Ui) {
-        let p = self.editor.session.progress();
+    fn status(&mut self, ui: &mut egui::Ui, p: &crate::core::session::Progress) {
         let st = self.editor.session.stats();
         let latest = self.viewport.comparison.latest().copied();
         let mut noise = String::new();
@@ -559,13 +558,21 @@ impl CausticApp {
         if self.ctx.is_none() {
             self.ctx = Some(ui.ctx().clone());
         }
-        // The progress as this frame starts: what the status bar and the image will show at
-        // the least.
+        // A change of the render from now on asks for the next frame.
         self.repaint_asked.store(false, std::sync::atomic::Ordering::Release);
-        let shown = self.editor.session.progress();
-        let recorded = self.viewport.comparison.recorded();
         self.handle_dialogs();
         self.shortcuts(ui);
+        // One snapshot a frame, taken before anything is drawn: the status bar, the
+        // convergence record and the image all show it.
+        let snap = self.editor.session.snapshot(self.viewport.exposure);
+        let shown = snap.progress.clone();
+        let p = &snap.progress;
+        self.viewport.comparison.record(
+            (p.generation, p.spp, p.elapsed.as_secs_f64()),
+            (snap.width, snap.height),
+            &snap.linear,
+            snap.noise,
+        );
         let dropped: Vec<PathBuf> = ui.input(|i| {
             i.raw
                 .dropped_files
@@ -585,13 +592,13 @@ impl CausticApp {
             }
         }
         egui::Panel::top("menu").show(ui, |ui| self.menu(ui));
-        egui::Panel::bottom("status").show(ui, |ui| self.status(ui));
+        egui::Panel::bottom("status").show(ui, |ui| self.status(ui, &shown));
         egui::Panel::left("scene").resizable(true).default_size(360.0).show(ui, |ui| {
             if let Some(r) = side_panel(ui, &mut self.editor) {
                 self.texture_dialog(r);
             }
         });
-        egui::CentralPanel::default().show(ui, |ui| self.viewport.show(ui, &mut self.editor));
+        egui::CentralPanel::default().show(ui, |ui| self.viewport.show(ui, &mut self.editor, snap));
         self.dialogs_windows(ui);
         let c = &mut self.viewport.comparison;
         let mut open = c.show_plot;
@@ -617,10 +624,7 @@ impl CausticApp {
                 }),
             ));
         }
-        // The status bar is drawn before the viewport records a new point: one more frame
-        // shows it.
-        let recorded_now = self.viewport.comparison.recorded() != recorded;
-        if recorded_now || keep_drawing(&shown, &self.editor.session.progress()) {
+        if keep_drawing(&shown, &self.editor.session.progress()) {
             ui.ctx().request_repaint_after(std::time::Duration::from_millis(30));
         }
     }

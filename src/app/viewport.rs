@@ -72,8 +72,14 @@ impl Viewport {
         self.zoom = Some(next);
     }
 
-    /// Draws the image and handles the view's and the camera's gestures.
-    pub fn show(&mut self, ui: &mut egui::Ui, editor: &mut Editor) {
+    /// Draws the frame's snapshot of the image and handles the view's and the camera's
+    /// gestures.
+    pub fn show(
+        &mut self,
+        ui: &mut egui::Ui,
+        editor: &mut Editor,
+        snap: crate::core::session::Snapshot,
+    ) {
         match self.picker.poll() {
             Some(Ok(object)) => editor.selected_object = object,
             Some(Err(e)) => editor.error = Some(e),
@@ -82,7 +88,6 @@ impl Viewport {
         if self.picker.waiting > 0 {
             ui.ctx().request_repaint_after(std::time::Duration::from_millis(16));
         }
-        let snap = editor.session.snapshot(self.exposure);
         let (w, h) = (snap.width as usize, snap.height as usize);
         if w == 0 || h == 0 || snap.rgba.len() != w * h * 4 {
             return;
@@ -90,13 +95,6 @@ impl Viewport {
         let mut rgba = snap.rgba;
         self.legend = None;
         self.blend_overlay(editor, &mut rgba, w, h);
-        let p = &snap.progress;
-        self.comparison.record(
-            (p.generation, p.spp, p.elapsed.as_secs_f64()),
-            (snap.width, snap.height),
-            &snap.linear,
-            snap.noise,
-        );
         if let Some(view) =
             self.comparison.view_pixels(&rgba, &snap.linear, w as u32, h as u32, self.exposure)
         {
