@@ -156,8 +156,7 @@ fn the_heat_map_and_the_relmse_read_out_match_caustic_compare() {
     // (a pause can land mid-pass, after the count was recorded but before all its tiles).
     h.state_mut().editor.set_stop_at(caustic::app::editor::StopAt::Samples);
     assert!(step_until(&mut h, Duration::from_secs(60), |a| a.editor.session.progress().done));
-    // Frames go on by themselves until the last point is in the status bar (it is drawn
-    // before the viewport records the point).
+    // Frames go on by themselves until the finished render's point is in the status bar.
     h.run();
     let app = h.state();
     let film = app.editor.session.film();
