@@ -3,14 +3,13 @@
 
 use caustic::app::CausticApp;
 use caustic::app::editor::Editor;
-use caustic::core::scene::doc::MaterialDoc;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use std::path::Path;
 
 fn glass_ior(editor: &Editor) -> f32 {
     match editor.doc.materials.get("glass") {
-        Some(MaterialDoc::Dielectric { ior, .. }) => *ior,
+        Some(m) if m.kind_name() == "dielectric" => m.params.f32("ior"),
         other => panic!("no glass material: {other:?}"),
     }
 }
@@ -42,7 +41,9 @@ fn ior_widget_edits_the_model_and_the_session_and_undo_restores_it() {
     assert!(ed.generation > generation, "the session was not told");
     assert!(ed.dirty);
     match ed.session.doc().materials.get("glass") {
-        Some(MaterialDoc::Dielectric { ior, .. }) => assert!((ior - 1.7).abs() < 1e-6),
+        Some(m) if m.kind_name() == "dielectric" => {
+            assert!((m.params.f32("ior") - 1.7).abs() < 1e-6)
+        }
         other => panic!("{other:?}"),
     }
     // Undo through the keyboard shortcut.

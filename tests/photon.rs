@@ -6,6 +6,7 @@
 mod common;
 
 use caustic::core::color::luminance;
+use caustic::core::describe::Value;
 use caustic::core::integrator::photon::density::photon_density;
 use caustic::core::integrator::{Integrator, Iterative};
 use caustic::core::scene::{IntegratorKind, Scene, SceneDoc};
@@ -121,7 +122,9 @@ fn diffuse_scene_agrees_with_the_path_tracer() {
 #[test]
 fn zero_caustic_photons_skip_the_caustic_map_and_lose_the_caustic() {
     let default = scene_file("caustic_glass.toml", 64, |_| {});
-    let zero = scene_file("caustic_glass.toml", 64, |d| d.render.caustic_photons = 0);
+    let zero = scene_file("caustic_glass.toml", 64, |d| {
+        d.render.params.set("caustic_photons", Value::Int(0))
+    });
     let (with_map, integ) = image(&default, IntegratorKind::Photon, 4);
     let (without_map, zero_integ) = image(&zero, IntegratorKind::Photon, 4);
     let report = zero_integ.report().lines().join("\n");
@@ -151,8 +154,8 @@ fn zero_caustic_photons_skip_the_caustic_map_and_lose_the_caustic() {
 #[test]
 fn photon_render_is_identical_on_one_and_two_threads() {
     let scene = scene_file("caustic_glass.toml", 32, |d| {
-        d.render.photons = 20_000;
-        d.render.caustic_photons = 50_000;
+        d.render.params.set("photons", Value::Int(20_000));
+        d.render.params.set("caustic_photons", Value::Int(50_000));
     });
     let run = |t: usize| {
         rayon::ThreadPoolBuilder::new()
@@ -195,7 +198,8 @@ fn unread_global_map_tree_waits_until_something_reads_it() {
     assert!(d.global.iter().any(|&v| v > 0.0));
     assert!(pm.maps.global.has_tree());
 
-    let scene = scene_file("cornell.toml", 24, |doc| doc.render.final_gather = 0);
+    let scene =
+        scene_file("cornell.toml", 24, |doc| doc.render.params.set("final_gather", Value::Int(0)));
     assert!(common::photon_mapper(&scene).maps.global.has_tree());
 }
 
@@ -206,8 +210,8 @@ fn unread_global_map_tree_waits_until_something_reads_it() {
 fn final_gather_through_precomputed_irradiance_lowers_the_error() {
     let base = |fg: u32| {
         scene_file("cornell.toml", 24, |d| {
-            d.render.photons = 50_000;
-            d.render.final_gather = fg;
+            d.render.params.set("photons", Value::Int(50_000));
+            d.render.params.set("final_gather", Value::Int(fg.into()));
         })
     };
     let (reference, _) = image(&base(0), IntegratorKind::Path, 8192);
@@ -229,9 +233,9 @@ fn final_gather_through_precomputed_irradiance_lowers_the_error() {
 fn shadow_photons_skip_shadow_rays_and_keep_the_image() {
     let with = |on: bool| {
         scene_file("caustic_glass.toml", 48, |d| {
-            d.render.photons = 100_000;
-            d.render.caustic_photons = 100_000;
-            d.render.shadow_photons = on;
+            d.render.params.set("photons", Value::Int(100_000));
+            d.render.params.set("caustic_photons", Value::Int(100_000));
+            d.render.params.set("shadow_photons", Value::Bool(on));
         })
     };
     let (off, _) = image(&with(false), IntegratorKind::Photon, 64);

@@ -129,12 +129,12 @@ file = "{}"
     let textured = scene
         .materials
         .iter()
-        .filter(|m| matches!(m, Material::Diffuse { albedo } if albedo.is_textured()))
+        .filter(|m| matches!(m, Material::Diffuse(d) if d.albedo.is_textured()))
         .count();
     let phong = scene
         .materials
         .iter()
-        .filter(|m| matches!(m, Material::Phong { shininess, .. } if *shininess == 80.0))
+        .filter(|m| matches!(m, Material::Phong(p) if p.shininess == 80.0))
         .count();
     assert_eq!((textured, phong), (1, 1));
     let mesh = &scene.geometry.shapes.meshes[0];

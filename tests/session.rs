@@ -4,6 +4,7 @@
 
 mod common;
 
+use caustic::core::describe::Value;
 use caustic::core::integrator::Integrator;
 use caustic::core::integrator::RefreshSchedule;
 use caustic::core::integrator::photon::PhotonSettings;
@@ -20,7 +21,7 @@ fn doc(name: &str, width: u32) -> SceneDoc {
 fn photon_doc(name: &str, width: u32, photons: u64) -> SceneDoc {
     common::example_doc(name, width, |d| {
         d.render.integrator = IntegratorKind::Photon;
-        d.render.photons = photons;
+        d.render.params.set("photons", Value::Int(photons));
     })
 }
 
@@ -36,7 +37,7 @@ fn options(spp: u32) -> SessionOptions {
 #[test]
 fn camera_edit_keeps_the_photons_and_matches_a_fresh_render() {
     let mut d = photon_doc("caustic_glass.toml", 48, 20_000);
-    d.render.caustic_photons = 60_000;
+    d.render.params.set("caustic_photons", Value::Int(60_000));
     // One pair of maps per image, so that the two sessions render with the same maps.
     let one_map = SessionOptions { refresh: RefreshSchedule::Never, ..options(2) };
     let s = session_with(d.clone(), one_map.clone());
@@ -58,9 +59,9 @@ fn camera_edit_keeps_the_photons_and_matches_a_fresh_render() {
 #[test]
 fn fresh_photon_maps_per_pass_average_the_map_noise_away() {
     let mut d = photon_doc("cornell.toml", 24, 3_000);
-    d.render.k_nearest = 16;
+    d.render.params.set("k_nearest", Value::Int(16));
     // Read directly, the map's noise is the image's (a final gather would hide it).
-    d.render.final_gather = 0;
+    d.render.params.set("final_gather", Value::Int(0));
     let reference = {
         let mut p = d.clone();
         p.render.integrator = IntegratorKind::Path;
@@ -84,19 +85,18 @@ fn fresh_photon_maps_per_pass_average_the_map_noise_away() {
 #[test]
 fn estimate_edit_keeps_the_photons_material_edit_retraces() {
     let mut d = photon_doc("caustic_glass.toml", 32, 10_000);
-    d.render.caustic_photons = 20_000;
+    d.render.params.set("caustic_photons", Value::Int(20_000));
     let s = session_with(d.clone(), options(1));
     s.wait().unwrap();
-    d.render.k_nearest = 16;
+    d.render.params.set("k_nearest", Value::Int(16));
     s.update(d.clone());
     s.wait().unwrap();
     assert_eq!(s.stats().runs.prepare, 1);
     assert_eq!(s.stats().runs.estimator, 2);
     if let Some(m) = d.materials.get_mut("floor") {
-        *m = caustic::core::scene::doc::MaterialDoc::Diffuse {
-            color: [0.2, 0.7, 0.2],
-            texture: None,
-        };
+        *m = caustic::core::scene::doc::MaterialDoc::named("diffuse")
+            .unwrap()
+            .with("color", Value::Triple([0.2, 0.7, 0.2]));
     }
     s.update(d);
     s.wait().unwrap();
@@ -190,7 +190,7 @@ fn skipping_the_aa_pass_changes_no_pixel() {
 #[test]
 fn previews_cost_the_base_pass_no_extra_rays_and_change_no_pixel() {
     let mut photon = photon_doc("default.toml", 52, 20_000);
-    photon.render.caustic_photons = 20_000;
+    photon.render.params.set("caustic_photons", Value::Int(20_000));
     let mut path = doc("box_glass_mirror.toml", 44);
     path.render.integrator = IntegratorKind::Path;
     for d in [photon, path] {
@@ -238,7 +238,10 @@ fn a_bad_edit_reports_an_error_and_a_good_one_recovers() {
     s.wait().unwrap();
     let mut bad = d.clone();
     if let Some(o) = bad.objects.get_mut(7) {
-        o.shape = caustic::core::scene::doc::ShapeDoc::Sphere { center: [0.0; 3], radius: -1.0 };
+        o.shape = caustic::core::scene::doc::ShapeDoc::named("sphere")
+            .unwrap()
+            .with("center", Value::Triple([0.0; 3]))
+            .with("radius", Value::Float(-1.0));
     }
     s.update(bad);
     let err = s.wait().unwrap_err();

@@ -3,6 +3,7 @@
 
 mod common;
 
+use caustic::core::describe::Value;
 use caustic::core::integrator::Iterative;
 use caustic::core::metrics::compare;
 use caustic::core::render::never;
@@ -14,7 +15,8 @@ use common::example_scene as scene;
 
 #[test]
 fn sppm_error_keeps_falling_and_radii_shrink() {
-    let (_, scene) = scene("caustic_glass.toml", 64, |d| d.render.photons = 20_000);
+    let (_, scene) =
+        scene("caustic_glass.toml", 64, |d| d.render.params.set("photons", Value::Int(20_000)));
     let reference = caustic::core::image_io::read_linear_image(
         &Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("tests/references/caustic_glass_64x48_path_32768spp.exr"),
@@ -43,7 +45,7 @@ fn sppm_error_keeps_falling_and_radii_shrink() {
 fn sppm_runs_in_the_session_as_passes() {
     let (doc, _) = scene("caustic_glass.toml", 32, |d| {
         d.render.integrator = IntegratorKind::Sppm;
-        d.render.photons = 5_000;
+        d.render.params.set("photons", Value::Int(5_000));
     });
     let s = common::session_with(
         doc,

@@ -7,10 +7,11 @@
 
 mod common;
 
+use caustic::core::integrator::vcm::VcmStrategies;
 use caustic::core::integrator::{Iterative, Vcm};
 use caustic::core::metrics::compare;
 use caustic::core::render::never;
-use caustic::core::scene::{IntegratorKind, Scene, VcmStrategies};
+use caustic::core::scene::{IntegratorKind, Scene};
 use glam::Vec3;
 
 /// A closed diffuse sphere with a small sphere lamp inside and, if `mirror`, a mirror ball

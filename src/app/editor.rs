@@ -230,7 +230,9 @@ impl Editor {
         self.edit(|d| {
             d.objects.push(crate::core::scene::doc::ObjectDoc {
                 name,
-                shape: crate::core::scene::doc::ShapeDoc::Mesh { file, smooth: true },
+                shape: crate::core::scene::doc::ShapeDoc::named("mesh")
+                    .expect("the mesh shape")
+                    .with("file", crate::core::describe::Value::File(Some(file))),
                 material: None,
                 transform: None,
             })

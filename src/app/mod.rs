@@ -8,6 +8,7 @@ pub mod compare;
 pub mod editor;
 pub mod frame_profile;
 pub mod panels;
+pub mod params_editor;
 pub mod picker;
 pub mod ui;
 pub mod viewport;

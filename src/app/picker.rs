@@ -4,7 +4,7 @@
 //! 871k-triangle mesh never freezes the window.
 
 use crate::core::scene::doc::{MaterialDoc, ObjectDoc};
-use crate::core::scene::{IntegratorKind, Scene, SceneDoc};
+use crate::core::scene::{Scene, SceneDoc};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::sync::mpsc::{Receiver, Sender, channel};
@@ -88,8 +88,8 @@ fn serve(requests: Receiver<Request>, answers: Sender<(usize, Picked)>) {
             objects != &r.doc.objects || materials != &r.doc.materials
         });
         if stale {
-            let mut d = r.doc.clone();
-            d.render.integrator = IntegratorKind::Whitted;
+            // Picking needs the geometry alone: no integrator is made.
+            let d = r.doc.clone();
             match Scene::compile(&d, &r.base_dir) {
                 Ok(scene) => compiled = Some((d.objects, d.materials, scene)),
                 Err(e) => {

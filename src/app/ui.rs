@@ -5,6 +5,7 @@
 use super::editor::{Editor, StopAt, default_recovery_path};
 use super::panels::{TextureRequest, side_panel};
 use super::viewport::{Overlay, Viewport};
+use crate::core::describe::Value;
 use crate::core::image_io::write_image;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{Receiver, Sender, channel};
@@ -14,7 +15,7 @@ enum Chosen {
     Open(PathBuf),
     SaveAs(PathBuf),
     Export(PathBuf),
-    Texture(String, PathBuf),
+    Texture(TextureRequest, PathBuf),
     /// A scene file read and compiled on a loader thread.
     Loaded(PathBuf, Box<Result<(crate::core::scene::SceneDoc, crate::core::scene::Scene), String>>),
     /// A reference image, read on the dialog's thread.
@@ -230,7 +231,7 @@ impl CausticApp {
                 .add_filter("image", &["png", "jpg", "jpeg"])
                 .pick_file()
             {
-                mailbox.send(Chosen::Texture(request.0, p));
+                mailbox.send(Chosen::Texture(request, p));
             }
         });
     }
@@ -305,16 +306,13 @@ impl CausticApp {
                 }
                 Chosen::Export(p) => self.export(&p),
                 Chosen::Reference(loaded) => self.use_reference(loaded),
-                Chosen::Texture(material, p) => {
+                Chosen::Texture(request, p) => {
                     let file = p.to_string_lossy().to_string();
                     self.editor.edit(|d| {
-                        if let Some(m) = d.materials.get_mut(&material) {
-                            use crate::core::scene::doc::MaterialDoc;
-                            match m {
-                                MaterialDoc::Diffuse { texture, .. }
-                                | MaterialDoc::Phong { texture, .. } => *texture = Some(file),
-                                _ => {}
-                            }
+                        if let Some(m) = d.materials.get_mut(&request.material)
+                            && m.params.get(request.key).is_some()
+                        {
+                            m.params.set(request.key, Value::File(Some(file)));
                         }
                     });
                 }

@@ -5,6 +5,7 @@ pub mod aa;
 pub mod accel;
 pub mod camera;
 pub mod color;
+pub mod describe;
 pub mod film;
 pub mod geometry;
 pub mod image_io;

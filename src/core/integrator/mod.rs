@@ -1,8 +1,8 @@
 //! Integrators: the estimators of the radiance arriving along camera rays, all driven
 //! through one interface (`interface.rs`) and built from the same pieces: the sampler,
 //! next-event estimation (`nee.rs`), the walk through specular bounces (`walk.rs`) and
-//! `SurfaceHit::spawn_ray`. Adding an integrator touches this folder and the registry
-//! below, nothing else.
+//! `SurfaceHit::spawn_ray`. An integrator declares its settings in its description
+//! (`describe`); adding one is its own file and one line of the registry below.
 
 pub mod counters;
 pub mod density_image;
@@ -29,17 +29,27 @@ pub use sppm::Sppm;
 pub use vcm::Vcm;
 pub use whitted::Whitted;
 
-use crate::core::scene::{IntegratorKind, Scene};
+use crate::core::scene::Scene;
 
-/// The registry: the integrator of the given kind for `scene`, before its `prepare`.
-pub fn unprepared(kind: IntegratorKind, scene: &Scene) -> Box<dyn Integrator> {
-    match kind {
-        IntegratorKind::Whitted => Box::new(Whitted::new(scene.settings.max_depth)),
-        IntegratorKind::Path => Box::new(PathTracer::new(scene.settings.max_depth)),
-        IntegratorKind::Photon => Box::new(PhotonMapper::unprepared(scene)),
-        IntegratorKind::Sppm => Box::new(Sppm::new(scene)),
-        IntegratorKind::Vcm => Box::new(Vcm::new(scene)),
+/// What an integrator's description builds: the integrator for a scene, before its
+/// `prepare`.
+pub type IntegratorBuild = fn(&Scene) -> Box<dyn Integrator>;
+
+crate::kinds! {
+    /// The integrators, in the order the tools list them: the registry. A new integrator
+    /// is its own file (with its description) and one line here.
+    pub enum IntegratorKind: IntegratorBuild, "integrator" {
+        Whitted => whitted::DESCRIPTION,
+        Photon => photon::settings::DESCRIPTION,
+        Sppm => sppm::DESCRIPTION,
+        Path => path::DESCRIPTION,
+        Vcm => vcm::settings::DESCRIPTION,
     }
+}
+
+/// The integrator of the given kind for `scene`, before its `prepare`.
+pub fn unprepared(kind: IntegratorKind, scene: &Scene) -> Box<dyn Integrator> {
+    (kind.description().build)(scene)
 }
 
 /// The integrator of the given kind for `scene`, prepared (for photon mapping this runs the

@@ -2,18 +2,31 @@
 //! combined with BSDF sampling by multiple importance sampling (power heuristic); Russian
 //! roulette after three bounces; `max_depth` counts scattering events (1 = direct light).
 
+use super::IntegratorBuild;
 use super::counters::RayCounter;
 use super::interface::Integrator;
 pub use super::nee::LightStrategy;
 use super::nee::NextEvent;
 use super::report::Report;
-use crate::core::material::Material;
+use crate::core::describe::{Description, no_check};
 use crate::core::material::bsdf::Shading;
 use crate::core::math::Ray;
 use crate::core::math::sampling::power_heuristic;
 use crate::core::sampler::{AnySampler, Sampler};
 use crate::core::scene::Scene;
 use glam::Vec3;
+
+pub static DESCRIPTION: Description<IntegratorBuild> = Description {
+    name: "path",
+    doc: "The unbiased reference: next-event estimation and BSDF sampling by the power heuristic.",
+    params: &[],
+    check: no_check,
+    build,
+};
+
+fn build(scene: &Scene) -> Box<dyn Integrator> {
+    Box::new(PathTracer::new(scene.settings.max_depth))
+}
 
 pub struct PathTracer {
     pub max_depth: u32,
@@ -56,7 +69,7 @@ impl Integrator for PathTracer {
             };
             let wo = -ray.d;
             let material = scene.material(hit.material);
-            if let Material::Emissive { radiance, .. } = material {
+            if let Some(radiance) = material.emission() {
                 if hit.n.dot(wo) > 0.0 {
                     let weight = if prev_delta {
                         1.0
@@ -72,17 +85,18 @@ impl Integrator for PathTracer {
                             },
                         }
                     };
-                    l += beta * *radiance * weight;
+                    l += beta * radiance * weight;
                 }
-                if !material.is_diffuse_like() {
-                    break;
+                if !material.lobes().has_non_delta() {
+                    break; // an emitter that reflects nothing
                 }
             }
             if scatterings >= self.max_depth {
                 break;
             }
             let sh = Shading::new(&hit, wo, material);
-            if material.is_diffuse_like() {
+            // Light sampling sees every lobe that spreads light over directions.
+            if material.lobes().has_non_delta() {
                 l += beta * nee.estimate(scene, &hit, material, &sh, wo, sampler, counter);
             }
             let Some(bs) = material.sample_bsdf(&sh, wo, sampler.get_1d(), sampler.get_2d()) else {

@@ -15,15 +15,19 @@
 //! (N_emitted pi r^2) when batches are equal). Memory is per pixel; photons of a batch are
 //! dropped after it.
 
+use super::IntegratorBuild;
 use super::counters::RayCounter;
 use super::hash_grid::BallGrid;
+use super::interface::Integrator;
 use super::iterative::Iterative;
 use super::nee::NextEvent;
 use super::photon::map::{Photon, PhotonMap, photon_budget};
+use super::photon::settings::{CAUSTIC_PHOTONS, K_NEAREST, PHOTONS};
 use super::photon::trace::{CausticTargets, MapKind, TraceOptions, trace_photons};
 use super::report::{Report, Skip};
 use super::walk::walk_to_diffuse;
 use super::whitted::Whitted;
+use crate::core::describe::{Description, Range, Spec, Stage, no_check};
 use crate::core::film::{Film, PixelSum};
 use crate::core::material::bsdf::Shading;
 use crate::core::sampler::{AnySampler, PixelSampler, streams};
@@ -129,20 +133,43 @@ pub struct Sppm {
     preview: Whitted,
 }
 
+pub static DESCRIPTION: Description<IntegratorBuild> = Description {
+    name: "sppm",
+    doc: "Stochastic progressive photon mapping: one photon pass an iteration into the pixels' visible points.",
+    params: &[
+        PHOTONS.doc("photons an iteration (at most 16 a pixel)"),
+        CAUSTIC_PHOTONS.doc("0 aims no photons at the specular objects; else half of them are"),
+        K_NEAREST.doc("photons the first iteration's radius gathers at each visible point"),
+        Spec::float("sppm_radius", 0.0, Range::NonNegative)
+            .label("SPPM radius (0: auto)")
+            .unit("m")
+            .slider(0.0, 10.0, 0.001)
+            .invalidates(Stage::Image)
+            .doc("initial gather radius; 0 picks it from the first batch at each pixel"),
+    ],
+    check: no_check,
+    build: build_sppm,
+};
+
+fn build_sppm(scene: &Scene) -> Box<dyn Integrator> {
+    Box::new(Sppm::new(scene))
+}
+
 impl Sppm {
     pub fn new(scene: &Scene) -> Sppm {
         let (w, h) = (scene.camera.width, scene.camera.height);
-        let s = &scene.settings;
+        let s = &scene.settings.params;
         let targets = CausticTargets::of(scene);
         // `photons` per iteration, but no more than PHOTONS_PER_PIXEL per pixel: on a small
         // image a big batch would spend the time on photons its few pixels cannot use,
         // where more iterations (camera samples, radius reduction) pay more.
-        let total = s.photons.min(PHOTONS_PER_PIXEL * u64::from(w) * u64::from(h)).max(1);
+        let total = s.u64("photons").min(PHOTONS_PER_PIXEL * u64::from(w) * u64::from(h)).max(1);
         // Half the batch aimed at the specular objects (none when there are none, or when
         // `caustic_photons = 0` asks for no caustic photons). Measured on caustic_glass.toml
         // at 64x48, 64 s: relMSE less the reference's noise 3.5e-5 with half, 9.7e-5 with
         // the photon mapper's 5:1 split (its global photons too few for indirect light).
-        let caustic = if targets.is_empty() || s.caustic_photons == 0 { 0 } else { total / 2 };
+        let caustic =
+            if targets.is_empty() || s.u64("caustic_photons") == 0 { 0 } else { total / 2 };
         Sppm {
             width: w,
             height: h,
@@ -152,8 +179,8 @@ impl Sppm {
             caustic_per_iteration: caustic,
             photons_emitted: 0,
             targets,
-            initial_radius: scene.settings.sppm_radius,
-            initial_photons: scene.settings.k_nearest.max(1) as usize,
+            initial_radius: s.f32("sppm_radius"),
+            initial_photons: s.u32("k_nearest").max(1) as usize,
             preview: Whitted::new(scene.settings.max_depth),
         }
     }
@@ -385,7 +412,7 @@ mod tests {
         let mut doc = parse_scene(DEFAULT_SCENE, None).unwrap();
         doc.camera.width = 16;
         doc.camera.height = 12;
-        doc.render.photons = 2_000;
+        doc.render.params.set("photons", crate::core::describe::Value::Int(2_000));
         let mut scene = Scene::compile(&doc, &crate::core::scene::default_scene_dir()).unwrap();
         let mut sppm = Sppm::new(&scene);
         let clean = sppm.iterate_once(&scene, &never).unwrap();

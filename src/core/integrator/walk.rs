@@ -5,7 +5,6 @@
 
 use super::counters::RayCounter;
 use crate::core::geometry::SurfaceHit;
-use crate::core::material::Material;
 use crate::core::material::bsdf::Shading;
 use crate::core::math::Ray;
 use crate::core::sampler::Sampler;
@@ -59,17 +58,19 @@ pub fn walk_to_diffuse(
         distance += hit.t;
         let wo = -ray.d;
         let material = scene.material(hit.material);
-        if let (Some(l), Material::Emissive { radiance, .. }) = (emitted.as_deref_mut(), material)
+        if let (Some(l), Some(radiance)) = (emitted.as_deref_mut(), material.emission())
             && hit.n.dot(wo) > 0.0
         {
-            *l += beta * *radiance;
+            *l += beta * radiance;
         }
         let sh = Shading::new(&hit, wo, material);
-        if material.is_diffuse_like() {
+        // The walk stops at the first lobe that is not a delta: there the caller estimates.
+        let lobes = material.lobes();
+        if lobes.has_non_delta() {
             let vertex = DiffuseVertex { hit, wo, sh, beta, index };
             return WalkEnd { vertex: Some(vertex), distance };
         }
-        if !material.is_specular() {
+        if !lobes.has_delta() {
             break;
         }
         let Some(bs) = material.sample_bsdf(&sh, wo, sampler.get_1d(), sampler.get_2d()) else {

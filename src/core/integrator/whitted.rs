@@ -2,15 +2,16 @@
 //! surfaces; mirrors and dielectrics followed recursively, blended as
 //! `Kr * reflected + Kt * refracted` with the exact Fresnel Kr.
 
+use super::IntegratorBuild;
 use super::counters::RayCounter;
 use super::interface::Integrator;
 use super::nee::unoccluded;
 use super::report::Report;
+use crate::core::describe::{Description, no_check};
 use crate::core::geometry::SurfaceHit;
 use crate::core::light::Light;
 use crate::core::material::Material;
 use crate::core::material::bsdf::Shading;
-use crate::core::material::fresnel::{fresnel_dielectric, reflect, refract};
 use crate::core::math::Ray;
 use crate::core::sampler::AnySampler;
 use crate::core::scene::Scene;
@@ -20,6 +21,18 @@ use glam::Vec3;
 /// falls below this cannot change an 8-bit pixel unless it meets radiance above ~20; it is
 /// not traced.
 pub const NEGLIGIBLE_THROUGHPUT: f32 = 1e-4;
+
+pub static DESCRIPTION: Description<IntegratorBuild> = Description {
+    name: "whitted",
+    doc: "Point lights with shadow rays; mirrors and glass by recursive Fresnel blending.",
+    params: &[],
+    check: no_check,
+    build,
+};
+
+fn build(scene: &Scene) -> Box<dyn Integrator> {
+    Box::new(Whitted::new(scene.settings.max_depth))
+}
 
 pub struct Whitted {
     /// Longest path, counted in scattering events (1 = direct light only).
@@ -45,61 +58,29 @@ impl Whitted {
         };
         let wo = -ray.d;
         let material = scene.material(hit.material);
-        let emitted = match material {
-            Material::Emissive { radiance, .. } if hit.n.dot(wo) > 0.0 => *radiance,
+        let emitted = match material.emission() {
+            Some(radiance) if hit.n.dot(wo) > 0.0 => radiance,
             _ => Vec3::ZERO,
         };
-        if matches!(material, Material::Emissive { .. }) && !material.is_diffuse_like() {
-            return emitted;
+        let lobes = material.lobes();
+        if lobes.is_empty() {
+            return emitted; // a pure emitter
         }
         if scatterings >= self.max_depth {
             return Vec3::ZERO;
         }
         let sh = Shading::new(&hit, wo, material);
-        match material {
-            Material::Diffuse { .. } | Material::Phong { .. } | Material::Emissive { .. } => {
-                emitted + direct_point_lights(scene, &hit, material, &sh, wo, counter)
-            }
-            Material::Mirror { color } => {
-                let dir = reflect(wo, sh.n);
-                self.spawn(scene, &hit, sh.ng, dir, scatterings, throughput * *color, counter)
-                    * *color
-            }
-            Material::Dielectric { ior, tint } => {
-                let kr = fresnel_dielectric(wo.dot(sh.n_outward), *ior);
-                let mut l = Vec3::ZERO;
-                if kr > 0.0 {
-                    let dir = reflect(wo, sh.n);
-                    l += kr
-                        * self.spawn(
-                            scene,
-                            &hit,
-                            sh.ng,
-                            dir,
-                            scatterings,
-                            throughput * kr,
-                            counter,
-                        );
-                }
-                if kr < 1.0
-                    && let Some((dir, eta)) = refract(wo, sh.n_outward, *ior)
-                {
-                    // Radiance is compressed into the denser medium: scale by 1 / eta^2.
-                    let kt = *tint * ((1.0 - kr) / (eta * eta));
-                    l += kt
-                        * self.spawn(
-                            scene,
-                            &hit,
-                            -sh.ng,
-                            dir,
-                            scatterings,
-                            throughput * kt,
-                            counter,
-                        );
-                }
-                l
-            }
+        if lobes.has_non_delta() {
+            // Diffuse and glossy surfaces see the point lights; delta lobes recurse.
+            return emitted + direct_point_lights(scene, &hit, material, &sh, wo, counter);
         }
+        let mut l = Vec3::ZERO;
+        for b in material.branches(&sh, wo).iter() {
+            let side = if b.transmitted { -sh.ng } else { sh.ng };
+            l += b.weight
+                * self.spawn(scene, &hit, side, b.wi, scatterings, throughput * b.weight, counter);
+        }
+        l
     }
 
     /// Traces the continuation of a specular bounce from `hit` in direction `dir`.

@@ -5,6 +5,7 @@
 //! power.
 
 use crate::core::color::luminance;
+use crate::core::describe::Params;
 use crate::core::geometry::{PrimRef, Shapes, SurfaceHit};
 use crate::core::material::Material;
 use crate::core::math::Frame;
@@ -12,11 +13,19 @@ use crate::core::math::sampling::uniform_triangle;
 use glam::{Vec2, Vec3};
 use std::f32::consts::PI;
 
-/// An isotropic point light with radiant intensity `intensity` (W/sr).
-#[derive(Clone, Debug)]
-pub struct PointLight {
-    pub position: Vec3,
-    pub intensity: Vec3,
+pub mod point;
+
+pub use point::PointLight;
+
+/// What a light's description builds: the light from its parameters.
+pub type LightBuild = fn(&Params) -> Light;
+
+crate::kinds! {
+    /// The kinds of light a scene file lists under `[[lights]]` (area lights are emissive
+    /// objects, found by the scene's compile).
+    pub enum LightKind: LightBuild, "light" {
+        Point => point::DESCRIPTION,
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -87,13 +96,10 @@ const NONE: u32 = u32::MAX;
 pub const SAMPLE_EACH_UP_TO: usize = 4;
 
 impl Lights {
-    /// Collects the point lights and every emissive sphere and triangle of `shapes`.
-    pub fn new(points: Vec<PointLight>, shapes: &Shapes, materials: &[Material]) -> Lights {
-        let mut lights: Vec<Light> = points.into_iter().map(Light::Point).collect();
-        let emission = |m: u32| match &materials[m as usize] {
-            Material::Emissive { radiance, .. } if radiance.max_element() > 0.0 => Some(*radiance),
-            _ => None,
-        };
+    /// Collects the scene file's lights and every emissive sphere and triangle of `shapes`.
+    pub fn new(listed: Vec<Light>, shapes: &Shapes, materials: &[Material]) -> Lights {
+        let mut lights = listed;
+        let emission = |m: u32| materials[m as usize].emission().filter(|r| r.max_element() > 0.0);
         let mut sphere_light = vec![NONE; shapes.spheres.len()];
         for (i, s) in shapes.spheres.iter().enumerate() {
             if let Some(radiance) = emission(s.material) {

@@ -1,17 +1,10 @@
-//! Sampling and evaluation of each material's BSDF, for the path tracer and the photon
-//! tracer: Lambertian and Phong sampled by their lobes, mirror and dielectric as delta
-//! distributions (the dielectric picks reflection with probability equal to Fresnel).
+//! What every material model gives the integrators: the shading frame a BSDF works in, a
+//! sampled direction, the lobes a BSDF has (from which each integrator decides where it
+//! stores photons, merges or stops a walk), the deterministic branches of its delta lobes
+//! (for Whitted's recursion), and the [`Model`] trait each material file implements.
 
 use super::Material;
-use super::fresnel::{fresnel_dielectric, reflect, refract};
-use crate::core::color::luminance;
-use crate::core::geometry::SurfaceHit;
-use crate::core::math::Frame;
-use crate::core::math::sampling::{
-    cosine_hemisphere, cosine_hemisphere_pdf, power_cosine, power_cosine_pdf,
-};
 use glam::{Vec2, Vec3};
-use std::f32::consts::FRAC_1_PI;
 
 /// The surface frame a BSDF works in, with normals turned to the side `wo` comes from.
 #[derive(Clone, Copy, Debug)]
@@ -33,7 +26,7 @@ pub struct Shading {
 
 impl Shading {
     /// The frame at `hit` of `material` (the hit's own) seen from `wo`.
-    pub fn new(hit: &SurfaceHit, wo: Vec3, material: &Material) -> Shading {
+    pub fn new(hit: &crate::core::geometry::SurfaceHit, wo: Vec3, material: &Material) -> Shading {
         let outside = hit.n.dot(wo) > 0.0;
         let s = if outside { 1.0 } else { -1.0 };
         Shading {
@@ -62,121 +55,160 @@ pub struct BsdfSample {
     pub transmitted: bool,
 }
 
-impl Material {
-    /// Probability of choosing the diffuse lobe of a Phong material.
-    fn phong_diffuse_probability(kd: Vec3, ks: Vec3) -> f32 {
-        let (d, s) = (luminance(kd), luminance(ks));
-        if d + s <= 0.0 { 1.0 } else { d / (d + s) }
+/// The lobes of a BSDF, as pbrt's BxDFFlags: a set of four.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Lobes(u8);
+
+impl Lobes {
+    pub const NONE: Lobes = Lobes(0);
+    pub const DELTA_REFLECTION: Lobes = Lobes(1);
+    pub const DELTA_TRANSMISSION: Lobes = Lobes(2);
+    pub const GLOSSY: Lobes = Lobes(4);
+    pub const DIFFUSE: Lobes = Lobes(8);
+
+    pub const fn with(self, other: Lobes) -> Lobes {
+        Lobes(self.0 | other.0)
     }
 
-    /// BSDF value times nothing (no cosine) and the pdf `sample_bsdf` would give `wi`, for
-    /// the non-delta materials; zero for delta ones and for directions below the surface.
-    /// The BSDF value of a purely Lambertian material (the same for every pair of
-    /// directions in the upper hemisphere, where [`Material::eval_bsdf`] gives it), or None.
-    pub fn lambertian(&self, sh: &Shading) -> Option<Vec3> {
-        match self {
-            Material::Diffuse { .. } => Some(sh.kd * FRAC_1_PI),
-            Material::Emissive { albedo, .. } if albedo.max_element() > 0.0 => {
-                Some(*albedo * FRAC_1_PI)
-            }
-            _ => None,
-        }
+    pub fn contains(self, other: Lobes) -> bool {
+        self.0 & other.0 == other.0 && other.0 != 0
     }
 
-    pub fn eval_bsdf(&self, sh: &Shading, wo: Vec3, wi: Vec3) -> (Vec3, f32) {
-        if wi.dot(sh.ng) <= 0.0 || wi.dot(sh.n) <= 0.0 {
-            return (Vec3::ZERO, 0.0);
-        }
-        let cos = wi.dot(sh.n);
-        match self {
-            Material::Diffuse { .. } => (sh.kd * FRAC_1_PI, cosine_hemisphere_pdf(cos)),
-            Material::Emissive { albedo, .. } if albedo.max_element() > 0.0 => {
-                (*albedo * FRAC_1_PI, cosine_hemisphere_pdf(cos))
-            }
-            Material::Phong { specular, shininess, .. } => {
-                let kd = sh.kd;
-                let pd = Self::phong_diffuse_probability(kd, *specular);
-                let cos_alpha = reflect(wo, sh.n).dot(wi).max(0.0);
-                let lobe = power_cosine_pdf(cos_alpha, *shininess);
-                let f = kd * FRAC_1_PI + *specular * ((shininess + 2.0) / (shininess + 1.0) * lobe);
-                (f, pd * cosine_hemisphere_pdf(cos) + (1.0 - pd) * lobe)
-            }
-            _ => (Vec3::ZERO, 0.0),
-        }
+    /// Some lobe is a delta distribution (perfect reflection or refraction).
+    pub fn has_delta(self) -> bool {
+        self.0 & (Self::DELTA_REFLECTION.0 | Self::DELTA_TRANSMISSION.0) != 0
     }
 
-    /// Samples an incident direction for outgoing `wo`. None when the path ends here
-    /// (absorbed, or a sample below the surface).
-    pub fn sample_bsdf(&self, sh: &Shading, wo: Vec3, u_lobe: f32, u: Vec2) -> Option<BsdfSample> {
-        match self {
-            Material::Diffuse { .. } | Material::Phong { .. } | Material::Emissive { .. } => {
-                if !self.is_diffuse_like() {
-                    return None;
-                }
-                let wi = match self {
-                    Material::Phong { specular, shininess, .. }
-                        if u_lobe >= Self::phong_diffuse_probability(sh.kd, *specular) =>
-                    {
-                        Frame::from_normal(reflect(wo, sh.n)).to_world(power_cosine(u, *shininess))
-                    }
-                    _ => Frame::from_normal(sh.n).to_world(cosine_hemisphere(u)),
-                };
-                let (f, pdf) = self.eval_bsdf(sh, wo, wi);
-                if pdf <= 0.0 {
-                    return None;
-                }
-                Some(BsdfSample {
-                    wi,
-                    weight: f * (wi.dot(sh.n) / pdf),
-                    pdf,
-                    is_delta: false,
-                    eta: 1.0,
-                    transmitted: false,
-                })
-            }
-            Material::Mirror { color } => Some(BsdfSample {
-                wi: reflect(wo, sh.n),
-                weight: *color,
-                pdf: 1.0,
-                is_delta: true,
-                eta: 1.0,
-                transmitted: false,
-            }),
-            Material::Dielectric { ior, tint } => {
-                let kr = fresnel_dielectric(wo.dot(sh.n_outward), *ior);
-                if u_lobe < kr {
-                    return Some(BsdfSample {
-                        wi: reflect(wo, sh.n),
-                        weight: Vec3::ONE,
-                        pdf: kr,
-                        is_delta: true,
-                        eta: 1.0,
-                        transmitted: false,
-                    });
-                }
-                let (wi, eta) = refract(wo, sh.n_outward, *ior)?;
-                Some(BsdfSample {
-                    wi,
-                    // Radiance is compressed into the denser medium by 1 / eta^2.
-                    weight: *tint / (eta * eta),
-                    pdf: 1.0 - kr,
-                    is_delta: true,
-                    eta,
-                    transmitted: true,
-                })
-            }
-        }
+    /// Some lobe spreads light over directions (glossy or diffuse): light sampling and
+    /// density estimation see it.
+    pub fn has_non_delta(self) -> bool {
+        self.0 & (Self::GLOSSY.0 | Self::DIFFUSE.0) != 0
+    }
+
+    /// No lobe: the surface reflects nothing (a pure emitter).
+    pub fn is_empty(self) -> bool {
+        self.0 == 0
     }
 }
 
+/// One deterministic continuation of a delta lobe: its direction, weight and side.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Branch {
+    pub wi: Vec3,
+    pub weight: Vec3,
+    pub transmitted: bool,
+}
+
+/// The branches of a material's delta lobes (at most reflection and refraction).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Branches {
+    items: [Option<Branch>; 2],
+}
+
+impl Branches {
+    pub fn one(b: Branch) -> Branches {
+        Branches { items: [Some(b), None] }
+    }
+
+    pub fn push(&mut self, b: Branch) {
+        if let Some(slot) = self.items.iter_mut().find(|s| s.is_none()) {
+            *slot = Some(b);
+        }
+    }
+
+    pub fn iter(&self) -> impl Iterator<Item = &Branch> {
+        self.items.iter().flatten()
+    }
+}
+
+/// A material model: what a material file implements. Every method but `lobes` and
+/// `sample` has the default of a model without that part.
+pub trait Model {
+    fn lobes(&self) -> Lobes;
+
+    /// The diffuse colour at `uv` (zero for a model with no diffuse part).
+    fn diffuse_colour(&self, _uv: Vec2) -> Vec3 {
+        Vec3::ZERO
+    }
+
+    fn is_textured(&self) -> bool {
+        false
+    }
+
+    /// The radiance the surface emits to its outside, for an emitter.
+    fn emission(&self) -> Option<Vec3> {
+        None
+    }
+
+    /// The BSDF value of a purely Lambertian model (the same for every pair of directions
+    /// in the upper hemisphere), or None.
+    fn lambertian(&self, _sh: &Shading) -> Option<Vec3> {
+        None
+    }
+
+    /// BSDF value (no cosine) and the pdf `sample` gives `wi`, for `wi` above the surface
+    /// (`cos` = wi . n > 0); zero for delta lobes.
+    fn eval(&self, _sh: &Shading, _wo: Vec3, _wi: Vec3, _cos: f32) -> (Vec3, f32) {
+        (Vec3::ZERO, 0.0)
+    }
+
+    /// Samples an incident direction for outgoing `wo`; None when the path ends here.
+    fn sample(&self, sh: &Shading, wo: Vec3, u_lobe: f32, u: Vec2) -> Option<BsdfSample>;
+
+    /// The delta lobes' continuations, each with its whole weight (Whitted's split).
+    fn branches(&self, _sh: &Shading, _wo: Vec3) -> Branches {
+        Branches::default()
+    }
+
+    /// The largest share of light the surface passes on (for Russian roulette).
+    fn albedo(&self, sh: &Shading) -> Vec3;
+
+    /// Light passes it unchanged (glass of IOR 1): the scene leaves it out.
+    fn is_invisible(&self) -> bool {
+        false
+    }
+}
+
+/// The model's BSDF value and pdf for `wi`, zero below the surface (by either normal).
+#[inline]
+pub fn eval_above<M: Model + ?Sized>(m: &M, sh: &Shading, wo: Vec3, wi: Vec3) -> (Vec3, f32) {
+    if wi.dot(sh.ng) <= 0.0 || wi.dot(sh.n) <= 0.0 {
+        return (Vec3::ZERO, 0.0);
+    }
+    m.eval(sh, wo, wi, wi.dot(sh.n))
+}
+
+/// The sample of a non-delta lobe in direction `wi`, weighted by the whole BSDF's value and
+/// pdf there; None below the surface.
+#[inline]
+pub fn non_delta_sample<M: Model + ?Sized>(
+    m: &M,
+    sh: &Shading,
+    wo: Vec3,
+    wi: Vec3,
+) -> Option<BsdfSample> {
+    let (f, pdf) = eval_above(m, sh, wo, wi);
+    if pdf <= 0.0 {
+        return None;
+    }
+    Some(BsdfSample {
+        wi,
+        weight: f * (wi.dot(sh.n) / pdf),
+        pdf,
+        is_delta: false,
+        eta: 1.0,
+        transmitted: false,
+    })
+}
+
+/// What the material files' tests share: a flat hit and the directional albedo two ways.
 #[cfg(test)]
-mod tests {
+pub mod testing {
     use super::*;
-    use crate::core::geometry::PrimRef;
-    use crate::core::material::ColorSource;
+    use crate::core::geometry::{PrimRef, SurfaceHit};
     use crate::core::math::Pcg32;
 
-    fn flat_hit() -> SurfaceHit {
+    pub fn flat_hit() -> SurfaceHit {
         SurfaceHit {
             t: 1.0,
             p: Vec3::ZERO,
@@ -190,8 +222,9 @@ mod tests {
     }
 
     /// The mean sampled weight estimates the directional albedo; it must match the
-    /// albedo obtained by integrating f cos with uniform hemisphere samples.
-    fn albedo_two_ways(m: &Material, wo: Vec3) -> (f32, f32) {
+    /// albedo obtained by integrating f cos with uniform hemisphere samples. Each sample's
+    /// pdf must be the one `eval_bsdf` gives its direction.
+    pub fn albedo_two_ways(m: &Material, wo: Vec3) -> (f32, f32) {
         let sh = Shading::new(&flat_hit(), wo, m);
         let mut r = Pcg32::new(11, 3);
         let n = 400_000;
@@ -199,9 +232,8 @@ mod tests {
         for _ in 0..n {
             if let Some(s) = m.sample_bsdf(&sh, wo, r.next_f32(), r.next_2d()) {
                 a += s.weight.x as f64;
-                let (f, pdf) = m.eval_bsdf(&sh, wo, s.wi);
+                let (_, pdf) = m.eval_bsdf(&sh, wo, s.wi);
                 assert!((s.pdf - pdf).abs() <= 1e-3 * pdf.max(1.0), "{} vs {}", s.pdf, pdf);
-                let _ = f;
             }
             let u = r.next_2d();
             let z = u.x;
@@ -212,61 +244,5 @@ mod tests {
             b += (f.x * z * 2.0 * std::f32::consts::PI) as f64;
         }
         ((a / n as f64) as f32, (b / n as f64) as f32)
-    }
-
-    #[test]
-    fn lambertian_sampling_weight_is_the_albedo() {
-        let m = Material::Diffuse { albedo: ColorSource::Constant(Vec3::splat(0.7)) };
-        let (a, b) = albedo_two_ways(&m, Vec3::new(0.3, 0.8, 0.1).normalize());
-        assert!((a - 0.7).abs() < 1e-4 && (b - 0.7).abs() < 5e-3, "{a} {b}");
-    }
-
-    #[test]
-    fn phong_sampling_agrees_with_uniform_integration() {
-        for shininess in [5.0f32, 50.0] {
-            let m = Material::Phong {
-                diffuse: ColorSource::Constant(Vec3::splat(0.4)),
-                specular: Vec3::splat(0.4),
-                shininess,
-            };
-            let (a, b) = albedo_two_ways(&m, Vec3::new(0.5, 0.7, 0.0).normalize());
-            assert!((a - b).abs() < 0.02 * b, "n = {shininess}: {a} vs {b}");
-            assert!(a <= 0.8 + 1e-3);
-        }
-    }
-
-    #[test]
-    fn dielectric_splits_by_fresnel_and_conserves_energy() {
-        let m = Material::Dielectric { ior: 1.5, tint: Vec3::ONE };
-        let wo = Vec3::new(0.6, 0.8, 0.0);
-        let sh = Shading::new(&flat_hit(), wo, &m);
-        let kr = fresnel_dielectric(0.8, 1.5);
-        let mut r = Pcg32::new(1, 1);
-        let (mut refl, mut n) = (0, 100_000);
-        let mut radiance_weight = 0.0f64;
-        for _ in 0..n {
-            let s = m.sample_bsdf(&sh, wo, r.next_f32(), r.next_2d()).unwrap();
-            if !s.transmitted {
-                refl += 1;
-            }
-            // Importance (no 1/eta^2) is conserved exactly: weight * eta^2 = 1.
-            radiance_weight += (s.weight.x * s.eta * s.eta) as f64;
-        }
-        assert!((refl as f32 / n as f32 - kr).abs() < 0.01);
-        assert!((radiance_weight / n as f64 - 1.0).abs() < 1e-6);
-        // From inside beyond the critical angle: always reflected.
-        let inside = Shading::new(&flat_hit(), Vec3::new(0.9, -0.2, 0.0).normalize(), &m);
-        n = 1000;
-        for _ in 0..n {
-            let s = m
-                .sample_bsdf(
-                    &inside,
-                    Vec3::new(0.9, -0.2, 0.0).normalize(),
-                    r.next_f32(),
-                    r.next_2d(),
-                )
-                .unwrap();
-            assert!(!s.transmitted);
-        }
     }
 }

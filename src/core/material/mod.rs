@@ -1,91 +1,128 @@
-//! Surface materials: Lambertian diffuse, Phong, perfect mirror, dielectric (exact Fresnel,
-//! Snell refraction, total internal reflection) and emissive; colours may come from textures.
+//! Surface materials, one model a file: Lambertian diffuse, Phong, perfect mirror,
+//! dielectric (exact Fresnel, Snell refraction, total internal reflection) and emissive;
+//! colours may come from textures. The registry below is the one list of them: it makes the
+//! scene format's `MaterialKind` and the [`Material`] every integrator shades with, and
+//! dispatches each method to the model's file with an exhaustive match. A new material is
+//! its own file and one line here.
 
 pub mod bsdf;
+pub mod color_source;
+pub mod dielectric;
+pub mod diffuse;
+pub mod emissive;
 pub mod fresnel;
+pub mod mirror;
+pub mod phong;
 pub mod texture;
 
+pub use bsdf::{Branches, BsdfSample, Lobes, Model, Shading};
+pub use color_source::{BuildError, ColorSource, TextureSource};
 pub use texture::Texture;
 
+use crate::core::describe::Params;
 use glam::{Vec2, Vec3};
-use std::sync::Arc;
 
-/// A colour that is either constant or looked up in a texture by UV.
-#[derive(Clone, Debug)]
-pub enum ColorSource {
-    Constant(Vec3),
-    Texture(Arc<Texture>),
+/// What a material's description carries beside its parameters.
+pub struct MaterialBuild {
+    /// The material from its parameters.
+    pub build: fn(&Params, &mut dyn TextureSource) -> Result<Material, BuildError>,
+    /// It emits light: only shapes that can be sampled may carry it.
+    pub emits: bool,
 }
 
-impl ColorSource {
-    #[inline]
-    pub fn eval(&self, uv: Vec2) -> Vec3 {
-        match self {
-            ColorSource::Constant(c) => *c,
-            ColorSource::Texture(t) => t.sample(uv),
+/// Lists every material model: its variant, its type and its description. Generates the
+/// kind enum of the scene format, the material enum, and the dispatch of [`Model`].
+macro_rules! materials {
+    ($($variant:ident($model:ty) => $desc:path),+ $(,)?) => {
+        crate::kinds! {
+            /// The kinds of material the scene format knows.
+            pub enum MaterialKind: MaterialBuild, "material" { $($variant => $desc),+ }
         }
-    }
 
-    pub fn is_textured(&self) -> bool {
-        matches!(self, ColorSource::Texture(_))
-    }
+        /// A compiled material: one of the models.
+        #[derive(Clone, Debug)]
+        pub enum Material { $($variant($model)),+ }
 
-    /// The mean colour (of the texture, or the constant), for decisions that need one value.
-    pub fn average(&self) -> Vec3 {
-        match self {
-            ColorSource::Constant(c) => *c,
-            ColorSource::Texture(t) => t.average(),
+        impl Material {
+            pub fn lobes(&self) -> Lobes {
+                match self { $(Material::$variant(m) => m.lobes()),+ }
+            }
+
+            /// The diffuse colour at `uv` (Lambertian albedo, Phong's diffuse part), zero
+            /// for materials with no diffuse part.
+            #[inline]
+            pub fn diffuse_colour(&self, uv: Vec2) -> Vec3 {
+                match self { $(Material::$variant(m) => m.diffuse_colour(uv)),+ }
+            }
+
+            pub fn is_textured(&self) -> bool {
+                match self { $(Material::$variant(m) => m.is_textured()),+ }
+            }
+
+            /// The radiance an emitter sends to its outside.
+            #[inline]
+            pub fn emission(&self) -> Option<Vec3> {
+                match self { $(Material::$variant(m) => m.emission()),+ }
+            }
+
+            /// The BSDF value of a purely Lambertian material, or None.
+            #[inline]
+            pub fn lambertian(&self, sh: &Shading) -> Option<Vec3> {
+                match self { $(Material::$variant(m) => m.lambertian(sh)),+ }
+            }
+
+            /// BSDF value (no cosine) and the pdf `sample_bsdf` would give `wi`, for the
+            /// non-delta lobes; zero for delta ones and for directions below the surface.
+            #[inline]
+            pub fn eval_bsdf(&self, sh: &Shading, wo: Vec3, wi: Vec3) -> (Vec3, f32) {
+                match self { $(Material::$variant(m) => bsdf::eval_above(m, sh, wo, wi)),+ }
+            }
+
+            /// Samples an incident direction for outgoing `wo`. None when the path ends here
+            /// (absorbed, or a sample below the surface).
+            #[inline]
+            pub fn sample_bsdf(
+                &self,
+                sh: &Shading,
+                wo: Vec3,
+                u_lobe: f32,
+                u: Vec2,
+            ) -> Option<BsdfSample> {
+                match self { $(Material::$variant(m) => m.sample(sh, wo, u_lobe, u)),+ }
+            }
+
+            /// The continuations of the delta lobes, each with its whole weight.
+            #[inline]
+            pub fn branches(&self, sh: &Shading, wo: Vec3) -> Branches {
+                match self { $(Material::$variant(m) => m.branches(sh, wo)),+ }
+            }
+
+            /// The largest share of light the surface passes on, per channel.
+            #[inline]
+            pub fn albedo(&self, sh: &Shading) -> Vec3 {
+                match self { $(Material::$variant(m) => m.albedo(sh)),+ }
+            }
+
+            /// Light passes it unchanged: the scene leaves it out.
+            pub fn is_invisible(&self) -> bool {
+                match self { $(Material::$variant(m) => m.is_invisible()),+ }
+            }
         }
-    }
+    };
 }
 
-#[derive(Clone, Debug)]
-pub enum Material {
-    /// Lambertian reflection with the given albedo.
-    Diffuse { albedo: ColorSource },
-    /// Lambertian plus a normalised Phong lobe: `f = kd/pi + ks (n+2)/(2 pi) cos^n(alpha)`,
-    /// alpha the angle between the mirror direction of the light and the viewer.
-    Phong { diffuse: ColorSource, specular: Vec3, shininess: f32 },
-    /// Perfect specular reflection, scaled by `color`.
-    Mirror { color: Vec3 },
-    /// Smooth dielectric interface with relative index `ior` (inside over outside); the
-    /// transmitted part is tinted by `tint`.
-    Dielectric { ior: f32, tint: Vec3 },
-    /// A light-emitting surface with the given radiance (one-sided: towards the outside of
-    /// a sphere, the winding side of a triangle) that also reflects diffusely with `albedo`
-    /// (zero unless the scene asks for it).
-    Emissive { radiance: Vec3, albedo: Vec3 },
+materials! {
+    Diffuse(diffuse::Diffuse) => diffuse::DESCRIPTION,
+    Phong(phong::Phong) => phong::DESCRIPTION,
+    Mirror(mirror::Mirror) => mirror::DESCRIPTION,
+    Dielectric(dielectric::Dielectric) => dielectric::DESCRIPTION,
+    Emissive(emissive::Emissive) => emissive::DESCRIPTION,
 }
 
 impl Material {
-    /// Whether the material has a non-delta (glossy or diffuse) reflection component.
+    /// Whether the material has a non-delta (glossy or diffuse) lobe.
+    #[inline]
     pub fn is_diffuse_like(&self) -> bool {
-        match self {
-            Material::Diffuse { .. } | Material::Phong { .. } => true,
-            Material::Emissive { albedo, .. } => albedo.max_element() > 0.0,
-            _ => false,
-        }
-    }
-
-    pub fn is_specular(&self) -> bool {
-        matches!(self, Material::Mirror { .. } | Material::Dielectric { .. })
-    }
-
-    /// The diffuse colour at `uv` (Lambertian albedo, Phong's diffuse part), zero for
-    /// materials with no diffuse part.
-    pub fn diffuse_colour(&self, uv: Vec2) -> Vec3 {
-        match self {
-            Material::Diffuse { albedo } => albedo.eval(uv),
-            Material::Phong { diffuse, .. } => diffuse.eval(uv),
-            _ => Vec3::ZERO,
-        }
-    }
-
-    pub fn is_textured(&self) -> bool {
-        match self {
-            Material::Diffuse { albedo } => albedo.is_textured(),
-            Material::Phong { diffuse, .. } => diffuse.is_textured(),
-            _ => false,
-        }
+        self.lobes().has_non_delta()
     }
 }

@@ -42,12 +42,11 @@ pub enum SamplerKind {
 
 impl SamplerKind {
     pub const ALL: [SamplerKind; 2] = [SamplerKind::Sobol, SamplerKind::Independent];
+    /// The names in the scene format, in the order of [`SamplerKind::ALL`].
+    pub const NAMES: &[&str] = &["sobol", "independent"];
 
     pub fn name(self) -> &'static str {
-        match self {
-            SamplerKind::Sobol => "sobol",
-            SamplerKind::Independent => "independent",
-        }
+        Self::NAMES[self as usize]
     }
 
     pub fn parse(s: &str) -> Option<SamplerKind> {

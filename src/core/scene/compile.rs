@@ -1,21 +1,19 @@
 //! Turns a validated [`SceneDoc`] into a renderable [`Scene`]: loads meshes and textures,
 //! applies transforms, flattens materials and builds the BVH.
 
-use super::doc::{CameraDoc, LightDoc, MaterialDoc, RenderSettings, SceneDoc, ShapeDoc};
+use super::doc::{CameraDoc, MaterialDoc, RenderSettings, SceneDoc};
 use super::error::{KeyError, KeyPath};
-use super::obj::{MeshMaterials, load_obj};
-use super::ply::{is_ply, load_ply};
+use super::shapes::ShapeContext;
 use super::textures::TextureCache;
 use crate::core::accel::Aggregate;
 use crate::core::camera::Camera;
-use crate::core::geometry::plane::default_tangents;
-use crate::core::geometry::quadric::QuadricCoefficients;
-use crate::core::geometry::{Plane, PrimRef, Quadric, Shapes, Sphere};
-use crate::core::light::{Lights, PointLight};
-use crate::core::material::{ColorSource, Material};
-use glam::{DAffine3, DVec3, Mat3, Vec3};
+use crate::core::geometry::{PrimRef, Shapes};
+use crate::core::light::{Light, Lights};
+use crate::core::material::{Material, Texture, TextureSource};
+use glam::Vec3;
 use std::collections::HashMap;
 use std::path::Path;
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 /// A scene ready to render.
@@ -74,11 +72,6 @@ pub struct CompileStats {
     pub skipped_invisible: usize,
 }
 
-/// A dielectric of IOR 1 and white tint: light passes it unchanged.
-fn is_null_interface(m: &Material) -> bool {
-    matches!(m, Material::Dielectric { ior, tint } if *ior == 1.0 && *tint == Vec3::ONE)
-}
-
 impl Scene {
     /// Checks and compiles `doc`; relative file names are resolved against `base_dir`.
     pub fn compile(doc: &SceneDoc, base_dir: &Path) -> Result<Scene, KeyError> {
@@ -99,72 +92,31 @@ impl Scene {
         for (i, o) in doc.objects.iter().enumerate() {
             let op = KeyPath::root().key("objects").index(i);
             let material = o.material.as_deref().map(|n| index_of[n]);
-            if material.is_some_and(|m| is_null_interface(&materials[m as usize].1)) {
+            if material.is_some_and(|m| materials[m as usize].1.is_invisible()) {
                 // Clear glass with IOR 1 neither bends nor dims any ray: leave it out, so that
                 // shadow rays pass it too.
                 skipped_invisible += 1;
                 continue;
             }
             let transform = o.transform.unwrap_or_default();
-            let m = transform.matrix();
-            match &o.shape {
-                ShapeDoc::Sphere { center, radius } => {
-                    let material = material.expect("validated: spheres have a material");
-                    add_sphere(&mut shapes, Vec3::from(*center), *radius, &transform, m, material);
-                }
-                ShapeDoc::Plane { point, normal, uv_scale } => {
-                    let material = material.expect("validated: planes have a material");
-                    shapes.planes.push(make_plane(
-                        Vec3::from(*point),
-                        Vec3::from(*normal),
-                        *uv_scale,
-                        m,
-                        material,
-                    ));
-                }
-                ShapeDoc::Quadric { coefficients, clip } => {
-                    let material = material.expect("validated: quadrics have a material");
-                    let clip = clip.map(|c| (DVec3::from(c.min), DVec3::from(c.max)));
-                    shapes.quadrics.push(Quadric::new(coefficients, m, clip, material));
-                }
-                ShapeDoc::Mesh { file, smooth } => {
-                    let path = base_dir.join(file);
-                    let mesh = if is_ply(&path) {
-                        let material = material.ok_or_else(|| {
-                            format!(
-                                "PLY {} has no materials of its own: give the object a material",
-                                path.display()
-                            )
-                        });
-                        material
-                            .and_then(|id| Ok(load_ply(&path)?.into_world(&m, *smooth, id)))
-                            .map_err(|e| KeyError::new(op.key("file"), e))?
-                    } else {
-                        let which = match material {
-                            Some(id) => MeshMaterials::Fixed(id),
-                            None => MeshMaterials::FromMtl,
-                        };
-                        load_obj(&path, &m, *smooth, which, &mut materials, &mut textures)
-                            .map_err(|e| KeyError::new(op.key("file"), e))?
-                    };
-                    shapes.add_mesh(mesh);
-                }
-            }
+            let mut cx = ShapeContext {
+                shapes: &mut shapes,
+                transform,
+                matrix: transform.matrix(),
+                material,
+                base_dir,
+                materials: &mut materials,
+                textures: &mut textures,
+                path: op,
+            };
+            (o.shape.kind.description().build.build)(&o.shape.params, &mut cx)?;
             objects.record(i, &shapes);
         }
         let load_time = t0.elapsed();
 
         let camera = camera_from_doc(&doc.camera);
-        let point_lights: Vec<PointLight> = doc
-            .lights
-            .iter()
-            .map(|l| match l {
-                LightDoc::Point { position, intensity } => PointLight {
-                    position: Vec3::from(*position),
-                    intensity: Vec3::from(*intensity),
-                },
-            })
-            .collect();
+        let doc_lights: Vec<Light> =
+            doc.lights.iter().map(|l| (l.kind.description().build)(&l.params)).collect();
 
         let triangles = shapes.triangle_count();
         // Spherical texture coordinates (atan2 and acos per hit) only where a texture reads them.
@@ -174,7 +126,7 @@ impl Scene {
         let bvh_time = t1.elapsed();
         let (material_names, materials): (Vec<String>, Vec<Material>) =
             materials.into_iter().unzip();
-        let lights = Lights::new(point_lights, &geometry.shapes, &materials);
+        let lights = Lights::new(doc_lights, &geometry.shapes, &materials);
         Ok(Scene {
             camera,
             settings: doc.render.clone(),
@@ -219,94 +171,26 @@ pub fn camera_from_doc(doc: &CameraDoc) -> Camera {
     )
 }
 
+/// The textures a material's build asks for, from the scene's cache by the scene file's
+/// folder.
+struct SceneTextures<'a> {
+    cache: &'a mut TextureCache,
+    base_dir: &'a Path,
+}
+
+impl TextureSource for SceneTextures<'_> {
+    fn texture(&mut self, file: &str) -> Result<Arc<Texture>, String> {
+        self.cache.get(&self.base_dir.join(file))
+    }
+}
+
 fn compile_material(
     m: &MaterialDoc,
     base_dir: &Path,
     textures: &mut TextureCache,
     path: &KeyPath,
 ) -> Result<Material, KeyError> {
-    let mut source =
-        |color: &[f32; 3], texture: &Option<String>| -> Result<ColorSource, KeyError> {
-            Ok(match texture {
-                Some(file) => ColorSource::Texture(
-                    textures
-                        .get(&base_dir.join(file))
-                        .map_err(|e| KeyError::new(path.key("texture"), e))?,
-                ),
-                None => ColorSource::Constant(Vec3::from(*color)),
-            })
-        };
-    Ok(match m {
-        MaterialDoc::Diffuse { color, texture } => {
-            Material::Diffuse { albedo: source(color, texture)? }
-        }
-        MaterialDoc::Phong { color, specular, shininess, texture } => Material::Phong {
-            diffuse: source(color, texture)?,
-            specular: Vec3::from(*specular),
-            shininess: *shininess,
-        },
-        MaterialDoc::Mirror { color } => Material::Mirror { color: Vec3::from(*color) },
-        MaterialDoc::Dielectric { ior, color } => {
-            Material::Dielectric { ior: *ior, tint: Vec3::from(*color) }
-        }
-        MaterialDoc::Emissive { radiance, albedo } => {
-            Material::Emissive { radiance: Vec3::from(*radiance), albedo: Vec3::from(*albedo) }
-        }
-    })
-}
-
-/// A sphere under a similarity transform stays a sphere (its rotation kept for the texture);
-/// under a non-uniform scale it becomes an ellipsoid, compiled as a clipped quadric.
-fn add_sphere(
-    shapes: &mut Shapes,
-    center: Vec3,
-    radius: f32,
-    t: &super::doc::TransformDoc,
-    m: DAffine3,
-    material: u32,
-) {
-    if t.is_similarity() {
-        let (scale, rotation, _) = m.to_scale_rotation_translation();
-        let world_center = m.transform_point3(center.as_dvec3()).as_vec3();
-        shapes.spheres.push(Sphere {
-            center: world_center,
-            radius: radius * scale.x.abs() as f32,
-            world_to_local: Mat3::from_quat(rotation.inverse().as_quat()),
-            material,
-        });
-    } else {
-        let unit = QuadricCoefficients::unit_sphere();
-        let to_world = m * DAffine3::from_scale_rotation_translation(
-            DVec3::splat(radius as f64),
-            glam::DQuat::IDENTITY,
-            center.as_dvec3(),
-        );
-        let pad = 1.0 + 1e-9;
-        shapes.quadrics.push(Quadric::new(
-            &unit,
-            to_world,
-            Some((DVec3::splat(-pad), DVec3::splat(pad))),
-            material,
-        ));
-    }
-}
-
-fn make_plane(point: Vec3, normal: Vec3, uv_scale: f32, m: DAffine3, material: u32) -> Plane {
-    let n_obj = normal.normalize();
-    let (tu, tv) = default_tangents(n_obj);
-    let normal_matrix = m.matrix3.inverse().transpose();
-    let n = (normal_matrix * n_obj.as_dvec3()).normalize().as_vec3();
-    let tu = (m.matrix3 * tu.as_dvec3()).as_vec3();
-    let tu = (tu - n * tu.dot(n)).normalize();
-    let tv_dir = (m.matrix3 * tv.as_dvec3()).as_vec3();
-    let tv = n.cross(tu);
-    let tv = if tv.dot(tv_dir) < 0.0 { -tv } else { tv };
-    Plane {
-        point: m.transform_point3(point.as_dvec3()).as_vec3(),
-        normal: n,
-        tangent_u: tu,
-        tangent_v: tv,
-        uv_scale,
-        material,
-    }
+    let mut source = SceneTextures { cache: textures, base_dir };
+    (m.kind.description().build.build)(&m.params, &mut source)
+        .map_err(|(key, e)| KeyError::new(path.key(key), e))
 }

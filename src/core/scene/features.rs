@@ -2,7 +2,7 @@
 
 use super::Scene;
 use crate::core::light::Light;
-use crate::core::material::Material;
+use crate::core::material::{Lobes, Material};
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct SceneFeatures {
@@ -34,9 +34,9 @@ impl SceneFeatures {
         used.dedup();
         let mats: Vec<&Material> = used.iter().map(|&m| scene.material(m)).collect();
         SceneFeatures {
-            specular: mats.iter().any(|m| m.is_specular()),
-            refractive: mats.iter().any(|m| matches!(m, Material::Dielectric { .. })),
-            diffuse: mats.iter().any(|m| m.is_diffuse_like()),
+            specular: mats.iter().any(|m| m.lobes().has_delta()),
+            refractive: mats.iter().any(|m| m.lobes().contains(Lobes::DELTA_TRANSMISSION)),
+            diffuse: mats.iter().any(|m| m.lobes().has_non_delta()),
             textures: mats.iter().any(|m| m.is_textured()),
             point_lights: scene.lights.lights.iter().any(|l| matches!(l, Light::Point(_))),
             area_lights: scene.lights.has_area_lights(),

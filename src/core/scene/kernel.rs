@@ -14,13 +14,11 @@ pub enum Kernel {
 
 impl Kernel {
     pub const ALL: [Kernel; 3] = [Kernel::Uniform, Kernel::Cone, Kernel::Gaussian];
+    /// The names in the scene format, in the order of [`Kernel::ALL`].
+    pub const NAMES: &[&str] = &["uniform", "cone", "gaussian"];
 
     pub fn name(self) -> &'static str {
-        match self {
-            Kernel::Uniform => "uniform",
-            Kernel::Cone => "cone",
-            Kernel::Gaussian => "gaussian",
-        }
+        Self::NAMES[self as usize]
     }
 
     pub fn parse(s: &str) -> Option<Kernel> {

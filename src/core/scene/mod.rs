@@ -13,10 +13,11 @@ mod obj_lines;
 pub mod ply;
 pub mod presets;
 pub mod raw;
+pub mod shapes;
 pub mod textures;
 
 pub use compile::{Scene, camera_from_doc};
-pub use doc::{IntegratorKind, RenderSettings, SceneDoc, VcmStrategies};
+pub use doc::{IntegratorKind, RenderSettings, SceneDoc};
 pub use error::{KeyError, KeyPath, SceneError};
 
 use locate::{Locator, line_of_offset};

@@ -3,6 +3,9 @@
 
 use super::textures::TextureCache;
 use crate::core::geometry::Mesh;
+use crate::core::material::dielectric::Dielectric;
+use crate::core::material::diffuse::Diffuse;
+use crate::core::material::phong::Phong;
 use crate::core::material::{ColorSource, Material};
 use glam::{DAffine3, DVec3, Vec2, Vec3};
 use std::path::Path;
@@ -174,10 +177,14 @@ fn convert_mtl(
         if !(ior.is_finite() && ior > 0.0) {
             return Err(format!("MTL material {:?}: Ni must be positive", m.name));
         }
-        Material::Dielectric { ior, tint: Vec3::ONE }
+        Material::Dielectric(Dielectric { ior, tint: Vec3::ONE })
     } else if ks.max_element() > 0.0 {
-        Material::Phong { diffuse, specular: ks, shininess: m.shininess.unwrap_or(50.0).max(0.0) }
+        Material::Phong(Phong {
+            diffuse,
+            specular: ks,
+            shininess: m.shininess.unwrap_or(50.0).max(0.0),
+        })
     } else {
-        Material::Diffuse { albedo: diffuse }
+        Material::Diffuse(Diffuse { albedo: diffuse })
     })
 }

@@ -1,7 +1,6 @@
-//! Starting points the editors offer: named quadric shapes, and a fresh material of each
-//! kind for a material switched to it.
+//! Starting points the editors offer: named quadric shapes (a fresh thing of any kind starts
+//! from its description's defaults).
 
-use super::doc::MaterialDoc;
 use crate::core::geometry::quadric::QuadricCoefficients;
 
 /// Every coefficient zero: the base the presets fill in.
@@ -29,38 +28,9 @@ pub const QUADRIC_PRESETS: [(&str, QuadricCoefficients); 7] = [
     ("hyperboloid, two sheets", QuadricCoefficients { a: -1.0, e: 1.0, h: -1.0, j: -0.02, ..ZERO }),
 ];
 
-impl MaterialDoc {
-    /// A fresh material of `kind` (one of [`MaterialDoc::KINDS`]) for an editor to start
-    /// from; None for an unknown kind. These are not the scene format's defaults for keys a
-    /// file leaves out (an emissive material there must give its radiance).
-    pub fn default_for(kind: &str) -> Option<MaterialDoc> {
-        Some(match kind {
-            "diffuse" => MaterialDoc::Diffuse { color: [0.6; 3], texture: None },
-            "phong" => MaterialDoc::Phong {
-                color: [0.5; 3],
-                specular: [0.2; 3],
-                shininess: 50.0,
-                texture: None,
-            },
-            "mirror" => MaterialDoc::Mirror { color: [0.95; 3] },
-            "dielectric" => MaterialDoc::Dielectric { ior: 1.5, color: [1.0; 3] },
-            "emissive" => MaterialDoc::Emissive { radiance: [5.0; 3], albedo: [0.0; 3] },
-            _ => return None,
-        })
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn every_kind_has_a_default_of_that_kind() {
-        for kind in MaterialDoc::KINDS {
-            assert_eq!(MaterialDoc::default_for(kind).unwrap().kind_name(), kind);
-        }
-        assert_eq!(MaterialDoc::default_for("velvet"), None);
-    }
 
     #[test]
     fn presets_are_surfaces() {

@@ -131,7 +131,7 @@ pub fn render_random_scene(seed: u64, base: &Path) -> Option<Result<SceneCounts,
     let pixels = u64::from(scene.camera.width * scene.camera.height);
     let mut counts = SceneCounts { scenes: 1, ..Default::default() };
     // Every integrator, SPPM's iterations included, through the one render loop.
-    for kind in IntegratorKind::ALL {
+    for &kind in IntegratorKind::ALL {
         let mut integ = integrator::create(kind, &scene);
         let opts = RenderOptions { spp: 3, seed, ..Default::default() };
         let (film, stats) = render(&scene, integ.as_mut(), &opts);

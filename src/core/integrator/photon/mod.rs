@@ -315,7 +315,8 @@ impl Integrator for PhotonMapper {
             RefreshSchedule::Balanced => {
                 // Read directly, the maps' noise is the image's; behind a final gather it is
                 // one bounce away and matters less than camera samples.
-                let camera_share = if scene.settings.final_gather > 0 { 4 } else { 1 };
+                let gathers = scene.settings.params.u32("final_gather") > 0;
+                let camera_share = if gathers { 4 } else { 1 };
                 since >= self.trace_cost * camera_share
             }
             RefreshSchedule::EveryPass => true,

@@ -1,7 +1,87 @@
-//! Photon-mapping parameters, read from the scene's render settings.
+//! Photon mapping's settings: the keys it declares in the scene format (some shared with
+//! SPPM, which reads the same values), and [`PhotonSettings`], read from them.
 
+use super::PhotonMapper;
 use super::kernel::Kernel;
+use crate::core::describe::{Description, Range, Spec, Stage, Value, no_check};
+use crate::core::integrator::{Integrator, IntegratorBuild};
 use crate::core::scene::Scene;
+use crate::core::scene::doc::limits::{MAX_PHOTONS, PHOTON_BYTES};
+
+/// Photon counts above [`MAX_PHOTONS`] would not fit in memory.
+fn fits_in_memory(v: &Value) -> Result<(), String> {
+    match v {
+        Value::Int(n) if *n > MAX_PHOTONS => Err(format!(
+            "{n} photons would not fit in memory: they would need about {:.1} GB \
+             ({PHOTON_BYTES} bytes each with their kd-tree); at most {MAX_PHOTONS}",
+            *n as f64 * PHOTON_BYTES as f64 / 1e9
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// Turning the final gather on or off changes which maps are traced; its count only the
+/// estimate.
+fn final_gather_edit(old: &Value, new: &Value) -> Stage {
+    if (*old == Value::Int(0)) != (*new == Value::Int(0)) {
+        Stage::Photons
+    } else {
+        Stage::Estimate
+    }
+}
+
+pub const PHOTONS: Spec = Spec::int("photons", 200_000, 0, u64::MAX)
+    .label("Photons")
+    .slider(0.0, MAX_PHOTONS as f64, 1000.0)
+    .check(fits_in_memory)
+    .invalidates(Stage::Photons)
+    .doc("photons in the global map");
+pub const CAUSTIC_PHOTONS: Spec = Spec::int("caustic_photons", 1_000_000, 0, u64::MAX)
+    .label("Caustic photons")
+    .slider(0.0, MAX_PHOTONS as f64, 1000.0)
+    .check(fits_in_memory)
+    .invalidates(Stage::Photons)
+    .doc("photons in the caustic map, aimed at the specular objects");
+pub const K_NEAREST: Spec = Spec::int("k_nearest", 64, 1, u32::MAX as u64)
+    .label("k nearest")
+    .slider(1.0, 4096.0, 1.0)
+    .invalidates(Stage::Estimate)
+    .doc("photons in each density estimate");
+
+pub static DESCRIPTION: Description<IntegratorBuild> = Description {
+    name: "photon",
+    doc: "Jensen's two-pass photon mapping: a caustic and a global map, k-nearest estimates.",
+    params: &[
+        PHOTONS,
+        CAUSTIC_PHOTONS,
+        K_NEAREST,
+        Spec::float("max_radius", 0.1, Range::Positive)
+            .label("Max radius")
+            .unit("m")
+            .slider(1e-4, 10.0, 0.001)
+            .invalidates(Stage::Estimate)
+            .doc("largest radius an estimate searches"),
+        Spec::choice("kernel", "gaussian", Kernel::NAMES)
+            .label("Kernel")
+            .invalidates(Stage::Estimate)
+            .doc("the density estimate's weights"),
+        Spec::int("final_gather", 1, 0, u32::MAX as u64)
+            .label("Final gather")
+            .slider(0.0, 256.0, 1.0)
+            .invalidates_by(final_gather_edit)
+            .doc("gather rays per indirect estimate; 0 reads the global map directly"),
+        Spec::bool("shadow_photons", false)
+            .label("Shadow photons")
+            .invalidates(Stage::Photons)
+            .doc("skip shadow rays where every nearby shadow photon agrees"),
+    ],
+    check: no_check,
+    build,
+};
+
+fn build(scene: &Scene) -> Box<dyn Integrator> {
+    Box::new(PhotonMapper::unprepared(scene))
+}
 
 /// Photon-mapping parameters, from the scene's render settings.
 #[derive(Clone, Debug, PartialEq)]
@@ -23,14 +103,15 @@ pub struct PhotonSettings {
 impl PhotonSettings {
     pub fn of(scene: &Scene) -> PhotonSettings {
         let s = &scene.settings;
+        let p = &s.params;
         PhotonSettings {
-            photons: s.photons,
-            caustic_photons: s.caustic_photons,
-            k_nearest: s.k_nearest as usize,
-            max_radius: s.max_radius,
-            kernel: s.kernel,
-            final_gather: s.final_gather,
-            shadow_photons: s.shadow_photons,
+            photons: p.u64("photons"),
+            caustic_photons: p.u64("caustic_photons"),
+            k_nearest: p.u32("k_nearest") as usize,
+            max_radius: p.f32("max_radius"),
+            kernel: Kernel::parse(p.choice("kernel")).expect("a kernel of NAMES"),
+            final_gather: p.u32("final_gather"),
+            shadow_photons: p.bool("shadow_photons"),
             max_depth: s.max_depth,
             seed: s.seed,
             force_caustic_map: false,

@@ -7,6 +7,7 @@
 
 use super::map::Photon;
 use crate::core::light::Light;
+use crate::core::material::Material;
 use crate::core::material::bsdf::Shading;
 use crate::core::math::offset::offset_ray_origin;
 use crate::core::math::rng::mix64;
@@ -49,7 +50,8 @@ pub struct CausticTargets {
 impl CausticTargets {
     pub fn of(scene: &Scene) -> CausticTargets {
         let shapes = &scene.geometry.shapes;
-        let specular = |m: u32| scene.material(m).is_specular();
+        // Caustic photons are aimed at whatever has a delta lobe.
+        let specular = |m: u32| scene.material(m).lobes().has_delta();
         let mut t = CausticTargets::default();
         for s in &shapes.spheres {
             if specular(s.material) {
@@ -298,6 +300,12 @@ fn emit_caustic(
     Some((emission_ray(x, err, n, w), power / p_light, l as u32))
 }
 
+/// Photons are stored (and shadow photons marked) where a lobe spreads light over
+/// directions: a density estimate there sees them; delta lobes only pass them on.
+fn stores_photons(material: &Material) -> bool {
+    material.lobes().has_non_delta()
+}
+
 /// Continues the first segment of a global photon past its first hit, marking every
 /// further surface it crosses as shadowed from `light`.
 fn shadow_photons(scene: &Scene, ray: &Ray, first_t: f32, light: u32, out: &mut Traced) {
@@ -308,7 +316,7 @@ fn shadow_photons(scene: &Scene, ray: &Ray, first_t: f32, light: u32, out: &mut 
         let Some(h) = scene.geometry.intersect(&r, f32::INFINITY) else {
             return;
         };
-        if scene.material(h.material).is_diffuse_like() {
+        if stores_photons(scene.material(h.material)) {
             out.shadow.push(ShadowMark { position: h.p, light, lit: false });
         }
         o = h.p;
@@ -335,12 +343,12 @@ fn trace_one(
         let material = scene.material(hit.material);
         let wo = -ray.d;
         if bounce == 0 && kind == MapKind::Global && opts.shadow_photons {
-            if material.is_diffuse_like() {
+            if stores_photons(material) {
                 out.shadow.push(ShadowMark { position: hit.p, light, lit: true });
             }
             shadow_photons(scene, &ray, hit.t, light, out);
         }
-        if material.is_diffuse_like() {
+        if stores_photons(material) {
             let ng = if hit.n.dot(wo) < 0.0 { -hit.n } else { hit.n };
             let bounces = bounce.min(u32::from(u16::MAX)) as u16;
             let photon = Photon { position: hit.p, incoming: wo, power, normal: ng, bounces };
@@ -358,7 +366,7 @@ fn trace_one(
                 MapKind::Progressive => {}
             }
             diffuse_seen = true;
-        } else if !material.is_specular() {
+        } else if material.lobes().is_empty() {
             return; // an emitter that reflects nothing absorbs the photon
         }
         let sh = Shading::new(&hit, wo, material);

@@ -4,7 +4,7 @@
 //! at the vertices a strategy joins. The tests build short paths by hand and check that the
 //! weights every strategy gives the same path sum to one.
 
-use crate::core::scene::VcmStrategies;
+use super::settings::VcmStrategies;
 use std::f32::consts::PI;
 
 /// What one iteration's weights and normalisations depend on.

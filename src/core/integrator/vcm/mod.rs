@@ -18,6 +18,7 @@
 
 pub mod lights;
 pub mod mis;
+pub mod settings;
 
 use super::counters::RayCounter;
 use super::hash_grid::HashGrid;
@@ -31,11 +32,12 @@ use crate::core::material::Material;
 use crate::core::material::bsdf::Shading;
 use crate::core::math::Ray;
 use crate::core::sampler::{AnySampler, PixelSampler, Sampler, streams};
-use crate::core::scene::{Scene, VcmStrategies};
+use crate::core::scene::Scene;
 use crate::core::splat_film::SplatFilm;
 use glam::Vec3;
 use mis::{Constants, Mis};
 use rayon::prelude::*;
+pub use settings::{VcmSettings, VcmStrategies};
 
 /// Light sub-paths one parallel task traces.
 const PATHS_PER_TASK: u64 = 512;
@@ -81,14 +83,7 @@ struct CameraVertex<'a> {
 /// The probability of continuing a sub-path at a vertex: the material's largest albedo
 /// there (1 for clear glass).
 fn continuation(material: &Material, sh: &Shading) -> f32 {
-    let albedo = match material {
-        Material::Diffuse { .. } => sh.kd,
-        Material::Phong { specular, .. } => sh.kd + *specular,
-        Material::Mirror { color } => *color,
-        Material::Dielectric { tint, .. } => *tint,
-        Material::Emissive { albedo, .. } => *albedo,
-    };
-    albedo.max_element().clamp(0.0, 1.0)
+    material.albedo(sh).max_element().clamp(0.0, 1.0)
 }
 
 /// Samples the next direction of a sub-path at `hit` and updates its state; false when the
@@ -168,7 +163,8 @@ impl Pass<'_> {
                 return;
             };
             let material = scene.material(hit.material);
-            if !material.is_diffuse_like() && !material.is_specular() {
+            let lobes = material.lobes();
+            if lobes.is_empty() {
                 return; // an emitter that reflects nothing absorbs it
             }
             let wo = -s.ray.d;
@@ -185,7 +181,8 @@ impl Pass<'_> {
             } else {
                 s.mis.arrive(hit.t, cos);
             }
-            if material.is_diffuse_like() {
+            // Vertices with a lobe that is not a delta connect and merge.
+            if lobes.has_non_delta() {
                 let v = LightVertex {
                     hit,
                     sh,
@@ -282,15 +279,16 @@ impl Pass<'_> {
             }
             let from = s.ray.o;
             s.mis.arrive(hit.t, cos);
-            if let Material::Emissive { radiance, .. } = material
+            if let Some(radiance) = material.emission()
                 && hit.n.dot(wo) > 0.0
             {
-                l += s.throughput * *radiance * self.hit_weight(&s, &hit, from);
+                l += s.throughput * radiance * self.hit_weight(&s, &hit, from);
             }
-            if s.length >= c.max_length || !material.is_diffuse_like() && !material.is_specular() {
+            let lobes = material.lobes();
+            if s.length >= c.max_length || lobes.is_empty() {
                 break;
             }
-            if material.is_diffuse_like() {
+            if lobes.has_non_delta() {
                 let v = CameraVertex { s: &s, hit: &hit, material, sh: &sh, wo };
                 if c.connect {
                     l += s.throughput * self.next_event(&v, sampler, counter);
@@ -465,17 +463,17 @@ pub struct Vcm {
 impl Vcm {
     pub fn new(scene: &Scene) -> Vcm {
         let (w, h) = (scene.camera.width, scene.camera.height);
-        let s = &scene.settings;
+        let s = VcmSettings::of(scene);
         Vcm {
             width: w,
             height: h,
             pixels: vec![PixelSum::default(); (w * h) as usize],
             iterations: 0,
-            strategies: s.vcm_strategies,
-            initial_radius: if s.vcm_radius > 0.0 { s.vcm_radius } else { auto_radius(scene) },
-            alpha: s.vcm_alpha,
-            light_paths: if s.light_paths > 0 { s.light_paths } else { u64::from(w * h) },
-            preview: Whitted::new(s.max_depth),
+            strategies: s.strategies,
+            initial_radius: s.radius,
+            alpha: s.alpha,
+            light_paths: s.light_paths,
+            preview: Whitted::new(scene.settings.max_depth),
         }
     }
 
@@ -483,29 +481,6 @@ impl Vcm {
     pub fn radius(&self, i: u32) -> f32 {
         self.initial_radius / (i.max(1) as f32).powf(0.5 * (1.0 - self.alpha))
     }
-}
-
-/// The pixel footprint at the median distance of the camera's first hits (16 x 16 rays
-/// across the image); 1 cm where none hits. At 30 s on scenes/quadric_ring.toml (256 x 256,
-/// against Mitsuba twins of 8192 spp), twice the footprint gave relMSE 0.0031 and a mean
-/// 0.62% low (the merging blur carries the caustic under the ring's wall, out of sight),
-/// one footprint 0.0027 and -0.20%, half 0.0050 and -0.07%; on box_glass_mirror.toml
-/// 0.0021, 0.0013 and 0.0011.
-fn auto_radius(scene: &Scene) -> f32 {
-    let cam = &scene.camera;
-    let mut distances: Vec<f32> = (0..256)
-        .filter_map(|i| {
-            let (x, y) = ((i % 16) as f32 + 0.5, (i / 16) as f32 + 0.5);
-            let ray = cam.ray(x / 16.0 * cam.width as f32, y / 16.0 * cam.height as f32);
-            scene.geometry.intersect(&ray, f32::INFINITY).map(|h| h.t)
-        })
-        .collect();
-    if distances.is_empty() {
-        return 0.01;
-    }
-    let mid = distances.len() / 2;
-    let (_, median, _) = distances.select_nth_unstable_by(mid, f32::total_cmp);
-    cam.pixel_footprint(*median)
 }
 
 impl Iterative for Vcm {

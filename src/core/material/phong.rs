@@ -1,0 +1,111 @@
+//! Lambertian plus a normalised Phong lobe, each sampled in proportion to its luminance.
+
+use super::bsdf::{Lobes, Model, Shading, non_delta_sample};
+use super::fresnel::reflect;
+use super::{BsdfSample, BuildError, ColorSource, Material, MaterialBuild, TextureSource};
+use crate::core::color::luminance;
+use crate::core::describe::{Description, Params, Range, Spec, no_check};
+use crate::core::math::Frame;
+use crate::core::math::sampling::{
+    cosine_hemisphere, cosine_hemisphere_pdf, power_cosine, power_cosine_pdf,
+};
+use glam::{Vec2, Vec3};
+use std::f32::consts::FRAC_1_PI;
+
+pub static DESCRIPTION: Description<MaterialBuild> = Description {
+    name: "phong",
+    doc: "Lambertian plus a normalised Phong lobe about the mirror direction.",
+    params: &[
+        Spec::color("color", [0.5; 3])
+            .label("Colour")
+            .doc("diffuse albedo (where there is no texture)"),
+        Spec::color("specular", [0.2; 3]).label("Specular").doc("reflectance of the Phong lobe"),
+        Spec::float("shininess", 50.0, Range::NonNegative)
+            .label("Shininess")
+            .slider(0.0, 10_000.0, 0.5)
+            .doc("Phong exponent n: the lobe is cos^n about the mirror direction"),
+        Spec::file("texture").label("Texture").doc("JPEG or PNG for the diffuse albedo"),
+    ],
+    check: no_check,
+    build: MaterialBuild { build, emits: false },
+};
+
+fn build(p: &Params, textures: &mut dyn TextureSource) -> Result<Material, BuildError> {
+    Ok(Material::Phong(Phong {
+        diffuse: ColorSource::from_params(p, "color", "texture", textures)?,
+        specular: Vec3::from(p.triple("specular")),
+        shininess: p.f32("shininess"),
+    }))
+}
+
+/// `f = kd/pi + ks (n+2)/(2 pi) cos^n(alpha)`, alpha the angle between the mirror direction
+/// of the light and the viewer.
+#[derive(Clone, Debug)]
+pub struct Phong {
+    pub diffuse: ColorSource,
+    pub specular: Vec3,
+    pub shininess: f32,
+}
+
+/// Probability of choosing the diffuse lobe.
+fn diffuse_probability(kd: Vec3, ks: Vec3) -> f32 {
+    let (d, s) = (luminance(kd), luminance(ks));
+    if d + s <= 0.0 { 1.0 } else { d / (d + s) }
+}
+
+impl Model for Phong {
+    fn lobes(&self) -> Lobes {
+        Lobes::DIFFUSE.with(Lobes::GLOSSY)
+    }
+
+    fn diffuse_colour(&self, uv: Vec2) -> Vec3 {
+        self.diffuse.eval(uv)
+    }
+
+    fn is_textured(&self) -> bool {
+        self.diffuse.is_textured()
+    }
+
+    fn eval(&self, sh: &Shading, wo: Vec3, wi: Vec3, cos: f32) -> (Vec3, f32) {
+        let (specular, shininess) = (self.specular, self.shininess);
+        let kd = sh.kd;
+        let pd = diffuse_probability(kd, specular);
+        let cos_alpha = reflect(wo, sh.n).dot(wi).max(0.0);
+        let lobe = power_cosine_pdf(cos_alpha, shininess);
+        let f = kd * FRAC_1_PI + specular * ((shininess + 2.0) / (shininess + 1.0) * lobe);
+        (f, pd * cosine_hemisphere_pdf(cos) + (1.0 - pd) * lobe)
+    }
+
+    fn sample(&self, sh: &Shading, wo: Vec3, u_lobe: f32, u: Vec2) -> Option<BsdfSample> {
+        let wi = if u_lobe >= diffuse_probability(sh.kd, self.specular) {
+            Frame::from_normal(reflect(wo, sh.n)).to_world(power_cosine(u, self.shininess))
+        } else {
+            Frame::from_normal(sh.n).to_world(cosine_hemisphere(u))
+        };
+        non_delta_sample(self, sh, wo, wi)
+    }
+
+    fn albedo(&self, sh: &Shading) -> Vec3 {
+        sh.kd + self.specular
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::material::bsdf::testing::albedo_two_ways;
+
+    #[test]
+    fn phong_sampling_agrees_with_uniform_integration() {
+        for shininess in [5.0f32, 50.0] {
+            let m = Material::Phong(Phong {
+                diffuse: ColorSource::Constant(Vec3::splat(0.4)),
+                specular: Vec3::splat(0.4),
+                shininess,
+            });
+            let (a, b) = albedo_two_ways(&m, Vec3::new(0.5, 0.7, 0.0).normalize());
+            assert!((a - b).abs() < 0.02 * b, "n = {shininess}: {a} vs {b}");
+            assert!(a <= 0.8 + 1e-3);
+        }
+    }
+}
