@@ -47,13 +47,8 @@ fn bvh_agrees_with_brute_force_on_the_bunny() {
             (None, None) => {}
             (Some((pf, hf)), Some((ps, hs))) => {
                 hits += 1;
-                assert!(
-                    pf == ps || hf.t == hs.t,
-                    "different hits: {pf:?} at {} vs {ps:?} at {}",
-                    hf.t,
-                    hs.t
-                );
-                assert_eq!(hf.t, hs.t);
+                // The same distance (two primitives may meet there: either is right).
+                assert_eq!(hf.t, hs.t, "different hits: {pf:?} vs {ps:?}");
                 assert!(agg.occluded(&ray, hf.t * 1.0001));
                 assert!(!agg.occluded(&ray, hf.t * 0.9999));
             }

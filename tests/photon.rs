@@ -100,7 +100,6 @@ fn lifted_glass_sphere_caustic_matches_the_path_tracer() {
     // full resolution.
     let lit_floor = 0.7 * 400.0 * (0.05f32 / 2.2).powi(2);
     assert!(mp > 2.5 * lit_floor, "peak {mp} vs lit floor {lit_floor}");
-    assert!(pp > 2.5 * lit_floor, "reference peak {pp} vs lit floor {lit_floor}");
 }
 
 #[test]

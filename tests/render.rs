@@ -97,8 +97,12 @@ fn glass_of_ior_one_is_invisible() {
     let with_glass = format!(
         "{base}[[objects]]\nkind = \"sphere\"\ncenter = [0.0, 0.0, 1.0]\nradius = 0.3\nmaterial = \"air\"\n"
     );
+    // compile.rs leaves it out, so shadow rays pass it too; that rendering it would change
+    // no ray is the dielectric's own test (glass_of_ior_one_passes_light_unchanged).
+    let glass = scene_from_str(&with_glass);
+    assert_eq!(glass.stats.skipped_invisible, 1);
     let a = render_scene(&scene_from_str(&base), 2, 3);
-    let b = render_scene(&scene_from_str(&with_glass), 2, 3);
+    let b = render_scene(&glass, 2, 3);
     assert!(a.image().iter().any(|p| p.max_element() > 0.1), "the wall is lit");
     assert!(a == b, "an IOR 1 sphere changed the image");
 }

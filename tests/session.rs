@@ -277,6 +277,7 @@ fn a_paused_render_holds_its_samples_and_clock_and_resumes_where_it_was() {
     std::thread::sleep(Duration::from_millis(400));
     let later = (s.progress().spp, s.stats().runs.tiles, s.progress().elapsed);
     assert_eq!(held, later, "the render moved while paused");
+    let resumed = std::time::Instant::now();
     s.resume();
     assert!(!s.progress().paused);
     let spp = held.0;
@@ -284,8 +285,14 @@ fn a_paused_render_holds_its_samples_and_clock_and_resumes_where_it_was() {
         eventually(Duration::from_secs(20), || s.progress().spp >= spp + 2),
         "no refinement after resume"
     );
-    // Paused time is not render time.
-    assert!(s.progress().elapsed < held.2 + Duration::from_secs(20));
+    // Paused time is not render time: the clock gained at most the wall time since the
+    // resume (the 0.7 s paused would show as that much more).
+    let gained = s.progress().elapsed.saturating_sub(held.2);
+    let running = resumed.elapsed();
+    assert!(
+        gained <= running + Duration::from_millis(100),
+        "the clock gained {gained:?} in {running:?} of running: it counted the pause"
+    );
 }
 
 #[test]

@@ -101,5 +101,7 @@ fn vcm_error_falls_as_iterations_grow() {
         }
     }
     assert!(errors[1] < 0.3 * errors[0], "relMSE after 4 and 64 iterations: {errors:?}");
-    assert!(vcm.radius(64) < vcm.radius(1), "the merging radius shrinks");
+    // The 64th iteration merged within the shrunken radius, not the first one's.
+    let want = vcm.radius(1) / 64f32.powf(0.5 * (1.0 - 0.75));
+    assert!((vcm.merged_radius - want).abs() < 1e-6 * want, "{} vs {want}", vcm.merged_radius);
 }

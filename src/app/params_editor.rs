@@ -5,7 +5,7 @@
 //! this editor over a description.
 
 use crate::core::describe::toml_io::COEFFICIENT_KEYS;
-use crate::core::describe::{ParamType, Params, Spec, Value};
+use crate::core::describe::{DefaultValue, ParamType, Params, Spec, Value};
 use crate::core::scene::presets::QUADRIC_PRESETS;
 
 /// A file parameter whose Pick... button was pressed (the dialog runs off the UI thread).
@@ -41,6 +41,16 @@ pub fn params_editor<'a>(
 }
 
 fn param_widget(ui: &mut egui::Ui, spec: &Spec, v: &mut Value) -> Option<FilePick> {
+    if spec.default == DefaultValue::Unset {
+        // An optional parameter: given or not.
+        let mut given = *v != Value::Unset;
+        if ui.checkbox(&mut given, format!("{} given", spec.label)).changed() {
+            *v = if given { spec.fresh.unwrap_or(spec.default).value() } else { Value::Unset };
+        }
+        if *v == Value::Unset {
+            return None;
+        }
+    }
     let s = spec.slider;
     match (spec.ty, v) {
         (ParamType::Float(_), Value::Float(x)) => {

@@ -2,6 +2,7 @@
 //! random scenes through every integrator, self-intersection and watertightness rays; prints
 //! the counts and fails if anything failed.
 
+use crate::core::scene::IntegratorKind;
 use clap::Args;
 use std::time::Duration;
 
@@ -32,8 +33,9 @@ pub fn run(args: &StressArgs) -> Result<(), String> {
     })?;
     say!("stress: {} rounds in {:.1} s", report.rounds, report.elapsed.as_secs_f64());
     say!(
-        "  random scenes: {} rendered by whitted, path, photon and sppm, {} samples, {} non-finite",
+        "  random scenes: {} rendered by {}, {} samples, {} non-finite",
         report.scenes.scenes,
+        IntegratorKind::ALL.iter().map(|k| k.name()).collect::<Vec<_>>().join(", "),
         report.scenes.samples,
         report.scenes.non_finite
     );

@@ -90,6 +90,7 @@ pub fn check_value(spec: &Spec, v: &Value, path: &KeyPath) -> R<()> {
             }
             Ok(())
         }
+        (_, Value::Unset) if !spec.required => Ok(()),
         (ParamType::Bool, Value::Bool(_))
         | (ParamType::Choice(_), Value::Choice(_))
         | (ParamType::Clip, Value::Clip(None)) => Ok(()),

@@ -18,6 +18,7 @@ fn default_text(s: &Spec) -> String {
         DefaultValue::NoFile | DefaultValue::NoClip => "none".into(),
         DefaultValue::Choice(c) => format!("`{c}`"),
         DefaultValue::Coefficients(_) => "all 0".into(),
+        DefaultValue::Unset => "none".into(),
     }
 }
 

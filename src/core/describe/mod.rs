@@ -137,8 +137,9 @@ pub struct KindDoc<K: Kind> {
 
 impl<K: Kind> KindDoc<K> {
     /// A thing of `kind` with every parameter at its default.
+    /// (An editor's fresh one: parameters absent by default take their `fresh` value.)
     pub fn new(kind: K) -> KindDoc<K> {
-        KindDoc { kind, params: Params::defaults(kind.description().params) }
+        KindDoc { kind, params: Params::fresh(kind.description().params) }
     }
 
     /// A thing of the kind named `name`, at its defaults.

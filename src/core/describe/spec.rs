@@ -98,6 +98,8 @@ pub enum DefaultValue {
     Choice(&'static str),
     Coefficients([f64; 10]),
     NoClip,
+    /// Absent unless given.
+    Unset,
 }
 
 impl DefaultValue {
@@ -111,6 +113,7 @@ impl DefaultValue {
             DefaultValue::Choice(x) => Value::Choice(x),
             DefaultValue::Coefficients(x) => Value::Coefficients(x),
             DefaultValue::NoClip => Value::Clip(None),
+            DefaultValue::Unset => Value::Unset,
         }
     }
 }
@@ -133,6 +136,9 @@ pub struct Spec {
     pub default: DefaultValue,
     /// A file must give it (the default then only starts an editor's fresh one).
     pub required: bool,
+    /// What an editor's fresh thing takes, where that is not the default (a parameter
+    /// absent by default).
+    pub fresh: Option<DefaultValue>,
     pub unit: &'static str,
     pub doc: &'static str,
     pub invalidates: Invalidates,
@@ -148,6 +154,7 @@ const fn base(key: &'static str, ty: ParamType, default: DefaultValue) -> Spec {
         ty,
         default,
         required: false,
+        fresh: None,
         unit: "",
         doc: "",
         invalidates: Invalidates::Always(Stage::Scene),
@@ -221,6 +228,14 @@ impl Spec {
 
     pub const fn unit(mut self, unit: &'static str) -> Spec {
         self.unit = unit;
+        self
+    }
+
+    /// Absent by default (the kind's check decides what its absence means); an editor's
+    /// fresh thing takes `fresh`.
+    pub const fn optional(mut self, fresh: DefaultValue) -> Spec {
+        self.default = DefaultValue::Unset;
+        self.fresh = Some(fresh);
         self
     }
 

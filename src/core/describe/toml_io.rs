@@ -238,6 +238,7 @@ fn write_value(v: &Value) -> Option<Toml> {
             }
             Toml::Table(t)
         }
+        Value::Unset => return None,
         Value::Clip(c) => {
             let [min, max] = (*c)?;
             let mut t = Table::new();

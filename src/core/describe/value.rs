@@ -16,6 +16,9 @@ pub enum Value {
     Coefficients([f64; 10]),
     /// A box's min and max corners, or none.
     Clip(Option<[[f64; 3]; 2]>),
+    /// Not given, for a parameter whose default is to be absent (a conductor's `metal`
+    /// when it gives `eta` and `k`).
+    Unset,
 }
 
 /// A thing's parameter values, every key of its specs present.
@@ -30,6 +33,16 @@ impl Params {
         let mut p = Params::default();
         for s in specs {
             p.values.entry(s.key).or_insert_with(|| s.default.value());
+        }
+        p
+    }
+
+    /// What an editor starts a fresh thing from: each spec's `fresh` value, else its
+    /// default.
+    pub fn fresh<'a>(specs: impl IntoIterator<Item = &'a Spec>) -> Params {
+        let mut p = Params::default();
+        for s in specs {
+            p.values.entry(s.key).or_insert_with(|| s.fresh.unwrap_or(s.default).value());
         }
         p
     }
@@ -109,6 +122,11 @@ impl Params {
             Value::Choice(x) => x,
             v => panic!("{key} is {v:?}, not a choice"),
         }
+    }
+
+    /// Whether an optional parameter was given.
+    pub fn is_set(&self, key: &str) -> bool {
+        !matches!(self.value(key), Value::Unset)
     }
 
     pub fn coefficients(&self, key: &str) -> [f64; 10] {

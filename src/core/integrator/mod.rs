@@ -4,6 +4,7 @@
 //! `SurfaceHit::spawn_ray`. An integrator declares its settings in its description
 //! (`describe`); adding one is its own file and one line of the registry below.
 
+pub mod ambient_occlusion;
 pub mod counters;
 pub mod density_image;
 pub mod hash_grid;
@@ -44,6 +45,7 @@ crate::kinds! {
         Sppm => sppm::DESCRIPTION,
         Path => path::DESCRIPTION,
         Vcm => vcm::settings::DESCRIPTION,
+        Ao => ambient_occlusion::DESCRIPTION,
     }
 }
 

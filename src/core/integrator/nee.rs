@@ -3,7 +3,6 @@
 //! agree), and its multiple-importance weight against BSDF sampling for area lights.
 
 use super::counters::RayCounter;
-use super::photon::visibility::VisibilityMap;
 use crate::core::geometry::SurfaceHit;
 use crate::core::light::LightSample;
 use crate::core::material::Material;
@@ -27,12 +26,18 @@ pub enum LightStrategy {
     BsdfSamplingOnly,
 }
 
+/// A cache that can answer a shadow ray's question without the ray: Some(visible) where it
+/// knows, None where a ray must decide (the photon mapper's shadow photons).
+pub trait VisibilityCache: Sync {
+    fn visible(&self, p: Vec3, light: u32) -> Option<bool>;
+}
+
 /// How a next-event estimate is made.
 #[derive(Clone, Copy)]
 pub struct NextEvent<'a> {
     pub strategy: LightStrategy,
     /// Shadow photons: where those around the point agree, no shadow ray is traced.
-    pub shadow_photons: Option<&'a VisibilityMap>,
+    pub shadow_photons: Option<&'a dyn VisibilityCache>,
 }
 
 impl NextEvent<'_> {
@@ -86,7 +91,36 @@ impl NextEvent<'_> {
         let Some(ls) = ls else {
             return Vec3::ZERO;
         };
-        if ls.pdf <= 0.0 || (!ls.is_delta && self.strategy == LightStrategy::BsdfSamplingOnly) {
+        if !ls.is_delta && self.strategy == LightStrategy::BsdfSamplingOnly {
+            return Vec3::ZERO;
+        }
+        let strategy = self.strategy;
+        self.weighted(scene, &ls, hit, material, sh, wo, counter, |_, bsdf_pdf| {
+            if ls.is_delta || strategy == LightStrategy::LightSamplingOnly {
+                1.0
+            } else {
+                power_heuristic(ls.pdf, bsdf_pdf)
+            }
+        })
+    }
+
+    /// What the light sample `ls` contributes with the weight `weight(ls, bsdf_pdf)` gives
+    /// it: `f * radiance * |cos| * weight / pdf` if the light is visible (by the shadow
+    /// photons where they agree, else a shadow ray). The one place a light sample is
+    /// evaluated and shadow-tested, for the MIS of the path tracer and VCM's alike.
+    #[allow(clippy::too_many_arguments)]
+    pub fn weighted(
+        &self,
+        scene: &Scene,
+        ls: &LightSample,
+        hit: &SurfaceHit,
+        material: &Material,
+        sh: &Shading,
+        wo: Vec3,
+        counter: &mut RayCounter,
+        weight: impl FnOnce(&LightSample, f32) -> f32,
+    ) -> Vec3 {
+        if ls.pdf <= 0.0 {
             return Vec3::ZERO;
         }
         let (f, bsdf_pdf) = material.eval_bsdf(sh, wo, ls.wi);
@@ -104,11 +138,7 @@ impl NextEvent<'_> {
         if !visible {
             return Vec3::ZERO;
         }
-        let weight = if ls.is_delta || self.strategy == LightStrategy::LightSamplingOnly {
-            1.0
-        } else {
-            power_heuristic(ls.pdf, bsdf_pdf)
-        };
+        let weight = weight(ls, bsdf_pdf);
         f * ls.radiance * (ls.wi.dot(sh.n).abs() * weight / ls.pdf)
     }
 }

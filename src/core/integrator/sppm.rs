@@ -219,6 +219,9 @@ impl Iterative for Sppm {
                 || AnySampler::new(scene.settings.sampler, seed ^ streams::SPPM_CAMERA),
                 |sampler, i| {
                     let mut counter = RayCounter::default();
+                    if cancelled() {
+                        return (None, Vec3::ZERO, 0.0, counter); // dropped below
+                    }
                     let (x, y) = (i % w, i / w);
                     sampler.start_pixel_sample(i as u64, k);
                     let j = sampler.get_pixel_2d();

@@ -9,7 +9,6 @@ use super::nee::unoccluded;
 use super::report::Report;
 use crate::core::describe::{Description, no_check};
 use crate::core::geometry::SurfaceHit;
-use crate::core::light::Light;
 use crate::core::material::Material;
 use crate::core::material::bsdf::Shading;
 use crate::core::math::Ray;
@@ -72,7 +71,7 @@ impl Whitted {
         let sh = Shading::new(&hit, wo, material);
         if lobes.has_non_delta() {
             // Diffuse and glossy surfaces see the point lights; delta lobes recurse.
-            return emitted + direct_point_lights(scene, &hit, material, &sh, wo, counter);
+            return emitted + direct_delta_lights(scene, &hit, material, &sh, wo, counter);
         }
         let mut l = Vec3::ZERO;
         for b in material.branches(&sh, wo).iter() {
@@ -102,8 +101,9 @@ impl Whitted {
     }
 }
 
-/// Reflected radiance from all point lights at a diffuse or Phong hit seen from `wo`.
-pub fn direct_point_lights(
+/// Reflected radiance from every delta light (point and directional) at a hit with a
+/// non-delta lobe, seen from `wo`.
+pub fn direct_delta_lights(
     scene: &Scene,
     hit: &SurfaceHit,
     material: &Material,
@@ -113,23 +113,19 @@ pub fn direct_point_lights(
 ) -> Vec3 {
     let mut l = Vec3::ZERO;
     for light in &scene.lights.lights {
-        let Light::Point(light) = light else {
-            continue; // area lights need the path tracer's sampling
-        };
-        let to_light = light.position - hit.p;
-        let dist2 = to_light.length_squared();
-        if dist2 == 0.0 {
+        // Area lights need the path tracer's sampling.
+        let Some(d) = light.delta_illumination(hit.p) else {
             continue;
-        }
-        let wi = to_light / dist2.sqrt();
+        };
+        let (wi, dist2) = (d.wi, d.dist2);
         let cos = wi.dot(sh.n);
         if wi.dot(sh.ng) <= 0.0 || cos <= 0.0 {
             continue;
         }
-        if !unoccluded(scene, hit, sh.ng, wi, light.position, counter) {
+        if !unoccluded(scene, hit, sh.ng, wi, d.target, counter) {
             continue;
         }
-        l += material.eval_bsdf(sh, wo, wi).0 * light.intensity * (cos / dist2);
+        l += material.eval_bsdf(sh, wo, wi).0 * d.intensity * (cos / dist2);
     }
     l
 }

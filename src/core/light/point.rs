@@ -1,8 +1,13 @@
 //! An isotropic point light: a delta light, seen by shadow rays, never hit.
 
-use super::{Light, LightBuild};
+use super::model::{DeltaIllumination, EmissionPoint, LightModel};
+use super::{Light, LightBuild, LightSample};
+use crate::core::color::luminance;
 use crate::core::describe::{Description, Params, Spec, no_check};
-use glam::Vec3;
+use crate::core::math::sampling::uniform_sphere;
+use crate::core::sampler::Sampler;
+use glam::{Vec2, Vec3};
+use std::f32::consts::PI;
 
 pub static DESCRIPTION: Description<LightBuild> = Description {
     name: "point",
@@ -31,4 +36,76 @@ fn build(p: &Params) -> Light {
 pub struct PointLight {
     pub position: Vec3,
     pub intensity: Vec3,
+}
+
+impl LightModel for PointLight {
+    fn power(&self) -> f32 {
+        4.0 * PI * luminance(self.intensity)
+    }
+
+    fn is_delta(&self) -> bool {
+        true
+    }
+
+    fn sample(&self, p: Vec3, _u: Vec2) -> Option<LightSample> {
+        let to = self.position - p;
+        let d2 = to.length_squared();
+        if d2 == 0.0 {
+            return None;
+        }
+        Some(LightSample {
+            wi: to / d2.sqrt(),
+            point: self.position,
+            radiance: self.intensity / d2,
+            pdf: 1.0,
+            is_delta: true,
+            light: 0,
+        })
+    }
+
+    fn pdf(&self, _p: Vec3, _point: Vec3, _n: Vec3) -> f32 {
+        0.0
+    }
+
+    fn delta_illumination(&self, p: Vec3) -> Option<DeltaIllumination> {
+        let to = self.position - p;
+        let dist2 = to.length_squared();
+        if dist2 == 0.0 {
+            return None;
+        }
+        Some(DeltaIllumination {
+            wi: to / dist2.sqrt(),
+            target: self.position,
+            intensity: self.intensity,
+            dist2,
+        })
+    }
+
+    fn emission_point(&self, _rng: &mut impl Sampler) -> EmissionPoint {
+        EmissionPoint { x: self.position, err: Vec3::ZERO, n: Vec3::ZERO, inv_pdf_area: 1.0 }
+    }
+
+    fn emission_direction(&self, _n: Vec3, u: Vec2) -> (Vec3, f32) {
+        (uniform_sphere(u), 1.0)
+    }
+
+    fn photon_flux(&self, _inv_pdf_area: f32) -> Vec3 {
+        self.intensity * (4.0 * PI)
+    }
+
+    fn aimed_flux(&self, _n: Vec3, _w: Vec3, _inv_pdf_area: f32, pdf: f32) -> Option<Vec3> {
+        Some(self.intensity / pdf)
+    }
+
+    fn vcm_emission(&self, _cos: f32, choice: f32, _inv_pdf_area: f32) -> (Vec3, f32) {
+        (self.intensity, choice / (4.0 * PI))
+    }
+
+    fn emission_pdf(&self, choice: f32, _cos: f32) -> f32 {
+        choice / (4.0 * PI)
+    }
+
+    fn vcm_illumination(&self, ls: &LightSample, d2: f32) -> (Vec3, f32, f32) {
+        (ls.radiance * d2, ls.pdf * d2, 1.0)
+    }
 }

@@ -1,5 +1,6 @@
 //! Surface materials, one model a file: Lambertian diffuse, Phong, perfect mirror,
-//! dielectric (exact Fresnel, Snell refraction, total internal reflection) and emissive;
+//! dielectric (exact Fresnel, Snell refraction, total internal reflection), smooth conductor
+//! (complex Fresnel per channel) and emissive;
 //! colours may come from textures. The registry below is the one list of them: it makes the
 //! scene format's `MaterialKind` and the [`Material`] every integrator shades with, and
 //! dispatches each method to the model's file with an exhaustive match. A new material is
@@ -7,6 +8,7 @@
 
 pub mod bsdf;
 pub mod color_source;
+pub mod conductor;
 pub mod dielectric;
 pub mod diffuse;
 pub mod emissive;
@@ -116,6 +118,7 @@ materials! {
     Phong(phong::Phong) => phong::DESCRIPTION,
     Mirror(mirror::Mirror) => mirror::DESCRIPTION,
     Dielectric(dielectric::Dielectric) => dielectric::DESCRIPTION,
+    Conductor(conductor::Conductor) => conductor::DESCRIPTION,
     Emissive(emissive::Emissive) => emissive::DESCRIPTION,
 }
 

@@ -126,7 +126,9 @@ impl Scene {
         let bvh_time = t1.elapsed();
         let (material_names, materials): (Vec<String>, Vec<Material>) =
             materials.into_iter().unzip();
-        let lights = Lights::new(doc_lights, &geometry.shapes, &materials);
+        // Distant lights shine on the finite geometry and the camera (planes are unbounded).
+        let lit = geometry.bounds().grow(camera.position);
+        let lights = Lights::new(doc_lights, &geometry.shapes, &materials, lit);
         Ok(Scene {
             camera,
             settings: doc.render.clone(),

@@ -1,7 +1,6 @@
 //! What a compiled scene contains, so that stages which cannot contribute are skipped.
 
 use super::Scene;
-use crate::core::light::Light;
 use crate::core::material::{Lobes, Material};
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -14,7 +13,8 @@ pub struct SceneFeatures {
     pub diffuse: bool,
     /// Some material reads a texture.
     pub textures: bool,
-    pub point_lights: bool,
+    /// Point or directional lights (seen by shadow rays, never hit).
+    pub delta_lights: bool,
     /// Emissive spheres or triangles.
     pub area_lights: bool,
     /// Planes or unclipped quadrics (tested beside the BVH).
@@ -38,7 +38,7 @@ impl SceneFeatures {
             refractive: mats.iter().any(|m| m.lobes().contains(Lobes::DELTA_TRANSMISSION)),
             diffuse: mats.iter().any(|m| m.lobes().has_non_delta()),
             textures: mats.iter().any(|m| m.is_textured()),
-            point_lights: scene.lights.lights.iter().any(|l| matches!(l, Light::Point(_))),
+            delta_lights: scene.lights.lights.iter().any(|l| l.is_delta()),
             area_lights: scene.lights.has_area_lights(),
             unbounded: !shapes.planes.is_empty()
                 || shapes.quadrics.iter().any(|q| q.bounds().is_none()),
@@ -52,7 +52,7 @@ impl SceneFeatures {
             (self.refractive, "refractive"),
             (self.diffuse, "diffuse"),
             (self.textures, "textures"),
-            (self.point_lights, "point lights"),
+            (self.delta_lights, "delta lights"),
             (self.area_lights, "area lights"),
             (self.unbounded, "unbounded objects"),
         ];

@@ -1,10 +1,15 @@
 //! Random scenes for the stability checks: spheres, planes, clipped quadrics and meshes with
-//! random materials (every kind, IOR 1 to 3, Phong exponents to 2000), point lights, a
-//! random camera and background. Relative paths resolve against the crate's `scenes/`.
+//! random materials (every kind of the registry, each parameter drawn from its spec's
+//! range: IOR 1 to 4, Phong exponents to 2000), lights of every kind, a random camera and
+//! background. Relative paths resolve against the crate's `scenes/`.
 
+use crate::core::describe::{ParamType, Params, Spec, Value};
 use crate::core::integrator;
+use crate::core::light::LightKind;
+use crate::core::material::MaterialKind;
 use crate::core::math::Pcg32;
 use crate::core::render::{RenderOptions, render};
+use crate::core::scene::doc::{LightDoc, MaterialDoc};
 use crate::core::scene::{IntegratorKind, Scene, parse_scene};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -23,6 +28,38 @@ impl Draw {
         let v = [self.f(lo[0], hi[0]), self.f(lo[1], hi[1]), self.f(lo[2], hi[2])];
         format!("[{}, {}, {}]", v[0], v[1], v[2])
     }
+
+    /// Every parameter of `specs` drawn within its type's range (its editor's where the type
+    /// has none): colours in [0, 1], radiances and intensities to 50, points in the room,
+    /// directions anywhere, choices among their names. Files and optional ones are left.
+    fn params(&mut self, specs: &[Spec], p: &mut Params) {
+        for spec in specs {
+            let v = match (spec.ty, p.get(spec.key)) {
+                (_, Some(Value::Unset | Value::File(_))) | (_, None) => continue,
+                (ParamType::Float(_), _) => {
+                    let (lo, hi) = (spec.slider.min.max(0.0), spec.slider.max.min(2000.0));
+                    Value::Float(self.f(lo as f32, hi as f32))
+                }
+                (ParamType::Color, _) => {
+                    Value::Triple([self.f(0.0, 1.0), self.f(0.0, 1.0), self.f(0.0, 1.0)])
+                }
+                (ParamType::Radiance, _) => {
+                    Value::Triple([self.f(0.0, 50.0), self.f(0.0, 50.0), self.f(0.0, 50.0)])
+                }
+                (ParamType::Point, _) => {
+                    Value::Triple([self.f(-2.0, 2.0), self.f(0.0, 3.0), self.f(-2.0, 2.0)])
+                }
+                (ParamType::Direction, _) => {
+                    Value::Triple([self.f(-1.0, 1.0), self.f(-1.0, -0.1), self.f(-1.0, 1.0)])
+                }
+                (ParamType::Choice(names), _) => {
+                    Value::Choice(names[(self.f(0.0, 0.999) * names.len() as f32) as usize])
+                }
+                _ => continue,
+            };
+            p.set(spec.key, v);
+        }
+    }
 }
 
 /// A random scene: spheres, planes, quadrics and a mesh with random materials, lights and
@@ -39,33 +76,28 @@ pub fn random_scene(seed: u64) -> String {
         r.f(10.0, 120.0),
         r.vec3([0.0; 3], [0.3; 3])
     );
-    let kinds = ["diffuse", "phong", "mirror", "dielectric", "emissive"];
-    for (i, k) in kinds.iter().enumerate() {
-        let _ = write!(s, "[materials.m{i}]\nkind = \"{k}\"\n");
-        match *k {
-            "dielectric" => {
-                let _ = writeln!(s, "ior = {}", r.f(1.0, 3.0));
-            }
-            "emissive" => {
-                let _ = writeln!(s, "radiance = {}", r.vec3([0.0; 3], [50.0; 3]));
-            }
-            "phong" => {
-                let _ = writeln!(s, "shininess = {}", r.f(0.0, 2000.0));
-            }
-            _ => {}
+    // Every material kind and every light kind of the registries, each parameter drawn
+    // from its spec's range: a kind added to a registry is soaked with no change here.
+    let mut opaque = Vec::new();
+    for (i, &kind) in MaterialKind::ALL.iter().enumerate() {
+        let mut m = MaterialDoc::new(kind);
+        r.params(kind.description().params, &mut m.params);
+        let _ = write!(s, "[materials.m{i}]\n{}", toml::to_string(&m.to_table()).unwrap());
+        if !kind.description().build.emits {
+            opaque.push(i);
         }
     }
+    let materials = MaterialKind::ALL.len() as f32;
     for _ in 0..(r.f(0.0, 3.0) as u32) {
-        let _ = write!(
-            s,
-            "[[lights]]\nkind = \"point\"\nposition = {}\nintensity = {}\n",
-            r.vec3([-2.0, 0.0, -2.0], [2.0, 3.0, 2.0]),
-            r.vec3([0.0; 3], [20.0; 3])
-        );
+        let kind = LightKind::ALL[(r.f(0.0, 0.999) * LightKind::ALL.len() as f32) as usize];
+        let mut l = LightDoc::new(kind);
+        r.params(kind.description().params, &mut l.params);
+        let _ = write!(s, "[[lights]]\n{}", toml::to_string(&l.to_table()).unwrap());
     }
     for _ in 0..(r.f(2.0, 7.0) as u32) {
-        let m = (r.f(0.0, 4.999)) as u32;
-        let m_opaque = (r.f(0.0, 3.999)) as u32; // planes and quadrics cannot be emissive
+        let m = (r.f(0.0, materials - 0.001)) as u32;
+        // Planes and quadrics cannot be emissive.
+        let m_opaque = opaque[(r.f(0.0, opaque.len() as f32 - 0.001)) as usize];
         match r.f(0.0, 4.0) as u32 {
             0 => {
                 let _ = write!(

@@ -21,7 +21,7 @@ pub use settings::PhotonSettings;
 use super::counters::RayCounter;
 use super::density_image::DensityImage;
 use super::interface::{Integrator, Redo, RefreshSchedule};
-use super::nee::{LightStrategy, NextEvent};
+use super::nee::{LightStrategy, NextEvent, VisibilityCache};
 use super::report::Report;
 use super::walk::{DiffuseVertex, walk_to_diffuse};
 use crate::core::material::Material;
@@ -195,7 +195,7 @@ impl PhotonMapper {
     ) -> Vec3 {
         let nee = NextEvent {
             strategy: LightStrategy::LightSamplingOnly,
-            shadow_photons: self.maps.visibility.as_ref(),
+            shadow_photons: self.maps.visibility.as_ref().map(|v| v as &dyn VisibilityCache),
         };
         nee.estimate(scene, &v.hit, material, &v.sh, v.wo, sampler, counter)
     }

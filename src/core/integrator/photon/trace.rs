@@ -6,15 +6,12 @@
 //! photons continue each first hit through the scene and mark where that light is blocked.
 
 use super::map::Photon;
-use crate::core::light::Light;
+use crate::core::light::emission_ray;
 use crate::core::material::Material;
 use crate::core::material::bsdf::Shading;
-use crate::core::math::offset::offset_ray_origin;
 use crate::core::math::rng::mix64;
-use crate::core::math::sampling::{
-    cosine_hemisphere, uniform_cone, uniform_sphere, uniform_triangle,
-};
-use crate::core::math::{Frame, Pcg32, Ray, gamma};
+use crate::core::math::sampling::{uniform_cone, uniform_sphere};
+use crate::core::math::{Frame, Pcg32, Ray};
 use crate::core::sampler::{Sampler, streams};
 use crate::core::scene::Scene;
 use glam::Vec3;
@@ -227,53 +224,24 @@ pub fn trace_photons(
     all
 }
 
-/// A point on light `l` (with the error bound of its position), its normal (zero for point
-/// lights) and the reciprocal of the area pdf (1 for point lights).
-pub(crate) fn point_on_light(light: &Light, rng: &mut impl Sampler) -> (Vec3, Vec3, Vec3, f32) {
-    match light {
-        Light::Point(p) => (p.position, Vec3::ZERO, Vec3::ZERO, 1.0),
-        Light::Sphere { center, radius, .. } => {
-            let n = uniform_sphere(rng.get_2d());
-            let p = *center + n * *radius;
-            (p, gamma(5) * (center.abs() + (n * *radius).abs()), n, 4.0 * PI * radius * radius)
-        }
-        Light::Triangle { p, normal, area, .. } => {
-            let (b0, b1) = uniform_triangle(rng.get_2d());
-            let x = p[0] * b0 + p[1] * b1 + p[2] * (1.0 - b0 - b1);
-            let err =
-                gamma(7) * ((p[0] * b0).abs() + (p[1] * b1).abs() + (p[2] * (1.0 - b0 - b1)).abs());
-            (x, err, *normal, *area)
-        }
-    }
-}
-
-pub(crate) fn emission_ray(x: Vec3, err: Vec3, n: Vec3, w: Vec3) -> Ray {
-    let o = if n == Vec3::ZERO { x } else { offset_ray_origin(x, err, n, w) };
-    Ray::new(o, w)
-}
-
 /// A global photon: a light chosen by power, a point on it, a direction by its emission
 /// distribution (uniform for points, cosine for area lights). Returns flux / p_light.
 fn emit_global(scene: &Scene, rng: &mut impl Sampler) -> Option<(Ray, Vec3, u32)> {
     let l = scene.lights.choose(rng.get_1d());
     let p_light = scene.lights.probability(l);
     let light = &scene.lights.lights[l];
-    let (x, err, n, inv_pdf_area) = point_on_light(light, rng);
-    let (w, power) = match light {
-        Light::Point(p) => (uniform_sphere(rng.get_2d()), p.intensity * (4.0 * PI)),
-        Light::Sphere { radiance, .. } | Light::Triangle { radiance, .. } => {
-            let w = Frame::from_normal(n).to_world(cosine_hemisphere(rng.get_2d()));
-            (w, *radiance * (PI * inv_pdf_area))
-        }
-    };
+    let e = light.emission_point(rng);
+    let (w, _) = light.emission_direction(e.n, rng.get_2d());
+    let power = light.photon_flux(e.inv_pdf_area);
     if p_light <= 0.0 {
         return None;
     }
-    Some((emission_ray(x, err, n, w), power / p_light, l as u32))
+    Some((emission_ray(e.x, e.err, e.n, w), power / p_light, l as u32))
 }
 
 /// A caustic photon: aimed at the specular objects by the cone mixture; its flux is the
-/// emitted radiance (or intensity) over the joint pdf of point and direction.
+/// emitted radiance (or intensity) over the joint pdf of point and direction. A distant
+/// light's one direction cannot be aimed: its caustic photons leave as global ones do.
 fn emit_caustic(
     scene: &Scene,
     targets: &CausticTargets,
@@ -282,22 +250,19 @@ fn emit_caustic(
     let l = scene.lights.choose(rng.get_1d());
     let p_light = scene.lights.probability(l);
     let light = &scene.lights.lights[l];
-    let (x, err, n, inv_pdf_area) = point_on_light(light, rng);
-    let (w, pdf) = targets.sample(x, rng)?;
+    let e = light.emission_point(rng);
+    if !light.aimable() {
+        let (w, _) = light.emission_direction(e.n, rng.get_2d());
+        let power = light.photon_flux(e.inv_pdf_area);
+        return (p_light > 0.0)
+            .then(|| (emission_ray(e.x, e.err, e.n, w), power / p_light, l as u32));
+    }
+    let (w, pdf) = targets.sample(e.x, rng)?;
     if pdf <= 0.0 || p_light <= 0.0 {
         return None;
     }
-    let power = match light {
-        Light::Point(p) => p.intensity / pdf,
-        Light::Sphere { radiance, .. } | Light::Triangle { radiance, .. } => {
-            let cos = n.dot(w);
-            if cos <= 0.0 {
-                return None;
-            }
-            *radiance * (cos * inv_pdf_area / pdf)
-        }
-    };
-    Some((emission_ray(x, err, n, w), power / p_light, l as u32))
+    let power = light.aimed_flux(e.n, w, e.inv_pdf_area, pdf)?;
+    Some((emission_ray(e.x, e.err, e.n, w), power / p_light, l as u32))
 }
 
 /// Photons are stored (and shadow photons marked) where a lobe spreads light over

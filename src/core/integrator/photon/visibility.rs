@@ -4,6 +4,7 @@
 
 use super::map::PhotonTree;
 use super::trace::ShadowMark;
+use crate::core::integrator::nee::VisibilityCache;
 use glam::Vec3;
 use kiddo::SquaredEuclidean;
 use std::num::NonZeroUsize;
@@ -34,7 +35,7 @@ impl VisibilityMap {
     }
 
     /// Some(visible) when the nearby marks of `light` agree, None when a ray must decide.
-    pub fn visible(&self, p: Vec3, light: u32) -> Option<bool> {
+    pub fn visible_from_marks(&self, p: Vec3, light: u32) -> Option<bool> {
         let found = self
             .tree
             .query(&p.to_array())
@@ -57,5 +58,10 @@ impl VisibilityMap {
             (0, n) if n >= AGREEING => Some(false),
             _ => None,
         }
+    }
+}
+impl VisibilityCache for VisibilityMap {
+    fn visible(&self, p: Vec3, light: u32) -> Option<bool> {
+        self.visible_from_marks(p, light)
     }
 }

@@ -7,14 +7,12 @@
 //! them.
 
 use crate::core::geometry::SurfaceHit;
-use crate::core::integrator::photon::trace::{emission_ray, point_on_light};
-use crate::core::light::Light;
-use crate::core::math::sampling::{cosine_hemisphere, uniform_sphere};
-use crate::core::math::{Frame, Ray};
+use crate::core::light::LightSample;
+use crate::core::light::emission_ray;
+use crate::core::math::Ray;
 use crate::core::sampler::Sampler;
 use crate::core::scene::Scene;
 use glam::Vec3;
-use std::f32::consts::{FRAC_1_PI, PI};
 
 /// The start of a light sub-path.
 pub struct Emission {
@@ -31,7 +29,10 @@ pub struct Emission {
     pub point: Vec3,
     pub normal: Vec3,
     pub is_delta: bool,
-    /// Cosine between the light's normal and the direction (1 for a point light).
+    /// The light lies at a finite distance (a directional light does not: its first hit's
+    /// density does not fall with the distance squared).
+    pub finite: bool,
+    /// Cosine between the light's normal and the direction (1 for a delta light).
     pub cos_light: f32,
 }
 
@@ -43,16 +44,10 @@ pub fn emit(scene: &Scene, sampler: &mut impl Sampler) -> Option<Emission> {
     let l = scene.lights.choose(sampler.get_1d());
     let choice = scene.lights.probability(l);
     let light = &scene.lights.lights[l];
-    let (x, err, n, inv_pdf_area) = point_on_light(light, sampler);
-    let u = sampler.get_2d();
-    let (w, emitted, pdf_w, cos) = match light {
-        Light::Point(p) => (uniform_sphere(u), p.intensity, choice / (4.0 * PI), 1.0),
-        Light::Sphere { radiance, .. } | Light::Triangle { radiance, .. } => {
-            let local = cosine_hemisphere(u);
-            let w = Frame::from_normal(n).to_world(local);
-            (w, *radiance * local.z, choice * local.z * FRAC_1_PI / inv_pdf_area, local.z)
-        }
-    };
+    let e = light.emission_point(sampler);
+    let (x, err, n) = (e.x, e.err, e.n);
+    let (w, cos) = light.emission_direction(n, sampler.get_2d());
+    let (emitted, pdf_w) = light.vcm_emission(cos, choice, e.inv_pdf_area);
     if pdf_w.is_nan() || pdf_w <= 0.0 {
         return None;
     }
@@ -63,7 +58,8 @@ pub fn emit(scene: &Scene, sampler: &mut impl Sampler) -> Option<Emission> {
         light: l,
         point: x,
         normal: n,
-        is_delta: matches!(light, Light::Point(_)),
+        is_delta: light.is_delta(),
+        finite: light.is_finite(),
         cos_light: cos,
     })
 }
@@ -86,12 +82,7 @@ pub fn direct_pdf_area(scene: &Scene, light: usize, from: Vec3, point: Vec3, n: 
 /// Density with which emission leaves `point` on the area light `light` in a direction at
 /// `cos` to its normal (point times direction, with the choice of the light).
 fn emission_pdf(scene: &Scene, light: usize, cos: f32) -> f32 {
-    let area = match &scene.lights.lights[light] {
-        Light::Point(_) => return scene.lights.probability(light) / (4.0 * PI),
-        Light::Sphere { radius, .. } => 4.0 * PI * radius * radius,
-        Light::Triangle { area, .. } => *area,
-    };
-    scene.lights.probability(light) * cos.max(0.0) * FRAC_1_PI / area
+    scene.lights.lights[light].emission_pdf(scene.lights.probability(light), cos)
 }
 
 /// A next-event sample of a light seen from a camera vertex.
@@ -108,19 +99,12 @@ pub struct Illumination {
     pub is_delta: bool,
 }
 
-/// Samples a point on a light chosen by power as seen from `p`.
-pub fn illuminate(scene: &Scene, p: Vec3, sampler: &mut impl Sampler) -> Option<Illumination> {
-    let u_choose = sampler.get_1d();
-    let ls = scene.lights.sample(p, u_choose, sampler.get_2d())?;
+/// VCM's view of the next-event sample `ls` of a light seen from `p`: its densities in the
+/// measures the weights compare; None where the light sends nothing that way.
+pub fn illumination(scene: &Scene, ls: &LightSample, p: Vec3) -> Option<Illumination> {
     let l = ls.light as usize;
     let d2 = (ls.point - p).length_squared();
-    let (radiance, direct_pdf_w, cos) = match &scene.lights.lights[l] {
-        Light::Point(_) => (ls.radiance * d2, ls.pdf * d2, 1.0),
-        Light::Sphere { center, .. } => {
-            (ls.radiance, ls.pdf, (ls.point - *center).normalize_or_zero().dot(-ls.wi))
-        }
-        Light::Triangle { normal, .. } => (ls.radiance, ls.pdf, normal.dot(-ls.wi)),
-    };
+    let (radiance, direct_pdf_w, cos) = scene.lights.lights[l].vcm_illumination(ls, d2);
     if direct_pdf_w.is_nan() || direct_pdf_w <= 0.0 || cos <= 0.0 {
         return None;
     }

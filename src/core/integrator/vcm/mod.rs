@@ -19,18 +19,19 @@
 pub mod lights;
 pub mod mis;
 pub mod settings;
+mod subpath;
 
 use super::counters::RayCounter;
 use super::hash_grid::HashGrid;
 use super::iterative::Iterative;
-use super::nee::unoccluded;
+use super::nee::{NextEvent, unoccluded};
 use super::report::{Report, Skip};
 use super::whitted::Whitted;
 use crate::core::film::{Film, PixelSum};
 use crate::core::geometry::SurfaceHit;
+use crate::core::light::LightSample;
 use crate::core::material::Material;
 use crate::core::material::bsdf::Shading;
-use crate::core::math::Ray;
 use crate::core::sampler::{AnySampler, PixelSampler, Sampler, streams};
 use crate::core::scene::Scene;
 use crate::core::splat_film::SplatFilm;
@@ -38,21 +39,10 @@ use glam::Vec3;
 use mis::{Constants, Mis};
 use rayon::prelude::*;
 pub use settings::{VcmSettings, VcmStrategies};
+use subpath::{SubPath, continuation, scatter};
 
 /// Light sub-paths one parallel task traces.
 const PATHS_PER_TASK: u64 = 512;
-
-/// The state of a sub-path between two vertices.
-#[derive(Clone, Copy, Debug)]
-struct SubPath {
-    ray: Ray,
-    throughput: Vec3,
-    /// Segments from the sub-path's start to the vertex the ray will hit.
-    length: u32,
-    /// Whether every scattering so far was a delta lobe.
-    specular: bool,
-    mis: Mis,
-}
 
 /// A stored non-delta vertex of a light sub-path.
 #[derive(Clone, Copy)]
@@ -78,51 +68,6 @@ struct CameraVertex<'a> {
     sh: &'a Shading,
     /// Towards the previous vertex.
     wo: Vec3,
-}
-
-/// The probability of continuing a sub-path at a vertex: the material's largest albedo
-/// there (1 for clear glass).
-fn continuation(material: &Material, sh: &Shading) -> f32 {
-    material.albedo(sh).max_element().clamp(0.0, 1.0)
-}
-
-/// Samples the next direction of a sub-path at `hit` and updates its state; false when the
-/// sub-path ends (absorbed, or by Russian roulette). Light sub-paths carry importance
-/// (`adjoint`): refraction does not compress their flux.
-#[allow(clippy::too_many_arguments)]
-fn scatter(
-    s: &mut SubPath,
-    hit: &SurfaceHit,
-    material: &Material,
-    sh: &Shading,
-    wo: Vec3,
-    c: &Constants,
-    adjoint: bool,
-    sampler: &mut impl Sampler,
-) -> bool {
-    let u_lobe = sampler.get_1d();
-    let u = sampler.get_2d();
-    let u_rr = sampler.get_1d();
-    let Some(bs) = material.sample_bsdf(sh, wo, u_lobe, u) else {
-        return false;
-    };
-    let cont = continuation(material, sh);
-    if u_rr >= cont {
-        return false;
-    }
-    let cos_out = bs.wi.dot(sh.n).abs();
-    if bs.is_delta {
-        s.mis.scatter_delta(cos_out);
-    } else {
-        let rev = material.eval_bsdf(sh, bs.wi, wo).1 * cont;
-        s.mis.scatter(c, cos_out, bs.pdf * cont, rev);
-        s.specular = false;
-    }
-    let weight = if adjoint && bs.transmitted { bs.weight * (bs.eta * bs.eta) } else { bs.weight };
-    s.throughput *= weight / cont;
-    s.ray = hit.spawn_ray(sh.ng, bs.wi);
-    s.length += 1;
-    s.throughput.max_element() > 0.0
 }
 
 /// The camera, the lights and one iteration's light vertices: what both sub-paths read.
@@ -177,7 +122,9 @@ impl Pass<'_> {
                 // The density of next-event estimation choosing the light's point from here
                 // (report eq. 31 with its first half, for lights sampled by cone or area).
                 let direct = lights::direct_pdf_area(scene, e.light, hit.p, e.point, e.normal);
-                s.mis.first_light_hit(direct, e.emission_pdf_w, hit.t, cos);
+                // A distant light's density at the first hit does not fall with distance.
+                let distance = if e.finite { hit.t } else { 1.0 };
+                s.mis.first_light_hit(direct, e.emission_pdf_w, distance, cos);
             } else {
                 s.mis.arrive(hit.t, cos);
             }
@@ -330,34 +277,32 @@ impl Pass<'_> {
         counter: &mut RayCounter,
     ) -> Vec3 {
         let CameraVertex { s, hit, material, sh, wo } = *v;
-        let Some(li) = lights::illuminate(self.scene, hit.p, sampler) else {
+        // VCM's densities assume a light chosen by power, so every light is not sampled.
+        let scene = self.scene;
+        let Some(ls) = scene.lights.sample(hit.p, sampler.get_1d(), sampler.get_2d()) else {
             return Vec3::ZERO;
         };
-        let (f, fwd) = material.eval_bsdf(sh, wo, li.wi);
-        if f == Vec3::ZERO {
+        let Some(li) = lights::illumination(scene, &ls, hit.p) else {
             return Vec3::ZERO;
-        }
-        let cont = continuation(material, sh);
-        let fwd = if li.is_delta { 0.0 } else { fwd * cont };
-        let rev = material.eval_bsdf(sh, li.wi, wo).1 * cont;
-        let cos = li.wi.dot(sh.n).abs();
-        let weight = mis::next_event(
-            &self.c,
-            &s.mis,
-            li.direct_pdf_w,
-            li.emission_pdf_w,
-            li.cos_at_light,
-            fwd,
-            rev,
-            cos,
-        );
-        let contribution = li.radiance * f * (weight * cos / li.direct_pdf_w);
-        if contribution.max_element() <= 0.0
-            || !unoccluded(self.scene, hit, sh.ng, li.wi, li.point, counter)
-        {
-            return Vec3::ZERO;
-        }
-        contribution
+        };
+        let weight = |_: &LightSample, fwd: f32| {
+            let cont = continuation(material, sh);
+            let fwd = if li.is_delta { 0.0 } else { fwd * cont };
+            let rev = material.eval_bsdf(sh, li.wi, wo).1 * cont;
+            let cos = li.wi.dot(sh.n).abs();
+            let c = &self.c;
+            mis::next_event(
+                c,
+                &s.mis,
+                li.direct_pdf_w,
+                li.emission_pdf_w,
+                li.cos_at_light,
+                fwd,
+                rev,
+                cos,
+            )
+        };
+        NextEvent::LIGHT_ONLY.weighted(scene, &ls, hit, material, sh, wo, counter, weight)
     }
 
     /// Connections of a camera vertex to every vertex of its light sub-path (report eqs.
@@ -456,6 +401,8 @@ pub struct Vcm {
     pub initial_radius: f32,
     pub alpha: f32,
     pub light_paths: u64,
+    /// The radius the last iteration merged within (metres).
+    pub merged_radius: f32,
     /// Quick Whitted rays for the coarse previews before the first iteration.
     preview: Whitted,
 }
@@ -473,6 +420,7 @@ impl Vcm {
             initial_radius: s.radius,
             alpha: s.alpha,
             light_paths: s.light_paths,
+            merged_radius: s.radius,
             preview: Whitted::new(scene.settings.max_depth),
         }
     }
@@ -489,7 +437,8 @@ impl Iterative for Vcm {
     }
 
     /// One light pass and one camera pass; the image gains one sample per pixel. None (and
-    /// no change) if `cancelled` said to stop part-way.
+    /// no change) if `cancelled` said to stop part-way: every task and pixel looks, so a
+    /// cancel takes effect within one task (docs/rendering.md says why not tiles).
     fn iterate_once(
         &mut self,
         scene: &Scene,
@@ -499,6 +448,7 @@ impl Iterative for Vcm {
         let seed = scene.settings.seed;
         let kind = scene.settings.sampler;
         let radius = self.radius(self.iterations + 1);
+        self.merged_radius = radius;
         let c = Constants::new(self.strategies, radius, self.light_paths, scene.settings.max_depth);
         let mut pass = Pass {
             scene,
@@ -520,6 +470,9 @@ impl Iterative for Vcm {
                     let mut out = Vec::new();
                     let mut ends = Vec::new();
                     let mut counter = RayCounter::default();
+                    if cancelled() {
+                        return (out, ends, counter); // the iteration is dropped below
+                    }
                     for j in t * PATHS_PER_TASK..((t + 1) * PATHS_PER_TASK).min(n) {
                         sampler.start_pixel_sample(j, k);
                         pass.trace_light_path(sampler, &film, &mut out, &mut counter);
@@ -554,6 +507,9 @@ impl Iterative for Vcm {
                 || AnySampler::new(kind, seed ^ streams::VCM_CAMERA),
                 |sampler, i| {
                     let mut counter = RayCounter::default();
+                    if cancelled() {
+                        return (Vec3::ZERO, counter); // the iteration is dropped below
+                    }
                     sampler.start_pixel_sample(i as u64, k);
                     let light_path = (i as u64 % n.max(1)) as usize;
                     let l = pass.camera_path(i % w, i / w, light_path, sampler, &mut counter);

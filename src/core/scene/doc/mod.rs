@@ -3,6 +3,7 @@
 //! `validate.rs`, and the bounds those checks enforce in [`limits`].
 
 mod convert;
+pub mod key_tables;
 pub mod limits;
 pub mod render;
 mod validate;

@@ -6,6 +6,7 @@
 pub mod mesh;
 pub mod plane;
 pub mod quadric;
+pub mod rectangle;
 pub mod sphere;
 
 use super::doc::TransformDoc;
@@ -58,5 +59,6 @@ crate::kinds! {
         Plane => plane::DESCRIPTION,
         Quadric => quadric::DESCRIPTION,
         Mesh => mesh::DESCRIPTION,
+        Rectangle => rectangle::DESCRIPTION,
     }
 }

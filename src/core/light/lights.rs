@@ -1,0 +1,164 @@
+//! The scene's lights and the choice among them: every listed light and every emissive
+//! sphere and triangle, chosen in proportion to power, and which primitive is which light.
+
+use super::{Light, LightSample, SphereLight, TriangleLight};
+use crate::core::geometry::{Aabb, PrimRef, Shapes, SurfaceHit};
+use crate::core::material::Material;
+use glam::{Vec2, Vec3};
+
+/// The scene's lights with their selection distribution.
+#[derive(Clone, Debug, Default)]
+pub struct Lights {
+    pub lights: Vec<Light>,
+    cdf: Vec<f32>,
+    probability: Vec<f32>,
+    /// Light index of each sphere (u32::MAX: not a light).
+    sphere_light: Vec<u32>,
+    /// Light index of each triangle (u32::MAX: not a light).
+    triangle_light: Vec<u32>,
+}
+
+const NONE: u32 = u32::MAX;
+
+/// Up to this many lights, next-event estimation samples each of them.
+pub const SAMPLE_EACH_UP_TO: usize = 4;
+
+impl Lights {
+    /// Collects the scene file's lights and every emissive sphere and triangle of `shapes`;
+    /// distant lights shine on `bounds` (the scene's finite geometry and the camera).
+    pub fn new(
+        listed: Vec<Light>,
+        shapes: &Shapes,
+        materials: &[Material],
+        bounds: Aabb,
+    ) -> Lights {
+        let mut lights = listed;
+        for l in &mut lights {
+            l.cover(bounds);
+        }
+        let emission = |m: u32| materials[m as usize].emission().filter(|r| r.max_element() > 0.0);
+        let mut sphere_light = vec![NONE; shapes.spheres.len()];
+        for (i, s) in shapes.spheres.iter().enumerate() {
+            if let Some(radiance) = emission(s.material) {
+                sphere_light[i] = lights.len() as u32;
+                lights.push(Light::Sphere(SphereLight {
+                    center: s.center,
+                    radius: s.radius,
+                    radiance,
+                }));
+            }
+        }
+        let mut triangle_light = vec![NONE; shapes.triangle_count()];
+        for (i, &(mesh, face)) in shapes.triangle_faces.iter().enumerate() {
+            let m = &shapes.meshes[mesh as usize];
+            if let Some(radiance) = emission(m.face_materials[face as usize]) {
+                let p = shapes.triangle(i as u32);
+                let c = (p[1] - p[0]).cross(p[2] - p[0]);
+                let area = 0.5 * c.length();
+                if area > 0.0 {
+                    triangle_light[i] = lights.len() as u32;
+                    lights.push(Light::Triangle(TriangleLight {
+                        p,
+                        normal: c.normalize(),
+                        area,
+                        radiance,
+                    }));
+                }
+            }
+        }
+        let powers: Vec<f32> = lights.iter().map(Light::power).collect();
+        let total: f64 = powers.iter().map(|&p| p as f64).sum();
+        let probability: Vec<f32> = if total > 0.0 {
+            powers.iter().map(|&p| (p as f64 / total) as f32).collect()
+        } else {
+            vec![0.0; powers.len()]
+        };
+        let mut acc = 0.0f64;
+        let cdf = powers
+            .iter()
+            .map(|&p| {
+                acc += p as f64;
+                (acc / total.max(f64::MIN_POSITIVE)) as f32
+            })
+            .collect();
+        Lights { lights, cdf, probability, sphere_light, triangle_light }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.lights.is_empty() || self.cdf.last().is_none_or(|&c| c <= 0.0)
+    }
+
+    pub fn has_area_lights(&self) -> bool {
+        self.lights.iter().any(|l| !l.is_delta())
+    }
+
+    /// The light index of a primitive, if it emits.
+    pub fn light_of(&self, prim: PrimRef) -> Option<usize> {
+        let i = match prim {
+            PrimRef::Sphere(s) => self.sphere_light[s as usize],
+            PrimRef::Triangle(t) => self.triangle_light[t as usize],
+            _ => NONE,
+        };
+        (i != NONE).then_some(i as usize)
+    }
+
+    /// The probability with which `light` is chosen.
+    pub fn probability(&self, light: usize) -> f32 {
+        self.probability[light]
+    }
+
+    /// Picks a light by power.
+    pub fn choose(&self, u: f32) -> usize {
+        let i = self.cdf.partition_point(|&c| c <= u);
+        // Skip zero-probability entries a rounding of the cdf may land on.
+        let mut i = i.min(self.cdf.len() - 1);
+        while self.probability[i] == 0.0 && i + 1 < self.cdf.len() {
+            i += 1;
+        }
+        i
+    }
+
+    /// Whether next-event estimation samples every light at each vertex rather than one
+    /// chosen by power: so where there are at most [`SAMPLE_EACH_UP_TO`] lights, which
+    /// removes the noise of the choice for one more shadow ray per light.
+    pub fn samples_each(&self) -> bool {
+        self.lights.len() <= SAMPLE_EACH_UP_TO
+    }
+
+    /// Samples a light chosen by power and a point on it as seen from `p`.
+    pub fn sample(&self, p: Vec3, u_choose: f32, u: Vec2) -> Option<LightSample> {
+        if self.is_empty() {
+            return None;
+        }
+        let i = self.choose(u_choose);
+        let choice = self.probability[i];
+        let mut s = self.lights[i].sample(p, u)?;
+        s.pdf *= choice;
+        s.light = i as u32;
+        Some(s)
+    }
+
+    /// Samples a point on light `i` as seen from `p` (no choice: the pdf is the point's).
+    pub fn sample_one(&self, i: usize, p: Vec3, u: Vec2) -> Option<LightSample> {
+        if self.probability[i] == 0.0 {
+            return None;
+        }
+        let mut s = self.lights[i].sample(p, u)?;
+        s.light = i as u32;
+        Some(s)
+    }
+
+    /// Solid-angle density with which [`Lights::sample`] (one light chosen by power) picks
+    /// the point `point` (normal `n`) of `light` from `p`.
+    pub fn pdf_chosen(&self, light: usize, p: Vec3, point: Vec3, n: Vec3) -> f32 {
+        self.probability[light] * self.lights[light].pdf(p, point, n)
+    }
+
+    /// Solid-angle density with which next-event estimation would sample the point `hit`
+    /// on the emitter `light` from `p`: including the choice of the light, unless every
+    /// light is sampled.
+    pub fn pdf(&self, light: usize, p: Vec3, hit: &SurfaceHit) -> f32 {
+        let choice = if self.samples_each() { 1.0 } else { self.probability[light] };
+        choice * self.lights[light].pdf(p, hit.p, hit.n)
+    }
+}

@@ -1,0 +1,102 @@
+//! What every light model gives the integrators, so that none of them names a kind of
+//! light: its power (for choosing it), next-event estimation's sample and density, where
+//! emission starts and which way it leaves, and the flux or densities photon tracing and
+//! VCM read from that. Each light file implements [`LightModel`].
+
+use super::LightSample;
+use crate::core::geometry::Aabb;
+use crate::core::math::Ray;
+use crate::core::math::offset::offset_ray_origin;
+use crate::core::sampler::Sampler;
+use glam::{Vec2, Vec3};
+
+/// A point where emission starts: its position, the error bound of that position, the
+/// surface normal there (zero for a delta light's point, which lies on no surface) and the
+/// reciprocal of its area density (1 for a point light).
+#[derive(Clone, Copy, Debug)]
+pub struct EmissionPoint {
+    pub x: Vec3,
+    pub err: Vec3,
+    pub n: Vec3,
+    pub inv_pdf_area: f32,
+}
+
+/// A delta light's light at a point, as Whitted's direct lighting reads it: the direction
+/// towards it, the shadow ray's target, and `intensity / dist2` is the irradiance it brings
+/// (a point light's intensity and distance squared; a distant light's irradiance and 1).
+#[derive(Clone, Copy, Debug)]
+pub struct DeltaIllumination {
+    pub wi: Vec3,
+    pub target: Vec3,
+    pub intensity: Vec3,
+    pub dist2: f32,
+}
+
+pub trait LightModel {
+    /// Emitted power (luminance of W), the weight for choosing this light.
+    fn power(&self) -> f32;
+
+    /// A delta light cannot be hit, only sampled.
+    fn is_delta(&self) -> bool;
+
+    /// The light lies at a finite distance (a distant light does not).
+    fn is_finite(&self) -> bool {
+        true
+    }
+
+    /// Told the bounds of what the scene's light falls on (a distant light sizes its disc).
+    fn cover(&mut self, _bounds: Aabb) {}
+
+    /// Next-event estimation's sample of a point seen from `p`; the pdf is the point's
+    /// alone (no choice of the light).
+    fn sample(&self, p: Vec3, u: Vec2) -> Option<LightSample>;
+
+    /// Solid-angle density with which `sample` picks `point` (normal `n`) from `p`; zero for
+    /// delta lights.
+    fn pdf(&self, p: Vec3, point: Vec3, n: Vec3) -> f32;
+
+    /// For a delta light, its light arriving at `p`.
+    fn delta_illumination(&self, _p: Vec3) -> Option<DeltaIllumination> {
+        None
+    }
+
+    /// A point where emission starts.
+    fn emission_point(&self, rng: &mut impl Sampler) -> EmissionPoint;
+
+    /// A direction leaving a point of normal `n` by the light's emission distribution, and
+    /// its cosine to the normal (1 for delta lights).
+    fn emission_direction(&self, n: Vec3, u: Vec2) -> (Vec3, f32);
+
+    /// The flux a photon leaving by the light's own distribution carries (before the choice
+    /// of the light is divided out).
+    fn photon_flux(&self, inv_pdf_area: f32) -> Vec3;
+
+    /// Whether emission can be aimed (caustic photons sent towards the specular objects by a
+    /// direction pdf of their own); a distant light's one direction cannot.
+    fn aimable(&self) -> bool {
+        true
+    }
+
+    /// The flux of a photon aimed along `w` with direction density `pdf` from a point of
+    /// normal `n`; None where the light sends nothing that way.
+    fn aimed_flux(&self, n: Vec3, w: Vec3, inv_pdf_area: f32, pdf: f32) -> Option<Vec3>;
+
+    /// VCM's emission: the radiance (intensity, irradiance) leaving at `cos` times the
+    /// cosine, and the joint density of point and direction, the light chosen with `choice`.
+    fn vcm_emission(&self, cos: f32, choice: f32, inv_pdf_area: f32) -> (Vec3, f32);
+
+    /// VCM's density of emission leaving a point of the light at `cos` to its normal, the
+    /// light chosen with `choice`.
+    fn emission_pdf(&self, choice: f32, cos: f32) -> f32;
+
+    /// VCM's view of a next-event sample `ls` taken `d2` (squared distance) away: the
+    /// radiance, the density in solid angle (a point light's in its own measure) and the
+    /// cosine at the light.
+    fn vcm_illumination(&self, ls: &LightSample, d2: f32) -> (Vec3, f32, f32);
+}
+
+/// The ray leaving `x` (error bound `err`, normal `n`, zero for no surface) along `w`.
+pub fn emission_ray(x: Vec3, err: Vec3, n: Vec3, w: Vec3) -> Ray {
+    let o = if n == Vec3::ZERO { x } else { offset_ray_origin(x, err, n, w) };
+    Ray::new(o, w)
+}

@@ -1,0 +1,66 @@
+//! The scene format's key tables, made from the descriptions: docs/scene-format.md holds
+//! each between `<!-- keys: NAME -->` and `<!-- end keys -->`, and the test below fails when
+//! the document and the code disagree (run it with `CAUSTIC_WRITE_KEY_TABLES=1` to rewrite
+//! the document's tables from the code).
+
+use super::render::COMMON;
+use crate::core::describe::doc_table::{kinds_tables, specs_table};
+use crate::core::integrator::IntegratorKind;
+use crate::core::light::LightKind;
+use crate::core::material::MaterialKind;
+use crate::core::scene::shapes::ShapeKind;
+
+/// Every generated section: its name and its text.
+pub fn key_tables() -> Vec<(&'static str, String)> {
+    vec![
+        ("render", specs_table(COMMON)),
+        ("integrators", kinds_tables::<IntegratorKind>()),
+        ("materials", kinds_tables::<MaterialKind>()),
+        ("lights", kinds_tables::<LightKind>()),
+        ("objects", kinds_tables::<ShapeKind>()),
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::describe::doc_table::{replace_section, section};
+    use std::path::Path;
+
+    #[test]
+    fn the_documents_key_tables_are_the_descriptions() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/scene-format.md");
+        let mut doc = std::fs::read_to_string(&path).unwrap();
+        let write = std::env::var_os("CAUSTIC_WRITE_KEY_TABLES").is_some();
+        for (name, text) in key_tables() {
+            let found = section(&doc, name)
+                .unwrap_or_else(|| panic!("docs/scene-format.md has no `<!-- keys: {name} -->`"));
+            if write {
+                doc = replace_section(&doc, name, &text).unwrap();
+            } else {
+                assert_eq!(
+                    found, text,
+                    "docs/scene-format.md's {name} table differs from the descriptions \
+                     (CAUSTIC_WRITE_KEY_TABLES=1 rewrites it)"
+                );
+            }
+        }
+        if write {
+            std::fs::write(&path, doc).unwrap();
+        }
+    }
+
+    #[test]
+    fn every_kind_is_in_a_table() {
+        let all: String = key_tables().into_iter().map(|(_, t)| t).collect();
+        for name in MaterialKind::ALL
+            .iter()
+            .map(|k| k.name())
+            .chain(LightKind::ALL.iter().map(|k| k.name()))
+            .chain(ShapeKind::ALL.iter().map(|k| k.name()))
+            .chain(IntegratorKind::ALL.iter().map(|k| k.name()))
+        {
+            assert!(all.contains(&format!("`kind = \"{name}\"`")), "{name}");
+        }
+    }
+}

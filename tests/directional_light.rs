@@ -1,0 +1,146 @@
+//! The directional light (a sun without an angle) in every integrator: Whitted's direct light
+//! on a floor is albedo / pi * E cos(theta) and zero in the sphere's shadow; the path tracer
+//! agrees there; and photon mapping, SPPM and VCM (whose light sub-paths leave a disc across
+//! the scene, their first hits weighted without the distance a finite light's have) agree
+//! with the path tracer's image. A wrong disc area, a photon flux off by the disc, or a VCM
+//! weight that treated the sun as a finite light would each show as a bias here.
+
+mod common;
+
+use caustic::core::integrator::{Iterative, Sppm, Vcm};
+use caustic::core::math::Ray;
+use caustic::core::render::never;
+use caustic::core::sampler::{AnySampler, SamplerKind};
+use caustic::core::scene::{IntegratorKind, Scene};
+use glam::Vec3;
+
+const SUN: [f32; 3] = [-0.3, -1.0, -0.2];
+const E: f32 = 3.0;
+
+/// A 4 m square floor (a rectangle, so that everything lit lies within the scene's bounds),
+/// a diffuse ball on it and, if `glass`, a glass ball throwing a caustic; a camera above.
+fn sunny(glass: bool, extra: &str) -> Scene {
+    let glass_ball = if glass {
+        "[[objects]]\nkind = \"sphere\"\ncenter = [-0.9, 0.5, 0.6]\nradius = 0.35\nmaterial = \"glass\"\n"
+    } else {
+        ""
+    };
+    common::scene_from_str(&format!(
+        r#"
+[camera]
+position = [0.0, 4.0, 0.01]
+look_at = [0.0, 0.0, 0.0]
+fov_y = 50.0
+width = 32
+height = 32
+[render]
+max_depth = 3
+{extra}
+[materials.floor]
+kind = "diffuse"
+color = [0.5, 0.5, 0.5]
+[materials.ball]
+kind = "diffuse"
+color = [0.8, 0.3, 0.2]
+[materials.glass]
+kind = "dielectric"
+ior = 1.5
+[[lights]]
+kind = "directional"
+direction = [{}, {}, {}]
+irradiance = [{E}, {E}, {E}]
+[[objects]]
+kind = "rectangle"
+center = [0.0, 0.0, 0.0]
+u = [4.0, 0.0, 0.0]
+v = [0.0, 0.0, -4.0]
+material = "floor"
+[[objects]]
+kind = "sphere"
+center = [0.3, 0.4, 0.0]
+radius = 0.4
+material = "ball"
+{glass_ball}"#,
+        SUN[0], SUN[1], SUN[2]
+    ))
+}
+
+fn radiance_at(scene: &Scene, kind: IntegratorKind, x: f32, z: f32, n: u32) -> Vec3 {
+    let integ = common::integrator(kind, scene);
+    let mut sampler = AnySampler::new(SamplerKind::Independent, 5);
+    let mut counter = Default::default();
+    let ray = Ray::new(Vec3::new(x, 3.0, z), Vec3::NEG_Y);
+    (0..n).map(|_| integ.radiance(scene, &ray, &mut sampler, &mut counter)).sum::<Vec3>() / n as f32
+}
+
+#[test]
+fn whitted_and_the_path_tracer_see_the_suns_irradiance_and_shadow() {
+    let scene = sunny(false, "");
+    let cos = (-Vec3::from(SUN).normalize()).y;
+    let want = 0.5 / std::f32::consts::PI * E * cos;
+    let lit = radiance_at(&scene, IntegratorKind::Whitted, -1.5, -1.5, 1);
+    assert!((lit.x - want).abs() < 1e-4 * want, "lit floor {} vs {want}", lit.x);
+    // The ball's shadow falls down-sun of it: just outside its footprint on that side (a
+    // ray from there towards the sun passes 0.26 m from the ball's centre).
+    let shadow = radiance_at(&scene, IntegratorKind::Whitted, -0.05, -0.233, 1);
+    assert_eq!(shadow, Vec3::ZERO, "in the shadow");
+    // The path tracer adds only the light the ball throws back, faint far from it.
+    let path = radiance_at(&scene, IntegratorKind::Path, -1.5, -1.5, 4096);
+    assert!(path.x >= want * 0.999 && path.x < want * 1.02, "path {} vs {want}", path.x);
+}
+
+fn mean(img: &[Vec3]) -> Vec3 {
+    img.iter().copied().sum::<Vec3>() / img.len() as f32
+}
+
+/// Means of the 4 x 4 blocks of 8 x 8 pixels of a 32 x 32 image (all channels).
+fn blocks(img: &[Vec3]) -> Vec<f64> {
+    let mut b = vec![0.0f64; 16];
+    for (i, p) in img.iter().enumerate() {
+        let (x, y) = (i % 32, i / 32);
+        b[(y / 8) * 4 + x / 8] += (p.x + p.y + p.z) as f64 / 64.0;
+    }
+    b
+}
+
+fn assert_agrees(name: &str, img: &[Vec3], reference: &[Vec3], mean_tol: f32, block_tol: f64) {
+    let (a, r) = (mean(img), mean(reference));
+    let rel = ((a - r).abs() / r).max_element();
+    assert!(rel < mean_tol, "{name}: mean {a} against the path tracer's {r}");
+    for (i, (a, r)) in blocks(img).iter().zip(blocks(reference)).enumerate() {
+        assert!((a / r - 1.0).abs() < block_tol, "{name}: block {i}: {a} against {r}");
+    }
+}
+
+#[test]
+fn photon_mapping_sppm_and_vcm_agree_with_the_path_tracer_under_the_sun() {
+    let scene = sunny(true, "photons = 200000\ncaustic_photons = 200000");
+    let reference = common::render_with(&scene, IntegratorKind::Path, 2048, 1).0.image();
+    let photon = common::render_with(&scene, IntegratorKind::Photon, 64, 2).0.image();
+    assert_agrees("photon", &photon, &reference, 0.03, 0.08);
+    let mut sppm = Sppm::new(&scene);
+    for _ in 0..256 {
+        sppm.iterate_once(&scene, &never).unwrap();
+    }
+    assert_agrees("sppm", &sppm.film().image(), &reference, 0.03, 0.08);
+    let mut vcm = Vcm::new(&scene);
+    for _ in 0..512 {
+        vcm.iterate_once(&scene, &never).unwrap();
+    }
+    assert_agrees("vcm", &vcm.film().image(), &reference, 0.02, 0.05);
+}
+
+#[test]
+fn a_sun_with_an_angle_is_refused_by_its_key_until_it_is_built() {
+    let src = "[camera]\nposition = [0.0, 1.0, 3.0]\nlook_at = [0.0, 0.0, 0.0]\nfov_y = 40.0\n\
+               [materials.m]\nkind = \"diffuse\"\n\
+               [[lights]]\nkind = \"directional\"\ndirection = [0.0, -1.0, 0.0]\n\
+               irradiance = [1.0, 1.0, 1.0]\nangle = 0.5\n\
+               [[objects]]\nkind = \"sphere\"\ncenter = [0.0, 0.0, 0.0]\nradius = 1.0\nmaterial = \"m\"\n";
+    let e = caustic::core::scene::parse_scene(src, None).unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("lights[0].angle"));
+    assert_eq!(e.line, Some(9));
+    let zero = src.replace("direction = [0.0, -1.0, 0.0]", "direction = [0.0, 0.0, 0.0]");
+    let e = caustic::core::scene::parse_scene(&zero, None).unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("lights[0].direction"));
+}
