@@ -7,62 +7,35 @@
 
 mod common;
 
+use caustic::core::describe::Value;
 use caustic::core::integrator::{Iterative, Sppm, Vcm};
 use caustic::core::math::Ray;
 use caustic::core::render::never;
 use caustic::core::sampler::{AnySampler, SamplerKind};
-use caustic::core::scene::{IntegratorKind, Scene};
+use caustic::core::scene::{IntegratorKind, Scene, load_scene};
 use glam::Vec3;
+use std::path::{Path, PathBuf};
 
 const SUN: [f32; 3] = [-0.3, -1.0, -0.2];
 const E: f32 = 3.0;
 
-/// A 4 m square floor (a rectangle, so that everything lit lies within the scene's bounds),
-/// a diffuse ball on it and, if `glass`, a glass ball throwing a caustic; a camera above.
-fn sunny(glass: bool, extra: &str) -> Scene {
-    let glass_ball = if glass {
-        "[[objects]]\nkind = \"sphere\"\ncenter = [-0.9, 0.5, 0.6]\nradius = 0.35\nmaterial = \"glass\"\n"
-    } else {
-        ""
-    };
-    common::scene_from_str(&format!(
-        r#"
-[camera]
-position = [0.0, 4.0, 0.01]
-look_at = [0.0, 0.0, 0.0]
-fov_y = 50.0
-width = 32
-height = 32
-[render]
-max_depth = 3
-{extra}
-[materials.floor]
-kind = "diffuse"
-color = [0.5, 0.5, 0.5]
-[materials.ball]
-kind = "diffuse"
-color = [0.8, 0.3, 0.2]
-[materials.glass]
-kind = "dielectric"
-ior = 1.5
-[[lights]]
-kind = "directional"
-direction = [{}, {}, {}]
-irradiance = [{E}, {E}, {E}]
-[[objects]]
-kind = "rectangle"
-center = [0.0, 0.0, 0.0]
-u = [4.0, 0.0, 0.0]
-v = [0.0, 0.0, -4.0]
-material = "floor"
-[[objects]]
-kind = "sphere"
-center = [0.3, 0.4, 0.0]
-radius = 0.4
-material = "ball"
-{glass_ball}"#,
-        SUN[0], SUN[1], SUN[2]
-    ))
+/// tests/scenes/sun_floor.toml: a 4 m square floor (a rectangle, so that everything lit lies
+/// within the scene's bounds) and a diffuse ball under the sun; and, if `glass`, a glass
+/// ball throwing a caustic.
+fn sunny(glass: bool) -> Scene {
+    let (mut doc, _) = load_scene(&tests_dir().join("sun_floor.toml")).unwrap();
+    if glass {
+        let mut ball = doc.objects[1].clone();
+        ball.material = Some("glass".into());
+        ball.shape.params.set("center", Value::Triple([-0.9, 0.5, 0.6]));
+        ball.shape.params.set("radius", Value::Float(0.35));
+        doc.objects.push(ball);
+    }
+    Scene::compile(&doc, &tests_dir()).unwrap()
+}
+
+fn tests_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes")
 }
 
 fn radiance_at(scene: &Scene, kind: IntegratorKind, x: f32, z: f32, n: u32) -> Vec3 {
@@ -75,7 +48,7 @@ fn radiance_at(scene: &Scene, kind: IntegratorKind, x: f32, z: f32, n: u32) -> V
 
 #[test]
 fn whitted_and_the_path_tracer_see_the_suns_irradiance_and_shadow() {
-    let scene = sunny(false, "");
+    let scene = sunny(false);
     let cos = (-Vec3::from(SUN).normalize()).y;
     let want = 0.5 / std::f32::consts::PI * E * cos;
     let lit = radiance_at(&scene, IntegratorKind::Whitted, -1.5, -1.5, 1);
@@ -114,7 +87,7 @@ fn assert_agrees(name: &str, img: &[Vec3], reference: &[Vec3], mean_tol: f32, bl
 
 #[test]
 fn photon_mapping_sppm_and_vcm_agree_with_the_path_tracer_under_the_sun() {
-    let scene = sunny(true, "photons = 200000\ncaustic_photons = 200000");
+    let scene = sunny(true);
     let reference = common::render_with(&scene, IntegratorKind::Path, 2048, 1).0.image();
     let photon = common::render_with(&scene, IntegratorKind::Photon, 64, 2).0.image();
     assert_agrees("photon", &photon, &reference, 0.03, 0.08);
@@ -132,14 +105,13 @@ fn photon_mapping_sppm_and_vcm_agree_with_the_path_tracer_under_the_sun() {
 
 #[test]
 fn a_sun_with_an_angle_is_refused_by_its_key_until_it_is_built() {
-    let src = "[camera]\nposition = [0.0, 1.0, 3.0]\nlook_at = [0.0, 0.0, 0.0]\nfov_y = 40.0\n\
-               [materials.m]\nkind = \"diffuse\"\n\
-               [[lights]]\nkind = \"directional\"\ndirection = [0.0, -1.0, 0.0]\n\
-               irradiance = [1.0, 1.0, 1.0]\nangle = 0.5\n\
-               [[objects]]\nkind = \"sphere\"\ncenter = [0.0, 0.0, 0.0]\nradius = 1.0\nmaterial = \"m\"\n";
-    let e = caustic::core::scene::parse_scene(src, None).unwrap_err();
-    assert_eq!(e.key.as_deref(), Some("lights[0].angle"));
-    assert_eq!(e.line, Some(9));
+    let e = match load_scene(&tests_dir().join("sun_angle.toml")) {
+        Ok(_) => panic!("a sun with an angle was accepted"),
+        Err(e) => e,
+    };
+    assert_eq!((e.key.as_deref(), e.line), (Some("lights[0].angle"), Some(16)), "{e}");
+    assert!(e.message.contains("not supported yet"), "{e}");
+    let src = std::fs::read_to_string(tests_dir().join("sun_angle.toml")).unwrap();
     let zero = src.replace("direction = [0.0, -1.0, 0.0]", "direction = [0.0, 0.0, 0.0]");
     let e = caustic::core::scene::parse_scene(&zero, None).unwrap_err();
     assert_eq!(e.key.as_deref(), Some("lights[0].direction"));

@@ -45,12 +45,12 @@ pub fn specs_table<'a>(specs: impl IntoIterator<Item = &'a Spec>) -> String {
     out
 }
 
-/// Every kind of a category: a line naming it and its table.
-pub fn kinds_tables<K: Kind>() -> String {
+/// Every kind of a category: a line naming it (`key = "name"`) and its table.
+pub fn kinds_tables<K: Kind>(key: &str) -> String {
     let mut out = String::new();
     for k in K::all() {
         let d = k.description();
-        out += &format!("\n`kind = \"{}\"`: {}\n\n", d.name, d.doc);
+        out += &format!("\n`{key} = \"{}\"`: {}\n\n", d.name, d.doc);
         if d.params.is_empty() {
             out += "No keys of its own.\n";
         } else {

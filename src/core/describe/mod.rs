@@ -41,6 +41,17 @@ pub fn no_check(_: &Params, _: &KeyPath) -> R<()> {
 }
 
 impl<B> Description<B> {
+    /// A kind named `name` with the parameters `params`, built by `build`, and no check
+    /// beyond its parameters' own.
+    pub const fn new(
+        name: &'static str,
+        doc: &'static str,
+        params: &'static [Spec],
+        build: B,
+    ) -> Description<B> {
+        Description { name, doc, params, check: no_check, build }
+    }
+
     pub fn spec(&self, key: &str) -> Option<&'static Spec> {
         self.params.iter().find(|s| s.key == key)
     }
@@ -48,6 +59,13 @@ impl<B> Description<B> {
     /// The keys, in order, joined as "a, b, c".
     pub fn key_list(&self) -> String {
         self.params.iter().map(|s| s.key).collect::<Vec<_>>().join(", ")
+    }
+}
+
+impl<B: Copy> Description<B> {
+    /// The same kind with a check across its parameters.
+    pub const fn checked(self, check: fn(&Params, &KeyPath) -> R<()>) -> Description<B> {
+        Description { check, ..self }
     }
 }
 

@@ -1,7 +1,8 @@
 //! One parameter of a kind of thing: its key in the scene format, its type and range, its
 //! default, its unit and doc line, and what an edit of it invalidates. Written as `const`
 //! data (`Spec::float("ior", 1.5)...`), read by the parser, the checks, the invalidation
-//! rule, the editors and the scene format's key tables.
+//! rule, the editors and the scene format's key tables. Every constructor takes the key and
+//! the editor's label first.
 
 use super::value::Value;
 
@@ -126,6 +127,9 @@ pub struct Slider {
     pub speed: f64,
 }
 
+/// A parameter's own check beyond its type's, with the message of its failure.
+pub type ValueCheck = fn(&Value) -> Result<(), String>;
+
 /// One parameter of a kind.
 #[derive(Clone, Copy, Debug)]
 pub struct Spec {
@@ -144,13 +148,18 @@ pub struct Spec {
     pub invalidates: Invalidates,
     pub slider: Slider,
     /// A check beyond the type's, with its message (photons that would not fit in memory).
-    pub check: Option<fn(&Value) -> Result<(), String>>,
+    pub check: Option<ValueCheck>,
 }
 
-const fn base(key: &'static str, ty: ParamType, default: DefaultValue) -> Spec {
+const fn base(
+    key: &'static str,
+    label: &'static str,
+    ty: ParamType,
+    default: DefaultValue,
+) -> Spec {
     Spec {
         key,
-        label: key,
+        label,
         ty,
         default,
         required: false,
@@ -164,61 +173,63 @@ const fn base(key: &'static str, ty: ParamType, default: DefaultValue) -> Spec {
 }
 
 impl Spec {
-    pub const fn float(key: &'static str, default: f32, range: Range) -> Spec {
-        base(key, ParamType::Float(range), DefaultValue::Float(default))
+    pub const fn float(key: &'static str, label: &'static str, default: f32, range: Range) -> Spec {
+        base(key, label, ParamType::Float(range), DefaultValue::Float(default))
     }
 
-    pub const fn int(key: &'static str, default: u64, min: u64, max: u64) -> Spec {
-        let mut s = base(key, ParamType::Int { min, max }, DefaultValue::Int(default));
+    pub const fn int(
+        key: &'static str,
+        label: &'static str,
+        default: u64,
+        min: u64,
+        max: u64,
+    ) -> Spec {
+        let mut s = base(key, label, ParamType::Int { min, max }, DefaultValue::Int(default));
         s.slider = Slider { min: min as f64, max: max as f64, speed: 1.0 };
         s
     }
 
-    pub const fn color(key: &'static str, default: [f32; 3]) -> Spec {
-        base(key, ParamType::Color, DefaultValue::Triple(default))
+    pub const fn color(key: &'static str, label: &'static str, default: [f32; 3]) -> Spec {
+        base(key, label, ParamType::Color, DefaultValue::Triple(default))
     }
 
-    pub const fn radiance(key: &'static str, default: [f32; 3]) -> Spec {
-        let mut s = base(key, ParamType::Radiance, DefaultValue::Triple(default));
+    pub const fn radiance(key: &'static str, label: &'static str, default: [f32; 3]) -> Spec {
+        let mut s = base(key, label, ParamType::Radiance, DefaultValue::Triple(default));
         s.slider = Slider { min: 0.0, max: f64::MAX, speed: 0.1 };
         s
     }
 
-    pub const fn point(key: &'static str, default: [f32; 3]) -> Spec {
-        base(key, ParamType::Point, DefaultValue::Triple(default))
+    pub const fn point(key: &'static str, label: &'static str, default: [f32; 3]) -> Spec {
+        base(key, label, ParamType::Point, DefaultValue::Triple(default))
     }
 
-    pub const fn direction(key: &'static str, default: [f32; 3]) -> Spec {
-        base(key, ParamType::Direction, DefaultValue::Triple(default))
+    pub const fn direction(key: &'static str, label: &'static str, default: [f32; 3]) -> Spec {
+        base(key, label, ParamType::Direction, DefaultValue::Triple(default))
     }
 
-    pub const fn bool(key: &'static str, default: bool) -> Spec {
-        base(key, ParamType::Bool, DefaultValue::Bool(default))
+    pub const fn bool(key: &'static str, label: &'static str, default: bool) -> Spec {
+        base(key, label, ParamType::Bool, DefaultValue::Bool(default))
     }
 
-    pub const fn file(key: &'static str) -> Spec {
-        base(key, ParamType::File, DefaultValue::NoFile)
+    pub const fn file(key: &'static str, label: &'static str) -> Spec {
+        base(key, label, ParamType::File, DefaultValue::NoFile)
     }
 
     pub const fn choice(
         key: &'static str,
+        label: &'static str,
         default: &'static str,
         names: &'static [&'static str],
     ) -> Spec {
-        base(key, ParamType::Choice(names), DefaultValue::Choice(default))
+        base(key, label, ParamType::Choice(names), DefaultValue::Choice(default))
     }
 
-    pub const fn coefficients(key: &'static str, default: [f64; 10]) -> Spec {
-        base(key, ParamType::Coefficients, DefaultValue::Coefficients(default))
+    pub const fn coefficients(key: &'static str, label: &'static str, default: [f64; 10]) -> Spec {
+        base(key, label, ParamType::Coefficients, DefaultValue::Coefficients(default))
     }
 
-    pub const fn clip(key: &'static str) -> Spec {
-        base(key, ParamType::Clip, DefaultValue::NoClip)
-    }
-
-    pub const fn label(mut self, label: &'static str) -> Spec {
-        self.label = label;
-        self
+    pub const fn clip(key: &'static str, label: &'static str) -> Spec {
+        base(key, label, ParamType::Clip, DefaultValue::NoClip)
     }
 
     pub const fn doc(mut self, doc: &'static str) -> Spec {
@@ -260,7 +271,7 @@ impl Spec {
         self
     }
 
-    pub const fn check(mut self, check: fn(&Value) -> Result<(), String>) -> Spec {
+    pub const fn check(mut self, check: ValueCheck) -> Spec {
         self.check = Some(check);
         self
     }
@@ -283,6 +294,7 @@ impl Spec {
             ParamType::Float(Range::Positive) => "float > 0".into(),
             ParamType::Float(Range::NonNegative) => "float >= 0".into(),
             ParamType::Float(Range::AboveUpTo(lo, hi)) => format!("float in ({lo}, {hi}]"),
+            ParamType::Int { min, max } if max >= u32::MAX as u64 => format!("integer >= {min}"),
             ParamType::Int { min, max } => format!("integer in [{min}, {max}]"),
             ParamType::Color => "RGB >= 0".into(),
             ParamType::Radiance => "RGB >= 0".into(),

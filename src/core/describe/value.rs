@@ -75,20 +75,19 @@ impl Params {
         self.values.get(key).unwrap_or_else(|| panic!("no parameter {key:?}"))
     }
 
-    /// The typed reads below panic on a key the thing's specs do not have, or of another
-    /// type: a mistake in the code, caught by every test that builds the thing.
+    /// The typed reads panic on a key the thing's specs do not have, or of another type: a
+    /// mistake in the code, caught by every test that builds the thing.
+    fn read<T>(&self, key: &str, what: &str, read: impl FnOnce(&Value) -> Option<T>) -> T {
+        let v = self.value(key);
+        read(v).unwrap_or_else(|| panic!("{key} is {v:?}, not {what}"))
+    }
+
     pub fn f32(&self, key: &str) -> f32 {
-        match self.value(key) {
-            Value::Float(x) => *x,
-            v => panic!("{key} is {v:?}, not a float"),
-        }
+        self.read(key, "a float", |v| if let Value::Float(x) = v { Some(*x) } else { None })
     }
 
     pub fn u64(&self, key: &str) -> u64 {
-        match self.value(key) {
-            Value::Int(x) => *x,
-            v => panic!("{key} is {v:?}, not an integer"),
-        }
+        self.read(key, "an integer", |v| if let Value::Int(x) = v { Some(*x) } else { None })
     }
 
     /// An integer whose spec bounds it to u32.
@@ -97,17 +96,11 @@ impl Params {
     }
 
     pub fn triple(&self, key: &str) -> [f32; 3] {
-        match self.value(key) {
-            Value::Triple(x) => *x,
-            v => panic!("{key} is {v:?}, not a triple"),
-        }
+        self.read(key, "a triple", |v| if let Value::Triple(x) = v { Some(*x) } else { None })
     }
 
     pub fn bool(&self, key: &str) -> bool {
-        match self.value(key) {
-            Value::Bool(x) => *x,
-            v => panic!("{key} is {v:?}, not a bool"),
-        }
+        self.read(key, "a bool", |v| if let Value::Bool(x) = v { Some(*x) } else { None })
     }
 
     pub fn file(&self, key: &str) -> Option<&str> {
@@ -118,29 +111,21 @@ impl Params {
     }
 
     pub fn choice(&self, key: &str) -> &'static str {
-        match self.value(key) {
-            Value::Choice(x) => x,
-            v => panic!("{key} is {v:?}, not a choice"),
-        }
+        self.read(key, "a choice", |v| if let Value::Choice(x) = v { Some(*x) } else { None })
+    }
+
+    pub fn coefficients(&self, key: &str) -> [f64; 10] {
+        let read = |v: &Value| if let Value::Coefficients(x) = v { Some(*x) } else { None };
+        self.read(key, "coefficients", read)
+    }
+
+    pub fn clip(&self, key: &str) -> Option<[[f64; 3]; 2]> {
+        self.read(key, "a clip box", |v| if let Value::Clip(x) = v { Some(*x) } else { None })
     }
 
     /// Whether an optional parameter was given.
     pub fn is_set(&self, key: &str) -> bool {
         !matches!(self.value(key), Value::Unset)
-    }
-
-    pub fn coefficients(&self, key: &str) -> [f64; 10] {
-        match self.value(key) {
-            Value::Coefficients(x) => *x,
-            v => panic!("{key} is {v:?}, not coefficients"),
-        }
-    }
-
-    pub fn clip(&self, key: &str) -> Option<[[f64; 3]; 2]> {
-        match self.value(key) {
-            Value::Clip(x) => *x,
-            v => panic!("{key} is {v:?}, not a clip box"),
-        }
     }
 
     /// Builder-style set, for tests and presets: `params.with("ior", Value::Float(1.3))`.

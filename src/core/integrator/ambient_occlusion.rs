@@ -5,7 +5,7 @@
 use super::IntegratorBuild;
 use super::counters::RayCounter;
 use super::interface::Integrator;
-use crate::core::describe::{Description, Range, Spec, Stage, no_check};
+use crate::core::describe::{Description, Range, Spec, Stage};
 use crate::core::material::bsdf::Shading;
 use crate::core::math::sampling::cosine_hemisphere;
 use crate::core::math::{Frame, Ray};
@@ -13,18 +13,16 @@ use crate::core::sampler::{AnySampler, Sampler};
 use crate::core::scene::Scene;
 use glam::Vec3;
 
-pub static DESCRIPTION: Description<IntegratorBuild> = Description {
-    name: "ao",
-    doc: "Ambient occlusion: albedo times the open share of the hemisphere (a fast preview).",
-    params: &[Spec::float("ao_distance", 0.0, Range::NonNegative)
-        .label("AO distance (0: any)")
+pub static DESCRIPTION: Description<IntegratorBuild> = Description::new(
+    "ao",
+    "Ambient occlusion: albedo times the open share of the hemisphere (a fast preview).",
+    &[Spec::float("ao_distance", "AO distance (0: any)", 0.0, Range::NonNegative)
         .unit("m")
         .slider(0.0, 100.0, 0.01)
         .invalidates(Stage::Image)
         .doc("occluders farther than this do not count; 0 counts every one")],
-    check: no_check,
     build,
-};
+);
 
 fn build(scene: &Scene) -> Box<dyn Integrator> {
     let d = scene.settings.params.f32("ao_distance");
@@ -37,71 +35,34 @@ pub struct AmbientOcclusion {
 }
 
 impl Integrator for AmbientOcclusion {
-    fn radiance(
-        &self,
-        scene: &Scene,
-        ray: &Ray,
-        sampler: &mut AnySampler,
-        counter: &mut RayCounter,
-    ) -> Vec3 {
-        counter.rays += 1;
-        let Some(hit) = scene.geometry.intersect(ray, f32::INFINITY) else {
-            return scene.background;
-        };
-        let wo = -ray.d;
+    fn radiance(&self, scene: &Scene, ray: &Ray, s: &mut AnySampler, c: &mut RayCounter) -> Vec3 {
+        let first = scene.geometry.intersect(ray, f32::INFINITY);
+        c.rays += 1 + u64::from(first.is_some());
+        let Some(hit) = first else { return scene.background };
         let material = scene.material(hit.material);
-        let sh = Shading::new(&hit, wo, material);
-        let wi = Frame::from_normal(sh.n).to_world(cosine_hemisphere(sampler.get_2d()));
-        counter.rays += 1;
+        let sh = Shading::new(&hit, -ray.d, material);
+        let wi = Frame::from_normal(sh.n).to_world(cosine_hemisphere(s.get_2d()));
         let open = !scene.geometry.occluded(&hit.spawn_ray(sh.ng, wi), self.distance);
-        let albedo = material.albedo(&sh).clamp(Vec3::ZERO, Vec3::ONE);
-        let emitted = material.emission().unwrap_or(Vec3::ZERO);
-        emitted + if open { albedo } else { Vec3::ZERO }
+        let seen =
+            if open { material.albedo(&sh).clamp(Vec3::ZERO, Vec3::ONE) } else { Vec3::ZERO };
+        material.emission().unwrap_or(Vec3::ZERO) + seen
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::core::describe::Value;
     use crate::core::integrator::{IntegratorKind, create};
-    use crate::core::math::Ray;
     use crate::core::sampler::SamplerKind;
-    use crate::core::scene::{Scene, default_scene_dir, parse_scene};
+    use crate::core::scene::{Scene, load_scene};
 
-    fn scene(extra: &str) -> Scene {
-        let src = format!(
-            r#"
-[camera]
-position = [0.0, 3.0, 0.0]
-look_at = [0.0, 0.0, 0.0]
-up = [0.0, 0.0, -1.0]
-fov_y = 30.0
-width = 16
-height = 16
-[render]
-integrator = "ao"
-{extra}
-[materials.grey]
-kind = "diffuse"
-color = [0.5, 0.5, 0.5]
-[[objects]]
-kind = "plane"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 1.0, 0.0]
-material = "grey"
-[[objects]]
-kind = "sphere"
-center = [0.0, 0.3, 0.0]
-radius = 0.3
-material = "grey"
-[[objects]]
-kind = "sphere"
-center = [5.0, 2.0, 0.0]
-radius = 0.5
-material = "grey"
-"#
-        );
-        Scene::compile(&parse_scene(&src, None).unwrap(), &default_scene_dir()).unwrap()
+    /// tests/scenes/ao_ball.toml: a grey floor and a ball of radius 0.3 resting on it.
+    fn scene(ao_distance: f32) -> Scene {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes");
+        let (mut doc, _) = load_scene(&dir.join("ao_ball.toml")).unwrap();
+        doc.render.params.set("ao_distance", Value::Float(ao_distance));
+        Scene::compile(&doc, &dir).unwrap()
     }
 
     /// The mean over many samples at a point of an open floor is its albedo; next to a
@@ -111,17 +72,18 @@ material = "grey"
         let mean_at = |scene: &Scene, x: f32| {
             let ao = create(IntegratorKind::Ao, scene);
             let mut sampler = AnySampler::new(SamplerKind::Independent, 3);
-            let ray = Ray::new(Vec3::new(x, 1.0, 0.0), Vec3::NEG_Y);
+            let down = Ray::new(Vec3::new(x, 1.0, 0.0), Vec3::NEG_Y);
             let mut c = RayCounter::default();
-            let n = 4000;
-            (0..n).map(|_| ao.radiance(scene, &ray, &mut sampler, &mut c).x).sum::<f32>() / n as f32
+            let total: f32 =
+                (0..4000).map(|_| ao.radiance(scene, &down, &mut sampler, &mut c).x).sum();
+            total / 4000.0
         };
-        let s = scene("");
+        let s = scene(0.0);
         let open = mean_at(&s, -3.0);
         assert!((open - 0.5).abs() < 0.02, "open floor {open}");
         let contact = mean_at(&s, 0.32);
         assert!(contact < 0.4, "beside the sphere {contact}");
-        let near = scene("ao_distance = 0.001");
+        let near = scene(0.001);
         assert!((mean_at(&near, 0.32) - 0.5).abs() < 0.02);
     }
 }

@@ -8,7 +8,7 @@ use super::interface::Integrator;
 pub use super::nee::LightStrategy;
 use super::nee::NextEvent;
 use super::report::Report;
-use crate::core::describe::{Description, no_check};
+use crate::core::describe::Description;
 use crate::core::material::bsdf::Shading;
 use crate::core::math::Ray;
 use crate::core::math::sampling::power_heuristic;
@@ -16,17 +16,12 @@ use crate::core::sampler::{AnySampler, Sampler};
 use crate::core::scene::Scene;
 use glam::Vec3;
 
-pub static DESCRIPTION: Description<IntegratorBuild> = Description {
-    name: "path",
-    doc: "The unbiased reference: next-event estimation and BSDF sampling by the power heuristic.",
-    params: &[],
-    check: no_check,
-    build,
-};
-
-fn build(scene: &Scene) -> Box<dyn Integrator> {
-    Box::new(PathTracer::new(scene.settings.max_depth))
-}
+pub static DESCRIPTION: Description<IntegratorBuild> = Description::new(
+    "path",
+    "The unbiased reference: next-event estimation and BSDF sampling by the power heuristic.",
+    &[],
+    |scene| Box::new(PathTracer::new(scene.settings.max_depth)),
+);
 
 pub struct PathTracer {
     pub max_depth: u32,

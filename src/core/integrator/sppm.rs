@@ -27,7 +27,7 @@ use super::photon::trace::{CausticTargets, MapKind, TraceOptions, trace_photons}
 use super::report::{Report, Skip};
 use super::walk::walk_to_diffuse;
 use super::whitted::Whitted;
-use crate::core::describe::{Description, Range, Spec, Stage, no_check};
+use crate::core::describe::{Description, Range, Spec, Stage};
 use crate::core::film::{Film, PixelSum};
 use crate::core::material::bsdf::Shading;
 use crate::core::sampler::{AnySampler, PixelSampler, streams};
@@ -133,23 +133,21 @@ pub struct Sppm {
     preview: Whitted,
 }
 
-pub static DESCRIPTION: Description<IntegratorBuild> = Description {
-    name: "sppm",
-    doc: "Stochastic progressive photon mapping: one photon pass an iteration into the pixels' visible points.",
-    params: &[
+pub static DESCRIPTION: Description<IntegratorBuild> = Description::new(
+    "sppm",
+    "Stochastic progressive photon mapping: one photon pass an iteration into the pixels' visible points.",
+    &[
         PHOTONS.doc("photons an iteration (at most 16 a pixel)"),
         CAUSTIC_PHOTONS.doc("0 aims no photons at the specular objects; else half of them are"),
         K_NEAREST.doc("photons the first iteration's radius gathers at each visible point"),
-        Spec::float("sppm_radius", 0.0, Range::NonNegative)
-            .label("SPPM radius (0: auto)")
+        Spec::float("sppm_radius", "SPPM radius (0: auto)", 0.0, Range::NonNegative)
             .unit("m")
             .slider(0.0, 10.0, 0.001)
             .invalidates(Stage::Image)
             .doc("initial gather radius; 0 picks it from the first batch at each pixel"),
     ],
-    check: no_check,
-    build: build_sppm,
-};
+    build_sppm,
+);
 
 fn build_sppm(scene: &Scene) -> Box<dyn Integrator> {
     Box::new(Sppm::new(scene))

@@ -7,7 +7,7 @@ use super::counters::RayCounter;
 use super::interface::Integrator;
 use super::nee::unoccluded;
 use super::report::Report;
-use crate::core::describe::{Description, no_check};
+use crate::core::describe::Description;
 use crate::core::geometry::SurfaceHit;
 use crate::core::material::Material;
 use crate::core::material::bsdf::Shading;
@@ -21,17 +21,12 @@ use glam::Vec3;
 /// not traced.
 pub const NEGLIGIBLE_THROUGHPUT: f32 = 1e-4;
 
-pub static DESCRIPTION: Description<IntegratorBuild> = Description {
-    name: "whitted",
-    doc: "Point lights with shadow rays; mirrors and glass by recursive Fresnel blending.",
-    params: &[],
-    check: no_check,
-    build,
-};
-
-fn build(scene: &Scene) -> Box<dyn Integrator> {
-    Box::new(Whitted::new(scene.settings.max_depth))
-}
+pub static DESCRIPTION: Description<IntegratorBuild> = Description::new(
+    "whitted",
+    "Delta lights with shadow rays; mirrors, metals and glass by recursive Fresnel blending.",
+    &[],
+    |scene| Box::new(Whitted::new(scene.settings.max_depth)),
+);
 
 pub struct Whitted {
     /// Longest path, counted in scattering events (1 = direct light only).

@@ -10,32 +10,28 @@ use crate::core::describe::{Description, KeyError, KeyPath, Params, Range, Spec}
 use crate::core::geometry::Aabb;
 use crate::core::math::Frame;
 use crate::core::math::sampling::concentric_disk;
-use crate::core::sampler::Sampler;
 use glam::{Vec2, Vec3};
 use std::f32::consts::PI;
 
-pub static DESCRIPTION: Description<LightBuild> = Description {
-    name: "directional",
-    doc: "A distant light: parallel rays of the given irradiance (a sun without an angle).",
-    params: &[
-        Spec::direction("direction", [-0.3, -1.0, -0.2])
+pub static DESCRIPTION: Description<LightBuild> = Description::<LightBuild>::new(
+    "directional",
+    "A distant light: parallel rays of the given irradiance (a sun without an angle).",
+    &[
+        Spec::direction("direction", "Direction", [-0.3, -1.0, -0.2])
             .required()
-            .label("Direction")
             .doc("the direction the light travels"),
-        Spec::radiance("irradiance", [3.0; 3])
+        Spec::radiance("irradiance", "Irradiance", [3.0; 3])
             .required()
-            .label("Irradiance")
             .unit("W/m^2")
             .doc("on a surface facing the light"),
-        Spec::float("angle", 0.0, Range::NonNegative)
-            .label("Angle")
+        Spec::float("angle", "Angle", 0.0, Range::NonNegative)
             .unit("degrees")
             .slider(0.0, 0.0, 0.01)
             .doc("angular radius; only 0 (a delta light) so far"),
     ],
-    check,
     build,
-};
+)
+.checked(check);
 
 fn check(p: &Params, path: &KeyPath) -> Result<(), KeyError> {
     if p.f32("angle") != 0.0 {
@@ -108,21 +104,6 @@ impl LightModel for DirectionalLight {
         }
     }
 
-    fn sample(&self, p: Vec3, _u: Vec2) -> Option<LightSample> {
-        Some(LightSample {
-            wi: -self.direction,
-            point: self.beyond(p),
-            radiance: self.irradiance,
-            pdf: 1.0,
-            is_delta: true,
-            light: 0,
-        })
-    }
-
-    fn pdf(&self, _p: Vec3, _point: Vec3, _n: Vec3) -> f32 {
-        0.0
-    }
-
     fn delta_illumination(&self, p: Vec3) -> Option<DeltaIllumination> {
         Some(DeltaIllumination {
             wi: -self.direction,
@@ -132,8 +113,8 @@ impl LightModel for DirectionalLight {
         })
     }
 
-    fn emission_point(&self, rng: &mut impl Sampler) -> EmissionPoint {
-        let x = self.point_on_disc(rng.get_2d());
+    fn emission_point(&self, draw: &mut dyn FnMut() -> Vec2) -> EmissionPoint {
+        let x = self.point_on_disc(draw());
         EmissionPoint { x, err: Vec3::ZERO, n: Vec3::ZERO, inv_pdf_area: self.disc_area() }
     }
 

@@ -66,7 +66,7 @@ impl Lights {
                 }
             }
         }
-        let powers: Vec<f32> = lights.iter().map(Light::power).collect();
+        let powers: Vec<f32> = lights.iter().map(|l| l.power()).collect();
         let total: f64 = powers.iter().map(|&p| p as f64).sum();
         let probability: Vec<f32> = if total > 0.0 {
             powers.iter().map(|&p| (p as f64 / total) as f32).collect()

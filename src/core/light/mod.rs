@@ -20,9 +20,7 @@ pub use sphere::SphereLight;
 pub use triangle::TriangleLight;
 
 use crate::core::describe::Params;
-use crate::core::geometry::Aabb;
-use crate::core::sampler::Sampler;
-use glam::{Vec2, Vec3};
+use glam::Vec3;
 
 /// What a light's description builds: the light from its parameters.
 pub type LightBuild = fn(&Params) -> Light;
@@ -45,140 +43,18 @@ macro_rules! lights {
         #[derive(Clone, Debug)]
         pub enum Light { $($variant($model),)+ $($area($area_model)),+ }
 
-        impl Light {
-            /// Emitted power (luminance of W), the weight for choosing this light.
-            #[inline]
-            pub fn power(&self) -> f32 {
-                match self {
-                    $(Light::$variant(l) => l.power(),)+
-                    $(Light::$area(l) => l.power()),+
-                }
+        impl std::ops::Deref for Light {
+            type Target = dyn LightModel;
+            /// The light's model, whichever it is: every method of [`LightModel`] on a
+            /// [`Light`].
+            fn deref(&self) -> &(dyn LightModel + 'static) {
+                match self { $(Light::$variant(l) => l,)+ $(Light::$area(l) => l),+ }
             }
+        }
 
-            /// A delta light: it cannot be hit, only sampled.
-            #[inline]
-            pub fn is_delta(&self) -> bool {
-                match self {
-                    $(Light::$variant(l) => l.is_delta(),)+
-                    $(Light::$area(l) => l.is_delta()),+
-                }
-            }
-
-            /// The light lies at a finite distance.
-            #[inline]
-            pub fn is_finite(&self) -> bool {
-                match self {
-                    $(Light::$variant(l) => l.is_finite(),)+
-                    $(Light::$area(l) => l.is_finite()),+
-                }
-            }
-
-            /// Sizes a distant light to the bounds of what it shines on.
-            #[inline]
-            pub fn cover(&mut self, bounds: Aabb) {
-                match self {
-                    $(Light::$variant(l) => l.cover(bounds),)+
-                    $(Light::$area(l) => l.cover(bounds)),+
-                }
-            }
-
-            /// Next-event estimation's sample from `p` (the point's pdf, no choice of the light).
-            #[inline]
-            pub fn sample(&self, p: Vec3, u: Vec2) -> Option<LightSample> {
-                match self {
-                    $(Light::$variant(l) => l.sample(p, u),)+
-                    $(Light::$area(l) => l.sample(p, u)),+
-                }
-            }
-
-            /// Solid-angle density of `sample` picking `point` (normal `n`) from `p`.
-            #[inline]
-            pub fn pdf(&self, p: Vec3, point: Vec3, n: Vec3) -> f32 {
-                match self {
-                    $(Light::$variant(l) => l.pdf(p, point, n),)+
-                    $(Light::$area(l) => l.pdf(p, point, n)),+
-                }
-            }
-
-            /// A delta light's light at `p`.
-            #[inline]
-            pub fn delta_illumination(&self, p: Vec3) -> Option<DeltaIllumination> {
-                match self {
-                    $(Light::$variant(l) => l.delta_illumination(p),)+
-                    $(Light::$area(l) => l.delta_illumination(p)),+
-                }
-            }
-
-            /// A point where emission starts.
-            #[inline]
-            pub fn emission_point(&self, rng: &mut impl Sampler) -> EmissionPoint {
-                match self {
-                    $(Light::$variant(l) => l.emission_point(rng),)+
-                    $(Light::$area(l) => l.emission_point(rng)),+
-                }
-            }
-
-            /// A direction emission leaves by, with its cosine to the normal.
-            #[inline]
-            pub fn emission_direction(&self, n: Vec3, u: Vec2) -> (Vec3, f32) {
-                match self {
-                    $(Light::$variant(l) => l.emission_direction(n, u),)+
-                    $(Light::$area(l) => l.emission_direction(n, u)),+
-                }
-            }
-
-            /// A photon's flux by the light's own distribution.
-            #[inline]
-            pub fn photon_flux(&self, inv_pdf_area: f32) -> Vec3 {
-                match self {
-                    $(Light::$variant(l) => l.photon_flux(inv_pdf_area),)+
-                    $(Light::$area(l) => l.photon_flux(inv_pdf_area)),+
-                }
-            }
-
-            /// Whether caustic photons can be aimed.
-            #[inline]
-            pub fn aimable(&self) -> bool {
-                match self {
-                    $(Light::$variant(l) => l.aimable(),)+
-                    $(Light::$area(l) => l.aimable()),+
-                }
-            }
-
-            /// An aimed photon's flux.
-            #[inline]
-            pub fn aimed_flux(&self, n: Vec3, w: Vec3, inv_pdf_area: f32, pdf: f32) -> Option<Vec3> {
-                match self {
-                    $(Light::$variant(l) => l.aimed_flux(n, w, inv_pdf_area, pdf),)+
-                    $(Light::$area(l) => l.aimed_flux(n, w, inv_pdf_area, pdf)),+
-                }
-            }
-
-            /// VCM's emitted radiance and emission density.
-            #[inline]
-            pub fn vcm_emission(&self, cos: f32, choice: f32, inv_pdf_area: f32) -> (Vec3, f32) {
-                match self {
-                    $(Light::$variant(l) => l.vcm_emission(cos, choice, inv_pdf_area),)+
-                    $(Light::$area(l) => l.vcm_emission(cos, choice, inv_pdf_area)),+
-                }
-            }
-
-            /// VCM's emission density at `cos`.
-            #[inline]
-            pub fn emission_pdf(&self, choice: f32, cos: f32) -> f32 {
-                match self {
-                    $(Light::$variant(l) => l.emission_pdf(choice, cos),)+
-                    $(Light::$area(l) => l.emission_pdf(choice, cos)),+
-                }
-            }
-
-            /// VCM's view of a next-event sample.
-            #[inline]
-            pub fn vcm_illumination(&self, ls: &LightSample, d2: f32) -> (Vec3, f32, f32) {
-                match self {
-                    $(Light::$variant(l) => l.vcm_illumination(ls, d2),)+
-                    $(Light::$area(l) => l.vcm_illumination(ls, d2)),+
-                }
+        impl std::ops::DerefMut for Light {
+            fn deref_mut(&mut self) -> &mut (dyn LightModel + 'static) {
+                match self { $(Light::$variant(l) => l,)+ $(Light::$area(l) => l),+ }
             }
         }
     };

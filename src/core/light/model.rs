@@ -5,10 +5,12 @@
 
 use super::LightSample;
 use crate::core::geometry::Aabb;
+use crate::core::math::Frame;
 use crate::core::math::Ray;
 use crate::core::math::offset::offset_ray_origin;
-use crate::core::sampler::Sampler;
+use crate::core::math::sampling::cosine_hemisphere;
 use glam::{Vec2, Vec3};
+use std::f32::consts::{FRAC_1_PI, PI};
 
 /// A point where emission starts: its position, the error bound of that position, the
 /// surface normal there (zero for a delta light's point, which lies on no surface) and the
@@ -32,12 +34,17 @@ pub struct DeltaIllumination {
     pub dist2: f32,
 }
 
+/// A light model. Where a method has a default, it is an area light's: a surface of
+/// `area()` emitting `radiance()` to the side of its normal, by the cosine; delta lights
+/// override them.
 pub trait LightModel {
     /// Emitted power (luminance of W), the weight for choosing this light.
     fn power(&self) -> f32;
 
     /// A delta light cannot be hit, only sampled.
-    fn is_delta(&self) -> bool;
+    fn is_delta(&self) -> bool {
+        false
+    }
 
     /// The light lies at a finite distance (a distant light does not).
     fn is_finite(&self) -> bool {
@@ -47,29 +54,55 @@ pub trait LightModel {
     /// Told the bounds of what the scene's light falls on (a distant light sizes its disc).
     fn cover(&mut self, _bounds: Aabb) {}
 
-    /// Next-event estimation's sample of a point seen from `p`; the pdf is the point's
-    /// alone (no choice of the light).
-    fn sample(&self, p: Vec3, u: Vec2) -> Option<LightSample>;
+    /// An area light's emitted radiance.
+    fn radiance(&self) -> Vec3 {
+        Vec3::ZERO
+    }
 
-    /// Solid-angle density with which `sample` picks `point` (normal `n`) from `p`; zero for
-    /// delta lights.
-    fn pdf(&self, p: Vec3, point: Vec3, n: Vec3) -> f32;
+    /// An area light's area.
+    fn area(&self) -> f32 {
+        1.0
+    }
 
     /// For a delta light, its light arriving at `p`.
     fn delta_illumination(&self, _p: Vec3) -> Option<DeltaIllumination> {
         None
     }
 
-    /// A point where emission starts.
-    fn emission_point(&self, rng: &mut impl Sampler) -> EmissionPoint;
+    /// Next-event estimation's sample of a point seen from `p`; the pdf is the point's
+    /// alone (no choice of the light). A delta light's is its illumination.
+    fn sample(&self, p: Vec3, _u: Vec2) -> Option<LightSample> {
+        self.delta_illumination(p).map(|d| LightSample {
+            wi: d.wi,
+            point: d.target,
+            radiance: d.intensity / d.dist2,
+            pdf: 1.0,
+            is_delta: true,
+            light: 0,
+        })
+    }
+
+    /// Solid-angle density with which `sample` picks `point` (normal `n`) from `p`; zero for
+    /// delta lights.
+    fn pdf(&self, _p: Vec3, _point: Vec3, _n: Vec3) -> f32 {
+        0.0
+    }
+
+    /// A point where emission starts, drawing its numbers (if it needs any) from `draw`.
+    fn emission_point(&self, draw: &mut dyn FnMut() -> Vec2) -> EmissionPoint;
 
     /// A direction leaving a point of normal `n` by the light's emission distribution, and
     /// its cosine to the normal (1 for delta lights).
-    fn emission_direction(&self, n: Vec3, u: Vec2) -> (Vec3, f32);
+    fn emission_direction(&self, n: Vec3, u: Vec2) -> (Vec3, f32) {
+        let local = cosine_hemisphere(u);
+        (Frame::from_normal(n).to_world(local), local.z)
+    }
 
     /// The flux a photon leaving by the light's own distribution carries (before the choice
     /// of the light is divided out).
-    fn photon_flux(&self, inv_pdf_area: f32) -> Vec3;
+    fn photon_flux(&self, inv_pdf_area: f32) -> Vec3 {
+        self.radiance() * (PI * inv_pdf_area)
+    }
 
     /// Whether emission can be aimed (caustic photons sent towards the specular objects by a
     /// direction pdf of their own); a distant light's one direction cannot.
@@ -79,15 +112,22 @@ pub trait LightModel {
 
     /// The flux of a photon aimed along `w` with direction density `pdf` from a point of
     /// normal `n`; None where the light sends nothing that way.
-    fn aimed_flux(&self, n: Vec3, w: Vec3, inv_pdf_area: f32, pdf: f32) -> Option<Vec3>;
+    fn aimed_flux(&self, n: Vec3, w: Vec3, inv_pdf_area: f32, pdf: f32) -> Option<Vec3> {
+        let cos = n.dot(w);
+        (cos > 0.0).then(|| self.radiance() * (cos * inv_pdf_area / pdf))
+    }
 
     /// VCM's emission: the radiance (intensity, irradiance) leaving at `cos` times the
     /// cosine, and the joint density of point and direction, the light chosen with `choice`.
-    fn vcm_emission(&self, cos: f32, choice: f32, inv_pdf_area: f32) -> (Vec3, f32);
+    fn vcm_emission(&self, cos: f32, choice: f32, inv_pdf_area: f32) -> (Vec3, f32) {
+        (self.radiance() * cos, choice * cos * FRAC_1_PI / inv_pdf_area)
+    }
 
     /// VCM's density of emission leaving a point of the light at `cos` to its normal, the
     /// light chosen with `choice`.
-    fn emission_pdf(&self, choice: f32, cos: f32) -> f32;
+    fn emission_pdf(&self, choice: f32, cos: f32) -> f32 {
+        choice * cos.max(0.0) * FRAC_1_PI / self.area()
+    }
 
     /// VCM's view of a next-event sample `ls` taken `d2` (squared distance) away: the
     /// radiance, the density in solid angle (a point light's in its own measure) and the

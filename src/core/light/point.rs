@@ -3,32 +3,27 @@
 use super::model::{DeltaIllumination, EmissionPoint, LightModel};
 use super::{Light, LightBuild, LightSample};
 use crate::core::color::luminance;
-use crate::core::describe::{Description, Params, Spec, no_check};
+use crate::core::describe::{Description, Params, Spec};
 use crate::core::math::sampling::uniform_sphere;
-use crate::core::sampler::Sampler;
 use glam::{Vec2, Vec3};
 use std::f32::consts::PI;
 
-pub static DESCRIPTION: Description<LightBuild> = Description {
-    name: "point",
-    doc: "An isotropic point light.",
-    params: &[
-        Spec::point("position", [0.0, 2.0, 1.0]).required().label("Position").unit("m"),
-        Spec::radiance("intensity", [5.0; 3])
+pub static DESCRIPTION: Description<LightBuild> = Description::new(
+    "point",
+    "An isotropic point light.",
+    &[
+        Spec::point("position", "Position", [0.0, 2.0, 1.0]).required().unit("m"),
+        Spec::radiance("intensity", "Intensity", [5.0; 3])
             .required()
-            .label("Intensity")
             .unit("W/sr")
             .doc("radiant intensity"),
     ],
-    check: no_check,
     build,
-};
+);
 
 fn build(p: &Params) -> Light {
-    Light::Point(PointLight {
-        position: Vec3::from(p.triple("position")),
-        intensity: Vec3::from(p.triple("intensity")),
-    })
+    let [position, intensity] = ["position", "intensity"].map(|k| Vec3::from(p.triple(k)));
+    Light::Point(PointLight { position, intensity })
 }
 
 /// An isotropic point light with radiant intensity `intensity` (W/sr).
@@ -47,26 +42,6 @@ impl LightModel for PointLight {
         true
     }
 
-    fn sample(&self, p: Vec3, _u: Vec2) -> Option<LightSample> {
-        let to = self.position - p;
-        let d2 = to.length_squared();
-        if d2 == 0.0 {
-            return None;
-        }
-        Some(LightSample {
-            wi: to / d2.sqrt(),
-            point: self.position,
-            radiance: self.intensity / d2,
-            pdf: 1.0,
-            is_delta: true,
-            light: 0,
-        })
-    }
-
-    fn pdf(&self, _p: Vec3, _point: Vec3, _n: Vec3) -> f32 {
-        0.0
-    }
-
     fn delta_illumination(&self, p: Vec3) -> Option<DeltaIllumination> {
         let to = self.position - p;
         let dist2 = to.length_squared();
@@ -81,7 +56,7 @@ impl LightModel for PointLight {
         })
     }
 
-    fn emission_point(&self, _rng: &mut impl Sampler) -> EmissionPoint {
+    fn emission_point(&self, _draw: &mut dyn FnMut() -> Vec2) -> EmissionPoint {
         EmissionPoint { x: self.position, err: Vec3::ZERO, n: Vec3::ZERO, inv_pdf_area: 1.0 }
     }
 

@@ -4,11 +4,10 @@
 use super::LightSample;
 use super::model::{EmissionPoint, LightModel};
 use crate::core::color::luminance;
-use crate::core::math::sampling::{cosine_hemisphere, uniform_sphere};
+use crate::core::math::sampling::uniform_sphere;
 use crate::core::math::{Frame, gamma};
-use crate::core::sampler::Sampler;
 use glam::{Vec2, Vec3};
-use std::f32::consts::{FRAC_1_PI, PI};
+use std::f32::consts::PI;
 
 /// An emissive sphere, radiating `radiance` outwards.
 #[derive(Clone, Debug)]
@@ -34,19 +33,17 @@ fn cone_of(center: Vec3, radius: f32, p: Vec3) -> Option<(f32, f32, f32)> {
     Some((sin2_max, cos_max, one_minus_cos))
 }
 
-impl SphereLight {
+impl LightModel for SphereLight {
+    fn radiance(&self) -> Vec3 {
+        self.radiance
+    }
+
     fn area(&self) -> f32 {
         4.0 * PI * self.radius * self.radius
     }
-}
 
-impl LightModel for SphereLight {
     fn power(&self) -> f32 {
         PI * luminance(self.radiance) * 4.0 * PI * self.radius * self.radius
-    }
-
-    fn is_delta(&self) -> bool {
-        false
     }
 
     fn sample(&self, p: Vec3, u: Vec2) -> Option<LightSample> {
@@ -90,33 +87,11 @@ impl LightModel for SphereLight {
         }
     }
 
-    fn emission_point(&self, rng: &mut impl Sampler) -> EmissionPoint {
-        let n = uniform_sphere(rng.get_2d());
+    fn emission_point(&self, draw: &mut dyn FnMut() -> Vec2) -> EmissionPoint {
+        let n = uniform_sphere(draw());
         let x = self.center + n * self.radius;
         let err = gamma(5) * (self.center.abs() + (n * self.radius).abs());
         EmissionPoint { x, err, n, inv_pdf_area: self.area() }
-    }
-
-    fn emission_direction(&self, n: Vec3, u: Vec2) -> (Vec3, f32) {
-        let local = cosine_hemisphere(u);
-        (Frame::from_normal(n).to_world(local), local.z)
-    }
-
-    fn photon_flux(&self, inv_pdf_area: f32) -> Vec3 {
-        self.radiance * (PI * inv_pdf_area)
-    }
-
-    fn aimed_flux(&self, n: Vec3, w: Vec3, inv_pdf_area: f32, pdf: f32) -> Option<Vec3> {
-        let cos = n.dot(w);
-        (cos > 0.0).then(|| self.radiance * (cos * inv_pdf_area / pdf))
-    }
-
-    fn vcm_emission(&self, cos: f32, choice: f32, inv_pdf_area: f32) -> (Vec3, f32) {
-        (self.radiance * cos, choice * cos * FRAC_1_PI / inv_pdf_area)
-    }
-
-    fn emission_pdf(&self, choice: f32, cos: f32) -> f32 {
-        choice * cos.max(0.0) * FRAC_1_PI / self.area()
     }
 
     fn vcm_illumination(&self, ls: &LightSample, _d2: f32) -> (Vec3, f32, f32) {

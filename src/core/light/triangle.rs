@@ -4,11 +4,10 @@
 use super::LightSample;
 use super::model::{EmissionPoint, LightModel};
 use crate::core::color::luminance;
-use crate::core::math::sampling::{cosine_hemisphere, uniform_triangle};
-use crate::core::math::{Frame, gamma};
-use crate::core::sampler::Sampler;
+use crate::core::math::gamma;
+use crate::core::math::sampling::uniform_triangle;
 use glam::{Vec2, Vec3};
-use std::f32::consts::{FRAC_1_PI, PI};
+use std::f32::consts::PI;
 
 /// An emissive triangle, radiating `radiance` to the side of its winding normal.
 #[derive(Clone, Debug)]
@@ -20,12 +19,16 @@ pub struct TriangleLight {
 }
 
 impl LightModel for TriangleLight {
-    fn power(&self) -> f32 {
-        PI * luminance(self.radiance) * self.area
+    fn radiance(&self) -> Vec3 {
+        self.radiance
     }
 
-    fn is_delta(&self) -> bool {
-        false
+    fn area(&self) -> f32 {
+        self.area
+    }
+
+    fn power(&self) -> f32 {
+        PI * luminance(self.radiance) * self.area
     }
 
     fn sample(&self, p: Vec3, u: Vec2) -> Option<LightSample> {
@@ -59,35 +62,13 @@ impl LightModel for TriangleLight {
         if cos_l == 0.0 { 0.0 } else { d2 / (cos_l * self.area) }
     }
 
-    fn emission_point(&self, rng: &mut impl Sampler) -> EmissionPoint {
+    fn emission_point(&self, draw: &mut dyn FnMut() -> Vec2) -> EmissionPoint {
         let p = self.p;
-        let (b0, b1) = uniform_triangle(rng.get_2d());
+        let (b0, b1) = uniform_triangle(draw());
         let x = p[0] * b0 + p[1] * b1 + p[2] * (1.0 - b0 - b1);
         let err =
             gamma(7) * ((p[0] * b0).abs() + (p[1] * b1).abs() + (p[2] * (1.0 - b0 - b1)).abs());
         EmissionPoint { x, err, n: self.normal, inv_pdf_area: self.area }
-    }
-
-    fn emission_direction(&self, n: Vec3, u: Vec2) -> (Vec3, f32) {
-        let local = cosine_hemisphere(u);
-        (Frame::from_normal(n).to_world(local), local.z)
-    }
-
-    fn photon_flux(&self, inv_pdf_area: f32) -> Vec3 {
-        self.radiance * (PI * inv_pdf_area)
-    }
-
-    fn aimed_flux(&self, n: Vec3, w: Vec3, inv_pdf_area: f32, pdf: f32) -> Option<Vec3> {
-        let cos = n.dot(w);
-        (cos > 0.0).then(|| self.radiance * (cos * inv_pdf_area / pdf))
-    }
-
-    fn vcm_emission(&self, cos: f32, choice: f32, inv_pdf_area: f32) -> (Vec3, f32) {
-        (self.radiance * cos, choice * cos * FRAC_1_PI / inv_pdf_area)
-    }
-
-    fn emission_pdf(&self, choice: f32, cos: f32) -> f32 {
-        choice * cos.max(0.0) * FRAC_1_PI / self.area
     }
 
     fn vcm_illumination(&self, ls: &LightSample, _d2: f32) -> (Vec3, f32, f32) {

@@ -91,6 +91,14 @@ impl Lobes {
     }
 }
 
+impl BsdfSample {
+    /// A perfect reflection of `wo` about the shading normal, with `weight`.
+    pub fn mirrored(sh: &Shading, wo: Vec3, weight: Vec3) -> BsdfSample {
+        let wi = super::fresnel::reflect(wo, sh.n);
+        BsdfSample { wi, weight, pdf: 1.0, is_delta: true, eta: 1.0, transmitted: false }
+    }
+}
+
 /// One deterministic continuation of a delta lobe: its direction, weight and side.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Branch {

@@ -19,31 +19,27 @@ pub const METALS: [(&str, [f32; 3], [f32; 3]); 4] = [
     ("aluminium", [1.657, 0.880, 0.521], [9.224, 6.270, 4.837]),
 ];
 
-pub static DESCRIPTION: Description<MaterialBuild> = Description {
-    name: "conductor",
-    doc: "A smooth metal: exact Fresnel of a complex index per channel (`metal`, or `eta` and `k`).",
-    params: &[
-        Spec::choice("metal", "gold", &["gold", "silver", "copper", "aluminium"])
+pub static DESCRIPTION: Description<MaterialBuild> = Description::<MaterialBuild>::new(
+    "conductor",
+    "A smooth metal: exact Fresnel of a complex index per channel (`metal`, or `eta` and `k`).",
+    &[
+        Spec::choice("metal", "Metal", "gold", &["gold", "silver", "copper", "aluminium"])
             .optional(DefaultValue::Choice("gold"))
-            .label("Metal")
             .doc("a named metal's eta and k; or leave it out and give both"),
-        Spec::radiance("eta", [0.143, 0.374, 1.442])
+        Spec::radiance("eta", "eta", [0.143, 0.374, 1.442])
             .optional(DefaultValue::Triple([0.143, 0.374, 1.442]))
-            .label("eta")
             .doc("index of refraction per channel (instead of `metal`)"),
-        Spec::radiance("k", [3.983, 2.385, 1.603])
+        Spec::radiance("k", "k", [3.983, 2.385, 1.603])
             .optional(DefaultValue::Triple([3.983, 2.385, 1.603]))
-            .label("k")
             .doc("extinction coefficient per channel (with `eta`)"),
-        Spec::float("roughness", 0.0, Range::NonNegative)
-            .label("Roughness")
+        Spec::float("roughness", "Roughness", 0.0, Range::NonNegative)
             .slider(0.0, 0.0, 0.01)
             .doc("GGX alpha; only 0 (a smooth metal) so far"),
-        Spec::color("color", [1.0; 3]).label("Tint").doc("scales the reflectance"),
+        Spec::color("color", "Tint", [1.0; 3]).doc("scales the reflectance"),
     ],
-    check,
-    build: MaterialBuild { build, emits: false },
-};
+    MaterialBuild { build, emits: false },
+)
+.checked(check);
 
 fn check(p: &Params, path: &KeyPath) -> Result<(), KeyError> {
     let (metal, eta, k) = (p.is_set("metal"), p.is_set("eta"), p.is_set("k"));
@@ -54,7 +50,7 @@ fn check(p: &Params, path: &KeyPath) -> Result<(), KeyError> {
             "give `metal` or `eta` and `k`, not both (the metal names its own)",
         ));
     }
-    if !metal && !(eta && k) {
+    if !(metal || eta && k) {
         let key = if eta { "k" } else { "eta" };
         return Err(KeyError::new(
             path.key(key),
@@ -108,14 +104,7 @@ impl Model for Conductor {
     }
 
     fn sample(&self, sh: &Shading, wo: Vec3, _u_lobe: f32, _u: Vec2) -> Option<BsdfSample> {
-        Some(BsdfSample {
-            wi: reflect(wo, sh.n),
-            weight: self.reflectance(wo.dot(sh.n)),
-            pdf: 1.0,
-            is_delta: true,
-            eta: 1.0,
-            transmitted: false,
-        })
+        Some(BsdfSample::mirrored(sh, wo, self.reflectance(wo.dot(sh.n))))
     }
 
     fn branches(&self, sh: &Shading, wo: Vec3) -> Branches {

@@ -4,22 +4,20 @@
 use super::bsdf::{Branch, Branches, Lobes, Model, Shading};
 use super::fresnel::{fresnel_dielectric, reflect, refract};
 use super::{BsdfSample, BuildError, Material, MaterialBuild, TextureSource};
-use crate::core::describe::{Description, Params, Range, Spec, no_check};
+use crate::core::describe::{Description, Params, Range, Spec};
 use glam::{Vec2, Vec3};
 
-pub static DESCRIPTION: Description<MaterialBuild> = Description {
-    name: "dielectric",
-    doc: "A smooth glass interface: exact Fresnel reflection and Snell refraction.",
-    params: &[
-        Spec::float("ior", 1.5, Range::Positive)
-            .label("IOR")
+pub static DESCRIPTION: Description<MaterialBuild> = Description::new(
+    "dielectric",
+    "A smooth glass interface: exact Fresnel reflection and Snell refraction.",
+    &[
+        Spec::float("ior", "IOR", 1.5, Range::Positive)
             .slider(1.0, 4.0, 0.005)
             .doc("index of refraction, inside over outside"),
-        Spec::color("color", [1.0; 3]).label("Tint").doc("transmittance of the refracted part"),
+        Spec::color("color", "Tint", [1.0; 3]).doc("transmittance of the refracted part"),
     ],
-    check: no_check,
-    build: MaterialBuild { build, emits: false },
-};
+    MaterialBuild { build, emits: false },
+);
 
 fn build(p: &Params, _: &mut dyn TextureSource) -> Result<Material, BuildError> {
     Ok(Material::Dielectric(Dielectric { ior: p.f32("ior"), tint: Vec3::from(p.triple("color")) }))

@@ -2,22 +2,21 @@
 
 use super::bsdf::{Lobes, Model, Shading, non_delta_sample};
 use super::{BsdfSample, BuildError, ColorSource, Material, MaterialBuild, TextureSource};
-use crate::core::describe::{Description, Params, Spec, no_check};
+use crate::core::describe::{Description, Params, Spec};
 use crate::core::math::Frame;
 use crate::core::math::sampling::{cosine_hemisphere, cosine_hemisphere_pdf};
 use glam::{Vec2, Vec3};
 use std::f32::consts::FRAC_1_PI;
 
-pub static DESCRIPTION: Description<MaterialBuild> = Description {
-    name: "diffuse",
-    doc: "Lambertian reflection.",
-    params: &[
-        Spec::color("color", [0.5; 3]).label("Colour").doc("albedo (where there is no texture)"),
-        Spec::file("texture").label("Texture").doc("JPEG or PNG read by the UVs; replaces `color`"),
+pub static DESCRIPTION: Description<MaterialBuild> = Description::new(
+    "diffuse",
+    "Lambertian reflection.",
+    &[
+        Spec::color("color", "Colour", [0.5; 3]).doc("albedo (where there is no texture)"),
+        Spec::file("texture", "Texture").doc("JPEG or PNG read by the UVs; replaces `color`"),
     ],
-    check: no_check,
-    build: MaterialBuild { build, emits: false },
-};
+    MaterialBuild { build, emits: false },
+);
 
 fn build(p: &Params, textures: &mut dyn TextureSource) -> Result<Material, BuildError> {
     Ok(Material::Diffuse(Diffuse {

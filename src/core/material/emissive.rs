@@ -3,26 +3,24 @@
 
 use super::bsdf::{Lobes, Model, Shading, non_delta_sample};
 use super::{BsdfSample, BuildError, Material, MaterialBuild, TextureSource};
-use crate::core::describe::{Description, Params, Spec, no_check};
+use crate::core::describe::{Description, Params, Spec};
 use crate::core::math::Frame;
 use crate::core::math::sampling::{cosine_hemisphere, cosine_hemisphere_pdf};
 use glam::{Vec2, Vec3};
 use std::f32::consts::FRAC_1_PI;
 
-pub static DESCRIPTION: Description<MaterialBuild> = Description {
-    name: "emissive",
-    doc: "An area light: emits to the outside of a sphere or the winding side of a triangle.",
-    params: &[
-        Spec::radiance("radiance", [5.0; 3])
+pub static DESCRIPTION: Description<MaterialBuild> = Description::new(
+    "emissive",
+    "An area light: emits to the outside of a sphere or the winding side of a triangle.",
+    &[
+        Spec::radiance("radiance", "Radiance", [5.0; 3])
             .required()
-            .label("Radiance")
             .unit("W/(m^2 sr)")
             .doc("emitted radiance"),
-        Spec::color("albedo", [0.0; 3]).label("Albedo").doc("diffuse reflectance of the emitter"),
+        Spec::color("albedo", "Albedo", [0.0; 3]).doc("diffuse reflectance of the emitter"),
     ],
-    check: no_check,
-    build: MaterialBuild { build, emits: true },
-};
+    MaterialBuild { build, emits: true },
+);
 
 fn build(p: &Params, _: &mut dyn TextureSource) -> Result<Material, BuildError> {
     Ok(Material::Emissive(Emissive {

@@ -3,16 +3,15 @@
 use super::bsdf::{Branch, Branches, Lobes, Model, Shading};
 use super::fresnel::reflect;
 use super::{BsdfSample, BuildError, Material, MaterialBuild, TextureSource};
-use crate::core::describe::{Description, Params, Spec, no_check};
+use crate::core::describe::{Description, Params, Spec};
 use glam::{Vec2, Vec3};
 
-pub static DESCRIPTION: Description<MaterialBuild> = Description {
-    name: "mirror",
-    doc: "Perfect specular reflection.",
-    params: &[Spec::color("color", [1.0; 3]).label("Reflectance").doc("reflectance per channel")],
-    check: no_check,
-    build: MaterialBuild { build, emits: false },
-};
+pub static DESCRIPTION: Description<MaterialBuild> = Description::new(
+    "mirror",
+    "Perfect specular reflection.",
+    &[Spec::color("color", "Reflectance", [1.0; 3]).doc("reflectance per channel")],
+    MaterialBuild { build, emits: false },
+);
 
 fn build(p: &Params, _: &mut dyn TextureSource) -> Result<Material, BuildError> {
     Ok(Material::Mirror(Mirror { color: Vec3::from(p.triple("color")) }))
@@ -30,14 +29,7 @@ impl Model for Mirror {
     }
 
     fn sample(&self, sh: &Shading, wo: Vec3, _u_lobe: f32, _u: Vec2) -> Option<BsdfSample> {
-        Some(BsdfSample {
-            wi: reflect(wo, sh.n),
-            weight: self.color,
-            pdf: 1.0,
-            is_delta: true,
-            eta: 1.0,
-            transmitted: false,
-        })
+        Some(BsdfSample::mirrored(sh, wo, self.color))
     }
 
     fn branches(&self, sh: &Shading, wo: Vec3) -> Branches {

@@ -25,6 +25,7 @@ use crate::core::describe::Params;
 use glam::{Vec2, Vec3};
 
 /// What a material's description carries beside its parameters.
+#[derive(Clone, Copy)]
 pub struct MaterialBuild {
     /// The material from its parameters.
     pub build: fn(&Params, &mut dyn TextureSource) -> Result<Material, BuildError>,

@@ -4,7 +4,7 @@ use super::bsdf::{Lobes, Model, Shading, non_delta_sample};
 use super::fresnel::reflect;
 use super::{BsdfSample, BuildError, ColorSource, Material, MaterialBuild, TextureSource};
 use crate::core::color::luminance;
-use crate::core::describe::{Description, Params, Range, Spec, no_check};
+use crate::core::describe::{Description, Params, Range, Spec};
 use crate::core::math::Frame;
 use crate::core::math::sampling::{
     cosine_hemisphere, cosine_hemisphere_pdf, power_cosine, power_cosine_pdf,
@@ -12,23 +12,19 @@ use crate::core::math::sampling::{
 use glam::{Vec2, Vec3};
 use std::f32::consts::FRAC_1_PI;
 
-pub static DESCRIPTION: Description<MaterialBuild> = Description {
-    name: "phong",
-    doc: "Lambertian plus a normalised Phong lobe about the mirror direction.",
-    params: &[
-        Spec::color("color", [0.5; 3])
-            .label("Colour")
-            .doc("diffuse albedo (where there is no texture)"),
-        Spec::color("specular", [0.2; 3]).label("Specular").doc("reflectance of the Phong lobe"),
-        Spec::float("shininess", 50.0, Range::NonNegative)
-            .label("Shininess")
+pub static DESCRIPTION: Description<MaterialBuild> = Description::new(
+    "phong",
+    "Lambertian plus a normalised Phong lobe about the mirror direction.",
+    &[
+        Spec::color("color", "Colour", [0.5; 3]).doc("diffuse albedo (where there is no texture)"),
+        Spec::color("specular", "Specular", [0.2; 3]).doc("reflectance of the Phong lobe"),
+        Spec::float("shininess", "Shininess", 50.0, Range::NonNegative)
             .slider(0.0, 10_000.0, 0.5)
             .doc("Phong exponent n: the lobe is cos^n about the mirror direction"),
-        Spec::file("texture").label("Texture").doc("JPEG or PNG for the diffuse albedo"),
+        Spec::file("texture", "Texture").doc("JPEG or PNG for the diffuse albedo"),
     ],
-    check: no_check,
-    build: MaterialBuild { build, emits: false },
-};
+    MaterialBuild { build, emits: false },
+);
 
 fn build(p: &Params, textures: &mut dyn TextureSource) -> Result<Material, BuildError> {
     Ok(Material::Phong(Phong {

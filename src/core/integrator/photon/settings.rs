@@ -3,7 +3,7 @@
 
 use super::PhotonMapper;
 use super::kernel::Kernel;
-use crate::core::describe::{Description, Range, Spec, Stage, Value, no_check};
+use crate::core::describe::{Description, Range, Spec, Stage, Value};
 use crate::core::integrator::{Integrator, IntegratorBuild};
 use crate::core::scene::Scene;
 use crate::core::scene::doc::limits::{MAX_PHOTONS, PHOTON_BYTES};
@@ -30,54 +30,47 @@ fn final_gather_edit(old: &Value, new: &Value) -> Stage {
     }
 }
 
-pub const PHOTONS: Spec = Spec::int("photons", 200_000, 0, u64::MAX)
-    .label("Photons")
+pub const PHOTONS: Spec = Spec::int("photons", "Photons", 200_000, 0, u64::MAX)
     .slider(0.0, MAX_PHOTONS as f64, 1000.0)
     .check(fits_in_memory)
     .invalidates(Stage::Photons)
     .doc("photons in the global map");
-pub const CAUSTIC_PHOTONS: Spec = Spec::int("caustic_photons", 1_000_000, 0, u64::MAX)
-    .label("Caustic photons")
-    .slider(0.0, MAX_PHOTONS as f64, 1000.0)
-    .check(fits_in_memory)
-    .invalidates(Stage::Photons)
-    .doc("photons in the caustic map, aimed at the specular objects");
-pub const K_NEAREST: Spec = Spec::int("k_nearest", 64, 1, u32::MAX as u64)
-    .label("k nearest")
+pub const CAUSTIC_PHOTONS: Spec =
+    Spec::int("caustic_photons", "Caustic photons", 1_000_000, 0, u64::MAX)
+        .slider(0.0, MAX_PHOTONS as f64, 1000.0)
+        .check(fits_in_memory)
+        .invalidates(Stage::Photons)
+        .doc("photons in the caustic map, aimed at the specular objects");
+pub const K_NEAREST: Spec = Spec::int("k_nearest", "k nearest", 64, 1, u32::MAX as u64)
     .slider(1.0, 4096.0, 1.0)
     .invalidates(Stage::Estimate)
     .doc("photons in each density estimate");
 
-pub static DESCRIPTION: Description<IntegratorBuild> = Description {
-    name: "photon",
-    doc: "Jensen's two-pass photon mapping: a caustic and a global map, k-nearest estimates.",
-    params: &[
+pub static DESCRIPTION: Description<IntegratorBuild> = Description::new(
+    "photon",
+    "Jensen's two-pass photon mapping: a caustic and a global map, k-nearest estimates.",
+    &[
         PHOTONS,
         CAUSTIC_PHOTONS,
         K_NEAREST,
-        Spec::float("max_radius", 0.1, Range::Positive)
-            .label("Max radius")
+        Spec::float("max_radius", "Max radius", 0.1, Range::Positive)
             .unit("m")
             .slider(1e-4, 10.0, 0.001)
             .invalidates(Stage::Estimate)
             .doc("largest radius an estimate searches"),
-        Spec::choice("kernel", "gaussian", Kernel::NAMES)
-            .label("Kernel")
+        Spec::choice("kernel", "Kernel", "gaussian", Kernel::NAMES)
             .invalidates(Stage::Estimate)
             .doc("the density estimate's weights"),
-        Spec::int("final_gather", 1, 0, u32::MAX as u64)
-            .label("Final gather")
+        Spec::int("final_gather", "Final gather", 1, 0, u32::MAX as u64)
             .slider(0.0, 256.0, 1.0)
             .invalidates_by(final_gather_edit)
             .doc("gather rays per indirect estimate; 0 reads the global map directly"),
-        Spec::bool("shadow_photons", false)
-            .label("Shadow photons")
+        Spec::bool("shadow_photons", "Shadow photons", false)
             .invalidates(Stage::Photons)
             .doc("skip shadow rays where every nearby shadow photon agrees"),
     ],
-    check: no_check,
     build,
-};
+);
 
 fn build(scene: &Scene) -> Box<dyn Integrator> {
     Box::new(PhotonMapper::unprepared(scene))

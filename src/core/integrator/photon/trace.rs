@@ -230,7 +230,7 @@ fn emit_global(scene: &Scene, rng: &mut impl Sampler) -> Option<(Ray, Vec3, u32)
     let l = scene.lights.choose(rng.get_1d());
     let p_light = scene.lights.probability(l);
     let light = &scene.lights.lights[l];
-    let e = light.emission_point(rng);
+    let e = light.emission_point(&mut || rng.get_2d());
     let (w, _) = light.emission_direction(e.n, rng.get_2d());
     let power = light.photon_flux(e.inv_pdf_area);
     if p_light <= 0.0 {
@@ -250,7 +250,7 @@ fn emit_caustic(
     let l = scene.lights.choose(rng.get_1d());
     let p_light = scene.lights.probability(l);
     let light = &scene.lights.lights[l];
-    let e = light.emission_point(rng);
+    let e = light.emission_point(&mut || rng.get_2d());
     if !light.aimable() {
         let (w, _) = light.emission_direction(e.n, rng.get_2d());
         let power = light.photon_flux(e.inv_pdf_area);

@@ -44,7 +44,7 @@ pub fn emit(scene: &Scene, sampler: &mut impl Sampler) -> Option<Emission> {
     let l = scene.lights.choose(sampler.get_1d());
     let choice = scene.lights.probability(l);
     let light = &scene.lights.lights[l];
-    let e = light.emission_point(sampler);
+    let e = light.emission_point(&mut || sampler.get_2d());
     let (x, err, n) = (e.x, e.err, e.n);
     let (w, cos) = light.emission_direction(n, sampler.get_2d());
     let (emitted, pdf_w) = light.vcm_emission(cos, choice, e.inv_pdf_area);

@@ -2,7 +2,7 @@
 //! and [`VcmSettings`], read from them (the automatic merging radius among them).
 
 use super::Vcm;
-use crate::core::describe::{Description, Range, Spec, Stage, no_check};
+use crate::core::describe::{Description, Range, Spec, Stage};
 use crate::core::integrator::{Integrator, IntegratorBuild};
 use crate::core::scene::Scene;
 use crate::core::scene::doc::limits::MAX_PHOTONS;
@@ -34,34 +34,29 @@ impl VcmStrategies {
     }
 }
 
-pub static DESCRIPTION: Description<IntegratorBuild> = Description {
-    name: "vcm",
-    doc: "Vertex connection and merging: light and camera sub-paths joined by connections and merging, balance-weighted.",
-    params: &[
-        Spec::choice("vcm_strategies", "all", VcmStrategies::NAMES)
-            .label("VCM strategies")
+pub static DESCRIPTION: Description<IntegratorBuild> = Description::new(
+    "vcm",
+    "Vertex connection and merging: light and camera sub-paths joined by connections and merging, balance-weighted.",
+    &[
+        Spec::choice("vcm_strategies", "VCM strategies", "all", VcmStrategies::NAMES)
             .invalidates(Stage::Image)
             .doc("all; connect (a bidirectional path tracer); merge (merging alone)"),
-        Spec::float("vcm_radius", 0.0, Range::NonNegative)
-            .label("VCM radius (0: auto)")
+        Spec::float("vcm_radius", "VCM radius (0: auto)", 0.0, Range::NonNegative)
             .unit("m")
             .slider(0.0, 10.0, 0.001)
             .invalidates(Stage::Image)
             .doc("initial merging radius; 0 picks the pixel footprint at the median first hit"),
-        Spec::float("vcm_alpha", 0.75, Range::AboveUpTo(0.0, 1.0))
-            .label("VCM alpha")
+        Spec::float("vcm_alpha", "VCM alpha", 0.75, Range::AboveUpTo(0.0, 1.0))
             .slider(0.01, 1.0, 0.01)
             .invalidates(Stage::Image)
             .doc("the radius shrinks as r_i = r_1 / i^((1 - alpha) / 2)"),
-        Spec::int("light_paths", 0, 0, MAX_PHOTONS)
-            .label("Light paths (0: pixels)")
+        Spec::int("light_paths", "Light paths (0: pixels)", 0, 0, MAX_PHOTONS)
             .slider(0.0, MAX_PHOTONS as f64, 1000.0)
             .invalidates(Stage::Image)
             .doc("light sub-paths an iteration; 0 traces one a pixel"),
     ],
-    check: no_check,
     build,
-};
+);
 
 fn build(scene: &Scene) -> Box<dyn Integrator> {
     Box::new(Vcm::new(scene))

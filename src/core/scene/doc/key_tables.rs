@@ -14,10 +14,10 @@ use crate::core::scene::shapes::ShapeKind;
 pub fn key_tables() -> Vec<(&'static str, String)> {
     vec![
         ("render", specs_table(COMMON)),
-        ("integrators", kinds_tables::<IntegratorKind>()),
-        ("materials", kinds_tables::<MaterialKind>()),
-        ("lights", kinds_tables::<LightKind>()),
-        ("objects", kinds_tables::<ShapeKind>()),
+        ("integrators", kinds_tables::<IntegratorKind>("integrator")),
+        ("materials", kinds_tables::<MaterialKind>("kind")),
+        ("lights", kinds_tables::<LightKind>("kind")),
+        ("objects", kinds_tables::<ShapeKind>("kind")),
     ]
 }
 

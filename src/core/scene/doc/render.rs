@@ -8,30 +8,24 @@ use crate::core::describe::{Kind, Params, Range, Spec, Stage, Value};
 
 /// The settings every integrator reads.
 pub static COMMON: &[Spec] = &[
-    Spec::int("max_depth", 10, 1, MAX_DEPTH_LIMIT as u64)
-        .label("Max depth")
+    Spec::int("max_depth", "Max depth", 10, 1, MAX_DEPTH_LIMIT as u64)
         .invalidates(Stage::Photons)
         .doc("longest light path, in bounces"),
-    Spec::int("samples", 16, 1, u32::MAX as u64)
-        .label("Samples")
+    Spec::int("samples", "Samples", 16, 1, u32::MAX as u64)
         .slider(1.0, 100_000.0, 1.0)
         .invalidates(Stage::Nothing)
         .doc("samples per pixel: the command line's budget and the app's optional stop"),
-    Spec::float("aa_threshold", 0.5, Range::NonNegative)
-        .label("AA threshold")
+    Spec::float("aa_threshold", "AA threshold", 0.5, Range::NonNegative)
         .slider(0.0, 2.0, 0.01)
         .invalidates(Stage::Aa)
         .doc("mean colour distance to the neighbours above which a pixel gets four more samples"),
-    Spec::color("background", [0.0; 3])
-        .label("Background")
+    Spec::color("background", "Background", [0.0; 3])
         .invalidates(Stage::Image)
         .doc("radiance of rays that leave the scene"),
-    Spec::int("seed", 1, 0, i64::MAX as u64)
-        .label("Seed")
+    Spec::int("seed", "Seed", 1, 0, i64::MAX as u64)
         .invalidates(Stage::Photons)
         .doc("seed of every random stream"),
-    Spec::choice("sampler", "sobol", SamplerKind::NAMES)
-        .label("Sampler")
+    Spec::choice("sampler", "Sampler", "sobol", SamplerKind::NAMES)
         .invalidates(Stage::Photons)
         .doc("Owen-scrambled Sobol or independent numbers"),
 ];

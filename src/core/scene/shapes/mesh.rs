@@ -2,23 +2,21 @@
 //! a PLY file, possibly gzipped; UVs from the file.
 
 use super::{ShapeBuild, ShapeContext};
-use crate::core::describe::{Description, Params, Spec, no_check};
+use crate::core::describe::{Description, Params, Spec};
 use crate::core::scene::error::KeyError;
 use crate::core::scene::obj::{MeshMaterials, load_obj};
 use crate::core::scene::ply::{is_ply, load_ply};
 
-pub static DESCRIPTION: Description<ShapeBuild> = Description {
-    name: "mesh",
-    doc: "A triangle mesh from an OBJ (its MTL materials when the object names none) or a PLY (.ply or .ply.gz).",
-    params: &[
-        Spec::file("file").required().label("File").doc("the OBJ or PLY file"),
-        Spec::bool("smooth", true)
-            .label("Smooth normals")
+pub static DESCRIPTION: Description<ShapeBuild> = Description::new(
+    "mesh",
+    "A triangle mesh from an OBJ (its MTL materials when the object names none) or a PLY (.ply or .ply.gz).",
+    &[
+        Spec::file("file", "File").required().doc("the OBJ or PLY file"),
+        Spec::bool("smooth", "Smooth normals", true)
             .doc("interpolate the file's vertex normals (false: flat faces)"),
     ],
-    check: no_check,
-    build: ShapeBuild { build, needs_material: false, cannot_emit: None },
-};
+    ShapeBuild { build, needs_material: false, cannot_emit: None },
+);
 
 fn build(p: &Params, cx: &mut ShapeContext) -> Result<(), KeyError> {
     let file = p.file("file").expect("validated: a mesh has a file");

@@ -19,6 +19,7 @@ use glam::DAffine3;
 use std::path::Path;
 
 /// What a shape's description carries beside its parameters.
+#[derive(Clone, Copy)]
 pub struct ShapeBuild {
     /// Adds the shape's primitives for one object.
     pub build: fn(&Params, &mut ShapeContext) -> Result<(), KeyError>,

@@ -1,31 +1,29 @@
 //! An infinite plane through a point, UVs from world position along two tangent axes.
 
 use super::{ShapeBuild, ShapeContext};
-use crate::core::describe::{Description, Params, Range, Spec, no_check};
+use crate::core::describe::{Description, Params, Range, Spec};
 use crate::core::geometry::Plane;
 use crate::core::geometry::plane::default_tangents;
 use crate::core::scene::error::KeyError;
 use glam::Vec3;
 
-pub static DESCRIPTION: Description<ShapeBuild> = Description {
-    name: "plane",
-    doc: "An infinite plane; UVs from world position along its tangent axes.",
-    params: &[
-        Spec::point("point", [0.0; 3]).required().label("Point").unit("m"),
-        Spec::direction("normal", [0.0, 1.0, 0.0]).required().label("Normal"),
-        Spec::float("uv_scale", 1.0, Range::Positive)
-            .label("UV scale")
+pub static DESCRIPTION: Description<ShapeBuild> = Description::new(
+    "plane",
+    "An infinite plane; UVs from world position along its tangent axes.",
+    &[
+        Spec::point("point", "Point", [0.0; 3]).required().unit("m"),
+        Spec::direction("normal", "Normal", [0.0, 1.0, 0.0]).required(),
+        Spec::float("uv_scale", "UV scale", 1.0, Range::Positive)
             .unit("m")
             .slider(1e-3, 1e3, 0.01)
             .doc("metres per texture repeat"),
     ],
-    check: no_check,
-    build: ShapeBuild {
+    ShapeBuild {
         build,
         needs_material: true,
         cannot_emit: Some("a plane cannot be emissive (it would emit infinite power)"),
     },
-};
+);
 
 fn build(p: &Params, cx: &mut ShapeContext) -> Result<(), KeyError> {
     let (point, normal) = (Vec3::from(p.triple("point")), Vec3::from(p.triple("normal")));

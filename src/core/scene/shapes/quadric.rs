@@ -8,26 +8,28 @@ use crate::core::geometry::quadric::QuadricCoefficients;
 use crate::core::scene::error::{KeyError, KeyPath};
 use glam::DVec3;
 
-pub static DESCRIPTION: Description<ShapeBuild> = Description {
-    name: "quadric",
-    doc: "A general quadric in object space, optionally clipped to a box.",
-    params: &[
-        Spec::coefficients("coefficients", [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, -0.25])
-            .required()
-            .label("Coefficients")
-            .doc("`a`..`j` of the equation (absent ones 0)"),
-        Spec::clip("clip")
-            .label("Clip box (object space)")
+pub static DESCRIPTION: Description<ShapeBuild> = Description::<ShapeBuild>::new(
+    "quadric",
+    "A general quadric in object space, optionally clipped to a box.",
+    &[
+        Spec::coefficients(
+            "coefficients",
+            "Coefficients",
+            [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, -0.25],
+        )
+        .required()
+        .doc("`a`..`j` of the equation (absent ones 0)"),
+        Spec::clip("clip", "Clip box (object space)")
             .unit("m")
             .doc("`{ min = [..], max = [..] }`: keep the part inside"),
     ],
-    check,
-    build: ShapeBuild {
+    ShapeBuild {
         build,
         needs_material: true,
         cannot_emit: Some("only spheres and meshes can be emissive"),
     },
-};
+)
+.checked(check);
 
 fn check(p: &Params, path: &KeyPath) -> Result<(), KeyError> {
     let c = p.coefficients("coefficients");

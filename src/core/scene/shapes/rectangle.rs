@@ -9,25 +9,23 @@ use crate::core::describe::{Description, KeyError, KeyPath, Params, Spec};
 use crate::core::geometry::Mesh;
 use glam::{Vec2, Vec3};
 
-pub static DESCRIPTION: Description<ShapeBuild> = Description {
-    name: "rectangle",
-    doc: "A rectangle `center +- u/2 +- v/2` facing `u x v`; an area light when emissive.",
-    params: &[
-        Spec::point("center", [0.0, 1.9, 0.0]).required().label("Centre").unit("m"),
-        Spec::direction("u", [0.5, 0.0, 0.0])
+pub static DESCRIPTION: Description<ShapeBuild> = Description::<ShapeBuild>::new(
+    "rectangle",
+    "A rectangle `center +- u/2 +- v/2` facing `u x v`; an area light when emissive.",
+    &[
+        Spec::point("center", "Centre", [0.0, 1.9, 0.0]).required().unit("m"),
+        Spec::direction("u", "Edge u", [0.5, 0.0, 0.0])
             .required()
-            .label("Edge u")
             .unit("m")
             .doc("one edge, its full length (UV u runs along it)"),
-        Spec::direction("v", [0.0, 0.0, 0.5])
+        Spec::direction("v", "Edge v", [0.0, 0.0, 0.5])
             .required()
-            .label("Edge v")
             .unit("m")
             .doc("the other edge, perpendicular to `u`; the front is `u x v`"),
     ],
-    check,
-    build: ShapeBuild { build, needs_material: true, cannot_emit: None },
-};
+    ShapeBuild { build, needs_material: true, cannot_emit: None },
+)
+.checked(check);
 
 fn check(p: &Params, path: &KeyPath) -> Result<(), KeyError> {
     let (u, v) = (Vec3::from(p.triple("u")), Vec3::from(p.triple("v")));
@@ -56,39 +54,21 @@ fn build(p: &Params, cx: &mut ShapeContext) -> Result<(), KeyError> {
 
 #[cfg(test)]
 mod tests {
-    use crate::core::scene::parse_scene;
-    use crate::core::scene::{Scene, default_scene_dir};
+    use crate::core::scene::{Scene, parse_scene};
+    use std::path::{Path, PathBuf};
 
-    const ROOM: &str = r#"
-[camera]
-position = [0.0, 1.0, 3.0]
-look_at = [0.0, 1.0, 0.0]
-fov_y = 50.0
-width = 32
-height = 24
-[materials.white]
-kind = "diffuse"
-[materials.lamp]
-kind = "emissive"
-radiance = [4.0, 4.0, 4.0]
-[[objects]]
-kind = "plane"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 1.0, 0.0]
-material = "white"
-[[objects]]
-kind = "rectangle"
-center = [0.0, 2.0, 0.0]
-u = [0.5, 0.0, 0.0]
-v = [0.0, 0.0, 0.25]
-material = "lamp"
-"#;
+    /// tests/scenes/rectangle_lamp.toml: a floor under a 0.5 m x 0.25 m emissive rectangle
+    /// facing down.
+    fn room() -> (String, PathBuf) {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes");
+        (std::fs::read_to_string(dir.join("rectangle_lamp.toml")).unwrap(), dir)
+    }
 
     /// Two triangles of the rectangle's area, facing u x v (down), each a light.
     #[test]
     fn an_emissive_rectangle_is_two_triangle_lights_of_its_area_facing_u_cross_v() {
-        let doc = parse_scene(ROOM, None).unwrap();
-        let scene = Scene::compile(&doc, &default_scene_dir()).unwrap();
+        let (src, dir) = room();
+        let scene = Scene::compile(&parse_scene(&src, None).unwrap(), &dir).unwrap();
         let mesh = &scene.geometry.shapes.meshes[0];
         assert_eq!(mesh.indices.len(), 2);
         let mut area = 0.0;
@@ -100,21 +80,18 @@ material = "lamp"
         }
         assert!((area - 0.125).abs() < 1e-6, "area {area}");
         assert_eq!(scene.lights.lights.len(), 2);
-        assert!(
-            (scene.lights.lights.iter().map(|l| l.power()).sum::<f32>()
-                - std::f32::consts::PI * 4.0 * 0.125)
-                .abs()
-                < 1e-4
-        );
+        let power: f32 = scene.lights.lights.iter().map(|l| l.power()).sum();
+        assert!((power - std::f32::consts::PI * 4.0 * 0.125).abs() < 1e-4, "power {power}");
     }
 
     #[test]
     fn edges_that_are_not_perpendicular_are_refused_at_v() {
-        let bad = ROOM.replace("v = [0.0, 0.0, 0.25]", "v = [0.1, 0.0, 0.25]");
+        let (src, _) = room();
+        let bad = src.replace("v = [0.0, 0.0, 0.25]", "v = [0.1, 0.0, 0.25]");
         let e = parse_scene(&bad, None).unwrap_err();
         assert_eq!(e.key.as_deref(), Some("objects[1].v"));
         assert!(e.message.contains("perpendicular"), "{e}");
-        let zero = ROOM.replace("u = [0.5, 0.0, 0.0]", "u = [0.0, 0.0, 0.0]");
+        let zero = src.replace("u = [0.5, 0.0, 0.0]", "u = [0.0, 0.0, 0.0]");
         assert!(parse_scene(&zero, None).unwrap_err().message.contains("must not be zero"));
     }
 }

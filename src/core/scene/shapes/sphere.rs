@@ -2,26 +2,24 @@
 //! texture's spherical angles), compiled as a clipped quadric (an ellipsoid) under any other.
 
 use super::{ShapeBuild, ShapeContext};
-use crate::core::describe::{Description, Params, Range, Spec, no_check};
+use crate::core::describe::{Description, Params, Range, Spec};
 use crate::core::geometry::quadric::QuadricCoefficients;
 use crate::core::geometry::{Quadric, Sphere};
 use crate::core::scene::error::KeyError;
 use glam::{DAffine3, DVec3, Mat3, Vec3};
 
-pub static DESCRIPTION: Description<ShapeBuild> = Description {
-    name: "sphere",
-    doc: "A sphere; UVs from its spherical angles.",
-    params: &[
-        Spec::point("center", [0.0, 0.5, 0.0]).required().label("Centre").unit("m"),
-        Spec::float("radius", 0.3, Range::Positive)
+pub static DESCRIPTION: Description<ShapeBuild> = Description::new(
+    "sphere",
+    "A sphere; UVs from its spherical angles.",
+    &[
+        Spec::point("center", "Centre", [0.0, 0.5, 0.0]).required().unit("m"),
+        Spec::float("radius", "Radius", 0.3, Range::Positive)
             .required()
-            .label("Radius")
             .unit("m")
             .slider(1e-4, 1e4, 0.005),
     ],
-    check: no_check,
-    build: ShapeBuild { build, needs_material: true, cannot_emit: None },
-};
+    ShapeBuild { build, needs_material: true, cannot_emit: None },
+);
 
 fn build(p: &Params, cx: &mut ShapeContext) -> Result<(), KeyError> {
     let (center, radius) = (Vec3::from(p.triple("center")), p.f32("radius"));
