@@ -45,7 +45,7 @@ fn param_widget(ui: &mut egui::Ui, spec: &Spec, v: &mut Value) -> Option<FilePic
         // An optional parameter: given or not.
         let mut given = *v != Value::Unset;
         if ui.checkbox(&mut given, format!("{} given", spec.label)).changed() {
-            *v = if given { spec.fresh.unwrap_or(spec.default).value() } else { Value::Unset };
+            *v = if given { spec.example.unwrap_or(spec.default).value() } else { Value::Unset };
         }
         if *v == Value::Unset {
             return None;

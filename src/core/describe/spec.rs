@@ -140,9 +140,10 @@ pub struct Spec {
     pub default: DefaultValue,
     /// A file must give it (the default then only starts an editor's fresh one).
     pub required: bool,
-    /// What an editor's fresh thing takes, where that is not the default (a parameter
-    /// absent by default).
+    /// What an editor's fresh thing takes, where that is not the default.
     pub fresh: Option<DefaultValue>,
+    /// For a parameter absent by default: what the editor sets when it is given.
+    pub example: Option<DefaultValue>,
     pub unit: &'static str,
     pub doc: &'static str,
     pub invalidates: Invalidates,
@@ -164,6 +165,7 @@ const fn base(
         default,
         required: false,
         fresh: None,
+        example: None,
         unit: "",
         doc: "",
         invalidates: Invalidates::Always(Stage::Scene),
@@ -242,10 +244,16 @@ impl Spec {
         self
     }
 
-    /// Absent by default (the kind's check decides what its absence means); an editor's
-    /// fresh thing takes `fresh`.
-    pub const fn optional(mut self, fresh: DefaultValue) -> Spec {
+    /// Absent by default (the kind's check decides what its absence means); `example` is
+    /// what an editor sets when it is given.
+    pub const fn optional(mut self, example: DefaultValue) -> Spec {
         self.default = DefaultValue::Unset;
+        self.example = Some(example);
+        self
+    }
+
+    /// What an editor's fresh thing takes, where that is not the default.
+    pub const fn fresh(mut self, fresh: DefaultValue) -> Spec {
         self.fresh = Some(fresh);
         self
     }

@@ -97,7 +97,8 @@ impl Lights {
         let i = match prim {
             PrimRef::Sphere(s) => self.sphere_light[s as usize],
             PrimRef::Triangle(t) => self.triangle_light[t as usize],
-            _ => NONE,
+            // Planes and quadrics are never lights (validate refuses them emissive).
+            PrimRef::Plane(_) | PrimRef::Quadric(_) => NONE,
         };
         (i != NONE).then_some(i as usize)
     }

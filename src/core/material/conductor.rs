@@ -25,6 +25,7 @@ pub static DESCRIPTION: Description<MaterialBuild> = Description::<MaterialBuild
     &[
         Spec::choice("metal", "Metal", "gold", &["gold", "silver", "copper", "aluminium"])
             .optional(DefaultValue::Choice("gold"))
+            .fresh(DefaultValue::Choice("gold"))
             .doc("a named metal's eta and k; or leave it out and give both"),
         Spec::radiance("eta", "eta", [0.143, 0.374, 1.442])
             .optional(DefaultValue::Triple([0.143, 0.374, 1.442]))

@@ -50,17 +50,36 @@ mod tests {
         }
     }
 
+    /// A fresh thing of every kind (what the editor starts from) passes the checks, but
+    /// for a file a kind requires (a mesh's).
+    #[test]
+    fn a_fresh_thing_of_every_kind_is_valid() {
+        use crate::core::describe::{KeyPath, KindDoc, ParamType};
+        for &k in MaterialKind::ALL {
+            KindDoc::new(k).validate(&KeyPath::root()).unwrap_or_else(|e| panic!("{k:?}: {e}"));
+        }
+        for &k in LightKind::ALL {
+            KindDoc::new(k).validate(&KeyPath::root()).unwrap_or_else(|e| panic!("{k:?}: {e}"));
+        }
+        for &k in ShapeKind::ALL {
+            let needs_file =
+                k.description().params.iter().any(|s| s.ty == ParamType::File && s.required);
+            if !needs_file {
+                KindDoc::new(k).validate(&KeyPath::root()).unwrap_or_else(|e| panic!("{k:?}: {e}"));
+            }
+        }
+    }
+
     #[test]
     fn every_kind_is_in_a_table() {
         let all: String = key_tables().into_iter().map(|(_, t)| t).collect();
-        for name in MaterialKind::ALL
-            .iter()
-            .map(|k| k.name())
-            .chain(LightKind::ALL.iter().map(|k| k.name()))
-            .chain(ShapeKind::ALL.iter().map(|k| k.name()))
-            .chain(IntegratorKind::ALL.iter().map(|k| k.name()))
-        {
+        let kinds = MaterialKind::ALL.iter().map(|k| k.name());
+        let kinds = kinds.chain(LightKind::ALL.iter().map(|k| k.name()));
+        for name in kinds.chain(ShapeKind::ALL.iter().map(|k| k.name())) {
             assert!(all.contains(&format!("`kind = \"{name}\"`")), "{name}");
+        }
+        for k in IntegratorKind::ALL {
+            assert!(all.contains(&format!("`integrator = \"{}\"`", k.name())), "{k:?}");
         }
     }
 }
