@@ -47,12 +47,14 @@ macro_rules! lights {
             type Target = dyn LightModel;
             /// The light's model, whichever it is: every method of [`LightModel`] on a
             /// [`Light`].
+            #[inline]
             fn deref(&self) -> &(dyn LightModel + 'static) {
                 match self { $(Light::$variant(l) => l,)+ $(Light::$area(l) => l),+ }
             }
         }
 
         impl std::ops::DerefMut for Light {
+            #[inline]
             fn deref_mut(&mut self) -> &mut (dyn LightModel + 'static) {
                 match self { $(Light::$variant(l) => l,)+ $(Light::$area(l) => l),+ }
             }

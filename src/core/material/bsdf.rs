@@ -66,26 +66,31 @@ impl Lobes {
     pub const GLOSSY: Lobes = Lobes(4);
     pub const DIFFUSE: Lobes = Lobes(8);
 
+    #[inline]
     pub const fn with(self, other: Lobes) -> Lobes {
         Lobes(self.0 | other.0)
     }
 
+    #[inline]
     pub fn contains(self, other: Lobes) -> bool {
         self.0 & other.0 == other.0 && other.0 != 0
     }
 
     /// Some lobe is a delta distribution (perfect reflection or refraction).
+    #[inline]
     pub fn has_delta(self) -> bool {
         self.0 & (Self::DELTA_REFLECTION.0 | Self::DELTA_TRANSMISSION.0) != 0
     }
 
     /// Some lobe spreads light over directions (glossy or diffuse): light sampling and
     /// density estimation see it.
+    #[inline]
     pub fn has_non_delta(self) -> bool {
         self.0 & (Self::GLOSSY.0 | Self::DIFFUSE.0) != 0
     }
 
     /// No lobe: the surface reflects nothing (a pure emitter).
+    #[inline]
     pub fn is_empty(self) -> bool {
         self.0 == 0
     }
@@ -93,6 +98,7 @@ impl Lobes {
 
 impl BsdfSample {
     /// A perfect reflection of `wo` about the shading normal, with `weight`.
+    #[inline]
     pub fn mirrored(sh: &Shading, wo: Vec3, weight: Vec3) -> BsdfSample {
         let wi = super::fresnel::reflect(wo, sh.n);
         BsdfSample { wi, weight, pdf: 1.0, is_delta: true, eta: 1.0, transmitted: false }

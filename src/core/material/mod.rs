@@ -122,11 +122,3 @@ materials! {
     Conductor(conductor::Conductor) => conductor::DESCRIPTION,
     Emissive(emissive::Emissive) => emissive::DESCRIPTION,
 }
-
-impl Material {
-    /// Whether the material has a non-delta (glossy or diffuse) lobe.
-    #[inline]
-    pub fn is_diffuse_like(&self) -> bool {
-        self.lobes().has_non_delta()
-    }
-}

@@ -24,6 +24,7 @@ pub(super) struct SubPath {
 
 /// The probability of continuing a sub-path at a vertex: the material's largest albedo
 /// there (1 for clear glass).
+#[inline]
 pub(super) fn continuation(material: &Material, sh: &Shading) -> f32 {
     material.albedo(sh).max_element().clamp(0.0, 1.0)
 }
@@ -32,6 +33,7 @@ pub(super) fn continuation(material: &Material, sh: &Shading) -> f32 {
 /// sub-path ends (absorbed, or by Russian roulette). Light sub-paths carry importance
 /// (`adjoint`): refraction does not compress their flux.
 #[allow(clippy::too_many_arguments)]
+#[inline]
 pub(super) fn scatter(
     s: &mut SubPath,
     hit: &SurfaceHit,
