@@ -1,7 +1,7 @@
-//! Random scenes for the stability checks: spheres, planes, clipped quadrics and meshes with
-//! random materials (every kind of the registry, each parameter drawn from its spec's
-//! range: IOR 1 to 4, Phong exponents to 2000), lights of every kind, a random camera and
-//! background. Relative paths resolve against the crate's `scenes/`.
+//! Random scenes for the stability checks: spheres, planes, clipped quadrics, rectangles and
+//! meshes with random materials (every kind of the registry, each parameter drawn from its
+//! spec's range: IOR 1 to 4, Phong exponents to 2000), lights of every kind, a random camera
+//! and background. Relative paths resolve against the crate's `scenes/`.
 
 use crate::core::describe::{ParamType, Params, Spec, Value};
 use crate::core::integrator;
@@ -98,7 +98,7 @@ pub fn random_scene(seed: u64) -> String {
         let m = (r.f(0.0, materials - 0.001)) as u32;
         // Planes and quadrics cannot be emissive.
         let m_opaque = opaque[(r.f(0.0, opaque.len() as f32 - 0.001)) as usize];
-        match r.f(0.0, 4.0) as u32 {
+        match r.f(0.0, 5.0) as u32 {
             0 => {
                 let _ = write!(
                     s,
@@ -126,6 +126,17 @@ pub fn random_scene(seed: u64) -> String {
                     r.f(-0.5, 0.5),
                     r.f(-0.3, 0.1),
                     r.vec3([-1.0, 0.0, -1.0], [1.0, 1.0, 1.0]),
+                    r.vec3([0.0; 3], [360.0; 3])
+                );
+            }
+            3 => {
+                // A rectangle of random size and tilt (any material: it may be a lamp).
+                let (a, b) = (r.f(0.05, 2.0), r.f(0.05, 2.0));
+                let _ = write!(
+                    s,
+                    "[[objects]]\nkind = \"rectangle\"\ncenter = {}\nu = [{a}, 0.0, 0.0]\nv = [0.0, {}, {b}]\nmaterial = \"m{m}\"\n[objects.transform]\nrotate = {}\n",
+                    r.vec3([-1.0, 0.0, -1.0], [1.0, 2.0, 1.0]),
+                    0.0,
                     r.vec3([0.0; 3], [360.0; 3])
                 );
             }
