@@ -13,6 +13,7 @@ pub mod dielectric;
 pub mod diffuse;
 pub mod emissive;
 pub mod fresnel;
+pub mod microfacet;
 pub mod mirror;
 pub mod phong;
 pub mod texture;
