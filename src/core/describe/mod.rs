@@ -86,13 +86,9 @@ pub trait Kind: Copy + Eq + Debug + Hash + 'static {
         Self::all().iter().copied().find(|k| k.name() == name)
     }
 
-    /// How an error names a thing of this kind: "a plane", "a diffuse material".
+    /// How an error names a thing of this kind: "a plane object", "a diffuse material".
     fn noun(self) -> String {
-        if Self::CATEGORY == "object" {
-            self.name().to_string()
-        } else {
-            format!("{} {}", self.name(), Self::CATEGORY)
-        }
+        format!("{} {}", self.name(), Self::CATEGORY)
     }
 
     /// Every kind's name, "a, b or c".

@@ -22,7 +22,7 @@ fn describe(v: &Toml) -> String {
     }
 }
 
-fn invalid(v: &Toml, expected: &str, path: &KeyPath) -> KeyError {
+pub fn invalid(v: &Toml, expected: &str, path: &KeyPath) -> KeyError {
     KeyError::new(path.clone(), format!("invalid type: {}, expected {expected}", describe(v)))
 }
 
@@ -34,7 +34,8 @@ fn number(v: &Toml, path: &KeyPath) -> R<f64> {
     }
 }
 
-fn triple<T>(v: &Toml, path: &KeyPath, conv: fn(f64) -> T) -> R<[T; 3]> {
+/// Three numbers, each converted by `conv`.
+pub fn triple<T>(v: &Toml, path: &KeyPath, conv: fn(f64) -> T) -> R<[T; 3]> {
     let Toml::Array(a) = v else {
         return Err(invalid(v, "an array of three numbers", path));
     };

@@ -6,7 +6,7 @@
 //! photons continue each first hit through the scene and mark where that light is blocked.
 
 use super::map::Photon;
-use crate::core::light::emission_ray;
+use crate::core::light::{EmissionPoint, Light, emission_ray};
 use crate::core::material::Material;
 use crate::core::material::bsdf::Shading;
 use crate::core::math::rng::mix64;
@@ -231,12 +231,21 @@ fn emit_global(scene: &Scene, rng: &mut impl Sampler) -> Option<(Ray, Vec3, u32)
     let p_light = scene.lights.probability(l);
     let light = &scene.lights.lights[l];
     let e = light.emission_point(&mut || rng.get_2d());
+    leave_unaimed(light, l, p_light, &e, rng)
+}
+
+/// A photon leaving the point `e` of light `l` (chosen with `p_light`) by the light's own
+/// emission distribution: its ray, flux / p_light and the light.
+fn leave_unaimed(
+    light: &Light,
+    l: usize,
+    p_light: f32,
+    e: &EmissionPoint,
+    rng: &mut impl Sampler,
+) -> Option<(Ray, Vec3, u32)> {
     let (w, _) = light.emission_direction(e.n, rng.get_2d());
     let power = light.photon_flux(e.inv_pdf_area);
-    if p_light <= 0.0 {
-        return None;
-    }
-    Some((emission_ray(e.x, e.err, e.n, w), power / p_light, l as u32))
+    (p_light > 0.0).then(|| (emission_ray(e.x, e.err, e.n, w), power / p_light, l as u32))
 }
 
 /// A caustic photon: aimed at the specular objects by the cone mixture; its flux is the
@@ -252,10 +261,7 @@ fn emit_caustic(
     let light = &scene.lights.lights[l];
     let e = light.emission_point(&mut || rng.get_2d());
     if !light.aimable() {
-        let (w, _) = light.emission_direction(e.n, rng.get_2d());
-        let power = light.photon_flux(e.inv_pdf_area);
-        return (p_light > 0.0)
-            .then(|| (emission_ray(e.x, e.err, e.n, w), power / p_light, l as u32));
+        return leave_unaimed(light, l, p_light, &e, rng);
     }
     let (w, pdf) = targets.sample(e.x, rng)?;
     if pdf <= 0.0 || p_light <= 0.0 {

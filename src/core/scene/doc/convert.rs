@@ -7,7 +7,7 @@ use super::render::{COMMON, INTEGRATOR_KEY, integrator_specs};
 use super::{
     CameraDoc, IntegratorKind, ObjectDoc, RenderSettings, SceneDoc, ShapeDoc, TransformDoc,
 };
-use crate::core::describe::toml_io::{read_params, write_params};
+use crate::core::describe::toml_io::{invalid, read_params, triple, write_params};
 use crate::core::describe::{Kind, KindDoc};
 use crate::core::scene::error::{KeyError, KeyPath};
 use crate::core::scene::raw::*;
@@ -27,31 +27,12 @@ fn string(t: &Table, key: &str, path: &KeyPath) -> R<Option<String>> {
     match t.get(key) {
         None => Ok(None),
         Some(Toml::String(s)) => Ok(Some(s.clone())),
-        Some(v) => Err(KeyError::new(
-            path.key(key),
-            format!("invalid type: {}, expected a string", v.type_str()),
-        )),
+        Some(v) => Err(invalid(v, "a string", &path.key(key))),
     }
-}
-
-fn f64_triple(v: &Toml, path: &KeyPath) -> R<[f64; 3]> {
-    let bad = || KeyError::new(path.clone(), "invalid type: expected an array of three numbers");
-    let a = v.as_array().filter(|a| a.len() == 3).ok_or_else(bad)?;
-    let mut out = [0.0; 3];
-    for (o, x) in out.iter_mut().zip(a) {
-        *o = match x {
-            Toml::Float(f) => *f,
-            Toml::Integer(i) => *i as f64,
-            _ => return Err(bad()),
-        };
-    }
-    Ok(out)
 }
 
 fn transform_from(v: &Toml, path: &KeyPath) -> R<TransformDoc> {
-    let t = v.as_table().ok_or_else(|| {
-        KeyError::new(path.clone(), format!("invalid type: {}, expected a table", v.type_str()))
-    })?;
+    let t = v.as_table().ok_or_else(|| invalid(v, "a table", path))?;
     let mut doc = TransformDoc::default();
     for (key, v) in t {
         let slot = match key.as_str() {
@@ -65,7 +46,7 @@ fn transform_from(v: &Toml, path: &KeyPath) -> R<TransformDoc> {
                 ));
             }
         };
-        *slot = f64_triple(v, &path.key(key))?;
+        *slot = triple(v, &path.key(key), |x| x)?;
     }
     Ok(doc)
 }
@@ -83,12 +64,7 @@ fn render_from(t: Table, rp: &KeyPath) -> R<RenderSettings> {
     let mut r = RenderSettings::default();
     if let Some(v) = t.get(INTEGRATOR_KEY) {
         let path = rp.key(INTEGRATOR_KEY);
-        let name = v.as_str().ok_or_else(|| {
-            KeyError::new(
-                path.clone(),
-                format!("invalid type: {}, expected a string", v.type_str()),
-            )
-        })?;
+        let name = v.as_str().ok_or_else(|| invalid(v, "a string", &path))?;
         r.integrator = IntegratorKind::parse(name).ok_or_else(|| {
             KeyError::new(
                 path,
