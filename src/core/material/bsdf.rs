@@ -55,7 +55,7 @@ pub struct BsdfSample {
     pub transmitted: bool,
 }
 
-/// The lobes of a BSDF, as pbrt's BxDFFlags: a set of four.
+/// The lobes of a BSDF, as pbrt's BxDFFlags: a set of five.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Lobes(u8);
 
@@ -63,8 +63,11 @@ impl Lobes {
     pub const NONE: Lobes = Lobes(0);
     pub const DELTA_REFLECTION: Lobes = Lobes(1);
     pub const DELTA_TRANSMISSION: Lobes = Lobes(2);
+    /// Glossy reflection (Phong, rough metal, a rough coat or rough glass's reflection).
     pub const GLOSSY: Lobes = Lobes(4);
     pub const DIFFUSE: Lobes = Lobes(8);
+    /// Glossy transmission (rough glass): `eval_bsdf` sees directions through the surface.
+    pub const GLOSSY_TRANSMISSION: Lobes = Lobes(16);
 
     #[inline]
     pub const fn with(self, other: Lobes) -> Lobes {
@@ -86,7 +89,27 @@ impl Lobes {
     /// density estimation see it.
     #[inline]
     pub fn has_non_delta(self) -> bool {
-        self.0 & (Self::GLOSSY.0 | Self::DIFFUSE.0) != 0
+        self.0 & (Self::GLOSSY.0 | Self::DIFFUSE.0 | Self::GLOSSY_TRANSMISSION.0) != 0
+    }
+
+    /// Some lobe is glossy, reflected or transmitted.
+    #[inline]
+    pub fn has_glossy(self) -> bool {
+        self.0 & (Self::GLOSSY.0 | Self::GLOSSY_TRANSMISSION.0) != 0
+    }
+
+    /// A diffuse lobe: where the photon mapper and SPPM store photons and end camera
+    /// walks (docs/rendering.md, "Glossy surfaces").
+    #[inline]
+    pub fn has_diffuse(self) -> bool {
+        self.0 & Self::DIFFUSE.0 != 0
+    }
+
+    /// Some lobe focuses light (delta or glossy): light through it makes a caustic, and
+    /// the photon mapper aims caustic photons at it.
+    #[inline]
+    pub fn focuses(self) -> bool {
+        self.has_delta() || self.has_glossy()
     }
 
     /// No lobe: the surface reflects nothing (a pure emitter).
@@ -103,6 +126,15 @@ impl BsdfSample {
         let wi = super::fresnel::reflect(wo, sh.n);
         BsdfSample { wi, weight, pdf: 1.0, is_delta: true, eta: 1.0, transmitted: false }
     }
+}
+
+/// Which quantity a path carries, as pbrt's TransportMode: radiance from the camera, or
+/// importance (photons' flux) from the lights. Only refraction tells them apart: radiance is
+/// compressed by the square of the relative index crossed, flux is not.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Transport {
+    Radiance,
+    Importance,
 }
 
 /// One deterministic continuation of a delta lobe: its direction, weight and side.
@@ -169,6 +201,20 @@ pub trait Model {
     /// Samples an incident direction for outgoing `wo`; None when the path ends here.
     fn sample(&self, sh: &Shading, wo: Vec3, u_lobe: f32, u: Vec2) -> Option<BsdfSample>;
 
+    /// BSDF value (no cosine) and the pdf `sample` gives `wi`, for `wi` on the other side of
+    /// the surface from `wo` (either side may be `wo`'s): zero for a model that does not
+    /// transmit through a glossy lobe.
+    fn eval_through(&self, _sh: &Shading, _wo: Vec3, _wi: Vec3, _mode: Transport) -> (Vec3, f32) {
+        (Vec3::ZERO, 0.0)
+    }
+
+    /// The probability that `sample` picks a delta lobe for `wo`: 1 for a model of delta
+    /// lobes only, 0 for one with none; a model with both (smooth plastic) says.
+    fn delta_probability(&self, _sh: &Shading, _wo: Vec3) -> f32 {
+        let lobes = self.lobes();
+        if lobes.has_non_delta() { 0.0 } else { f32::from(u8::from(lobes.has_delta())) }
+    }
+
     /// The delta lobes' continuations, each with its whole weight (Whitted's split).
     fn branches(&self, _sh: &Shading, _wo: Vec3) -> Branches {
         Branches::default()
@@ -192,6 +238,30 @@ pub fn eval_above<M: Model + ?Sized>(m: &M, sh: &Shading, wo: Vec3, wi: Vec3) ->
     m.eval(sh, wo, wi, wi.dot(sh.n))
 }
 
+/// The model's BSDF value and pdf for any pair of directions: reflection where both are on
+/// the side of `sh` (as [`eval_above`]), glossy transmission where the geometric normal
+/// puts them on opposite sides, zero where both are behind.
+#[inline]
+pub fn eval_sided<M: Model + ?Sized>(
+    m: &M,
+    sh: &Shading,
+    wo: Vec3,
+    wi: Vec3,
+    mode: Transport,
+) -> (Vec3, f32) {
+    let (o, i) = (wo.dot(sh.ng) > 0.0, wi.dot(sh.ng) > 0.0);
+    if o != i {
+        if m.lobes().contains(Lobes::GLOSSY_TRANSMISSION) {
+            return m.eval_through(sh, wo, wi, mode);
+        }
+        // A reflecting model asked in reverse across the surface: nothing there.
+        if !o {
+            return (Vec3::ZERO, 0.0);
+        }
+    }
+    eval_above(m, sh, wo, wi)
+}
+
 /// The sample of a non-delta lobe in direction `wi`, weighted by the whole BSDF's value and
 /// pdf there; None below the surface.
 #[inline]
@@ -213,50 +283,4 @@ pub fn non_delta_sample<M: Model + ?Sized>(
         eta: 1.0,
         transmitted: false,
     })
-}
-
-/// What the material files' tests share: a flat hit and the directional albedo two ways.
-#[cfg(test)]
-pub mod testing {
-    use super::*;
-    use crate::core::geometry::{PrimRef, SurfaceHit};
-    use crate::core::math::Pcg32;
-
-    pub fn flat_hit() -> SurfaceHit {
-        SurfaceHit {
-            t: 1.0,
-            p: Vec3::ZERO,
-            p_err: Vec3::ZERO,
-            n: Vec3::Y,
-            ns: Vec3::Y,
-            uv: Vec2::ZERO,
-            material: 0,
-            prim: PrimRef::Plane(0),
-        }
-    }
-
-    /// The mean sampled weight estimates the directional albedo; it must match the
-    /// albedo obtained by integrating f cos with uniform hemisphere samples. Each sample's
-    /// pdf must be the one `eval_bsdf` gives its direction.
-    pub fn albedo_two_ways(m: &Material, wo: Vec3) -> (f32, f32) {
-        let sh = Shading::new(&flat_hit(), wo, m);
-        let mut r = Pcg32::new(11, 3);
-        let n = 400_000;
-        let (mut a, mut b) = (0.0f64, 0.0f64);
-        for _ in 0..n {
-            if let Some(s) = m.sample_bsdf(&sh, wo, r.next_f32(), r.next_2d()) {
-                a += s.weight.x as f64;
-                let (_, pdf) = m.eval_bsdf(&sh, wo, s.wi);
-                assert!((s.pdf - pdf).abs() <= 1e-3 * pdf.max(1.0), "{} vs {}", s.pdf, pdf);
-            }
-            let u = r.next_2d();
-            let z = u.x;
-            let rr = (1.0 - z * z).sqrt();
-            let phi = 2.0 * std::f32::consts::PI * u.y;
-            let wi = Vec3::new(rr * phi.cos(), z, rr * phi.sin());
-            let (f, _) = m.eval_bsdf(&sh, wo, wi);
-            b += (f.x * z * 2.0 * std::f32::consts::PI) as f64;
-        }
-        ((a / n as f64) as f32, (b / n as f64) as f32)
-    }
 }

@@ -1,13 +1,15 @@
-//! A smooth conductor (metal): one delta lobe weighted per RGB channel by the exact Fresnel
-//! reflectance of a complex index of refraction, from a named metal or given as `eta` and
-//! `k`. Rough conductors (GGX, `roughness` > 0) are the next step and refused until then.
+//! A conductor (metal) weighted per RGB channel by the exact Fresnel reflectance of a
+//! complex index of refraction, from a named metal or given as `eta` and `k`: a delta lobe
+//! when smooth, a GGX microfacet lobe (Mitsuba 3's `roughconductor`) when `roughness` > 0.
 
 use super::bsdf::{Branch, Branches, Lobes, Model, Shading};
 use super::fresnel::{fresnel_conductor, reflect};
+use super::microfacet::Ggx;
 use super::{BsdfSample, BuildError, Material, MaterialBuild, TextureSource};
 use crate::core::describe::{
     DefaultValue, Description, KeyError, KeyPath, Params, Range, Spec, Value,
 };
+use crate::core::math::Frame;
 use glam::{Vec2, Vec3};
 
 /// The named metals' RGB complex indices (eta, k), the values the shared Mitsuba converter
@@ -21,7 +23,7 @@ pub const METALS: [(&str, [f32; 3], [f32; 3]); 4] = [
 
 pub static DESCRIPTION: Description<MaterialBuild> = Description::<MaterialBuild>::new(
     "conductor",
-    "A smooth metal: exact Fresnel of a complex index per channel (`metal`, or `eta` and `k`).",
+    "A metal: exact Fresnel of a complex index per channel (`metal`, or `eta` and `k`), smooth or GGX-rough.",
     &[
         Spec::choice("metal", "Metal", "gold", &["gold", "silver", "copper", "aluminium"])
             .optional(DefaultValue::Choice("gold"))
@@ -34,8 +36,8 @@ pub static DESCRIPTION: Description<MaterialBuild> = Description::<MaterialBuild
             .optional(DefaultValue::Triple([3.983, 2.385, 1.603]))
             .doc("extinction coefficient per channel (with `eta`)"),
         Spec::float("roughness", "Roughness", 0.0, Range::NonNegative)
-            .slider(0.0, 0.0, 0.01)
-            .doc("GGX alpha; only 0 (a smooth metal) so far"),
+            .slider(0.0, 1.0, 0.005)
+            .doc("GGX alpha, as Mitsuba 3's `alpha`; 0 = a perfect mirror"),
         Spec::color("color", "Tint", [1.0; 3]).doc("scales the reflectance"),
     ],
     MaterialBuild { build, emits: false },
@@ -58,10 +60,10 @@ fn check(p: &Params, path: &KeyPath) -> Result<(), KeyError> {
             "a conductor needs `metal` or both `eta` and `k`",
         ));
     }
-    if p.f32("roughness") != 0.0 {
+    if eta && p.triple("eta").iter().any(|&e| e <= 0.0) {
         return Err(KeyError::new(
-            path.key("roughness"),
-            "rough conductors (roughness > 0) are not supported yet: only 0, a smooth metal",
+            path.key("eta"),
+            "each channel's index of refraction must be > 0",
         ));
     }
     Ok(())
@@ -79,16 +81,23 @@ fn build(p: &Params, _: &mut dyn TextureSource) -> Result<Material, BuildError> 
         eta: Vec3::from(eta),
         k: Vec3::from(k),
         tint: Vec3::from(p.triple("color")),
+        roughness: rough(p.f32("roughness")),
     }))
 }
 
-/// A smooth conductor of complex index `eta + i k` per channel, its reflectance scaled by
-/// `tint`.
+/// The microfacet distribution of a `roughness`, None for 0 (a delta lobe).
+pub fn rough(roughness: f32) -> Option<Ggx> {
+    (roughness > 0.0).then(|| Ggx::new(roughness))
+}
+
+/// A conductor of complex index `eta + i k` per channel, its reflectance scaled by `tint`:
+/// smooth, or rough with a GGX distribution of normals.
 #[derive(Clone, Debug)]
 pub struct Conductor {
     pub eta: Vec3,
     pub k: Vec3,
     pub tint: Vec3,
+    pub roughness: Option<Ggx>,
 }
 
 impl Conductor {
@@ -101,14 +110,43 @@ impl Conductor {
 
 impl Model for Conductor {
     fn lobes(&self) -> Lobes {
-        Lobes::DELTA_REFLECTION
+        if self.roughness.is_some() { Lobes::GLOSSY } else { Lobes::DELTA_REFLECTION }
     }
 
-    fn sample(&self, sh: &Shading, wo: Vec3, _u_lobe: f32, _u: Vec2) -> Option<BsdfSample> {
-        Some(BsdfSample::mirrored(sh, wo, self.reflectance(wo.dot(sh.n))))
+    /// `tint F(wo . h) D G / (4 cos_o cos_i)`, the pdf that of visible normals.
+    fn eval(&self, sh: &Shading, wo: Vec3, wi: Vec3, _cos: f32) -> (Vec3, f32) {
+        let Some(ggx) = self.roughness else {
+            return (Vec3::ZERO, 0.0);
+        };
+        let frame = Frame::from_normal(sh.n);
+        let (o, i) = (frame.to_local(wo), frame.to_local(wi));
+        match ggx.reflection(o, i) {
+            Some(r) => (self.reflectance(o.dot(r.h)) * r.value, r.pdf),
+            None => (Vec3::ZERO, 0.0),
+        }
+    }
+
+    fn sample(&self, sh: &Shading, wo: Vec3, _u_lobe: f32, u: Vec2) -> Option<BsdfSample> {
+        let Some(ggx) = self.roughness else {
+            return Some(BsdfSample::mirrored(sh, wo, self.reflectance(wo.dot(sh.n))));
+        };
+        let frame = Frame::from_normal(sh.n);
+        let o = frame.to_local(wo);
+        let (i, m) = ggx.sample_reflection(o, u)?;
+        let wi = frame.to_world(i);
+        if wi.dot(sh.ng) <= 0.0 {
+            return None;
+        }
+        let r = ggx.reflection(o, i)?;
+        // f cos / pdf = F G1(wi): D and the masking towards wo cancel.
+        let weight = self.reflectance(o.dot(m)) * ggx.g1(i, m);
+        Some(BsdfSample { wi, weight, pdf: r.pdf, is_delta: false, eta: 1.0, transmitted: false })
     }
 
     fn branches(&self, sh: &Shading, wo: Vec3) -> Branches {
+        if self.roughness.is_some() {
+            return Branches::default();
+        }
         let weight = self.reflectance(wo.dot(sh.n));
         Branches::one(Branch { wi: reflect(wo, sh.n), weight, transmitted: false })
     }
@@ -123,8 +161,8 @@ mod tests {
     use super::*;
     use crate::core::describe::KindDoc;
     use crate::core::material::MaterialKind;
-    use crate::core::material::bsdf::testing::flat_hit;
     use crate::core::material::fresnel::fresnel_dielectric;
+    use crate::core::material::testing::flat_hit;
 
     fn doc(toml: &str) -> Result<KindDoc<MaterialKind>, KeyError> {
         let t: toml::Table = toml::from_str(&format!("kind = \"conductor\"\n{toml}")).unwrap();
@@ -192,9 +230,12 @@ mod tests {
         assert_eq!(both.path.to_string(), "eta");
         assert!(both.message.contains("not both"));
         assert!(err("metal = \"tin\"").message.contains("unknown metal \"tin\""));
-        let rough = err("metal = \"silver\"\nroughness = 0.2");
+        let rough = err("metal = \"silver\"\nroughness = -0.2");
         assert_eq!(rough.path.to_string(), "roughness");
+        assert_eq!(err("metal = \"silver\"\nroughness = nan").path.to_string(), "roughness");
+        assert!(err("eta = [0.0, 1.0, 1.0]\nk = [1.0, 1.0, 1.0]").path.to_string() == "eta");
         assert!(err("metal = \"copper\"\nior = 1.5").message.contains("not a key of a conductor"));
         assert!(doc("metal = \"aluminium\"\nroughness = 0.0").is_ok());
+        assert!(doc("metal = \"aluminium\"\nroughness = 0.3").is_ok());
     }
 }

@@ -1,43 +1,118 @@
-//! A smooth dielectric interface: reflection and refraction blended by the exact Fresnel
-//! equations, total internal reflection, the transmitted part tinted.
+//! A dielectric interface: reflection and refraction blended by the exact Fresnel
+//! equations, total internal reflection, the transmitted part tinted. Smooth (two delta
+//! lobes) at `roughness` 0, else GGX-rough (Mitsuba 3's `roughdielectric`,
+//! rough_interface.rs).
 
-use super::bsdf::{Branch, Branches, Lobes, Model, Shading};
+use super::bsdf::{Branch, Branches, Lobes, Model, Shading, Transport};
+use super::conductor::rough;
 use super::fresnel::{fresnel_dielectric, reflect, refract};
+use super::rough_interface::RoughInterface;
 use super::{BsdfSample, BuildError, Material, MaterialBuild, TextureSource};
 use crate::core::describe::{Description, Params, Range, Spec};
+use crate::core::math::Frame;
 use glam::{Vec2, Vec3};
 
 pub static DESCRIPTION: Description<MaterialBuild> = Description::new(
     "dielectric",
-    "A smooth glass interface: exact Fresnel reflection and Snell refraction.",
+    "A glass interface: exact Fresnel reflection and Snell refraction, smooth or GGX-rough.",
     &[
         Spec::float("ior", "IOR", 1.5, Range::Positive)
             .slider(1.0, 4.0, 0.005)
             .doc("index of refraction, inside over outside"),
+        Spec::float("roughness", "Roughness", 0.0, Range::NonNegative)
+            .slider(0.0, 1.0, 0.005)
+            .doc("GGX alpha, as Mitsuba 3's `alpha`; 0 = a smooth interface"),
         Spec::color("color", "Tint", [1.0; 3]).doc("transmittance of the refracted part"),
     ],
     MaterialBuild { build, emits: false },
 );
 
 fn build(p: &Params, _: &mut dyn TextureSource) -> Result<Material, BuildError> {
-    Ok(Material::Dielectric(Dielectric { ior: p.f32("ior"), tint: Vec3::from(p.triple("color")) }))
+    Ok(Material::Dielectric(Dielectric {
+        ior: p.f32("ior"),
+        tint: Vec3::from(p.triple("color")),
+        roughness: rough(p.f32("roughness")).map(|ggx| RoughInterface { ior: p.f32("ior"), ggx }),
+    }))
 }
 
-/// Smooth dielectric interface with relative index `ior` (inside over outside); the
-/// transmitted part is tinted by `tint`.
+/// Dielectric interface with relative index `ior` (inside over outside); the transmitted
+/// part is tinted by `tint`. Smooth unless `roughness` is given.
 #[derive(Clone, Debug)]
 pub struct Dielectric {
     pub ior: f32,
     pub tint: Vec3,
+    pub roughness: Option<RoughInterface>,
+}
+
+impl Dielectric {
+    /// A smooth interface.
+    pub fn smooth(ior: f32, tint: Vec3) -> Dielectric {
+        Dielectric { ior, tint, roughness: None }
+    }
+
+    /// The rough interface's BSDF from `wo` to `wi`, tinted where it transmits.
+    fn rough_eval(
+        &self,
+        rough: &RoughInterface,
+        sh: &Shading,
+        wo: Vec3,
+        wi: Vec3,
+        mode: Transport,
+    ) -> (Vec3, f32) {
+        let frame = Frame::from_normal(sh.n_outward);
+        match rough.eval(frame.to_local(wo), frame.to_local(wi), mode) {
+            Some(s) if s.transmitted => (self.tint * s.f, s.pdf),
+            Some(s) => (Vec3::splat(s.f), s.pdf),
+            None => (Vec3::ZERO, 0.0),
+        }
+    }
 }
 
 impl Model for Dielectric {
     fn lobes(&self) -> Lobes {
+        if self.roughness.is_some() {
+            return Lobes::GLOSSY.with(Lobes::GLOSSY_TRANSMISSION);
+        }
         Lobes::DELTA_REFLECTION.with(Lobes::DELTA_TRANSMISSION)
     }
 
-    /// Reflection with probability equal to Fresnel, refraction otherwise.
-    fn sample(&self, sh: &Shading, wo: Vec3, u_lobe: f32, _u: Vec2) -> Option<BsdfSample> {
+    fn eval(&self, sh: &Shading, wo: Vec3, wi: Vec3, _cos: f32) -> (Vec3, f32) {
+        match &self.roughness {
+            Some(r) => self.rough_eval(r, sh, wo, wi, Transport::Radiance),
+            None => (Vec3::ZERO, 0.0),
+        }
+    }
+
+    fn eval_through(&self, sh: &Shading, wo: Vec3, wi: Vec3, mode: Transport) -> (Vec3, f32) {
+        match &self.roughness {
+            Some(r) => self.rough_eval(r, sh, wo, wi, mode),
+            None => (Vec3::ZERO, 0.0),
+        }
+    }
+
+    /// Reflection with probability equal to Fresnel, refraction otherwise (at the
+    /// microfacet's normal when rough).
+    fn sample(&self, sh: &Shading, wo: Vec3, u_lobe: f32, u: Vec2) -> Option<BsdfSample> {
+        if let Some(rough) = &self.roughness {
+            let frame = Frame::from_normal(sh.n_outward);
+            let o = frame.to_local(wo);
+            let s = rough.sample(o, u_lobe, u, Transport::Radiance)?;
+            let wi = frame.to_world(s.wi);
+            // The geometric normal must agree on the side the direction leaves to.
+            if (wi.dot(sh.ng) < 0.0) != s.s.transmitted {
+                return None;
+            }
+            let tint = if s.s.transmitted { self.tint } else { Vec3::ONE };
+            let weight = tint * (s.s.f * s.wi.z.abs() / s.s.pdf);
+            return Some(BsdfSample {
+                wi,
+                weight,
+                pdf: s.s.pdf,
+                is_delta: false,
+                eta: s.s.eta,
+                transmitted: s.s.transmitted,
+            });
+        }
         let kr = fresnel_dielectric(wo.dot(sh.n_outward), self.ior);
         if u_lobe < kr {
             return Some(BsdfSample {
@@ -62,6 +137,9 @@ impl Model for Dielectric {
     }
 
     fn branches(&self, sh: &Shading, wo: Vec3) -> Branches {
+        if self.roughness.is_some() {
+            return Branches::default();
+        }
         let kr = fresnel_dielectric(wo.dot(sh.n_outward), self.ior);
         let mut b = Branches::default();
         if kr > 0.0 {
@@ -82,6 +160,7 @@ impl Model for Dielectric {
     }
 
     fn is_invisible(&self) -> bool {
+        // Rough or not, an interface of index 1 bends nothing and reflects nothing.
         self.ior == 1.0 && self.tint == Vec3::ONE
     }
 }
@@ -89,12 +168,12 @@ impl Model for Dielectric {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::core::material::bsdf::testing::flat_hit;
+    use crate::core::material::testing::flat_hit;
     use crate::core::math::Pcg32;
 
     #[test]
     fn dielectric_splits_by_fresnel_and_conserves_energy() {
-        let m = Material::Dielectric(Dielectric { ior: 1.5, tint: Vec3::ONE });
+        let m = Material::Dielectric(Dielectric::smooth(1.5, Vec3::ONE));
         let wo = Vec3::new(0.6, 0.8, 0.0);
         let sh = Shading::new(&flat_hit(), wo, &m);
         let kr = fresnel_dielectric(0.8, 1.5);
@@ -131,7 +210,7 @@ mod tests {
     /// out (compile.rs) because rendering it would change nothing.
     #[test]
     fn glass_of_ior_one_passes_light_unchanged() {
-        let m = Material::Dielectric(Dielectric { ior: 1.0, tint: Vec3::ONE });
+        let m = Material::Dielectric(Dielectric::smooth(1.0, Vec3::ONE));
         assert!(m.is_invisible());
         for wo in [Vec3::new(0.6, 0.8, 0.0), Vec3::new(-0.3, -0.9, 0.2).normalize()] {
             let sh = Shading::new(&flat_hit(), wo, &m);
@@ -145,7 +224,7 @@ mod tests {
             assert!(s.transmitted && (s.wi + wo).length() < 1e-6);
             assert!((s.weight - Vec3::ONE).abs().max_element() < 1e-6);
         }
-        assert!(!Dielectric { ior: 1.0, tint: Vec3::splat(0.9) }.is_invisible());
-        assert!(!Dielectric { ior: 1.01, tint: Vec3::ONE }.is_invisible());
+        assert!(!Dielectric::smooth(1.0, Vec3::splat(0.9)).is_invisible());
+        assert!(!Dielectric::smooth(1.01, Vec3::ONE).is_invisible());
     }
 }

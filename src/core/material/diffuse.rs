@@ -64,7 +64,7 @@ impl Model for Diffuse {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::core::material::bsdf::testing::albedo_two_ways;
+    use crate::core::material::testing::albedo_two_ways;
 
     #[test]
     fn lambertian_sampling_weight_is_the_albedo() {

@@ -2,8 +2,9 @@
 //! takes it (not pbrt's square-root remap), in the local frame of the shading normal (+z):
 //! its density of normals `D`, Smith's masking `G1` and separable masking-shadowing `G`, and
 //! the sampling of the normals visible from a direction by spherical caps (Dupuy and
-//! Benyoub 2023, the exact form of Heitz 2018's visible-normal sampling). The rough
-//! conductor, rough dielectric and plastic models are built on it (issue 28).
+//! Benyoub 2023, the exact form of Heitz 2018's visible-normal sampling), and the glossy
+//! reflection off such microfacets that the rough conductor, the rough dielectric and the
+//! rough plastic's coat share.
 
 use glam::{Vec2, Vec3};
 use std::f32::consts::PI;
@@ -80,6 +81,43 @@ impl Ggx {
         let cap = Vec3::new(sin * phi.cos(), sin * phi.sin(), z);
         let h = cap + ws;
         Vec3::new(a * h.x, a * h.y, h.z.max(0.0)).normalize()
+    }
+}
+
+/// Glossy reflection off the microfacets, in the local frame of the normal on `wo`'s side.
+#[derive(Clone, Copy, Debug)]
+pub struct Reflection {
+    /// `D G / (4 cos_o cos_i)`: the BSDF before Fresnel and tint.
+    pub value: f32,
+    /// The density of `wi` when it is drawn by [`Ggx::sample_reflection`].
+    pub pdf: f32,
+    /// The half vector, the microfacet normal that reflects `wo` into `wi`.
+    pub h: Vec3,
+}
+
+impl Ggx {
+    /// The reflection from `wo` into `wi` (both above: `z > 0`), None where nothing goes.
+    pub fn reflection(&self, wo: Vec3, wi: Vec3) -> Option<Reflection> {
+        if wo.z <= 0.0 || wi.z <= 0.0 {
+            return None;
+        }
+        let h = (wo + wi).try_normalize()?;
+        let d = self.d(h);
+        let g = self.g(wi, wo, h);
+        if d <= 0.0 || g <= 0.0 {
+            return None;
+        }
+        let value = d * g / (4.0 * wo.z * wi.z);
+        let pdf = self.g1(wo, h) * d / (4.0 * wo.z);
+        Some(Reflection { value, pdf, h })
+    }
+
+    /// A direction reflected about a visible normal drawn for `wo` (`wo.z > 0`), with that
+    /// normal; None when it points below the surface.
+    pub fn sample_reflection(&self, wo: Vec3, u: Vec2) -> Option<(Vec3, Vec3)> {
+        let m = self.sample_visible(wo, u);
+        let wi = super::fresnel::reflect(wo, m);
+        (wi.z > 0.0 && wi.is_finite()).then_some((wi, m))
     }
 }
 

@@ -1,6 +1,7 @@
 //! Surface materials, one model a file: Lambertian diffuse, Phong, perfect mirror,
-//! dielectric (exact Fresnel, Snell refraction, total internal reflection), smooth conductor
-//! (complex Fresnel per channel) and emissive;
+//! dielectric (exact Fresnel, Snell refraction, total internal reflection; smooth or GGX-rough),
+//! conductor (complex Fresnel per channel; smooth or rough), plastic (a diffuse base under a
+//! smooth or rough coat) and emissive;
 //! colours may come from textures. The registry below is the one list of them: it makes the
 //! scene format's `MaterialKind` and the [`Material`] every integrator shades with, and
 //! dispatches each method to the model's file with an exhaustive match. A new material is
@@ -16,9 +17,13 @@ pub mod fresnel;
 pub mod microfacet;
 pub mod mirror;
 pub mod phong;
+pub mod plastic;
+pub mod rough_interface;
+#[cfg(test)]
+pub mod testing;
 pub mod texture;
 
-pub use bsdf::{Branches, BsdfSample, Lobes, Model, Shading};
+pub use bsdf::{Branches, BsdfSample, Lobes, Model, Shading, Transport};
 pub use color_source::{BuildError, ColorSource, TextureSource};
 pub use texture::Texture;
 
@@ -76,10 +81,29 @@ macro_rules! materials {
             }
 
             /// BSDF value (no cosine) and the pdf `sample_bsdf` would give `wi`, for the
-            /// non-delta lobes; zero for delta ones and for directions below the surface.
+            /// non-delta lobes, as radiance sees it; zero for delta lobes and for
+            /// directions on a side the surface sends nothing to.
             #[inline]
             pub fn eval_bsdf(&self, sh: &Shading, wo: Vec3, wi: Vec3) -> (Vec3, f32) {
-                match self { $(Material::$variant(m) => bsdf::eval_above(m, sh, wo, wi)),+ }
+                self.eval_for(sh, wo, wi, Transport::Radiance)
+            }
+
+            /// The adjoint BSDF and the same pdf: what a light path carrying flux from
+            /// `wo` (towards where the light came from) scatters towards `wi`.
+            #[inline]
+            pub fn eval_adjoint(&self, sh: &Shading, wo: Vec3, wi: Vec3) -> (Vec3, f32) {
+                self.eval_for(sh, wo, wi, Transport::Importance)
+            }
+
+            #[inline]
+            fn eval_for(&self, sh: &Shading, wo: Vec3, wi: Vec3, mode: Transport) -> (Vec3, f32) {
+                match self { $(Material::$variant(m) => bsdf::eval_sided(m, sh, wo, wi, mode)),+ }
+            }
+
+            /// The probability that `sample_bsdf` picks a delta lobe for `wo`.
+            #[inline]
+            pub fn delta_probability(&self, sh: &Shading, wo: Vec3) -> f32 {
+                match self { $(Material::$variant(m) => m.delta_probability(sh, wo)),+ }
             }
 
             /// Samples an incident direction for outgoing `wo`. None when the path ends here
@@ -121,5 +145,6 @@ materials! {
     Mirror(mirror::Mirror) => mirror::DESCRIPTION,
     Dielectric(dielectric::Dielectric) => dielectric::DESCRIPTION,
     Conductor(conductor::Conductor) => conductor::DESCRIPTION,
+    Plastic(plastic::Plastic) => plastic::DESCRIPTION,
     Emissive(emissive::Emissive) => emissive::DESCRIPTION,
 }

@@ -89,7 +89,7 @@ impl Model for Phong {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::core::material::bsdf::testing::albedo_two_ways;
+    use crate::core::material::testing::albedo_two_ways;
 
     #[test]
     fn phong_sampling_agrees_with_uniform_integration() {

@@ -177,7 +177,7 @@ fn convert_mtl(
         if !(ior.is_finite() && ior > 0.0) {
             return Err(format!("MTL material {:?}: Ni must be positive", m.name));
         }
-        Material::Dielectric(Dielectric { ior, tint: Vec3::ONE })
+        Material::Dielectric(Dielectric::smooth(ior, Vec3::ONE))
     } else if ks.max_element() > 0.0 {
         Material::Phong(Phong {
             diffuse,
