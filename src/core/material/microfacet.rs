@@ -124,6 +124,7 @@ impl Ggx {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::core::material::testing::pearson;
     use crate::core::math::Pcg32;
 
     /// A direction at polar angle `theta` (radians) in the xz plane.
@@ -190,8 +191,7 @@ mod tests {
     }
 
     /// Pearson's chi-square of `n` samples of the visible normals against their density,
-    /// in bins of (s, phi) whose expected counts are integrated from the pdf; bins expected
-    /// to hold fewer than 5 are pooled. Returns the statistic and its degrees of freedom.
+    /// in bins of (s, phi) whose expected counts are integrated from the pdf.
     fn chi_square(g: Ggx, w: Vec3, n: usize) -> (f64, usize) {
         const B: usize = 12;
         let a = g.alpha as f64;
@@ -205,29 +205,19 @@ mod tests {
             let pi = ((phi / TAU * B as f64) as usize).min(B - 1);
             observed[ri * B + pi] += 1.0;
         }
-        let (mut chi2, mut dof, mut pooled_o, mut pooled_e) = (0.0, 0, 0.0, 0.0);
-        for (bin, o) in observed.iter().enumerate() {
-            let (ri, pi) = ((bin / B) as f64, (bin % B) as f64);
-            let cell = [
-                ri / B as f64,
-                (ri + 1.0) / B as f64,
-                pi * TAU / B as f64,
-                (pi + 1.0) * TAU / B as f64,
-            ];
-            let e = integrate(a, &|m| g.pdf_visible(w, m) as f64, cell, 24) * n as f64;
-            if e < 5.0 {
-                pooled_o += o;
-                pooled_e += e;
-            } else {
-                chi2 += (o - e) * (o - e) / e;
-                dof += 1;
-            }
-        }
-        if pooled_e >= 5.0 {
-            chi2 += (pooled_o - pooled_e) * (pooled_o - pooled_e) / pooled_e;
-            dof += 1;
-        }
-        (chi2, dof.max(2) - 1)
+        let expected: Vec<f64> = (0..B * B)
+            .map(|bin| {
+                let (ri, pi) = ((bin / B) as f64, (bin % B) as f64);
+                let cell = [
+                    ri / B as f64,
+                    (ri + 1.0) / B as f64,
+                    pi * TAU / B as f64,
+                    (pi + 1.0) * TAU / B as f64,
+                ];
+                integrate(a, &|m| g.pdf_visible(w, m) as f64, cell, 24) * n as f64
+            })
+            .collect();
+        pearson(&observed, &expected)
     }
 
     /// The visible normals drawn by the spherical caps follow their density at several

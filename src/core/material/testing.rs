@@ -128,9 +128,15 @@ pub fn chi_square(m: &Material, wo: Vec3, n: usize) -> (f64, usize) {
     let share = delta as f64 / n as f64;
     assert!((share - p_delta).abs() < 0.01, "delta share {share} vs {p_delta}");
     let expected = integrate_bins(&|w| f64::from(m.eval_bsdf(&sh, wo, w).1), 16);
+    let expected: Vec<f64> = expected.iter().map(|e| e * n as f64).collect();
+    pearson(&observed, &expected)
+}
+
+/// Pearson's chi-square of counts against their expectations, bins expected to hold fewer
+/// than 5 pooled into one. Returns (statistic, degrees of freedom).
+pub fn pearson(observed: &[f64], expected: &[f64]) -> (f64, usize) {
     let (mut chi2, mut dof, mut pooled_o, mut pooled_e) = (0.0, 0usize, 0.0, 0.0);
-    for (o, e) in observed.iter().zip(&expected) {
-        let e = e * n as f64;
+    for (&o, &e) in observed.iter().zip(expected) {
         if e < 5.0 {
             pooled_o += o;
             pooled_e += e;
