@@ -143,6 +143,16 @@ impl NextEvent<'_> {
     }
 }
 
+/// The MIS weight of emission that BSDF sampling found at `hit`, the sample drawn with
+/// solid-angle density `bsdf_pdf` from `from`, against next-event estimation's density of
+/// the same point (1 for an emitter next-event estimation does not sample).
+pub fn emission_weight(scene: &Scene, bsdf_pdf: f32, from: Vec3, hit: &SurfaceHit) -> f32 {
+    match scene.lights.light_of(hit.prim) {
+        Some(light) => power_heuristic(bsdf_pdf, scene.lights.pdf(light, from, hit)),
+        None => 1.0,
+    }
+}
+
 /// Whether `target` is visible from `hit`: a shadow ray from the hit point, offset to the
 /// side of the geometric normal `ng` that faces `dir`, stopping just short of the target.
 pub fn unoccluded(

@@ -6,12 +6,11 @@ use super::IntegratorBuild;
 use super::counters::RayCounter;
 use super::interface::Integrator;
 pub use super::nee::LightStrategy;
-use super::nee::NextEvent;
+use super::nee::{NextEvent, emission_weight};
 use super::report::Report;
 use crate::core::describe::Description;
 use crate::core::material::bsdf::Shading;
 use crate::core::math::Ray;
-use crate::core::math::sampling::power_heuristic;
 use crate::core::sampler::{AnySampler, Sampler};
 use crate::core::scene::Scene;
 use glam::Vec3;
@@ -72,12 +71,7 @@ impl Integrator for PathTracer {
                         match self.strategy {
                             LightStrategy::BsdfSamplingOnly => 1.0,
                             LightStrategy::LightSamplingOnly => 0.0,
-                            LightStrategy::Mis => match scene.lights.light_of(hit.prim) {
-                                Some(light) => {
-                                    power_heuristic(prev_pdf, scene.lights.pdf(light, prev_p, &hit))
-                                }
-                                None => 1.0,
-                            },
+                            LightStrategy::Mis => emission_weight(scene, prev_pdf, prev_p, &hit),
                         }
                     };
                     l += beta * radiance * weight;

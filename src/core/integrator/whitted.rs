@@ -1,6 +1,10 @@
-//! Whitted ray tracing: direct light from point lights with shadow rays at diffuse and Phong
-//! surfaces; mirrors and dielectrics followed recursively, blended as
-//! `Kr * reflected + Kt * refracted` with the exact Fresnel Kr.
+//! Whitted ray tracing: direct light from point lights with shadow rays at diffuse, Phong
+//! and glossy surfaces; mirrors and dielectrics followed recursively, blended as
+//! `Kr * reflected + Kt * refracted` with the exact Fresnel Kr. A glossy lobe with no
+//! diffuse part under it (rough metal, rough glass) is followed by one ray sampled from it,
+//! as Cook's distributed ray tracing extends Whitted's, so that the passes of the progressive
+//! image average its blur; a glossy lobe over a diffuse one (Phong, rough plastic) shows only
+//! its highlights of delta lights, as Phong always has.
 
 use super::IntegratorBuild;
 use super::counters::RayCounter;
@@ -12,7 +16,7 @@ use crate::core::geometry::SurfaceHit;
 use crate::core::material::Material;
 use crate::core::material::bsdf::Shading;
 use crate::core::math::Ray;
-use crate::core::sampler::AnySampler;
+use crate::core::sampler::{AnySampler, Sampler};
 use crate::core::scene::Scene;
 use glam::Vec3;
 
@@ -38,12 +42,14 @@ impl Whitted {
         Whitted { max_depth }
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn trace(
         &self,
         scene: &Scene,
         ray: &Ray,
         scatterings: u32,
         throughput: Vec3,
+        sampler: &mut AnySampler,
         counter: &mut RayCounter,
     ) -> Vec3 {
         counter.rays += 1;
@@ -64,35 +70,42 @@ impl Whitted {
             return Vec3::ZERO;
         }
         let sh = Shading::new(&hit, wo, material);
+        let mut l = emitted;
         if lobes.has_non_delta() {
-            // Diffuse and glossy surfaces see the point lights; delta lobes recurse.
-            return emitted + direct_delta_lights(scene, &hit, material, &sh, wo, counter);
+            // Diffuse and glossy lobes see the delta lights.
+            l += direct_delta_lights(scene, &hit, material, &sh, wo, counter);
         }
-        let mut l = Vec3::ZERO;
+        if lobes.has_glossy() && !lobes.has_diffuse() {
+            let (u_lobe, u) = (sampler.get_1d(), sampler.get_2d());
+            if let Some(bs) = material.sample_bsdf(&sh, wo, u_lobe, u) {
+                let side = if bs.transmitted { -sh.ng } else { sh.ng };
+                let next = (scene, &hit, side, bs.wi, scatterings);
+                l += bs.weight * self.spawn(next, throughput * bs.weight, sampler, counter);
+            }
+        }
         for b in material.branches(&sh, wo).iter() {
             let side = if b.transmitted { -sh.ng } else { sh.ng };
-            l += b.weight
-                * self.spawn(scene, &hit, side, b.wi, scatterings, throughput * b.weight, counter);
+            let next = (scene, &hit, side, b.wi, scatterings);
+            l += b.weight * self.spawn(next, throughput * b.weight, sampler, counter);
         }
         l
     }
 
-    /// Traces the continuation of a specular bounce from `hit` in direction `dir`.
-    #[allow(clippy::too_many_arguments)]
+    /// Traces the continuation of a bounce: `(scene, hit, side, dir, scatterings)` says
+    /// from where, on which side of the hit's normal, in which direction, after how many
+    /// scatterings.
     fn spawn(
         &self,
-        scene: &Scene,
-        hit: &SurfaceHit,
-        n: Vec3,
-        dir: Vec3,
-        scatterings: u32,
+        (scene, hit, n, dir, scatterings): (&Scene, &SurfaceHit, Vec3, Vec3, u32),
         throughput: Vec3,
+        sampler: &mut AnySampler,
         counter: &mut RayCounter,
     ) -> Vec3 {
         if throughput.max_element() < NEGLIGIBLE_THROUGHPUT {
             return Vec3::ZERO;
         }
-        self.trace(scene, &hit.spawn_ray(n, dir), scatterings + 1, throughput, counter)
+        let ray = hit.spawn_ray(n, dir);
+        self.trace(scene, &ray, scatterings + 1, throughput, sampler, counter)
     }
 }
 
@@ -130,10 +143,10 @@ impl Integrator for Whitted {
         &self,
         scene: &Scene,
         ray: &Ray,
-        _sampler: &mut AnySampler,
+        sampler: &mut AnySampler,
         counter: &mut RayCounter,
     ) -> Vec3 {
-        self.trace(scene, ray, 0, Vec3::ONE, counter)
+        self.trace(scene, ray, 0, Vec3::ONE, sampler, counter)
     }
 
     fn reestimate(&mut self, scene: &Scene) {

@@ -7,9 +7,11 @@ use crate::core::material::{Lobes, Material};
 pub struct SceneFeatures {
     /// Mirrors or dielectrics on some object.
     pub specular: bool,
-    /// Dielectrics on some object.
+    /// Smooth dielectrics on some object.
     pub refractive: bool,
-    /// Diffuse or Phong surfaces on some object.
+    /// Glossy lobes (Phong, rough metal, rough glass, a plastic's rough coat).
+    pub glossy: bool,
+    /// Diffuse lobes (diffuse, Phong, plastic).
     pub diffuse: bool,
     /// Some material reads a texture.
     pub textures: bool,
@@ -36,7 +38,8 @@ impl SceneFeatures {
         SceneFeatures {
             specular: mats.iter().any(|m| m.lobes().has_delta()),
             refractive: mats.iter().any(|m| m.lobes().contains(Lobes::DELTA_TRANSMISSION)),
-            diffuse: mats.iter().any(|m| m.lobes().has_non_delta()),
+            glossy: mats.iter().any(|m| m.lobes().has_glossy()),
+            diffuse: mats.iter().any(|m| m.lobes().has_diffuse()),
             textures: mats.iter().any(|m| m.is_textured()),
             delta_lights: scene.lights.lights.iter().any(|l| l.is_delta()),
             area_lights: scene.lights.has_area_lights(),
@@ -50,6 +53,7 @@ impl SceneFeatures {
         let names = [
             (self.specular, "specular"),
             (self.refractive, "refractive"),
+            (self.glossy, "glossy"),
             (self.diffuse, "diffuse"),
             (self.textures, "textures"),
             (self.delta_lights, "delta lights"),

@@ -147,6 +147,11 @@ impl PhotonMapper {
             else {
                 continue;
             };
+            // The walk that ended here passed the delta lobes (a smooth coat) itself; the
+            // other samples, weighted by the whole BSDF's pdf, estimate the rest.
+            if bs.is_delta {
+                continue;
+            }
             let ray = v.hit.spawn_ray(v.sh.ng, bs.wi);
             // The gather ray's vertices each take an event of `budget`.
             let end = walk_to_diffuse(scene, ray, bs.weight, budget, sampler, counter, None);

@@ -47,8 +47,8 @@ pub struct CausticTargets {
 impl CausticTargets {
     pub fn of(scene: &Scene) -> CausticTargets {
         let shapes = &scene.geometry.shapes;
-        // Caustic photons are aimed at whatever has a delta lobe.
-        let specular = |m: u32| scene.material(m).lobes().has_delta();
+        // Caustic photons are aimed at whatever focuses light: a delta or a glossy lobe.
+        let specular = |m: u32| scene.material(m).lobes().focuses();
         let mut t = CausticTargets::default();
         for s in &shapes.spheres {
             if specular(s.material) {
@@ -271,10 +271,11 @@ fn emit_caustic(
     Some((emission_ray(e.x, e.err, e.n, w), power / p_light, l as u32))
 }
 
-/// Photons are stored (and shadow photons marked) where a lobe spreads light over
-/// directions: a density estimate there sees them; delta lobes only pass them on.
+/// Photons are stored (and shadow photons marked) where a diffuse lobe is: a density
+/// estimate there sees them; delta and glossy lobes pass them on, as the camera walk passes
+/// those lobes (walk.rs), so that light through them reaches the map as a caustic.
 fn stores_photons(material: &Material) -> bool {
-    material.lobes().has_non_delta()
+    material.lobes().has_diffuse()
 }
 
 /// Continues the first segment of a global photon past its first hit, marking every
@@ -319,24 +320,25 @@ fn trace_one(
             }
             shadow_photons(scene, &ray, hit.t, light, out);
         }
-        if stores_photons(material) {
+        let stores = stores_photons(material);
+        if stores {
             let ng = if hit.n.dot(wo) < 0.0 { -hit.n } else { hit.n };
             let bounces = bounce.min(u32::from(u16::MAX)) as u16;
             let photon = Photon { position: hit.p, incoming: wo, power, normal: ng, bounces };
             match kind {
-                MapKind::Caustic => {
-                    if bounce > 0 {
-                        out.caustic.push(photon);
-                    }
-                    return;
-                }
+                MapKind::Caustic if bounce > 0 => out.caustic.push(photon),
+                MapKind::Caustic => {}
                 MapKind::Global if diffuse_seen => out.indirect.push(photon),
                 MapKind::Global if opts.keep_first_hits => out.first_hits.push(photon),
                 MapKind::Global => {}
                 MapKind::Progressive if bounce > 0 => out.indirect.push(photon),
                 MapKind::Progressive => {}
             }
-            diffuse_seen = true;
+            // A caustic photon ends at its diffuse surface, unless a delta lobe there (a
+            // smooth plastic's coat) passes it on below.
+            if kind == MapKind::Caustic && !material.lobes().has_delta() {
+                return;
+            }
         } else if material.lobes().is_empty() {
             return; // an emitter that reflects nothing absorbs the photon
         }
@@ -344,6 +346,13 @@ fn trace_one(
         let Some(bs) = material.sample_bsdf(&sh, wo, rng.get_1d(), rng.get_2d()) else {
             return;
         };
+        // A path is a caustic until it scatters off a diffuse lobe.
+        if stores && !bs.is_delta {
+            if kind == MapKind::Caustic {
+                return;
+            }
+            diffuse_seen = true;
+        }
         // Importance transport: undo the radiance compression of refraction.
         let weight = if bs.transmitted { bs.weight * (bs.eta * bs.eta) } else { bs.weight };
         let survive = weight.max_element().min(1.0);

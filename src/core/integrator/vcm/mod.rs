@@ -168,7 +168,8 @@ impl Pass<'_> {
         let to = camera.position - v.hit.p;
         let d2 = to.length_squared();
         let dir = to / d2.sqrt();
-        let (f, _) = material.eval_bsdf(&v.sh, v.wo, dir);
+        // The light side carries flux: its BSDF is the adjoint one.
+        let (f, _) = material.eval_adjoint(&v.sh, v.wo, dir);
         if f == Vec3::ZERO {
             return;
         }
@@ -334,7 +335,7 @@ impl Pass<'_> {
                 continue;
             }
             let light_material = self.scene.material(y.hit.material);
-            let (f_light, light_fwd) = light_material.eval_bsdf(&y.sh, y.wo, -dir);
+            let (f_light, light_fwd) = light_material.eval_adjoint(&y.sh, y.wo, -dir);
             if f_light == Vec3::ZERO {
                 continue;
             }
