@@ -110,3 +110,40 @@ fn grazing_rays_on_glass_keep_energy() {
         }
     }
 }
+
+/// Rough materials at the ends of their range: a roughness of 1e-6 (below GGX's floor, a
+/// near-delta lobe) and of 1.0, on metal, glass and plastic, render with every integrator
+/// without a non-finite sample; in the white furnace the glass keeps its energy when
+/// nearly smooth and loses only what single scattering cannot return when rough.
+#[test]
+fn extreme_roughnesses_stay_finite_and_keep_energy() {
+    for roughness in [1e-6f32, 1.0] {
+        let scene = common::scene_from_str(&format!(
+            "[camera]\nposition = [0.0, 1.0, 3.0]\nlook_at = [0.0, 0.5, 0.0]\nfov_y = 45.0\nwidth = 24\nheight = 16\n\
+             [render]\nmax_depth = 8\n\
+             [materials.floor]\nkind = \"diffuse\"\n\
+             [materials.gold]\nkind = \"conductor\"\nmetal = \"gold\"\nroughness = {roughness}\n\
+             [materials.glass]\nkind = \"dielectric\"\nroughness = {roughness}\n\
+             [materials.paint]\nkind = \"plastic\"\nroughness = {roughness}\n\
+             [materials.lamp]\nkind = \"emissive\"\nradiance = [30.0, 30.0, 30.0]\n\
+             [[objects]]\nkind = \"plane\"\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 1.0, 0.0]\nmaterial = \"floor\"\n\
+             [[objects]]\nkind = \"sphere\"\ncenter = [-0.8, 0.4, 0.0]\nradius = 0.4\nmaterial = \"gold\"\n\
+             [[objects]]\nkind = \"sphere\"\ncenter = [0.0, 0.4, 0.0]\nradius = 0.4\nmaterial = \"glass\"\n\
+             [[objects]]\nkind = \"sphere\"\ncenter = [0.8, 0.4, 0.0]\nradius = 0.4\nmaterial = \"paint\"\n\
+             [[objects]]\nkind = \"sphere\"\ncenter = [0.5, 2.0, 1.0]\nradius = 0.1\nmaterial = \"lamp\"\n\
+             [[lights]]\nkind = \"point\"\nposition = [-1.0, 2.0, 1.0]\nintensity = [3.0, 3.0, 3.0]\n"
+        ));
+        for &kind in IntegratorKind::ALL {
+            let m = mean(&scene, kind, 4);
+            assert!(m.is_finite() && m.max_element() > 0.0, "{} at {roughness}: {m}", kind.name());
+        }
+        let furnace = furnace_with(&format!(
+            "[materials.glass]\nkind = \"dielectric\"\nior = 1.5\nroughness = {roughness}\n\
+             [[objects]]\nkind = \"sphere\"\ncenter = [0.0, 0.0, 0.0]\nradius = 0.8\nmaterial = \"glass\"\n"
+        ));
+        let m = mean(&furnace, IntegratorKind::Path, 64);
+        // At alpha 1 each crossing keeps about 85%: two crossings and more, about 0.7.
+        let lowest = if roughness < 1e-3 { 0.99 } else { 0.6 };
+        assert!(m.x < 1.01 && m.x > lowest, "rough glass {roughness} in the furnace: {m}");
+    }
+}

@@ -31,9 +31,10 @@ impl Ggx {
             return 0.0;
         }
         let a2 = self.alpha * self.alpha;
-        let cos2 = m.z * m.z;
-        // 1 / (pi a^2 cos^4 (1 + tan^2 / a^2)^2) = a^2 / (pi (cos^2 (a^2 - 1) + 1)^2).
-        let t = cos2 * (a2 - 1.0) + 1.0;
+        // 1 / (pi a^2 cos^4 (1 + tan^2 / a^2)^2) = a^2 / (pi (a^2 cos^2 + sin^2)^2), with
+        // sin^2 from the tangential components: the usual form cos^2 (a^2 - 1) + 1 loses
+        // every digit (and divides by zero) once a^2 falls below f32's epsilon.
+        let t = a2 * m.z * m.z + (m.x * m.x + m.y * m.y);
         a2 / (PI * t * t)
     }
 
@@ -235,6 +236,19 @@ mod tests {
                     "alpha {alpha}, theta {theta}: chi2 {chi2} > {bound} ({dof} dof)"
                 );
             }
+        }
+    }
+
+    /// At the smallest alpha, where alpha^2 is below f32's epsilon, D stays finite at and
+    /// near the normal and peaks at 1 / (pi alpha^2).
+    #[test]
+    fn the_narrowest_lobe_stays_finite() {
+        let g = Ggx::new(1e-6);
+        let peak = 1.0 / (PI * g.alpha * g.alpha);
+        assert!((g.d(Vec3::Z) / peak - 1.0).abs() < 1e-3, "{} vs {peak}", g.d(Vec3::Z));
+        for t in [1e-7f32, 1e-5, 1e-4, 1e-3, 0.1] {
+            let d = g.d(dir(t));
+            assert!(d.is_finite() && d > 0.0 && d <= peak * 1.001, "theta {t}: {d}");
         }
     }
 

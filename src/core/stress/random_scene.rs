@@ -1,9 +1,11 @@
 //! Random scenes for the stability checks: spheres, planes, clipped quadrics, rectangles and
 //! meshes with random materials (every kind of the registry, each parameter drawn from its
-//! spec's range: IOR 1 to 4, Phong exponents to 2000), lights of every kind, a random camera
+//! spec's range, its ends and the least step above its floor included: IOR 1 to 4, Phong
+//! exponents to 2000, roughness 0, 1e-6 and 1), lights of every kind, a random camera
 //! and background. Relative paths resolve against the crate's `scenes/`.
 
-use crate::core::describe::{ParamType, Params, Spec, Value};
+use crate::core::describe::check::check_value;
+use crate::core::describe::{KeyPath, ParamType, Params, Spec, Value};
 use crate::core::integrator;
 use crate::core::light::LightKind;
 use crate::core::material::MaterialKind;
@@ -37,8 +39,17 @@ impl Draw {
             let v = match (spec.ty, p.get(spec.key)) {
                 (_, Some(Value::Unset | Value::File(_))) | (_, None) => continue,
                 (ParamType::Float(_), _) => {
-                    let (lo, hi) = (spec.slider.min.max(0.0), spec.slider.max.min(2000.0));
-                    Value::Float(self.f(lo as f32, hi as f32))
+                    let (lo, hi) =
+                        (spec.slider.min.max(0.0) as f32, spec.slider.max.min(2000.0) as f32);
+                    // The ends of the range and the least step above its floor (a roughness
+                    // of 1e-6), where they are valid values, a draw in ten each.
+                    let pick = self.f(0.0, 1.0);
+                    let edge = [(0.1, lo), (0.2, hi), (0.3, lo + 1e-6)]
+                        .into_iter()
+                        .find(|&(p, _)| pick < p)
+                        .map(|(_, x)| Value::Float(x))
+                        .filter(|v| check_value(spec, v, &KeyPath::root()).is_ok());
+                    edge.unwrap_or_else(|| Value::Float(self.f(lo, hi)))
                 }
                 (ParamType::Color, _) => {
                     Value::Triple([self.f(0.0, 1.0), self.f(0.0, 1.0), self.f(0.0, 1.0)])
