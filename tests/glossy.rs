@@ -56,6 +56,14 @@ fn image(scene: &Scene, kind: IntegratorKind, spp: u32, seed: u64) -> Vec<Vec3> 
     film.image()
 }
 
+fn vcm_image(scene: &Scene, iterations: u32) -> Vec<Vec3> {
+    let mut vcm = Vcm::new(scene);
+    for _ in 0..iterations {
+        vcm.iterate_once(scene, &never).unwrap();
+    }
+    vcm.film().image()
+}
+
 #[test]
 fn photon_sppm_and_vcm_agree_with_the_path_tracer_on_glossy_surfaces() {
     let scene = room();
@@ -67,11 +75,7 @@ fn photon_sppm_and_vcm_agree_with_the_path_tracer_on_glossy_surfaces() {
         sppm.iterate_once(&scene, &never).unwrap();
     }
     assert_same_blocks("sppm", &sppm.film().image(), &reference, 0.05);
-    let mut vcm = Vcm::new(&scene);
-    for _ in 0..512 {
-        vcm.iterate_once(&scene, &never).unwrap();
-    }
-    assert_same_blocks("vcm", &vcm.film().image(), &reference, 0.04);
+    assert_same_blocks("vcm", &vcm_image(&scene, 512), &reference, 0.04);
 }
 
 /// A lamp inside a frosted ball in the room: every light path leaves through rough glass,
@@ -93,9 +97,5 @@ fn light_leaving_through_rough_glass_agrees_in_every_integrator() {
     let reference = image(&scene, IntegratorKind::Path, 4096, 3);
     let photon = image(&scene, IntegratorKind::Photon, 256, 4);
     assert_same_blocks("photon", &photon, &reference, 0.05);
-    let mut vcm = Vcm::new(&scene);
-    for _ in 0..512 {
-        vcm.iterate_once(&scene, &never).unwrap();
-    }
-    assert_same_blocks("vcm", &vcm.film().image(), &reference, 0.04);
+    assert_same_blocks("vcm", &vcm_image(&scene, 512), &reference, 0.04);
 }

@@ -28,6 +28,22 @@ fn harness() -> Harness<'static, CausticApp> {
     h
 }
 
+/// The roughness of the selected glass is a slider (a unit range), and moving it makes the
+/// glass rough in the document the session renders.
+#[test]
+fn roughness_slider_makes_the_glass_rough() {
+    let mut h = harness();
+    let roughness = |ed: &Editor| ed.doc.materials.get("glass").map(|m| m.params.f32("roughness"));
+    assert_eq!(roughness(&h.state().editor), Some(0.0));
+    h.get_by_role_and_label(egui::accesskit::Role::Slider, "Roughness").set_value_accesskit(0.2);
+    h.step();
+    h.step();
+    let ed = &h.state().editor;
+    assert!((roughness(ed).unwrap() - 0.2).abs() < 1e-6, "{:?}", roughness(ed));
+    let rendered = ed.session.doc().materials.get("glass").map(|m| m.params.f32("roughness"));
+    assert!((rendered.unwrap() - 0.2).abs() < 1e-6);
+}
+
 #[test]
 fn ior_widget_edits_the_model_and_the_session_and_undo_restores_it() {
     let mut h = harness();

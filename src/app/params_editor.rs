@@ -57,7 +57,13 @@ fn param_widget(ui: &mut egui::Ui, spec: &Spec, v: &mut Value) -> Option<FilePic
             ui.horizontal(|ui| {
                 let l = ui.label(spec.label);
                 let range = s.min as f32..=s.max as f32;
-                ui.add(egui::DragValue::new(x).speed(s.speed).range(range)).labelled_by(l.id);
+                // A parameter of a unit range (a roughness, VCM's alpha) is a slider; wider
+                // ones are dragged.
+                if s.max > s.min && s.max - s.min <= 1.0 {
+                    ui.add(egui::Slider::new(x, range)).labelled_by(l.id);
+                } else {
+                    ui.add(egui::DragValue::new(x).speed(s.speed).range(range)).labelled_by(l.id);
+                }
             });
         }
         (ParamType::Int { .. }, Value::Int(x)) => {
