@@ -105,11 +105,12 @@ impl Lobes {
         self.0 & Self::DIFFUSE.0 != 0
     }
 
-    /// Some lobe focuses light (delta or glossy): light through it makes a caustic, and
-    /// the photon mapper aims caustic photons at it.
+    /// Light through it can make a caustic: a delta lobe, or a glossy one with no diffuse
+    /// lobe beside it (which would store the photon and end the caustic). The photon mapper
+    /// aims caustic photons at such surfaces.
     #[inline]
-    pub fn focuses(self) -> bool {
-        self.has_delta() || self.has_glossy()
+    pub fn makes_caustics(self) -> bool {
+        self.has_delta() || (self.has_glossy() && !self.has_diffuse())
     }
 
     /// No lobe: the surface reflects nothing (a pure emitter).

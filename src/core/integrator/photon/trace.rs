@@ -47,8 +47,8 @@ pub struct CausticTargets {
 impl CausticTargets {
     pub fn of(scene: &Scene) -> CausticTargets {
         let shapes = &scene.geometry.shapes;
-        // Caustic photons are aimed at whatever focuses light: a delta or a glossy lobe.
-        let specular = |m: u32| scene.material(m).lobes().focuses();
+        // Caustic photons are aimed at whatever passes light on to a caustic.
+        let specular = |m: u32| scene.material(m).lobes().makes_caustics();
         let mut t = CausticTargets::default();
         for s in &shapes.spheres {
             if specular(s.material) {
