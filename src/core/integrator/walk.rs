@@ -100,8 +100,10 @@ pub fn walk_to_diffuse(
         if lobes.is_empty() {
             break;
         }
+        // Light sampled here is one more scattering: not past the walk's last vertex.
         if let Some(l) = emitted.as_deref_mut()
             && lobes.has_glossy()
+            && index + 1 < max_vertices
         {
             *l += beta * NextEvent::MIS.estimate(scene, &hit, material, &sh, wo, sampler, counter);
         }

@@ -103,6 +103,7 @@ impl RoughInterface {
             }
             wi
         };
+        // Evaluated from the pair itself, so that the density is the one eval gives.
         let s = self.eval(wo, wi, mode)?;
         (s.pdf > 0.0 && s.f.is_finite()).then_some(Sampled { wi, s })
     }
