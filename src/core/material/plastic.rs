@@ -221,8 +221,10 @@ impl Model for Plastic {
         Branches::one(Branch { wi: reflect(wo, sh.n), weight, transmitted: false })
     }
 
+    /// What it passes on head on: the coat's reflectance there and the base's albedo
+    /// through the rest (the colour ambient occlusion shows, the continuation VCM uses).
     fn albedo(&self, sh: &Shading) -> Vec3 {
-        // The base's albedo plus what the coat reflects, at most everything.
-        (sh.kd + Vec3::splat(0.25)).min(Vec3::ONE)
+        let f0 = fresnel_dielectric(1.0, self.eta);
+        (sh.kd * (1.0 - f0) + Vec3::splat(f0)).min(Vec3::ONE)
     }
 }
