@@ -81,13 +81,8 @@ fn build(p: &Params, _: &mut dyn TextureSource) -> Result<Material, BuildError> 
         eta: Vec3::from(eta),
         k: Vec3::from(k),
         tint: Vec3::from(p.triple("color")),
-        roughness: rough(p.f32("roughness")),
+        roughness: Ggx::of_roughness(p.f32("roughness")),
     }))
-}
-
-/// The microfacet distribution of a `roughness`, None for 0 (a delta lobe).
-pub fn rough(roughness: f32) -> Option<Ggx> {
-    (roughness > 0.0).then(|| Ggx::new(roughness))
 }
 
 /// A conductor of complex index `eta + i k` per channel, its reflectance scaled by `tint`:

@@ -4,8 +4,8 @@
 //! rough_interface.rs).
 
 use super::bsdf::{Branch, Branches, Lobes, Model, Shading, Transport};
-use super::conductor::rough;
 use super::fresnel::{fresnel_dielectric, reflect, refract};
+use super::microfacet::Ggx;
 use super::rough_interface::RoughInterface;
 use super::{BsdfSample, BuildError, Material, MaterialBuild, TextureSource};
 use crate::core::describe::{Description, Params, Range, Spec};
@@ -31,7 +31,8 @@ fn build(p: &Params, _: &mut dyn TextureSource) -> Result<Material, BuildError> 
     Ok(Material::Dielectric(Dielectric {
         ior: p.f32("ior"),
         tint: Vec3::from(p.triple("color")),
-        roughness: rough(p.f32("roughness")).map(|ggx| RoughInterface { ior: p.f32("ior"), ggx }),
+        roughness: Ggx::of_roughness(p.f32("roughness"))
+            .map(|ggx| RoughInterface { ior: p.f32("ior"), ggx }),
     }))
 }
 

@@ -24,6 +24,11 @@ impl Ggx {
         Ggx { alpha: alpha.max(Self::MIN_ALPHA) }
     }
 
+    /// The distribution of a material's `roughness` key: None for 0, a delta lobe.
+    pub fn of_roughness(roughness: f32) -> Option<Ggx> {
+        (roughness > 0.0).then(|| Ggx::new(roughness))
+    }
+
     /// The density of microfacet normals `m` (per solid angle, projected on the
     /// macro-surface: `integral of D(m) cos(theta_m) dm = 1`); zero below the surface.
     pub fn d(&self, m: Vec3) -> f32 {

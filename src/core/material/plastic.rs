@@ -5,7 +5,6 @@
 //! does: `kd / (1 - F_internal)`.
 
 use super::bsdf::{Branch, Branches, Lobes, Model, Shading, non_delta_sample};
-use super::conductor::rough;
 use super::fresnel::{fresnel_dielectric, reflect};
 use super::microfacet::Ggx;
 use super::{BsdfSample, BuildError, ColorSource, Material, MaterialBuild, TextureSource};
@@ -33,7 +32,7 @@ pub static DESCRIPTION: Description<MaterialBuild> = Description::new(
 
 fn build(p: &Params, textures: &mut dyn TextureSource) -> Result<Material, BuildError> {
     let base = ColorSource::from_params(p, "color", "texture", textures)?;
-    Ok(Material::Plastic(Plastic::new(base, p.f32("ior"), rough(p.f32("roughness")))))
+    Ok(Material::Plastic(Plastic::new(base, p.f32("ior"), Ggx::of_roughness(p.f32("roughness")))))
 }
 
 /// Cosines at which the rough coat's transmittance is tabulated (Mitsuba's 64).
@@ -136,21 +135,22 @@ impl Plastic {
         }
     }
 
-    /// The probability of sampling the coat for a viewer at `cos_o`.
-    fn coat_probability(&self, cos_o: f32) -> f32 {
-        let t = self.coat_transmittance(cos_o);
+    /// The probability of sampling the coat for a viewer whose light the coat lets
+    /// through by `t` (its transmittance at the viewer's angle).
+    fn coat_probability(&self, t: f32) -> f32 {
         let s = (1.0 - t) * self.specular_weight;
         let d = t * (1.0 - self.specular_weight);
         if s + d > 0.0 { s / (s + d) } else { 0.0 }
     }
 
-    /// The base's BSDF seen through the coat, from `cos_o` to `cos_i`.
-    fn base(&self, kd: Vec3, cos_o: f32, cos_i: f32) -> Vec3 {
+    /// The base's BSDF seen through the coat, towards a viewer whose transmittance is `t_o`,
+    /// from `cos_i`.
+    fn base(&self, kd: Vec3, t_o: f32, cos_i: f32) -> Vec3 {
         let internal = match &self.coat {
             Some(c) => c.internal_reflectance,
             None => self.fdr_internal,
         };
-        let through = self.coat_transmittance(cos_o) * self.coat_transmittance(cos_i);
+        let through = t_o * self.coat_transmittance(cos_i);
         kd / (1.0 - internal) * (through / (self.eta * self.eta) * FRAC_1_PI)
     }
 }
@@ -174,8 +174,9 @@ impl Model for Plastic {
         if cos_o <= 0.0 {
             return (Vec3::ZERO, 0.0);
         }
-        let p_coat = self.coat_probability(cos_o);
-        let mut f = self.base(sh.kd, cos_o, cos_i);
+        let t_o = self.coat_transmittance(cos_o);
+        let p_coat = self.coat_probability(t_o);
+        let mut f = self.base(sh.kd, t_o, cos_i);
         let mut pdf = (1.0 - p_coat) * cosine_hemisphere_pdf(cos_i);
         if let Some(coat) = &self.coat {
             let frame = Frame::from_normal(sh.n);
@@ -193,7 +194,7 @@ impl Model for Plastic {
         if cos_o <= 0.0 {
             return None;
         }
-        let p_coat = self.coat_probability(cos_o);
+        let p_coat = self.coat_probability(self.coat_transmittance(cos_o));
         if u_lobe >= p_coat {
             let wi = Frame::from_normal(sh.n).to_world(cosine_hemisphere(u));
             return non_delta_sample(self, sh, wo, wi);
@@ -210,7 +211,11 @@ impl Model for Plastic {
     }
 
     fn delta_probability(&self, sh: &Shading, wo: Vec3) -> f32 {
-        if self.coat.is_some() { 0.0 } else { self.coat_probability(wo.dot(sh.n).max(0.0)) }
+        if self.coat.is_some() {
+            0.0
+        } else {
+            self.coat_probability(self.coat_transmittance(wo.dot(sh.n).max(0.0)))
+        }
     }
 
     fn branches(&self, sh: &Shading, wo: Vec3) -> Branches {
