@@ -127,3 +127,52 @@ fn stress_soak_prints_its_counts() {
     assert!(stdout.contains(", 0 self-hits"), "{stdout}");
     assert!(stdout.contains(", 0 leaks"), "{stdout}");
 }
+
+/// `--noise` stops the render at its target, before the sample budget, and the last line
+/// says the estimate it stopped at and the seconds.
+#[test]
+fn noise_target_stops_and_reports() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.exr");
+    let res = caustic()
+        .args(["render", &format!("{ROOT}/scenes/box_glass_mirror.toml"), "-o"])
+        .arg(&out)
+        .args(["--width", "32", "--height", "24", "--integrator", "path", "--threads", "2"])
+        .args(["--noise", "0.05", "--spp", "4096"])
+        .output()
+        .unwrap();
+    assert!(res.status.success(), "{}", String::from_utf8_lossy(&res.stderr));
+    let text = String::from_utf8_lossy(&res.stdout);
+    let line = text.lines().last().unwrap();
+    let figure = line
+        .strip_prefix("noise estimate: relMSE ")
+        .and_then(|r| r.split_whitespace().next())
+        .and_then(|x| x.parse::<f64>().ok())
+        .unwrap_or_else(|| panic!("last line: {line}"));
+    assert!(figure <= 0.05 * 0.05, "{line}");
+    assert!(line.ends_with(" s"), "{line}");
+    let spp: u32 =
+        text.split(" spp").next().and_then(|h| h.rsplit(' ').next()).unwrap().parse().unwrap();
+    assert!(spp < 4096, "{text}");
+}
+
+#[test]
+fn bad_noise_and_adaptive_flags_name_the_flag() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.png");
+    for (flag, value) in
+        [("--noise", "-0.1"), ("--noise", "NaN"), ("--noise", "2"), ("--adaptive", "maybe")]
+    {
+        let res = caustic()
+            .args(["render", &format!("{ROOT}/scenes/default.toml"), "-o"])
+            .arg(&out)
+            .args([flag, value])
+            .output()
+            .unwrap();
+        assert!(!res.status.success());
+        let err = String::from_utf8_lossy(&res.stderr);
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(err.contains(flag) && !err.contains("panicked"), "{err}");
+        assert!(!out.exists());
+    }
+}

@@ -336,7 +336,9 @@ fn the_snapshots_image_and_noise_equal_the_films() {
     assert!(film.pixels.iter().any(|p| p.count > 3), "no anti-aliasing samples to merge");
     let snap = s.snapshot(0.0);
     assert_eq!(snap.linear, film.image());
-    assert_eq!(snap.noise, caustic::core::metrics::estimated_rel_mse(&film));
+    // The noise is the uniform samples' (the anti-aliasing samples are in no sequence).
+    assert_eq!(snap.noise, s.noise_estimate());
+    assert_ne!(snap.noise, caustic::core::noise::estimated_rel_mse(&film));
     assert!(snap.noise.is_some());
     // The second snapshot at the same sample count reads the noise kept by the first.
     assert_eq!(s.snapshot(0.0).noise, snap.noise);

@@ -197,7 +197,7 @@ pub fn plot(ui: &mut egui::Ui, history: &[ErrorPoint]) {
 mod tests {
     use super::*;
     use crate::core::film::Film;
-    use crate::core::metrics::estimated_rel_mse;
+    use crate::core::noise::estimated_rel_mse;
 
     fn film(w: u32, h: u32, v: Vec3, samples: u32) -> Film {
         let mut f = Film::new(w, h);
@@ -205,7 +205,7 @@ mod tests {
             for s in 0..samples {
                 // Alternating about v: a known spread.
                 let d = if (i as u32 + s).is_multiple_of(2) { 0.1 } else { -0.1 };
-                p.add(v + Vec3::splat(d));
+                p.add_numbered(v + Vec3::splat(d), s);
             }
         }
         f

@@ -50,6 +50,14 @@ pub struct RenderArgs {
     /// Exposure for PNG output, in stops.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub exposure: f32,
+    /// Stop when the estimated relative error (the root of relMSE) falls to this, 0.01 for
+    /// 1%, or at --spp or --time if they come first (default: the scene's `noise`; 0: none).
+    #[arg(long, allow_negative_numbers = true)]
+    pub noise: Option<f64>,
+    /// Adaptive sampling, on or off: passes sample where the estimated error is (with
+    /// --time, or a noise target; default: the scene's `adaptive`).
+    #[arg(long)]
+    pub adaptive: Option<String>,
 }
 
 impl RenderArgs {
@@ -68,6 +76,8 @@ impl RenderArgs {
             photon_density: None,
             edge_mask: None,
             exposure: 0.0,
+            noise: None,
+            adaptive: None,
         }
     }
 }
@@ -113,6 +123,21 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
     }
     if let Some(spp) = args.spp {
         doc.render.samples = spp;
+    }
+    if let Some(x) = args.noise {
+        if !(0.0..=1.0).contains(&x) {
+            return Err(format!(
+                "--noise must be a relative error from 0 to 1 (0.01 is 1%; 0: no target), got {x}"
+            ));
+        }
+        doc.render.noise = x as f32;
+    }
+    if let Some(word) = &args.adaptive {
+        doc.render.adaptive = match word.as_str() {
+            "on" => true,
+            "off" => false,
+            _ => return Err(format!("--adaptive: expected on or off, got {word:?}")),
+        };
     }
     // Compiled with the overrides, so they are validated like the file's own values.
     let base = args
@@ -162,6 +187,7 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
     let progress = session.progress();
     let stats = session.stats();
     let spp = progress.spp;
+    let noise = session.noise_estimate();
     write_image(&args.output, film.width, film.height, &film.image(), args.exposure)?;
     say!(
         "{}: {}x{}, {} spp (+4 on {} edge pixels), {} integrator, {} threads; load {:.3} s ({} triangles, BVH {:.3} s); render {:.3} s, {:.2} Mrays/s",
@@ -206,8 +232,25 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
             stats.estimates as f64 / progress.elapsed.as_secs_f64().max(1e-9) / 1e6
         );
     }
+    if stats.adaptive_share.is_some() {
+        let samples: u64 = session.film_counts().iter().map(|&c| c as u64).sum();
+        say!(
+            "  adaptive sampling: {:.1} samples a pixel on average, the last pass sampled {:.0}% of the pixels",
+            samples as f64 / (film.width * film.height).max(1) as f64,
+            100.0 * stats.adaptive_share.unwrap_or(1.0)
+        );
+    }
     for skip in &stats.skipped {
         say!("  skipped: {skip}");
+    }
+    match noise {
+        Some(e) => {
+            say!("noise estimate: relMSE {e:.4e} in {:.3} s", progress.elapsed.as_secs_f64())
+        }
+        None => say!(
+            "noise estimate: none ({} keeps no samples to measure it by)",
+            doc.render.integrator.name()
+        ),
     }
     if stats.non_finite > 0 {
         eprintln!("warning: {} samples were NaN or infinite and were dropped", stats.non_finite);

@@ -1,5 +1,6 @@
-//! The film: per-pixel sums of radiance samples (and of their squares, for variance), from
-//! which the mean image is read.
+//! The film: per-pixel sums of radiance samples (and of their squares, for the spread the
+//! pixel inspector shows), with the sums of the last two blocks of each pixel's sequence
+//! apart (`noise`), from which the mean image and its estimated error are read.
 
 use glam::Vec3;
 
@@ -8,14 +9,58 @@ pub struct PixelSum {
     pub sum: Vec3,
     pub sum_sq: Vec3,
     pub count: u32,
+    /// The samples of the last two blocks of the pixel's sequence (`noise::block_of`): the
+    /// top block reached, and the one before it.
+    pub top: Block,
+    pub below_top: Block,
+}
+
+/// The sum of a pixel's samples in one block of its sequence.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Block {
+    pub level: u32,
+    pub sum: Vec3,
+    pub count: u32,
 }
 
 impl PixelSum {
+    /// Adds a sample outside the pixel's numbered sequence (it counts in the mean only).
     #[inline]
     pub fn add(&mut self, l: Vec3) {
         self.sum += l;
         self.sum_sq += l * l;
         self.count += 1;
+    }
+
+    /// Adds sample number `index` of the pixel's sequence (a uniform sample, an iteration),
+    /// kept in its block too (`noise::block_of`).
+    #[inline]
+    pub fn add_numbered(&mut self, l: Vec3, index: u32) {
+        self.add(l);
+        let level = crate::core::noise::block_of(index);
+        self.add_to_block(Block { level, sum: l, count: 1 });
+    }
+
+    /// Counts `b` into the last two blocks: a higher block moves them on, a block below
+    /// them is already in the sum.
+    #[inline]
+    fn add_to_block(&mut self, b: Block) {
+        if b.count == 0 {
+            return;
+        }
+        if b.level == self.top.level || self.top.count == 0 {
+            self.top.level = b.level;
+            self.top.sum += b.sum;
+            self.top.count += b.count;
+        } else if b.level > self.top.level {
+            self.below_top =
+                if b.level == self.top.level + 1 { self.top } else { Block::default() };
+            self.top = b;
+        } else if b.level + 1 == self.top.level {
+            self.below_top.level = b.level;
+            self.below_top.sum += b.sum;
+            self.below_top.count += b.count;
+        }
     }
 
     #[inline]
@@ -38,6 +83,9 @@ impl PixelSum {
         self.sum += other.sum;
         self.sum_sq += other.sum_sq;
         self.count += other.count;
+        // The lower block first: the higher may move this pixel's blocks on past it.
+        self.add_to_block(other.below_top);
+        self.add_to_block(other.top);
     }
 }
 

@@ -149,71 +149,16 @@ pub fn heatmap(image: &[Vec3], reference: &[Vec3]) -> Vec<u8> {
         .collect()
 }
 
-/// The relMSE an image is expected to have against the true one, estimated from its own
-/// samples with no reference: the mean over pixels of each pixel mean's variance (from the
-/// film's sums of squares) over (mean^2 + 0.01), relMSE's weighting, the largest 0.1% left
-/// out as `compare` leaves them. Pixels with fewer than two samples are left out; None when
-/// no pixel has two (integrators whose film holds one running estimate per pixel). It
-/// divides by the sample mean's square, not the true one's, so with few samples it reads
-/// high (11% at 8 samples of a uniform variable, 2% at 64).
-pub fn estimated_rel_mse(film: &crate::core::film::Film) -> Option<f64> {
-    estimated_rel_mse_of(film.pixels.iter().filter_map(pixel_noise).collect())
-}
-
-/// One pixel's share of `estimated_rel_mse` (None with fewer than two samples or non-finite
-/// sums).
-pub fn pixel_noise(p: &crate::core::film::PixelSum) -> Option<f32> {
-    if !(p.sum.is_finite() && p.sum_sq.is_finite()) {
-        return None;
-    }
-    let var = p.mean_variance()?;
-    let mean = p.mean();
-    let e = var / (mean * mean + Vec3::splat(RELATIVE_EPSILON));
-    Some((e.x + e.y + e.z) / 3.0)
-}
-
-/// `estimated_rel_mse` from the pixels' `pixel_noise` values.
-pub fn estimated_rel_mse_of(mut per_pixel: Vec<f32>) -> Option<f64> {
-    let kept = kept(&mut per_pixel, |&e| e);
+/// The mean of `values` with the largest `DISCARD_FRACTION` of them left out, as `compare`
+/// averages per-pixel relMSE (None when there are none).
+pub fn trimmed_mean(mut values: Vec<f32>) -> Option<f64> {
+    let kept = kept(&mut values, |&e| e);
     (!kept.is_empty()).then(|| kept.iter().map(|&e| e as f64).sum::<f64>() / kept.len() as f64)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn the_estimated_rel_mse_predicts_the_error_against_the_true_image() {
-        use crate::core::film::Film;
-        use crate::core::math::rng::Pcg32;
-        let (w, h, k) = (60u32, 60u32, 64);
-        let mut film = Film::new(w, h);
-        let mut rng = Pcg32::new(3, 7);
-        for p in &mut film.pixels {
-            for _ in 0..k {
-                p.add(Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()));
-            }
-        }
-        // Uniform samples on [0, 1): the mean's variance is 1 / (12 k) about 0.5.
-        let expected = (1.0 / (12.0 * k as f64)) / (0.25 + RELATIVE_EPSILON as f64);
-        let estimate = estimated_rel_mse(&film).unwrap();
-        assert!((estimate / expected - 1.0).abs() < 0.03, "{estimate} against {expected}");
-        let truth = vec![Vec3::splat(0.5); (w * h) as usize];
-        let actual = compare(&film.image(), &truth).unwrap().rel_mse;
-        assert!((estimate / actual - 1.0).abs() < 0.05, "{estimate} against {actual}");
-        // Fireflies in three pixels of 3600 (under 0.1%): compare leaves them out, and so
-        // must the estimate.
-        let mut fireflies = film.clone();
-        for i in [5, 700, 2900] {
-            fireflies.pixels[i].add(Vec3::splat(1e4));
-        }
-        let with = estimated_rel_mse(&fireflies).unwrap();
-        assert!((with / estimate - 1.0).abs() < 0.01, "{with} against {estimate}");
-        // One sample per pixel says nothing about the noise.
-        let mut single = Film::new(2, 2);
-        single.pixels.iter_mut().for_each(|p| p.add(Vec3::ONE));
-        assert_eq!(estimated_rel_mse(&single), None);
-    }
 
     #[test]
     fn identical_images_have_zero_error() {

@@ -3,6 +3,7 @@
 
 pub mod aa;
 pub mod accel;
+pub mod adaptive;
 pub mod camera;
 pub mod color;
 pub mod describe;
@@ -14,6 +15,7 @@ pub mod light;
 pub mod material;
 pub mod math;
 pub mod metrics;
+pub mod noise;
 pub mod render;
 pub mod sampler;
 pub mod scene;

@@ -176,7 +176,10 @@ pub fn shade_tile(
         .map(|(x, y)| {
             let mut px = PixelSum::default();
             for s in first..first + spp {
-                px.add(uniform_sample(scene, integrator, x, y, s, &mut sampler, counter));
+                px.add_numbered(
+                    uniform_sample(scene, integrator, x, y, s, &mut sampler, counter),
+                    s,
+                );
             }
             px
         })

@@ -85,6 +85,12 @@ pub trait Integrator: Send + Sync {
         PassStyle::Samples
     }
 
+    /// Whether adaptive sampling may pass over pixels whose estimated error is low
+    /// (`core::adaptive`); Whitted's only noise is at edges, which its edge mask serves.
+    fn adaptive_sampling(&self) -> bool {
+        true
+    }
+
     /// Before a uniform pass: redraws the prepared random state if `schedule` says it is
     /// due, given the time the passes since the last refresh took. Returns whether it did.
     fn refresh(&mut self, _scene: &Scene, _schedule: RefreshSchedule, _since: Duration) -> bool {

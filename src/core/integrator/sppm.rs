@@ -380,7 +380,7 @@ impl Iterative for Sppm {
                 Vec3::ZERO
             };
             let l = px.ld / it + indirect;
-            *f = PixelSum { sum: l, sum_sq: l * l, count: 1 };
+            *f = PixelSum { sum: l, sum_sq: l * l, count: 1, ..Default::default() };
         }
         film
     }

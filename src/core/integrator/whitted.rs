@@ -156,4 +156,8 @@ impl Integrator for Whitted {
     fn report(&self) -> Report {
         Report::without_photons("whitted")
     }
+
+    fn adaptive_sampling(&self) -> bool {
+        false
+    }
 }

@@ -205,6 +205,28 @@ impl Session {
         })
     }
 
+    /// The estimated relMSE of the image (`noise::estimated_rel_mse` of its uniform
+    /// samples; the anti-aliasing samples are outside the pixels' sequences).
+    pub fn noise_estimate(&self) -> Option<f64> {
+        crate::core::noise::estimated_rel_mse(&self.shared.lock().film)
+    }
+
+    /// Each pixel's uniform samples so far (row-major).
+    pub fn film_counts(&self) -> Vec<u32> {
+        self.shared.lock().film.pixels.iter().map(|p| p.count).collect()
+    }
+
+    /// Each pixel's estimated share of relMSE (`noise::pixel_errors`; None below two
+    /// samples), row-major.
+    pub fn pixel_errors(&self) -> Vec<Option<f32>> {
+        crate::core::noise::pixel_errors(&self.shared.lock().film)
+    }
+
+    /// The pixels the last adaptive pass sampled (empty when no pass was adaptive).
+    pub fn adaptive_mask(&self) -> Vec<bool> {
+        self.shared.lock().sampled.clone()
+    }
+
     /// The current edge mask (empty before the base pass).
     pub fn edge_mask(&self) -> Vec<bool> {
         self.shared.lock().mask.clone()
@@ -212,37 +234,34 @@ impl Session {
 
     /// A tone-mapped RGBA8 copy of the image (rendered pixels where the base pass has
     /// reached them, the coarse preview elsewhere), its linear means, and the estimated
-    /// relMSE of its samples (`metrics::estimated_rel_mse`, computed once per sample count).
+    /// relMSE of its samples (`noise::estimated_rel_mse`, computed once per sample count).
     /// All from one look under the lock, so they agree with each other and the progress.
     pub fn snapshot(&self, exposure: f32) -> Snapshot {
-        // Only the means (and once per sample count the pixels' noise) are read under the
-        // lock (the render threads wait on it to add their tiles); the rest comes after.
+        // Only the means (and once per sample count a copy of the uniform samples, for the
+        // noise) are read under the lock (the render threads wait on it to add their
+        // tiles); the rest comes after.
         let (width, height, linear, fresh_noise, noise, progress) = {
             let st = self.shared.lock();
             let key = (st.progress.generation, st.progress.spp);
             let cached = st.noise.filter(|(k, _)| *k == key).map(|(_, e)| e);
             let n = st.film.pixels.len();
-            let mut linear = Vec::with_capacity(n);
-            let mut per_pixel = Vec::with_capacity(if cached.is_none() { n } else { 0 });
-            for i in 0..n {
-                let p = st.combined_pixel(i);
-                if p.count > 0 {
-                    linear.push(p.mean());
-                } else {
-                    linear.push(st.preview.get(i).copied().unwrap_or(Vec3::ZERO));
-                }
-                if cached.is_none()
-                    && let Some(e) = crate::core::metrics::pixel_noise(&p)
-                {
-                    per_pixel.push(e);
-                }
-            }
-            let fresh = cached.is_none().then_some((key, per_pixel));
+            let linear: Vec<Vec3> = (0..n)
+                .map(|i| {
+                    let p = st.combined_pixel(i);
+                    if p.count > 0 {
+                        p.mean()
+                    } else {
+                        st.preview.get(i).copied().unwrap_or(Vec3::ZERO)
+                    }
+                })
+                .collect();
+            // The anti-aliasing samples are outside the pixels' numbered sequences.
+            let fresh = cached.is_none().then(|| (key, st.film.clone()));
             (st.film.width, st.film.height, linear, fresh, cached, st.progress.clone())
         };
         let noise = match fresh_noise {
-            Some((key, per_pixel)) => {
-                let e = crate::core::metrics::estimated_rel_mse_of(per_pixel);
+            Some((key, film)) => {
+                let e = crate::core::noise::estimated_rel_mse(&film);
                 let mut st = self.shared.lock();
                 if (st.progress.generation, st.progress.spp) == key {
                     st.noise = Some((key, e));

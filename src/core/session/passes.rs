@@ -79,7 +79,10 @@ impl Worker {
                         let (cx, cy) = centre(bx, by);
                         let mut px = PixelSum::default();
                         if !taken[(cy * w + cx) as usize] {
-                            px.add(uniform_sample(scene, integ, cx, cy, 0, &mut sampler, counter));
+                            px.add_numbered(
+                                uniform_sample(scene, integ, cx, cy, 0, &mut sampler, counter),
+                                0,
+                            );
                         }
                         px
                     })
@@ -103,8 +106,9 @@ impl Worker {
         );
     }
 
-    /// Adds uniform (stratified) sample `k` to every pixel.
-    pub(super) fn uniform_pass(&self, k: u32, pass: PassKind) {
+    /// Adds uniform (stratified) sample `k` to every pixel, or with `sampled` (adaptive
+    /// sampling) the next sample of its own sequence to each pixel marked there.
+    pub(super) fn uniform_pass(&self, k: u32, pass: PassKind, sampled: Option<&[bool]>) {
         self.set_pass(pass);
         let scene = self.scene.as_ref().expect("compiled");
         let integ = self.integ();
@@ -112,9 +116,29 @@ impl Worker {
         let seed = scene.settings.seed;
         // The previews' samples, for the base pass (cloned: tiles run without the lock).
         let taken = if k == 0 { self.shared.lock().preview_samples.clone() } else { Vec::new() };
+        // Each marked pixel's next sample number (its count so far); None: passed over.
+        let next: Vec<Option<u32>> = sampled.map_or_else(Vec::new, |m| {
+            let st = self.shared.lock();
+            st.film.pixels.iter().zip(m).map(|(p, &s)| s.then_some(p.count)).collect()
+        });
         self.run_tiles(
             &tiles(w, h, self.options.tile_size),
             |t, counter| {
+                if !next.is_empty() {
+                    let mut sampler = uniform_sampler(scene, seed);
+                    return t
+                        .pixels()
+                        .map(|(x, y)| {
+                            let mut px = PixelSum::default();
+                            if let Some(s) = next[(y * w + x) as usize] {
+                                let l =
+                                    uniform_sample(scene, integ, x, y, s, &mut sampler, counter);
+                                px.add_numbered(l, s);
+                            }
+                            px
+                        })
+                        .collect();
+                }
                 if taken.is_empty() {
                     return shade_tile(scene, integ, t, k, 1, seed, counter);
                 }
@@ -126,7 +150,10 @@ impl Worker {
                             return known;
                         }
                         let mut px = PixelSum::default();
-                        px.add(uniform_sample(scene, integ, x, y, 0, &mut sampler, counter));
+                        px.add_numbered(
+                            uniform_sample(scene, integ, x, y, 0, &mut sampler, counter),
+                            0,
+                        );
                         px
                     })
                     .collect()

@@ -72,6 +72,8 @@ pub struct SessionStats {
     pub skipped: Vec<Skip>,
     /// Pixels in the current edge mask.
     pub edge_pixels: usize,
+    /// The share of the pixels the last adaptive pass sampled (None: no pass was adaptive).
+    pub adaptive_share: Option<f32>,
     /// What the scene contains.
     pub features: String,
     /// The integrator's own report (photon counts and timings, its skips).
@@ -90,7 +92,7 @@ pub struct Snapshot {
     pub rgba: Vec<u8>,
     /// The linear pixel means the RGBA shows (the preview's where no sample is in yet).
     pub linear: Vec<Vec3>,
-    /// `metrics::estimated_rel_mse` of the samples (None below two a pixel).
+    /// `noise::estimated_rel_mse` of the samples (None before two samples a pixel).
     pub noise: Option<f64>,
     pub progress: Progress,
 }

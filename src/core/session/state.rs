@@ -39,6 +39,8 @@ pub(super) struct State {
     pub resume: bool,
     /// The photon density each pixel sees, when asked for and the integrator has photons.
     pub density: Option<DensityImage>,
+    /// The pixels the last adaptive pass sampled (empty before the first).
+    pub sampled: Vec<bool>,
     /// The estimated relMSE at (generation, spp), computed by the first snapshot there.
     pub noise: Option<((u64, u32), Option<f64>)>,
 }
@@ -64,6 +66,7 @@ impl State {
             paused_since: None,
             resume: false,
             density: None,
+            sampled: Vec::new(),
             noise: None,
         }
     }
@@ -76,6 +79,8 @@ impl State {
         self.mask.clear();
         self.preview.clear();
         self.preview_samples.clear();
+        self.sampled.clear();
+        self.stats.adaptive_share = None;
         self.progress.spp = 0;
         self.started = Instant::now();
         if self.paused_since.is_some() {

@@ -9,10 +9,12 @@ use super::options::SessionOptions;
 use super::progress::PassKind;
 use super::state::{Shared, State};
 use crate::core::integrator::{self, Integrator, PassStyle, Redo, Report, Skip};
+use crate::core::render::Budget;
 use crate::core::scene::camera_from_doc;
 use crate::core::scene::edit::{Invalidation, classify};
 use crate::core::scene::features::SceneFeatures;
 use crate::core::scene::{IntegratorKind, Scene, SceneDoc};
+use crate::core::{adaptive, noise};
 use glam::Vec3;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -57,6 +59,8 @@ pub(super) struct Worker {
     film_dirty: bool,
     /// Time spent in uniform passes since the integrator last prepared or refreshed.
     since_refresh: Duration,
+    /// The pass at which adaptive sampling last chose its pixels.
+    sampled_at: Option<u32>,
 }
 
 impl Worker {
@@ -84,6 +88,7 @@ impl Worker {
             generation: 1,
             film_dirty: false,
             since_refresh: Duration::ZERO,
+            sampled_at: None,
         }
     }
 
@@ -265,7 +270,7 @@ impl Worker {
             {
                 self.shared.lock().density = Some(d);
             }
-            self.uniform_pass(0, PassKind::Base);
+            self.uniform_pass(0, PassKind::Base, None);
             if self.stale() {
                 self.film_dirty = true;
             } else {
@@ -295,8 +300,9 @@ impl Worker {
             self.since_refresh = Duration::ZERO;
             self.shared.lock().stats.runs.refresh += 1;
         }
+        let sampled = self.adaptive_mask();
         let t0 = Instant::now();
-        self.uniform_pass(k, PassKind::Refine(k));
+        self.uniform_pass(k, PassKind::Refine(k), sampled.as_deref());
         self.since_refresh += t0.elapsed();
         if self.stale() {
             self.film_dirty = true;
@@ -354,9 +360,46 @@ impl Worker {
         st.progress.remaining = Some(Duration::ZERO);
     }
 
+    /// Whether the render is done after `passes` passes: its budget met, or the scene's
+    /// noise target (a relative error, the root of relMSE) reached by the estimate, once
+    /// every pixel has had the samples adaptive sampling starts from.
     fn budget_met(&self, passes: u32) -> bool {
         let st = self.shared.lock();
-        st.budget.met(passes, st.elapsed())
+        if st.budget.met(passes, st.elapsed()) {
+            return true;
+        }
+        let target = self.scene.as_ref().map_or(0.0, |s| s.settings.noise as f64);
+        target > 0.0
+            && passes >= adaptive::MIN_SAMPLES
+            && noise::estimated_rel_mse(&st.film).is_some_and(|e| e <= target * target)
+    }
+
+    /// The pixels the next uniform pass samples, when adaptive sampling is on and the
+    /// budget leaves it room (a time budget, none, or a noise target: a budget of samples
+    /// alone gives every pixel its samples); None: every pixel.
+    fn adaptive_mask(&mut self) -> Option<Vec<bool>> {
+        let scene = self.scene.as_ref()?;
+        if !scene.settings.adaptive || !self.integ().adaptive_sampling() {
+            return None;
+        }
+        let mut st = self.shared.lock();
+        if matches!(st.budget, Budget::Samples(_)) && scene.settings.noise <= 0.0 {
+            return None;
+        }
+        // The choice is made again after every eighth of the passes so far: the image
+        // changes slowly, and a choice costs about as much as a pass over a third of it.
+        let k = self.steps.refine_next;
+        let again = self.sampled_at.is_none_or(|at| k >= at + (at / 8).max(1));
+        if st.sampled.len() == st.film.pixels.len() && !again {
+            return Some(st.sampled.clone());
+        }
+        let mask = adaptive::pixels_to_sample(&st.film)?;
+        let sampled = mask.iter().filter(|&&m| m).count();
+        st.stats.adaptive_share = Some(sampled as f32 / mask.len().max(1) as f32);
+        st.sampled = mask.clone();
+        drop(st);
+        self.sampled_at = Some(k);
+        Some(mask)
     }
 
     /// Blocks a tile from starting while the user holds the render (an edit, a resume or

@@ -523,7 +523,7 @@ impl Iterative for Vcm {
         }
         let splats = film.image();
         for ((px, (l, count)), splat) in self.pixels.iter_mut().zip(&camera).zip(splats) {
-            px.add(*l + splat);
+            px.add_numbered(*l + splat, self.iterations);
             counter.add(count);
         }
         counter.estimates += u64::from(w * h);

@@ -57,6 +57,10 @@ pub struct RenderSettings {
     /// Where camera paths draw their numbers (an added key): "sobol" (default) or
     /// "independent".
     pub sampler: SamplerKind,
+    /// Adaptive sampling where the budget allows it (an added key, `core::adaptive`).
+    pub adaptive: bool,
+    /// The relative error (root relMSE) to stop at; 0: no target (an added key).
+    pub noise: f32,
     /// The integrators' own settings (`render::integrator_specs`).
     pub params: Params,
 }
@@ -71,6 +75,8 @@ impl Default for RenderSettings {
             background: [0.0; 3],
             seed: 0,
             sampler: SamplerKind::Sobol,
+            adaptive: true,
+            noise: 0.0,
             params: Params::defaults(render::integrator_specs()),
         };
         r.set_common(&Params::defaults(render::COMMON));

@@ -28,7 +28,25 @@ pub static COMMON: &[Spec] = &[
     Spec::choice("sampler", "Sampler", "sobol", SamplerKind::NAMES)
         .invalidates(Stage::Photons)
         .doc("Owen-scrambled Sobol or independent numbers"),
+    Spec::bool("adaptive", "Adaptive sampling", true)
+        .invalidates(Stage::Nothing)
+        .doc("passes sample where the estimated error is (with a time budget, in the app, or to a noise target)"),
+    Spec::float("noise", "Noise target", 0.0, Range::NonNegative)
+        .slider(0.0, 0.2, 0.001)
+        .check(at_most_one)
+        .invalidates(Stage::Nothing)
+        .doc("stop when the estimated relative error (the root of relMSE) falls to this; 0: off"),
 ];
+
+/// A relative error above 1 is no target.
+fn at_most_one(v: &Value) -> Result<(), String> {
+    match v {
+        Value::Float(x) if *x > 1.0 => {
+            Err(format!("{x} is a relative error above 1 (100%); at most 1, 0 for no target"))
+        }
+        _ => Ok(()),
+    }
+}
 
 /// The key naming the integrator, with the invalidation its change brings.
 pub const INTEGRATOR_KEY: &str = "integrator";
@@ -55,6 +73,8 @@ impl RenderSettings {
         p.insert("background", Value::Triple(self.background));
         p.insert("seed", Value::Int(self.seed));
         p.insert("sampler", Value::Choice(self.sampler.name()));
+        p.insert("adaptive", Value::Bool(self.adaptive));
+        p.insert("noise", Value::Float(self.noise));
         p
     }
 
@@ -66,6 +86,8 @@ impl RenderSettings {
         self.background = p.triple("background");
         self.seed = p.u64("seed");
         self.sampler = SamplerKind::parse(p.choice("sampler")).expect("a sampler of NAMES");
+        self.adaptive = p.bool("adaptive");
+        self.noise = p.f32("noise");
     }
 
     /// The chosen integrator's own settings.
