@@ -22,7 +22,9 @@ present drjit aborted on this machine; see ../shared/tools/mitsuba_reference.py)
 Usage:
     python3 scripts/equal_time.py scenes/box_glass_mirror.toml [...] --seconds 30
         [--reference-spp 4096] [--rounds 1] [--threads 2] [--out /tmp/caustic-equal-time]
-        [--integrators path,photon,sppm] [--no-mitsuba]
+        [--integrators path,photon,sppm,path@uniform] [--no-mitsuba]
+    An integrator NAME@uniform renders with adaptive sampling off (`--adaptive off`), beside the
+    default; the table's last column is caustic's own noise estimate over the measured relMSE.
     With several budgets (--seconds 8,30,240) it also writes --out/SCENE_error_vs_time.csv and
     its log-log plot, SCENE_error_vs_time.png (`caustic bench plot`).
 """
@@ -54,13 +56,18 @@ def mitsuba(scene, out, spp, seed, pass_spp):
 
 
 def caustic(binary, scene, out, seconds, seed, threads, integrator):
-    """Renders with caustic's `integrator` for `seconds`; returns (whole-process seconds, spp);
-    `caustic.cpu` is the process's CPU time."""
+    """Renders with caustic's `integrator` for `seconds` (`NAME@uniform`: with adaptive
+    sampling off); returns (whole-process seconds, spp); `caustic.cpu` is the process's CPU
+    time and `caustic.estimate` the relMSE it estimated of its own image (NaN if none)."""
+    name, _, variant = integrator.partition("@")
+    extra = ["--adaptive", "off"] if variant == "uniform" else []
     t0, c0 = time.perf_counter(), child_cpu()
     r = subprocess.run([binary, "render", scene, "-o", out, "--time", str(seconds), "--seed", str(seed),
-                        "--integrator", integrator, "--threads", str(threads)], check=True, capture_output=True, text=True)
+                        "--integrator", name, "--threads", str(threads)] + extra, check=True, capture_output=True, text=True)
     wall = time.perf_counter() - t0
     caustic.cpu = child_cpu() - c0
+    e = re.search(r"noise estimate: relMSE ([0-9.eE+-]+)", r.stdout)
+    caustic.estimate = float(e.group(1)) if e else float("nan")
     m = re.search(r"(\d+) spp", r.stdout + r.stderr)
     return wall, int(m.group(1)) if m else -1
 
@@ -128,13 +135,15 @@ def main():
                     cpath = os.path.join(a.out, f"{name}_{integ}_{tag}_{r}.exr")
                     t, spp = caustic(a.caustic, scene, cpath, seconds, 11 + r, a.threads, integ)
                     img = read_exr(cpath)
-                    res[integ].append((max(rel_mse(img, ref) - ref_noise, 0.0), t, spp, img.mean(), caustic.cpu))
+                    res[integ].append((max(rel_mse(img, ref) - ref_noise, 0.0), t, spp, img.mean(), caustic.cpu,
+                                       caustic.estimate))
                 if not a.no_mitsuba:
                     mpath = os.path.join(a.out, f"{name}_mitsuba_{tag}_{r}.exr")
                     t, spp = mitsuba(scene, mpath, m_spp, 101 + r, a.mitsuba_pass_spp)
                     img = read_exr(mpath)
-                    res["mitsuba"].append((max(rel_mse(img, ref) - ref_noise, 0.0), t, spp, img.mean(), mitsuba.cpu))
-            med = {k: tuple(float(np.median([x[i] for x in v])) for i in range(5)) for k, v in res.items()}
+                    res["mitsuba"].append((max(rel_mse(img, ref) - ref_noise, 0.0), t, spp, img.mean(), mitsuba.cpu,
+                                           float("nan")))
+            med = {k: tuple(float(np.median([x[i] for x in v])) for i in range(6)) for k, v in res.items()}
             rows.append((name, seconds, med, ref.mean()))
             for k, c in med.items():
                 print(f"{name} {k} {tag}: relMSE {c[0]:.4g} in {c[1]:.1f} s ({c[2]:.0f} spp, mean {c[3]:.5f}, CPU {c[4]:.1f} s); "
@@ -146,8 +155,8 @@ def main():
         print(f"\n{seconds:g} s each, {a.threads} threads, {a.rounds} round(s), reference: Mitsuba 2 x {a.reference_spp} spp"
               f"{'' if a.no_twin_correction else ' (its noise subtracted)'}\n")
         print("| scene | renderer | relMSE | s | spp | relMSE / caustic path's | efficiency / Mitsuba's | by CPU time "
-              "| mean / reference's |")
-        print("|---|---|---|---|---|---|---|---|---|")
+              "| mean / reference's | its estimate / relMSE |")
+        print("|---|---|---|---|---|---|---|---|---|---|")
         for name, sec, med, ref_mean in rows:
             if sec != seconds:
                 continue
@@ -157,8 +166,9 @@ def main():
                 eff_cpu = f"{(m[0] * m[4]) / (c[0] * c[4]):.2f}" if m and c[0] > 0 else "-"
                 vs_path = f"{c[0] / p[0]:.2f}" if p and p[0] > 0 else "-"
                 label = "Mitsuba 3 path" if k == "mitsuba" else f"caustic {k}"
+                est = f"{c[5] / c[0]:.2f}" if c[5] == c[5] and c[0] > 0 else "-"
                 print(f"| {name} | {label} | {c[0]:.4g} | {c[1]:.1f} | {c[2]:.0f} | {vs_path} | {eff} | {eff_cpu} "
-                      f"| {c[3] / ref_mean:.4f} |")
+                      f"| {c[3] / ref_mean:.4f} | {est} |")
 
 
 def plot(a, name, rows):

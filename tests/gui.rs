@@ -163,3 +163,53 @@ fn looking_at_every_editor_of_every_scene_changes_nothing() {
         }
     }
 }
+
+/// Render > Stop refining > "at noise" sets the scene's noise target (1% by default) for
+/// the session, and "never" takes it off again.
+#[test]
+fn stop_refining_at_noise_sets_the_scenes_target() {
+    let mut h = harness();
+    assert_eq!(h.state().editor.doc.render.noise, 0.0);
+    h.get_by_role_and_label(egui::accesskit::Role::Button, "Render").click();
+    h.step();
+    h.step();
+    h.get_by_label("at noise").click();
+    h.step();
+    h.step();
+    let ed = &h.state().editor;
+    assert!((ed.doc.render.noise - 0.01).abs() < 1e-6, "{}", ed.doc.render.noise);
+    assert!((ed.session.doc().render.noise - 0.01).abs() < 1e-6);
+    if h.query_by_label("never").is_none() {
+        h.get_by_role_and_label(egui::accesskit::Role::Button, "Render").click();
+        h.step();
+        h.step();
+    }
+    h.get_by_label("never").click();
+    h.step();
+    h.step();
+    assert_eq!(h.state().editor.doc.render.noise, 0.0);
+}
+
+/// The overlays of the estimated error and of the sample counts draw with their legends.
+#[test]
+fn error_and_sample_count_overlays_have_legends() {
+    use caustic::app::viewport::Overlay;
+    let mut h = harness();
+    let start = std::time::Instant::now();
+    while h.state().editor.session.progress().spp < 3
+        && start.elapsed() < std::time::Duration::from_secs(60)
+    {
+        h.step();
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    for (overlay, unit) in
+        [(Overlay::PixelError, "relMSE per pixel"), (Overlay::SampleCount, "samples per pixel")]
+    {
+        h.state_mut().viewport.overlay = overlay;
+        h.step();
+        h.step();
+        let legend = h.state().viewport.legend.expect("a legend");
+        assert_eq!(legend.unit, unit);
+        assert!(legend.lo > 0.0 && legend.hi > legend.lo, "{legend:?}");
+    }
+}

@@ -1,5 +1,6 @@
-//! The viewport: the session's progressive image as a texture with an overlay (edge mask or
-//! photon density) blended over it; an image view like an HDR viewer's (fit, 1:1, up to 32x
+//! The viewport: the session's progressive image as a texture with an overlay (edge mask,
+//! photon density, the estimated error per pixel or adaptive sampling's sample counts)
+//! blended over it; an image view like an HDR viewer's (fit, 1:1, up to 32x
 //! with crisp pixels, panned by the middle button or Alt-drag, zoomed by Ctrl-scroll) and a
 //! pixel inspector under the cursor; the camera's orbit, pan and dolly on the other gestures.
 
@@ -14,6 +15,18 @@ pub enum Overlay {
     EdgeMask,
     CausticDensity,
     GlobalDensity,
+    /// Each pixel's estimated share of relMSE (`noise::pixel_errors`).
+    PixelError,
+    /// Each pixel's uniform samples (adaptive sampling's choice).
+    SampleCount,
+}
+
+/// An overlay's colour scale: its range (log) and what it measures.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Legend {
+    pub lo: f32,
+    pub hi: f32,
+    pub unit: &'static str,
 }
 
 pub struct Viewport {
@@ -21,8 +34,8 @@ pub struct Viewport {
     pub overlay: Overlay,
     pub opacity: f32,
     pub exposure: f32,
-    /// The density range of the overlay legend (photons/m^2).
-    pub legend: Option<(f32, f32)>,
+    /// The overlay's colour scale, when it has one.
+    pub legend: Option<Legend>,
     /// Frames drawn.
     pub frames: u64,
     /// Screen pixels per image pixel; None fits the image to the panel.
@@ -181,8 +194,8 @@ impl Viewport {
             }
         }
         self.view_keys(ui, scale, fit);
-        if let Some((lo, hi)) = self.legend {
-            legend(ui, area, lo, hi);
+        if let Some(l) = self.legend {
+            legend(ui, area, l.lo, l.hi);
         }
         if let Some((x, y)) = self.hovered
             && let Some(info) = editor.session.pixel(x, y)
@@ -243,11 +256,21 @@ impl Viewport {
                     if values.len() != w * h {
                         return None;
                     }
-                    let max = values.iter().fold(0.0f32, |m, &v| m.max(v));
-                    let hi = 10f32.powf(max.max(1.0).log10().ceil());
-                    let lo = hi * 1e-4;
-                    self.legend = Some((lo, hi));
-                    Some(false_colour_log(&values, lo, hi))
+                    Some(self.log_layer(&values, 1e-4, "photons/m^2"))
+                })
+            }
+            Overlay::PixelError => {
+                let errors = editor.session.pixel_errors();
+                (errors.len() == w * h).then(|| {
+                    let values: Vec<f32> = errors.iter().map(|e| e.unwrap_or(0.0)).collect();
+                    self.log_layer(&values, 1e-5, "relMSE per pixel")
+                })
+            }
+            Overlay::SampleCount => {
+                let counts = editor.session.film_counts();
+                (counts.len() == w * h).then(|| {
+                    let values: Vec<f32> = counts.iter().map(|&c| c as f32).collect();
+                    self.log_layer(&values, 1e-2, "samples per pixel")
                 })
             }
         };
@@ -262,6 +285,18 @@ impl Viewport {
                 }
             }
         }
+    }
+}
+
+impl Viewport {
+    /// `values` in false colour on a log scale from the decade above their maximum down by
+    /// `span`, with that scale as the legend.
+    fn log_layer(&mut self, values: &[f32], span: f32, unit: &'static str) -> Vec<u8> {
+        let max = values.iter().copied().filter(|v| v.is_finite()).fold(0.0f32, f32::max);
+        let hi = 10f32.powf(max.max(1e-30).log10().ceil());
+        let lo = hi * span;
+        self.legend = Some(Legend { lo, hi, unit });
+        false_colour_log(values, lo, hi)
     }
 }
 

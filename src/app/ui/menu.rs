@@ -51,6 +51,8 @@ impl CausticApp {
                     (Overlay::EdgeMask, "AA edge mask"),
                     (Overlay::CausticDensity, "Photon density: caustic map"),
                     (Overlay::GlobalDensity, "Photon density: global map"),
+                    (Overlay::PixelError, "Estimated error per pixel"),
+                    (Overlay::SampleCount, "Samples per pixel (adaptive)"),
                 ] {
                     ui.radio_value(&mut self.viewport.overlay, o, name);
                 }
@@ -87,7 +89,28 @@ impl CausticApp {
                 ui.separator();
                 ui.label("Stop refining");
                 let mut stop = self.editor.stop_at;
-                ui.radio_value(&mut stop, StopAt::Never, "never");
+                // A noise target is the scene's `noise` key, with any stop condition.
+                let target = self.editor.doc.render.noise;
+                let mut noise = target;
+                if ui.radio(stop == StopAt::Never && target == 0.0, "never").clicked() {
+                    (stop, noise) = (StopAt::Never, 0.0);
+                }
+                ui.horizontal(|ui| {
+                    let at_noise = target > 0.0;
+                    if ui.radio(at_noise, "at noise").on_hover_text(NOISE_TARGET_HELP).clicked() {
+                        noise = self.stop_noise;
+                    }
+                    let mut percent = 100.0 * self.stop_noise;
+                    let changed = ui
+                        .add(egui::DragValue::new(&mut percent).range(0.01..=100.0).speed(0.05).suffix(" %"))
+                        .changed();
+                    if changed {
+                        self.stop_noise = percent / 100.0;
+                        if at_noise {
+                            noise = self.stop_noise;
+                        }
+                    }
+                });
                 let samples = self.editor.doc.render.samples;
                 ui.radio_value(&mut stop, StopAt::Samples, format!("at the scene's samples ({samples} spp)"));
                 ui.horizontal(|ui| {
@@ -104,6 +127,9 @@ impl CausticApp {
                 });
                 if stop != self.editor.stop_at {
                     self.editor.set_stop_at(stop);
+                }
+                if noise != target {
+                    self.editor.edit(|d| d.render.noise = noise);
                 }
                 ui.separator();
                 if ui.button("Restart").clicked() {
@@ -122,3 +148,10 @@ impl CausticApp {
         });
     }
 }
+
+/// What the noise target and the status bar's noise figure measure, and what they miss.
+pub const NOISE_TARGET_HELP: &str = "Stops refining once the estimated relative error (the root of relMSE, \
+as `caustic compare` measures it against a reference) is at or below this, after at least 16 passes. \
+The estimate compares each pixel's latest block of samples with those before it. It cannot see \
+error every sample shares: the blur of photon mapping and SPPM, or the noise of one set of photon \
+maps; SPPM gives no estimate.";

@@ -67,6 +67,8 @@ pub struct CausticApp {
     frame_profile: Option<super::frame_profile::FrameProfile>,
     /// The time the "stop after" field offers, in seconds.
     stop_seconds: f32,
+    /// The relative error "Stop refining at noise" sets.
+    stop_noise: f32,
     /// Scene files being read and compiled.
     loading: usize,
     /// The command line's (scene, reference): the reference is taken once that scene has
@@ -121,6 +123,7 @@ impl CausticApp {
             notice: None,
             frame_profile: super::frame_profile::FrameProfile::from_env(),
             stop_seconds: 60.0,
+            stop_noise: 0.01,
             loading: 0,
             reference_after_load: None,
         }
@@ -355,29 +358,34 @@ impl CausticApp {
     fn status(&mut self, ui: &mut egui::Ui, p: &crate::core::session::Progress) {
         let st = self.editor.session.stats();
         let latest = self.viewport.comparison.latest().copied();
-        let mut noise = String::new();
-        if let Some(e) = latest.and_then(|l| l.estimated) {
-            noise += &format!(" | noise ±{:.2}% (relMSE {e:.1e})", 100.0 * e.sqrt());
-        }
-        if let Some(e) = latest.and_then(|l| l.rel_mse) {
-            noise += &format!(" | relMSE vs reference {e:.2e}");
-        }
+        let noise = latest
+            .and_then(|l| l.estimated)
+            .map(|e| format!("| noise ±{:.2}% (relMSE {e:.1e})", 100.0 * e.sqrt()));
+        let reference = latest
+            .and_then(|l| l.rel_mse)
+            .map_or(String::new(), |e| format!(" | relMSE vs reference {e:.2e}"));
         let pass = if p.paused { "Paused".to_string() } else { format!("{:?}", p.pass) };
         ui.horizontal(|ui| {
             ui.label(format!(
-                "{pass} | {} spp | {:.1} s | {:.2} Mrays/s{noise} | edges {}",
+                "{pass} | {} spp | {:.1} s | {:.2} Mrays/s",
                 p.spp,
                 p.elapsed.as_secs_f64(),
                 p.rays_per_second / 1e6,
-                st.edge_pixels
             ));
+            if let Some(n) = noise {
+                ui.label(n).on_hover_text(menu::NOISE_TARGET_HELP);
+            }
+            ui.label(format!("{reference} | edges {}", st.edge_pixels));
+            if let Some(share) = st.adaptive_share {
+                ui.label(format!("| adaptive: {:.0}% of pixels a pass", 100.0 * share));
+            }
             if !st.skipped.is_empty() {
                 let skipped: Vec<String> = st.skipped.iter().map(|s| s.to_string()).collect();
                 ui.label(format!("| skipped: {}", skipped.join("; ")))
                     .on_hover_text(st.report.lines().join("\n"));
             }
-            if let Some((lo, hi)) = self.viewport.legend {
-                ui.label(format!("| density {lo:.0e} .. {hi:.0e} photons/m^2 (log)"));
+            if let Some(l) = self.viewport.legend {
+                ui.label(format!("| overlay {:.0e} .. {:.0e} {} (log)", l.lo, l.hi, l.unit));
             }
             if let Some(n) = &self.notice {
                 ui.label(format!("| {n}"));
