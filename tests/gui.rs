@@ -164,15 +164,20 @@ fn looking_at_every_editor_of_every_scene_changes_nothing() {
     }
 }
 
+/// Clicks the Render menu open (it shows a frame later).
+fn open_render_menu(h: &mut Harness<'static, CausticApp>) {
+    h.get_by_role_and_label(egui::accesskit::Role::Button, "Render").click();
+    h.step();
+    h.step();
+}
+
 /// Render > Stop refining > "at noise" sets the scene's noise target (1% by default) for
 /// the session, and "never" takes it off again.
 #[test]
 fn stop_refining_at_noise_sets_the_scenes_target() {
     let mut h = harness();
     assert_eq!(h.state().editor.doc.render.noise, 0.0);
-    h.get_by_role_and_label(egui::accesskit::Role::Button, "Render").click();
-    h.step();
-    h.step();
+    open_render_menu(&mut h);
     h.get_by_label("at noise").click();
     h.step();
     h.step();
@@ -180,9 +185,7 @@ fn stop_refining_at_noise_sets_the_scenes_target() {
     assert!((ed.doc.render.noise - 0.01).abs() < 1e-6, "{}", ed.doc.render.noise);
     assert!((ed.session.doc().render.noise - 0.01).abs() < 1e-6);
     if h.query_by_label("never").is_none() {
-        h.get_by_role_and_label(egui::accesskit::Role::Button, "Render").click();
-        h.step();
-        h.step();
+        open_render_menu(&mut h);
     }
     h.get_by_label("never").click();
     h.step();
