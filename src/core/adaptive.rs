@@ -3,8 +3,8 @@
 //! there lowers it by about v / n^2: the pass samples the pixels where that gain is not far
 //! below the image's typical gain, so that over the passes the samples go where they lower
 //! the image's error most (n proportional to the noise's standard deviation, the allocation
-//! of least total error for a number of samples). A pixel's v is read from its eight
-//! neighbours (their `noise::pixel_errors` times their sample counts), never from its own
+//! of least total error for a number of samples). A pixel's v is read from the 24 pixels
+//! around it (their `noise::pixel_errors` times their sample counts), never from its own
 //! samples: a rule that stops sampling a pixel because its own samples agree keeps the
 //! pixels that have not yet met their rare bright paths dark (the frosted ball's image read
 //! 0.23% low in 10 s). So the pixels around a noisy one are sampled too, as Cycles grows its
@@ -16,6 +16,19 @@ use crate::core::film::Film;
 use crate::core::metrics::trimmed_mean;
 use crate::core::noise::pixel_errors;
 use rayon::prelude::*;
+
+/// How far a pixel's neighbourhood reaches (2: the 5 x 5 pixels around it, itself left
+/// out). A pixel's own variance estimate rests on one firefly or none; over 3 x 3 the
+/// allocation followed the fireflies, and the path-traced box came out 5% worse than
+/// uniform at 30 s.
+const NEIGHBOURHOOD: usize = 2;
+
+/// No pixel falls below 1/LEAST_SHARE of the samples the most sampled pixel has. A noise
+/// estimate cannot see the rare bright paths a pixel has not met yet (a path-traced caustic),
+/// and with no floor the path tracer gave the ring's quiet-looking pixels 16 samples while
+/// others took 8000: the image came out 1.3% dark at 30 s, its trimmed relMSE a third of
+/// uniform sampling's.
+pub const LEAST_SHARE: u32 = 4;
 
 /// Uniform samples every pixel gets before adaptive sampling passes any over.
 pub const MIN_SAMPLES: u32 = 16;
@@ -45,8 +58,9 @@ pub fn pixels_to_sample(film: &Film) -> Option<Vec<bool>> {
         .map(|i| {
             let (x, y) = (i % w, i / w);
             let (mut sum, mut n) = (0.0f32, 0u32);
-            for ny in y.saturating_sub(1)..(y + 2).min(h) {
-                for nx in x.saturating_sub(1)..(x + 2).min(w) {
+            let r = NEIGHBOURHOOD;
+            for ny in y.saturating_sub(r)..(y + r + 1).min(h) {
+                for nx in x.saturating_sub(r)..(x + r + 1).min(w) {
                     if let (true, Some(v)) = (ny * w + nx != i, variance[ny * w + nx]) {
                         sum += v;
                         n += 1;
@@ -59,8 +73,15 @@ pub fn pixels_to_sample(film: &Film) -> Option<Vec<bool>> {
         .collect();
     let typical = trimmed_mean(gain.iter().flatten().copied().collect())? as f32;
     let threshold = SKIP_BELOW * typical;
-    // A pixel whose neighbours have no estimate (non-finite sums) is sampled.
-    Some(gain.iter().map(|g| g.is_none_or(|g| g >= threshold)).collect())
+    let most = film.pixels.iter().map(|p| p.count).max().unwrap_or(0);
+    // A pixel whose neighbours have no estimate (non-finite sums) is sampled, and so is one
+    // that has fallen to a `LEAST_SHARE` of the most samples any pixel has.
+    Some(
+        gain.iter()
+            .zip(&film.pixels)
+            .map(|(g, p)| g.is_none_or(|g| g >= threshold) || p.count * LEAST_SHARE <= most)
+            .collect(),
+    )
 }
 
 #[cfg(test)]
@@ -101,8 +122,8 @@ mod tests {
         assert!(share > 0.97, "{share}");
     }
 
-    /// A noisy patch on a quiet image: the patch and the pixels next to it are sampled, the
-    /// rest passed over.
+    /// A noisy patch on a quiet image: the patch and the two pixels around it are sampled,
+    /// the rest passed over.
     #[test]
     fn the_noisy_patch_and_its_border_are_sampled() {
         let patch = |x: u32, y: u32| (20..30).contains(&x) && (20..30).contains(&y);
@@ -111,7 +132,7 @@ mod tests {
         for y in 0..64u32 {
             for x in 0..64u32 {
                 let m = mask[(y * 64 + x) as usize];
-                let near = (19..31).contains(&x) && (19..31).contains(&y);
+                let near = (18..32).contains(&x) && (18..32).contains(&y);
                 assert_eq!(m, near, "({x}, {y})");
             }
         }
