@@ -368,9 +368,13 @@ impl Worker {
         if st.budget.met(passes, st.elapsed()) {
             return true;
         }
+        // The estimate is read after every sixteenth of the passes so far (a pass over a
+        // small image can take less time than the estimate), so the render may go up to 6%
+        // past the target.
         let target = self.scene.as_ref().map_or(0.0, |s| s.settings.noise as f64);
         target > 0.0
             && passes >= adaptive::MIN_SAMPLES
+            && passes.is_multiple_of((passes / 16).max(1))
             && noise::estimated_rel_mse(&st.film).is_some_and(|e| e <= target * target)
     }
 
