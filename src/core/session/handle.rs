@@ -217,9 +217,23 @@ impl Session {
     }
 
     /// Each pixel's estimated share of relMSE (`noise::pixel_errors`; None below two
-    /// samples), row-major.
-    pub fn pixel_errors(&self) -> Vec<Option<f32>> {
-        crate::core::noise::pixel_errors(&self.shared.lock().film)
+    /// samples), row-major: computed once per sample count, from a copy of the film taken
+    /// under the lock and read outside it, so a viewer drawing the overlay every frame
+    /// neither repeats the work nor holds the render threads.
+    pub fn pixel_errors(&self) -> super::state::PixelErrors {
+        let (key, film) = {
+            let st = self.shared.lock();
+            let key = (st.progress.generation, st.progress.spp);
+            if let Some((k, e)) = &st.pixel_errors
+                && *k == key
+            {
+                return e.clone();
+            }
+            (key, st.film.clone())
+        };
+        let errors = std::sync::Arc::new(crate::core::noise::pixel_errors(&film));
+        self.shared.lock().pixel_errors = Some((key, errors.clone()));
+        errors
     }
 
     /// The pixels the last adaptive pass sampled (empty when no pass was adaptive).

@@ -12,6 +12,9 @@ use std::sync::atomic::AtomicU64;
 use std::sync::{Condvar, Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
+/// Each pixel's estimated share of relMSE (`noise::pixel_errors`), shared with viewers.
+pub type PixelErrors = std::sync::Arc<Vec<Option<f32>>>;
+
 pub(super) struct State {
     pub doc: SceneDoc,
     pub pending: Option<SceneDoc>,
@@ -43,6 +46,9 @@ pub(super) struct State {
     pub sampled: Vec<bool>,
     /// The estimated relMSE at (generation, spp), computed by the first snapshot there.
     pub noise: Option<((u64, u32), Option<f64>)>,
+    /// The per-pixel errors at (generation, spp), for the error overlay: computed once per
+    /// sample count, not once per frame.
+    pub pixel_errors: Option<((u64, u32), PixelErrors)>,
 }
 
 impl State {
@@ -68,6 +74,7 @@ impl State {
             density: None,
             sampled: Vec::new(),
             noise: None,
+            pixel_errors: None,
         }
     }
 
