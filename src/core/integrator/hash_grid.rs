@@ -16,7 +16,6 @@ use std::ops::ControlFlow;
 
 #[derive(Default)]
 pub struct HashGrid {
-    origin: Vec3,
     inv_cell: f32,
     radius2: f32,
     /// Bucket b holds `indices[starts[b]..starts[b + 1]]`.
@@ -30,11 +29,9 @@ impl HashGrid {
         if points.is_empty() || radius.is_nan() || radius <= 0.0 {
             return HashGrid::default();
         }
-        let origin = points.iter().fold(Vec3::INFINITY, |a, &p| a.min(p));
         let inv_cell = 1.0 / (2.0 * radius);
         let buckets = points.len();
         let mut grid = HashGrid {
-            origin,
             inv_cell,
             radius2: radius * radius,
             starts: Vec::new(),
@@ -50,7 +47,7 @@ impl HashGrid {
     }
 
     fn cell_of(&self, p: Vec3) -> IVec3 {
-        ((p - self.origin) * self.inv_cell).floor().as_ivec3()
+        cell_of(p, self.inv_cell)
     }
 
     fn bucket(&self, c: IVec3) -> usize {
@@ -77,7 +74,7 @@ impl HashGrid {
         if self.indices.is_empty() {
             return ControlFlow::Continue(());
         }
-        let f = (p - self.origin) * self.inv_cell;
+        let f = in_cells(p, self.inv_cell);
         let c = f.floor();
         let frac = f - c;
         let c = c.as_ivec3();
@@ -105,6 +102,23 @@ impl HashGrid {
         }
         ControlFlow::Continue(())
     }
+}
+
+/// `p` in units of a grid's cells (`1 / inv_cell` wide), whose cell boundaries lie half a
+/// cell off the world's origin. The origin is the world's, not a corner of the points' box:
+/// photons and sites land far out on infinite planes (30 km on scenes/frosted_caustic.toml),
+/// and measured from such a corner, a position near the scene rounded to a multiple of 2 m,
+/// so that every point within a metre of it fell in one cell (a final-gather lookup there
+/// scanned 320 sites to find 9). The half cell keeps walls at round coordinates (a box's
+/// x = -1 in cells of 0.2) inside cells rather than on their boundaries, where their balls
+/// would fill two cells each (cornell's lookups were 6% slower so).
+fn in_cells(p: Vec3, inv_cell: f32) -> Vec3 {
+    p * inv_cell + Vec3::splat(0.5)
+}
+
+/// The cell of a grid with cells `1 / inv_cell` wide that holds `p` (see [`in_cells`]).
+fn cell_of(p: Vec3, inv_cell: f32) -> IVec3 {
+    in_cells(p, inv_cell).floor().as_ivec3()
 }
 
 /// The bucket of cell `c` among `buckets`.
@@ -146,9 +160,9 @@ pub struct BallGrid {
 /// The balls of one octave of radius.
 #[derive(Default)]
 struct BallLevel {
-    /// The box around the level's balls (its lower corner is the grid's origin): a point
-    /// outside it, a photon far from every visible point, costs no hash.
-    origin: Vec3,
+    /// The box around the level's balls: a point outside it, a photon far from every
+    /// visible point, costs no hash.
+    lower: Vec3,
     upper: Vec3,
     inv_cell: f32,
     /// Bucket b holds `balls[starts[b]..starts[b + 1]]`, each ball at most once.
@@ -197,7 +211,7 @@ impl BallGrid {
     /// that contains `p`, `d2` the squared distance from its centre.
     pub fn for_each_containing(&self, p: Vec3, mut visit: impl FnMut(usize, f32)) {
         for level in &self.levels {
-            if p.cmplt(level.origin).any() || p.cmpgt(level.upper).any() {
+            if p.cmplt(level.lower).any() || p.cmpgt(level.upper).any() {
                 continue;
             }
             let b = hash_cell(level.cell_of(p), level.starts.len() - 1);
@@ -211,17 +225,32 @@ impl BallGrid {
     }
 }
 
+#[cfg(test)]
+impl BallGrid {
+    /// How many balls a query at `p` reads (those of its buckets), for the tests.
+    fn scanned_at(&self, p: Vec3) -> usize {
+        self.levels
+            .iter()
+            .filter(|l| !(p.cmplt(l.lower).any() || p.cmpgt(l.upper).any()))
+            .map(|l| {
+                let b = hash_cell(l.cell_of(p), l.starts.len() - 1);
+                (l.starts[b + 1] - l.starts[b]) as usize
+            })
+            .sum()
+    }
+}
+
 impl BallLevel {
     fn build(centers: &[Vec3], radii: &[f32], members: &[u32]) -> BallLevel {
         let max_r = members.iter().map(|&i| radii[i as usize]).fold(0.0f32, f32::max);
-        let origin = members.iter().fold(Vec3::INFINITY, |a, &i| {
+        let lower = members.iter().fold(Vec3::INFINITY, |a, &i| {
             a.min(centers[i as usize] - Vec3::splat(radii[i as usize]))
         });
         let upper = members.iter().fold(Vec3::NEG_INFINITY, |a, &i| {
             a.max(centers[i as usize] + Vec3::splat(radii[i as usize]))
         });
         let mut level =
-            BallLevel { origin, upper, inv_cell: 1.0 / (2.0 * max_r), ..Default::default() };
+            BallLevel { lower, upper, inv_cell: 1.0 / (2.0 * max_r), ..Default::default() };
         let buckets = members.len();
         let mut pairs = Vec::with_capacity(2 * members.len());
         let mut seen = Vec::with_capacity(27);
@@ -229,7 +258,7 @@ impl BallLevel {
             let (c, r) = (centers[i as usize], radii[i as usize]);
             let (lo, hi) = (level.cell_of(c - Vec3::splat(r)), level.cell_of(c + Vec3::splat(r)));
             // Two cells per axis, or three where the ball is tiny beside its distance from
-            // the origin and rounding widens it (a visible point far away through glass,
+            // the world's origin and rounding widens it (a visible point far away through glass,
             // late in a long SPPM render).
             seen.clear();
             for z in lo.z..=hi.z {
@@ -258,7 +287,7 @@ impl BallLevel {
     }
 
     fn cell_of(&self, p: Vec3) -> IVec3 {
-        ((p - self.origin) * self.inv_cell).floor().as_ivec3()
+        cell_of(p, self.inv_cell)
     }
 }
 
@@ -330,6 +359,36 @@ mod tests {
             let mut found = Vec::new();
             grid.for_each_containing(c, |j, _| found.push(j));
             assert!(found.contains(&i), "ball {i} not found at its own centre");
+        }
+    }
+
+    /// A few balls far out on an infinite plane (30 km away, as photons land on
+    /// scenes/frosted_caustic.toml's floor) leave the lookups near the scene as cheap as
+    /// without them: with the grid's origin at the balls' lower corner, positions near the
+    /// scene rounded to 2 m and a lookup read every ball within a metre.
+    #[test]
+    fn far_balls_leave_near_lookups_cheap() {
+        let mut rng = Pcg32::new(6, 1);
+        let mut floor = || Vec3::new(rng.next_f32(), 0.0, rng.next_f32());
+        let mut centers: Vec<Vec3> = (0..20_000).map(|_| floor()).collect();
+        let queries: Vec<Vec3> = (0..1000).map(|_| floor()).collect();
+        let near = BallGrid::build(&centers, &vec![0.01; centers.len()]);
+        centers.extend([Vec3::new(-3e7, 0.0, 5e6), Vec3::new(2e7, 0.0, -3e7)]);
+        let far = BallGrid::build(&centers, &vec![0.01; centers.len()]);
+        let mean = |g: &BallGrid| {
+            queries.iter().map(|&q| g.scanned_at(q)).sum::<usize>() as f64 / queries.len() as f64
+        };
+        let (a, b) = (mean(&near), mean(&far));
+        assert!(a < 40.0, "{a} balls read a lookup");
+        assert!(b < 1.5 * a, "{b} balls read a lookup with far balls, {a} without");
+        // And the answers stay exact.
+        for &q in &queries[..100] {
+            let mut found = Vec::new();
+            far.for_each_containing(q, |i, _| found.push(i));
+            found.sort_unstable();
+            let want: Vec<usize> =
+                (0..centers.len()).filter(|&i| (centers[i] - q).length_squared() <= 1e-4).collect();
+            assert_eq!(found, want, "at {q}");
         }
     }
 }
