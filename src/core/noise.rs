@@ -61,10 +61,17 @@ pub fn pixel_variance(p: &PixelSum) -> Option<Vec3> {
 
 /// Every pixel's share of the image's relMSE (row-major; None where `pixel_variance` has
 /// none): its mean's variance over (m^2 + 0.01), the mean of the three channels, as
-/// `metrics::compare` weighs a pixel's error against a reference r. Here m is the median of
-/// the means of the pixel and its eight neighbours, per channel: a pixel's own mean divided
-/// its own firefly away (a firefly that lifts a dark pixel's mean tenfold lowered its share
-/// a hundredfold), and the estimate read half the true error on the path-traced box.
+/// `metrics::compare` weighs a pixel's error against a reference r. Here m is the mean of
+/// the means of the pixel's eight neighbours, per channel, not its own:
+/// - a pixel's own mean divided its own firefly away (a firefly that lifts a dark pixel's
+///   mean tenfold lowered its share a hundredfold), and the estimate read half the true
+///   error on the path-traced box;
+/// - the median of the nine read 2.4-2.6 times the true error on the path-traced ring at
+///   10 s, where the neighbours' mean reads 1.10-1.21 times it (against a 60-s photon
+///   render; the same on the frosted ball and the box, 0.81-1.45 either way): where a
+///   pixel's samples are skewed, a few rare bright paths carrying its light (a caustic
+///   found by chance), most pixels read below their true value, and the median of nine
+///   lies further below it than their mean.
 pub fn pixel_errors(film: &Film) -> Vec<Option<f32>> {
     let (w, h) = (film.width as usize, film.height as usize);
     let means: Vec<Vec3> = film.pixels.iter().map(PixelSum::mean).collect();
@@ -72,38 +79,28 @@ pub fn pixel_errors(film: &Film) -> Vec<Option<f32>> {
         .into_par_iter()
         .map(|i| {
             let var = pixel_variance(&film.pixels[i])?;
-            let m = neighbourhood_median(&means, w, h, i);
+            let m = neighbours_mean(&means, w, h, i);
             let e = var / (m * m + Vec3::splat(RELATIVE_EPSILON));
             Some((e.x + e.y + e.z) / 3.0)
         })
         .collect()
 }
 
-/// The per-channel median of the finite means of pixel `i` and its neighbours.
-fn neighbourhood_median(means: &[Vec3], w: usize, h: usize, i: usize) -> Vec3 {
+/// The per-channel mean of the finite means of pixel `i`'s neighbours (of its own where it
+/// has none: a 1 x 1 image).
+fn neighbours_mean(means: &[Vec3], w: usize, h: usize, i: usize) -> Vec3 {
     let (x, y) = (i % w, i / w);
-    let mut c = [[0.0f32; 9]; 3];
-    let mut n = 0;
+    let (mut sum, mut n) = (Vec3::ZERO, 0u32);
     for ny in y.saturating_sub(1)..(y + 2).min(h) {
         for nx in x.saturating_sub(1)..(x + 2).min(w) {
             let m = means[ny * w + nx];
-            if m.is_finite() {
-                for (k, v) in m.to_array().into_iter().enumerate() {
-                    c[k][n] = v;
-                }
+            if ny * w + nx != i && m.is_finite() {
+                sum += m;
                 n += 1;
             }
         }
     }
-    if n == 0 {
-        return Vec3::ZERO;
-    }
-    let median = |v: &mut [f32]| {
-        v.sort_unstable_by(f32::total_cmp);
-        if v.len() % 2 == 1 { v[v.len() / 2] } else { 0.5 * (v[v.len() / 2 - 1] + v[v.len() / 2]) }
-    };
-    let [r, g, b] = &mut c;
-    Vec3::new(median(&mut r[..n]), median(&mut g[..n]), median(&mut b[..n]))
+    if n == 0 { means[i] } else { sum / n as f32 }
 }
 
 /// The relMSE the image is expected to have against the true one: the mean of the pixels'
@@ -240,5 +237,34 @@ mod tests {
         let mut single = Film::new(2, 2);
         single.pixels.iter_mut().for_each(|p| p.add_numbered(Vec3::ONE, 0));
         assert_eq!(estimated_rel_mse(&single), None);
+    }
+
+    /// Light found only by rare bright paths (a caustic path-traced by chance): each sample
+    /// is 1/c with chance c, else 0, so the true value is 1 and at 1.3 bright samples a
+    /// pixel on average many pixels have met one or none. The estimate reads the error
+    /// within its band (1.34, 1.06 and 1.18 times it here); with the median of the nine
+    /// pixels' means as the denominator it read 4.6, 1.16 and 1.36 times it. Still too high
+    /// where pixels meet 0.6 bright samples on average (c = 0.01 at 64 samples: 2.4 times;
+    /// the median, 40 times).
+    #[test]
+    fn rare_bright_paths_are_measured() {
+        for (chance, n) in [(0.02f32, 64u32), (0.05, 64), (0.01, 256)] {
+            let mut rng = Pcg32::new(11, 4);
+            let mut film = Film::new(60, 60);
+            for p in &mut film.pixels {
+                for s in 0..n {
+                    let bright = rng.next_f32() < chance;
+                    p.add_numbered(Vec3::splat(if bright { 1.0 / chance } else { 0.0 }), s);
+                }
+            }
+            let truth = vec![Vec3::ONE; film.pixels.len()];
+            let actual = compare(&film.image(), &truth).unwrap().rel_mse;
+            let estimate = estimated_rel_mse(&film).unwrap();
+            let ratio = estimate / actual;
+            assert!(
+                (0.67..1.5).contains(&ratio),
+                "c {chance}, {n} spp: {estimate} against {actual}"
+            );
+        }
     }
 }
