@@ -106,12 +106,13 @@ impl HashGrid {
 
 /// `p` in units of a grid's cells (`1 / inv_cell` wide), whose cell boundaries lie half a
 /// cell off the world's origin. The origin is the world's, not a corner of the points' box:
-/// photons and sites land far out on infinite planes (30 km on scenes/frosted_caustic.toml),
-/// and measured from such a corner, a position near the scene rounded to a multiple of 2 m,
-/// so that every point within a metre of it fell in one cell (a final-gather lookup there
-/// scanned 320 sites to find 9). The half cell keeps walls at round coordinates (a box's
-/// x = -1 in cells of 0.2) inside cells rather than on their boundaries, where their balls
-/// would fill two cells each (cornell's lookups were 6% slower so).
+/// photons and sites land far out on infinite planes (3e7 m out on
+/// scenes/frosted_caustic.toml), and measured from such a corner, a position near the scene
+/// rounded to a multiple of 2 m, so that every point within a metre of it fell in one cell
+/// (a final-gather lookup there scanned 320 sites to find 9). The half cell keeps walls at
+/// round coordinates (a box's x = -1 in cells of 0.2) inside cells rather than on their
+/// boundaries, where their balls would fill two cells each (box_glass_mirror's lookups took
+/// 29% of a photon render so, 24-27% with the half cell).
 fn in_cells(p: Vec3, inv_cell: f32) -> Vec3 {
     p * inv_cell + Vec3::splat(0.5)
 }
@@ -362,7 +363,7 @@ mod tests {
         }
     }
 
-    /// A few balls far out on an infinite plane (30 km away, as photons land on
+    /// A few balls far out on an infinite plane (3e7 m away, as photons land on
     /// scenes/frosted_caustic.toml's floor) leave the lookups near the scene as cheap as
     /// without them: with the grid's origin at the balls' lower corner, positions near the
     /// scene rounded to 2 m and a lookup read every ball within a metre.
