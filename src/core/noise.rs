@@ -107,7 +107,12 @@ fn neighbours_mean(means: &[Vec3], w: usize, h: usize, i: usize) -> Vec3 {
 /// `pixel_errors`, the largest 0.1% left out as `metrics::compare` leaves them out, so that
 /// the two figures compare. None while no pixel has two samples.
 pub fn estimated_rel_mse(film: &Film) -> Option<f64> {
-    trimmed_mean(pixel_errors(film).into_iter().flatten().collect())
+    rel_mse_of(&pixel_errors(film))
+}
+
+/// `estimated_rel_mse` from the pixels' errors already computed (`pixel_errors`).
+pub fn rel_mse_of(errors: &[Option<f32>]) -> Option<f64> {
+    trimmed_mean(errors.iter().flatten().copied().collect())
 }
 
 #[cfg(test)]

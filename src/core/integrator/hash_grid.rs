@@ -259,8 +259,8 @@ impl BallLevel {
             let (c, r) = (centers[i as usize], radii[i as usize]);
             let (lo, hi) = (level.cell_of(c - Vec3::splat(r)), level.cell_of(c + Vec3::splat(r)));
             // Two cells per axis, or three where the ball is tiny beside its distance from
-            // the world's origin and rounding widens it (a visible point far away through glass,
-            // late in a long SPPM render).
+            // the world's origin and rounding widens it (a visible point far away through
+            // glass, late in a long SPPM render).
             seen.clear();
             for z in lo.z..=hi.z {
                 for y in lo.y..=hi.y {

@@ -208,7 +208,7 @@ impl Session {
     /// The estimated relMSE of the image (`noise::estimated_rel_mse` of its uniform
     /// samples; the anti-aliasing samples are outside the pixels' sequences).
     pub fn noise_estimate(&self) -> Option<f64> {
-        crate::core::noise::estimated_rel_mse(&self.shared.lock().film)
+        crate::core::noise::rel_mse_of(&self.pixel_errors())
     }
 
     /// Each pixel's uniform samples so far (row-major).
@@ -221,18 +221,18 @@ impl Session {
     /// under the lock and read outside it, so a viewer drawing the overlay every frame
     /// neither repeats the work nor holds the render threads.
     pub fn pixel_errors(&self) -> super::state::PixelErrors {
-        let (key, film) = {
-            let st = self.shared.lock();
-            let key = (st.progress.generation, st.progress.spp);
-            if let Some((k, e)) = &st.pixel_errors
-                && *k == key
-            {
-                return e.clone();
-            }
-            (key, st.film.clone())
-        };
-        let errors = std::sync::Arc::new(crate::core::noise::pixel_errors(&film));
-        self.shared.lock().pixel_errors = Some((key, errors.clone()));
+        let cached = self.shared.lock().cached_pixel_errors();
+        cached.unwrap_or_else(|(key, film)| self.store_pixel_errors(key, &film))
+    }
+
+    /// Computes the per-pixel errors of `film` (unlocked) and keeps them for `key`
+    /// (generation, spp) if the render is still there.
+    fn store_pixel_errors(&self, key: (u64, u32), film: &Film) -> super::state::PixelErrors {
+        let errors = std::sync::Arc::new(crate::core::noise::pixel_errors(film));
+        let mut st = self.shared.lock();
+        if (st.progress.generation, st.progress.spp) == key {
+            st.pixel_errors = Some((key, errors.clone()));
+        }
         errors
     }
 
@@ -254,10 +254,8 @@ impl Session {
         // Only the means (and once per sample count a copy of the uniform samples, for the
         // noise) are read under the lock (the render threads wait on it to add their
         // tiles); the rest comes after.
-        let (width, height, linear, fresh_noise, noise, progress) = {
+        let (width, height, linear, errors, progress) = {
             let st = self.shared.lock();
-            let key = (st.progress.generation, st.progress.spp);
-            let cached = st.noise.filter(|(k, _)| *k == key).map(|(_, e)| e);
             let n = st.film.pixels.len();
             let linear: Vec<Vec3> = (0..n)
                 .map(|i| {
@@ -270,20 +268,10 @@ impl Session {
                 })
                 .collect();
             // The anti-aliasing samples are outside the pixels' numbered sequences.
-            let fresh = cached.is_none().then(|| (key, st.film.clone()));
-            (st.film.width, st.film.height, linear, fresh, cached, st.progress.clone())
+            (st.film.width, st.film.height, linear, st.cached_pixel_errors(), st.progress.clone())
         };
-        let noise = match fresh_noise {
-            Some((key, film)) => {
-                let e = crate::core::noise::estimated_rel_mse(&film);
-                let mut st = self.shared.lock();
-                if (st.progress.generation, st.progress.spp) == key {
-                    st.noise = Some((key, e));
-                }
-                e
-            }
-            None => noise.flatten(),
-        };
+        let errors = errors.unwrap_or_else(|(key, film)| self.store_pixel_errors(key, &film));
+        let noise = crate::core::noise::rel_mse_of(&errors);
         let rgba = to_srgba8(&linear, exposure);
         Snapshot { width, height, rgba, linear, noise, progress }
     }

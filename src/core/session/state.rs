@@ -44,14 +44,22 @@ pub(super) struct State {
     pub density: Option<DensityImage>,
     /// The pixels the last adaptive pass sampled (empty before the first).
     pub sampled: Vec<bool>,
-    /// The estimated relMSE at (generation, spp), computed by the first snapshot there.
-    pub noise: Option<((u64, u32), Option<f64>)>,
     /// The per-pixel errors at (generation, spp), for the error overlay: computed once per
     /// sample count, not once per frame.
     pub pixel_errors: Option<((u64, u32), PixelErrors)>,
 }
 
 impl State {
+    /// The per-pixel errors of the current film if they are kept for its sample count, else
+    /// the key to keep them under and a copy of the film to compute them from (unlocked).
+    pub fn cached_pixel_errors(&self) -> Result<PixelErrors, ((u64, u32), Film)> {
+        let key = (self.progress.generation, self.progress.spp);
+        match &self.pixel_errors {
+            Some((k, e)) if *k == key => Ok(e.clone()),
+            _ => Err((key, self.film.clone())),
+        }
+    }
+
     pub fn new(doc: SceneDoc, budget: Budget) -> State {
         let (w, h) = (doc.camera.width, doc.camera.height);
         State {
@@ -73,7 +81,6 @@ impl State {
             resume: false,
             density: None,
             sampled: Vec::new(),
-            noise: None,
             pixel_errors: None,
         }
     }
