@@ -118,7 +118,7 @@ fn in_cells(p: Vec3, inv_cell: f32) -> Vec3 {
 }
 
 /// The cell of a grid with cells `1 / inv_cell` wide that holds `p` (see [`in_cells`]).
-fn cell_of(p: Vec3, inv_cell: f32) -> IVec3 {
+pub fn cell_of(p: Vec3, inv_cell: f32) -> IVec3 {
     in_cells(p, inv_cell).floor().as_ivec3()
 }
 

@@ -31,6 +31,14 @@ pub fn default_scene_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes")
 }
 
+/// A scene compiled from text that must be valid (tests' inline scenes), its files
+/// relative to the working directory.
+#[cfg(test)]
+pub fn compile_text(src: &str) -> Scene {
+    Scene::compile(&parse_scene(src, None).expect("scene text"), Path::new("."))
+        .expect("a scene that compiles")
+}
+
 /// Parses scene text; `file` is used only to name it in errors.
 pub fn parse_scene(src: &str, file: Option<&Path>) -> Result<SceneDoc, SceneError> {
     let file_buf = file.map(Path::to_path_buf);

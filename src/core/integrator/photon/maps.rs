@@ -3,6 +3,7 @@
 //! global map with irradiance precomputed at every few of its photons; and the k-nearest
 //! radiance estimate that reads a map.
 
+use super::connection::CausticSites;
 use super::irradiance::{CAUSTIC_REACH, GATHER_REACH, IrradianceCache, estimator_map, split_sites};
 use super::map::PhotonMap;
 use super::settings::PhotonSettings;
@@ -45,6 +46,8 @@ pub struct PhotonMaps {
     /// Caustic irradiance precomputed at every few caustic photons, from those of `caustic`:
     /// what a camera ray reads on a diffuse surface.
     pub caustic_irradiance: IrradianceCache,
+    /// The caustic cache's sites, which camera vertices connect to (final gathering only).
+    pub caustic_sites: CausticSites,
     pub visibility: Option<VisibilityMap>,
     pub stats: PhotonStats,
 }
@@ -58,6 +61,7 @@ impl Default for PhotonMaps {
             irradiance: IrradianceCache::default(),
             caustic: PhotonMap::new(Vec::new()),
             caustic_irradiance: IrradianceCache::default(),
+            caustic_sites: CausticSites::default(),
             visibility: None,
             stats: PhotonStats::default(),
         }
@@ -106,14 +110,28 @@ impl PhotonMaps {
         stats.photon_rays = global.rays + caustic.rays;
         stats.trace_time = t0.elapsed();
         let t1 = Instant::now();
+        // With a caustic map, a gather ray reads the caustic where it lands from it, and
+        // the global photons that passed only specular surfaces are left out.
+        let caustic_traced = !caustic.caustic.is_empty();
         let (sites, all) = if s.final_gather > 0 {
             let mut all = global.first_hits;
+            if caustic_traced {
+                all.retain(|p| p.bounces == 0);
+            }
             all.extend(global.indirect.iter().copied());
             split_sites(all)
         } else {
             Default::default()
         };
         let (caustic_sites, caustic) = split_sites(caustic.caustic);
+        let connections = if s.final_gather > 0 {
+            CausticSites::new(caustic_sites.clone(), &caustic, s.max_radius)
+        } else {
+            if caustic_traced {
+                stats.skipped.push(Skip::new("caustic connections", "final_gather = 0"));
+            }
+            CausticSites::default()
+        };
         let shadow = global.shadow;
         let (global_map, (all_map, (caustic_map, visibility))) = rayon::join(
             || {
@@ -168,6 +186,7 @@ impl PhotonMaps {
             irradiance,
             caustic: caustic_map,
             caustic_irradiance,
+            caustic_sites: connections,
             visibility,
             stats,
         }

@@ -5,6 +5,7 @@
 //! indirect light from the global map, read directly or by final gathering (whose rays'
 //! ends take direct light by shadow rays too, and the rest from photons).
 
+pub mod connection;
 pub mod density;
 pub mod irradiance;
 pub mod kernel;
@@ -157,30 +158,47 @@ impl PhotonMapper {
             let end = walk_to_diffuse(scene, ray, bs.weight, budget, sampler, counter, None);
             if let Some(g) = end.vertex {
                 let left = budget - 1 - g.index;
-                sum += g.beta * self.gathered(scene, &g, left, sampler, counter, scratch);
+                // A caustic where the ray landed straight from `v` is also found by the
+                // connections, by their weight.
+                let caustic = if g.index == 0 {
+                    self.maps.caustic_sites.gather_weight(scene, v, &g, s.final_gather)
+                } else {
+                    1.0
+                };
+                sum += g.beta * self.gathered(scene, &g, left, caustic, sampler, counter, scratch);
             }
         }
-        sum / s.final_gather as f32
+        let connected =
+            self.maps.caustic_sites.connect(scene, v, budget - 1, s.final_gather, sampler, counter);
+        sum / s.final_gather as f32 + connected
     }
 
     /// Radiance leaving a diffuse-like surface where a final-gather ray landed, with photons
-    /// of at most `budget` bounces: direct light by next-event estimation, the rest read from
-    /// the precomputed irradiance, else (no cached point on this surface nearby) by a
-    /// k-nearest estimate from the full map. Read from photons, direct light was blurred
+    /// of at most `budget` bounces: direct light by next-event estimation, the caustic from
+    /// the caustic cache (times `caustic`, its MIS weight against the connections), the rest
+    /// read from the precomputed irradiance, else (no cached point on this surface nearby) by
+    /// a k-nearest estimate from the full map. Read from photons, direct light was blurred
     /// over the estimate's disc, and on a floor under a lamp that blur lowered the light a
     /// wall gathered from it: 0.5% of the image (scenes/glass_dragon.toml without its dragon,
     /// against the path tracer), growing with k.
+    #[allow(clippy::too_many_arguments)]
     fn gathered(
         &self,
         scene: &Scene,
         g: &DiffuseVertex,
         budget: u32,
+        caustic: f32,
         sampler: &mut AnySampler,
         counter: &mut RayCounter,
         scratch: &mut Vec<(u32, f32)>,
     ) -> Vec3 {
         let m = scene.material(g.hit.material);
-        let direct = self.direct(scene, g, m, sampler, counter);
+        let mut direct = self.direct(scene, g, m, sampler, counter);
+        if caustic > 0.0 && !self.maps.caustic_sites.is_empty() {
+            let cache = &self.maps.caustic_irradiance;
+            let read = self.cached(cache, g, m, 0..=budget, |_, _| true);
+            direct += caustic * read.unwrap_or(Vec3::ZERO);
+        }
         if let Some(l) = self.cached(&self.maps.irradiance, g, m, 1..=budget, |_, _| true) {
             return direct + l;
         }
@@ -363,6 +381,12 @@ impl Integrator for PhotonMapper {
                 st.irradiance_time.as_secs_f64()
             ));
         }
+        let (sites, cells) = self.maps.caustic_sites.counts();
+        if sites > 0 {
+            figures.push(format!(
+                "camera vertices connect to {sites} caustic photons (their density in {cells} cells)"
+            ));
+        }
         Report { figures, skipped: st.skipped.clone() }
     }
 
@@ -380,8 +404,7 @@ impl Integrator for PhotonMapper {
 mod tests {
     use super::*;
     use crate::core::sampler::MostLikely;
-    use crate::core::scene::parse_scene;
-    use std::path::Path;
+    use crate::core::scene::compile_text;
 
     /// A floor with a zero-thickness mirror ring standing on it (radius 0.2, as in
     /// quadric_ring.toml): a caustic site across the wall is not visible from the floor
@@ -394,7 +417,7 @@ mod tests {
             [[objects]]\nkind = \"plane\"\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 1.0, 0.0]\nmaterial = \"white\"\n\
             [[objects]]\nkind = \"quadric\"\ncoefficients = { a = 1.0, h = 1.0, j = -0.04 }\n\
             clip = { min = [-0.3, 0.0, -0.3], max = [0.3, 0.5, 0.3] }\nmaterial = \"mirror\"\n";
-        let scene = Scene::compile(&parse_scene(src, None).unwrap(), Path::new(".")).unwrap();
+        let scene = compile_text(src);
         let ray = Ray::new(Vec3::new(0.15, 2.0, 0.0), -Vec3::Y);
         let mut counter = RayCounter::default();
         let v = walk_to_diffuse(&scene, ray, Vec3::ONE, 4, &mut MostLikely, &mut counter, None)
