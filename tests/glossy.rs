@@ -14,9 +14,14 @@ use glam::Vec3;
 const SIDE: usize = 32;
 
 fn room() -> Scene {
-    common::scene_from_str(
+    room_with("")
+}
+
+/// The room, with more `[render]` lines.
+fn room_with(render: &str) -> Scene {
+    common::scene_from_str(&format!(
         "[camera]\nposition = [0.0, 0.15, 0.9]\nlook_at = [0.0, -0.55, 0.0]\nfov_y = 60.0\nwidth = 32\nheight = 32\n\
-         [render]\nmax_depth = 4\nphotons = 100000\n\
+         [render]\nmax_depth = 4\nphotons = 100000\n{render}\
          [materials.wall]\nkind = \"diffuse\"\ncolor = [0.6, 0.6, 0.6]\n\
          [materials.gold]\nkind = \"conductor\"\nmetal = \"gold\"\nroughness = 0.25\n\
          [materials.frosted]\nkind = \"dielectric\"\nior = 1.5\nroughness = 0.15\n\
@@ -29,7 +34,7 @@ fn room() -> Scene {
          [[objects]]\nkind = \"sphere\"\ncenter = [-0.2, -0.8, 0.3]\nradius = 0.17\nmaterial = \"gloss\"\n\
          [[objects]]\nkind = \"sphere\"\ncenter = [0.25, -0.82, 0.3]\nradius = 0.15\nmaterial = \"paint\"\n\
          [[objects]]\nkind = \"sphere\"\ncenter = [-0.3, 0.55, 0.0]\nradius = 0.12\nmaterial = \"lamp\"\n",
-    )
+    ))
 }
 
 /// Means of the 4 x 4 blocks of 8 x 8 pixels (all channels).
@@ -70,6 +75,12 @@ fn photon_sppm_and_vcm_agree_with_the_path_tracer_on_glossy_surfaces() {
     let reference = image(&scene, IntegratorKind::Path, 4096, 1);
     let photon = image(&scene, IntegratorKind::Photon, 256, 2);
     assert_same_blocks("photon", &photon, &reference, 0.05);
+    // Camera vertices joined to caustic photons, weighted against the gather rays that
+    // land on the caustics (the light the balls throw on the walls is a small part of the
+    // room's: photon/connection.rs tests the weights and the sum).
+    let connected =
+        image(&room_with("caustic_connections = true\n"), IntegratorKind::Photon, 256, 2);
+    assert_same_blocks("photon, caustic connections", &connected, &reference, 0.05);
     let mut sppm = common::sppm(&scene);
     for _ in 0..256 {
         sppm.iterate_once(&scene, &never).unwrap();

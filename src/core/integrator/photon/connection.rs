@@ -8,7 +8,9 @@
 //! patch's area: a gather ray's density there is its BSDF pdf times cos / d^2, a
 //! connection's the caustic photons' power in a grid cell around the point over the cell's
 //! face and the caustic's flux (the same function on both sides, so the weights sum to one;
-//! made of the photons the sites are not, so it does not favour a site for being one).
+//! made of the photons the sites are not, so it does not favour a site for being one). On
+//! with `caustic_connections = true` and a final gather: where caustic light is everywhere,
+//! the gather ends' caustic lookups cost more than the connections save.
 
 use super::irradiance::STRIDE;
 use super::map::Photon;
@@ -70,8 +72,7 @@ impl CausticSites {
     }
 
     /// The balance-heuristic weight of a final-gather ray (of `gathers`) that left `v` and
-    /// landed directly on `end`, against the connections' density there. The ray's density
-    /// is the one `connect` weighs against: the BSDF's pdf as `eval_bsdf` gives it.
+    /// landed directly on `end`, against the connections' density there.
     pub fn gather_weight(
         &self,
         scene: &Scene,
@@ -79,16 +80,33 @@ impl CausticSites {
         end: &DiffuseVertex,
         gathers: u32,
     ) -> f32 {
-        let connection = self.density(end.hit.p);
+        self.weights(scene, v, end.hit.p, end.sh.ng, gathers).map_or(1.0, |(gather, _)| gather)
+    }
+
+    /// The balance-heuristic weights (gather, connection) of light from `at` (a surface
+    /// facing `ng`) reflected at `v`, by `gathers` gather rays or one connection; None where
+    /// no connection lands. A gather ray's density is the BSDF's pdf (as `eval_bsdf` gives
+    /// it) times cos / d^2, the same for the ray that landed there and the connection made
+    /// there, so the two weights of one path sum to one.
+    pub fn weights(
+        &self,
+        scene: &Scene,
+        v: &DiffuseVertex,
+        at: Vec3,
+        ng: Vec3,
+        gathers: u32,
+    ) -> Option<(f32, f32)> {
+        let connection = self.density(at);
         if connection <= 0.0 {
-            return 1.0;
+            return None;
         }
-        let to = end.hit.p - v.hit.p;
+        let to = at - v.hit.p;
         let d2 = to.length_squared();
-        let material = scene.material(v.hit.material);
-        let pdf = material.eval_bsdf(&v.sh, v.wo, to / d2.sqrt()).1;
-        let gather = gathers as f32 * pdf * end.sh.ng.dot(end.wo).abs() / d2;
-        gather / (gather + connection)
+        let wi = to / d2.sqrt();
+        let pdf = scene.material(v.hit.material).eval_bsdf(&v.sh, v.wo, wi).1;
+        let gather = gathers as f32 * pdf * ng.dot(wi).abs() / d2;
+        let sum = gather + connection;
+        Some((gather / sum, connection / sum))
     }
 
     /// Light from one caustic photon chosen at random, reflected at `v` towards the walk,
@@ -119,7 +137,7 @@ impl CausticSites {
             return Vec3::ZERO;
         }
         let material = scene.material(v.hit.material);
-        let (f, pdf) = material.eval_bsdf(&v.sh, v.wo, wi);
+        let f = material.eval_bsdf(&v.sh, v.wo, wi).0;
         if f == Vec3::ZERO {
             return Vec3::ZERO;
         }
@@ -137,12 +155,12 @@ impl CausticSites {
         let sh = Shading::new(&hit, -wi, at);
         let f_at = at.eval_bsdf(&sh, -wi, ph.incoming).0;
         let cos_at = sh.ng.dot(-wi).abs();
-        let connection = self.density(hit.p);
-        if f_at == Vec3::ZERO || connection <= 0.0 {
+        let Some((_, weight)) = self.weights(scene, v, hit.p, sh.ng, gathers) else {
+            return Vec3::ZERO;
+        };
+        if f_at == Vec3::ZERO {
             return Vec3::ZERO;
         }
-        let gather = gathers as f32 * pdf * cos_at / d2;
-        let weight = connection / (gather + connection);
         // One site of n stands for STRIDE photons each: n * STRIDE times its light.
         let g = wi.dot(v.sh.n).abs() * cos_at / d2;
         (n * STRIDE) as f32 * ph.power * f_at * f * (g * weight)
@@ -249,5 +267,51 @@ mod tests {
             (estimate / expected - 1.0).abs() < 0.02,
             "connections {estimate}, quadrature {expected}"
         );
+    }
+
+    /// A gather ray from the wall that lands on the caustic and a connection made to the
+    /// photon there weigh the same path: their weights sum to one (each side computed from
+    /// what it has, the gather ray's walked vertex and the connection's hit). A weight from
+    /// another density (the sampled direction's pdf where `eval_bsdf` differs, the
+    /// photon's normal for the hit's) fails it. (Within 1e-6 of a grid cell's face the two
+    /// sides' rounding may read different cells: x = 0.45 does, 0.42 does not.)
+    #[test]
+    fn a_gathered_and_a_connected_caustic_weigh_one_path_once() {
+        let scene = compile_text(FLOOR_AND_WALL);
+        let mut counter = RayCounter::default();
+        let walk = |from: Vec3, to: Vec3, counter: &mut RayCounter| {
+            let ray = Ray::new(from, (to - from).normalize());
+            walk_to_diffuse(&scene, ray, Vec3::ONE, 4, &mut MostLikely, counter, None)
+                .vertex
+                .expect("a diffuse hit")
+        };
+        let v = walk(Vec3::new(0.0, 0.4, 0.1), Vec3::new(1.0, 0.4, 0.1), &mut counter);
+        let mut rng = Pcg32::new(3, 5);
+        let photons: Vec<Photon> = (0..4000)
+            .map(|_| Photon {
+                position: Vec3::new(rng.get_1d() - 0.5, 0.0, rng.get_1d() - 0.5),
+                incoming: Vec3::Y,
+                power: Vec3::splat(1e-3),
+                normal: Vec3::Y,
+                bounces: 1,
+            })
+            .collect();
+        let (sites, estimators) = super::super::irradiance::split_sites(photons);
+        let connections = CausticSites::new(sites, &estimators, 0.1);
+        for y in [Vec3::new(0.2, 0.0, 0.1), Vec3::new(-0.3, 0.0, -0.4), Vec3::new(0.42, 0.0, 0.3)] {
+            let end = walk(v.hit.p + v.sh.ng * 1e-4, y, &mut counter);
+            assert!((end.hit.p - y).length() < 1e-3);
+            for gathers in [1, 4] {
+                let gathered = connections.gather_weight(&scene, &v, &end, gathers);
+                let ray = v.hit.spawn_ray(v.sh.ng, (y - v.hit.p).normalize());
+                let hit = scene.geometry.intersect(&ray, f32::INFINITY).expect("the floor");
+                let material = scene.material(hit.material);
+                let sh = Shading::new(&hit, -ray.d, material);
+                let (_, connected) =
+                    connections.weights(&scene, &v, hit.p, sh.ng, gathers).expect("a caustic");
+                assert!(gathered > 0.0 && connected > 0.0, "{gathered} {connected}");
+                assert!((gathered + connected - 1.0).abs() < 1e-3, "{gathered} + {connected}");
+            }
+        }
     }
 }

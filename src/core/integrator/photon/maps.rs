@@ -46,7 +46,8 @@ pub struct PhotonMaps {
     /// Caustic irradiance precomputed at every few caustic photons, from those of `caustic`:
     /// what a camera ray reads on a diffuse surface.
     pub caustic_irradiance: IrradianceCache,
-    /// The caustic cache's sites, which camera vertices connect to (final gathering only).
+    /// The caustic cache's sites, which camera vertices connect to (with a final gather and
+    /// `caustic_connections`; else empty).
     pub caustic_sites: CausticSites,
     pub visibility: Option<VisibilityMap>,
     pub stats: PhotonStats,
@@ -110,12 +111,13 @@ impl PhotonMaps {
         stats.photon_rays = global.rays + caustic.rays;
         stats.trace_time = t0.elapsed();
         let t1 = Instant::now();
-        // With a caustic map, a gather ray reads the caustic where it lands from it, and
-        // the global photons that passed only specular surfaces are left out.
+        // With caustic connections, a gather ray reads the caustic where it lands from the
+        // caustic map, and the global photons that passed only specular surfaces are left out.
         let caustic_traced = !caustic.caustic.is_empty();
+        let connecting = caustic_traced && s.final_gather > 0 && s.caustic_connections;
         let (sites, all) = if s.final_gather > 0 {
             let mut all = global.first_hits;
-            if caustic_traced {
+            if connecting {
                 all.retain(|p| p.bounces == 0);
             }
             all.extend(global.indirect.iter().copied());
@@ -124,11 +126,16 @@ impl PhotonMaps {
             Default::default()
         };
         let (caustic_sites, caustic) = split_sites(caustic.caustic);
-        let connections = if s.final_gather > 0 {
+        let connections = if connecting {
             CausticSites::new(caustic_sites.clone(), &caustic, s.max_radius)
         } else {
             if caustic_traced {
-                stats.skipped.push(Skip::new("caustic connections", "final_gather = 0"));
+                let why = if s.final_gather == 0 {
+                    "final_gather = 0"
+                } else {
+                    "caustic_connections = false"
+                };
+                stats.skipped.push(Skip::new("caustic connections", why));
             }
             CausticSites::default()
         };

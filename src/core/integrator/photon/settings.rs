@@ -68,6 +68,9 @@ pub static DESCRIPTION: Description<IntegratorBuild> = Description::new(
         Spec::bool("shadow_photons", "Shadow photons", false)
             .invalidates(Stage::Photons)
             .doc("skip shadow rays where every nearby shadow photon agrees"),
+        Spec::bool("caustic_connections", "Caustic connections", false)
+            .invalidates(Stage::Photons)
+            .doc("with a final gather, also connect each camera vertex to a caustic photon"),
     ],
     build,
 );
@@ -86,6 +89,8 @@ pub struct PhotonSettings {
     pub kernel: Kernel,
     pub final_gather: u32,
     pub shadow_photons: bool,
+    /// Camera vertices connect to caustic photons (`connection.rs`; final gathering only).
+    pub caustic_connections: bool,
     pub max_depth: u32,
     pub seed: u64,
     /// Trace the caustic map even where the scene has no specular surface (photons aimed
@@ -105,6 +110,7 @@ impl PhotonSettings {
             kernel: Kernel::parse(p.choice("kernel")).expect("a kernel of NAMES"),
             final_gather: p.u32("final_gather"),
             shadow_photons: p.bool("shadow_photons"),
+            caustic_connections: p.bool("caustic_connections"),
             max_depth: s.max_depth,
             seed: s.seed,
             force_caustic_map: false,
