@@ -96,15 +96,24 @@ impl CausticSites {
         ng: Vec3,
         gathers: u32,
     ) -> Option<(f32, f32)> {
-        let connection = self.density(at);
-        if connection <= 0.0 {
+        if self.density(at) <= 0.0 {
             return None;
         }
         let to = at - v.hit.p;
         let d2 = to.length_squared();
         let wi = to / d2.sqrt();
         let pdf = scene.material(v.hit.material).eval_bsdf(&v.sh, v.wo, wi).1;
-        let gather = gathers as f32 * pdf * ng.dot(wi).abs() / d2;
+        self.balance(at, ng.dot(wi).abs() / d2, pdf, gathers)
+    }
+
+    /// [`weights`](Self::weights) from what the caller has already: the gather rays' pdf of
+    /// the direction to `at` and the solid angle's conversion to area there, cos / d^2.
+    fn balance(&self, at: Vec3, cos_over_d2: f32, pdf: f32, gathers: u32) -> Option<(f32, f32)> {
+        let connection = self.density(at);
+        if connection <= 0.0 {
+            return None;
+        }
+        let gather = gathers as f32 * pdf * cos_over_d2;
         let sum = gather + connection;
         Some((gather / sum, connection / sum))
     }
@@ -132,12 +141,13 @@ impl CausticSites {
         }
         let to = ph.position - v.hit.p;
         let d2 = to.length_squared();
-        let wi = to / d2.sqrt();
+        let d = d2.sqrt();
+        let wi = to / d;
         if d2 <= 0.0 || wi.dot(v.sh.ng) <= 0.0 || ph.normal.dot(-wi) <= 0.0 {
             return Vec3::ZERO;
         }
         let material = scene.material(v.hit.material);
-        let f = material.eval_bsdf(&v.sh, v.wo, wi).0;
+        let (f, pdf) = material.eval_bsdf(&v.sh, v.wo, wi);
         if f == Vec3::ZERO {
             return Vec3::ZERO;
         }
@@ -147,22 +157,21 @@ impl CausticSites {
         let Some(hit) = scene.geometry.intersect(&ray, f32::INFINITY) else {
             return Vec3::ZERO;
         };
-        let d = d2.sqrt();
         if (hit.t - d).abs() > CONNECTION_TOLERANCE * d {
             return Vec3::ZERO;
         }
         let at = scene.material(hit.material);
         let sh = Shading::new(&hit, -wi, at);
         let f_at = at.eval_bsdf(&sh, -wi, ph.incoming).0;
-        let cos_at = sh.ng.dot(-wi).abs();
-        let Some((_, weight)) = self.weights(scene, v, hit.p, sh.ng, gathers) else {
-            return Vec3::ZERO;
-        };
         if f_at == Vec3::ZERO {
             return Vec3::ZERO;
         }
+        let cos_over_d2 = sh.ng.dot(-wi).abs() / d2;
+        let Some((_, weight)) = self.balance(hit.p, cos_over_d2, pdf, gathers) else {
+            return Vec3::ZERO;
+        };
         // One site of n stands for STRIDE photons each: n * STRIDE times its light.
-        let g = wi.dot(v.sh.n).abs() * cos_at / d2;
+        let g = wi.dot(v.sh.n).abs() * cos_over_d2;
         (n * STRIDE) as f32 * ph.power * f_at * f * (g * weight)
     }
 }
