@@ -1,5 +1,6 @@
 //! Stochastic progressive photon mapping: it converges towards the path tracer (its error
-//! keeps falling as iterations grow), radii shrink, and memory is per pixel.
+//! keeps falling as iterations grow), radii shrink, memory is per pixel, and its noise
+//! estimate reads the error that differs between two seeds.
 
 mod common;
 
@@ -61,4 +62,32 @@ fn sppm_runs_in_the_session_as_passes() {
     assert_eq!(s.stats().runs.base_pass + s.stats().runs.refine_pass, 5);
     assert!(film.image().iter().any(|p| p.max_element() > 0.05));
     assert_eq!(s.stats().non_finite, 0);
+}
+
+/// SPPM's image is the mean of its iterations' images, kept as numbered samples, so the
+/// noise estimate reads it: its estimate of each of two renders of different seeds is
+/// within a factor of two of half their relMSE against each other (what two independent
+/// errors of the same size give; the blur both share cancels, and the estimate cannot see
+/// it either).
+#[test]
+fn sppm_noise_estimate_reads_the_error_between_two_seeds() {
+    let render = |seed: u64| {
+        let (_, scene) = scene("caustic_glass.toml", 64, |d| {
+            d.render.params.set("photons", Value::Int(20_000));
+            d.render.seed = seed;
+        });
+        let mut sppm = common::sppm(&scene);
+        for _ in 0..32 {
+            sppm.iterate_once(&scene, &never).unwrap();
+        }
+        sppm.film()
+    };
+    let (a, b) = (render(3), render(4));
+    assert!(a.pixels.iter().all(|p| p.count == 32), "one numbered sample an iteration");
+    let between = compare(&a.image(), &b.image()).unwrap().rel_mse / 2.0;
+    for film in [&a, &b] {
+        let estimate = caustic::core::noise::estimated_rel_mse(film).unwrap();
+        let ratio = estimate / between;
+        assert!((0.5..2.0).contains(&ratio), "estimate {estimate} against {between}");
+    }
 }

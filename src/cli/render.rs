@@ -247,10 +247,7 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
         Some(e) => {
             say!("noise estimate: relMSE {e:.4e} in {:.3} s", progress.elapsed.as_secs_f64())
         }
-        None => say!(
-            "noise estimate: none ({} keeps no samples to measure it by)",
-            doc.render.integrator.name()
-        ),
+        None => say!("noise estimate: none (fewer than two samples a pixel)"),
     }
     if stats.non_finite > 0 {
         eprintln!("warning: {} samples were NaN or infinite and were dropped", stats.non_finite);

@@ -154,4 +154,4 @@ pub const NOISE_TARGET_HELP: &str = "Stops refining once the estimated relative 
 as `caustic compare` measures it against a reference) is at or below this, after at least 16 passes. \
 The estimate compares each pixel's latest block of samples with those before it. It cannot see \
 error every sample shares: the blur of photon mapping and SPPM, or the noise of one set of photon \
-maps; SPPM gives no estimate.";
+maps.";

@@ -12,8 +12,11 @@
 //! gamma = 2/3 shrinks the radius so the estimate converges: N' = N + gamma M,
 //! r' = r sqrt(N' / (N + M)), tau' = (tau + Phi) r'^2 / r^2, L = Ld / iterations + tau /
 //! (iterations pi r^2), each photon's power divided by the size of its batch (pbrt's tau /
-//! (N_emitted pi r^2) when batches are equal). Memory is per pixel; photons of a batch are
-//! dropped after it.
+//! (N_emitted pi r^2) when batches are equal). Since tau_N / r_N^2 is the sum over
+//! iterations of Phi_k / r_k^2 (r_k the radius iteration k gathered in), L is the mean of
+//! the iterations' own images Ld_k + Phi_k / (pi r_k^2): each pixel keeps those as numbered
+//! samples, as VCM does, so the noise estimate reads SPPM's image as it reads the others'.
+//! Memory is per pixel; photons of a batch are dropped after it.
 
 use super::IntegratorBuild;
 use super::counters::RayCounter;
@@ -44,11 +47,11 @@ pub const PHOTONS_PER_PIXEL: u64 = 16;
 
 #[derive(Clone, Copy, Debug, Default)]
 struct SppmPixel {
-    /// Sum over iterations of direct light and emission seen by the camera path.
-    ld: Vec3,
+    /// The iterations' images, sample k the image of iteration k: direct light and emission
+    /// seen by the camera path, and the photons' flux over the disc gathered in.
+    image: PixelSum,
     radius: f32,
     n: f32,
-    tau: Vec3,
 }
 
 /// The first non-delta vertex of this iteration's camera path through a pixel.
@@ -344,7 +347,6 @@ impl Iterative for Sppm {
         };
         for (i, px) in self.pixels.iter_mut().enumerate() {
             counter.add(&camera[i].3);
-            px.ld += camera[i].1;
             let (phi, m, r) = gathered[i];
             if first {
                 px.radius = if camera[i].0.is_some() {
@@ -355,13 +357,14 @@ impl Iterative for Sppm {
                     footprints[i]
                 };
             }
+            let mut image = camera[i].1;
             if m > 0 {
+                image += phi / (PI * px.radius * px.radius);
                 let n_new = px.n + GAMMA * m as f32;
-                let r_new = px.radius * (n_new / (px.n + m as f32)).sqrt();
-                px.tau = (px.tau + phi) * (r_new * r_new) / (px.radius * px.radius);
+                px.radius *= (n_new / (px.n + m as f32)).sqrt();
                 px.n = n_new;
-                px.radius = r_new;
             }
+            px.image.add_numbered(image, self.iterations);
         }
         counter.estimates += (w * h) as u64;
         self.iterations += 1;
@@ -369,20 +372,10 @@ impl Iterative for Sppm {
         Some(counter)
     }
 
-    /// The current estimate as a film (one "sample" per pixel holding the estimate).
+    /// The image so far: each pixel the mean of its iterations' images.
     fn film(&self) -> Film {
-        let mut film = Film::new(self.width, self.height);
-        let it = self.iterations.max(1) as f32;
-        for (f, px) in film.pixels.iter_mut().zip(&self.pixels) {
-            let indirect = if px.radius > 0.0 {
-                px.tau / (it * PI * px.radius * px.radius)
-            } else {
-                Vec3::ZERO
-            };
-            let l = px.ld / it + indirect;
-            *f = PixelSum { sum: l, sum_sq: l * l, count: 1, ..Default::default() };
-        }
-        film
+        let pixels = self.pixels.iter().map(|px| px.image).collect();
+        Film { width: self.width, height: self.height, pixels }
     }
 
     fn preview(&self) -> &Whitted {
