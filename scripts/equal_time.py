@@ -15,7 +15,10 @@ For each scene:
      pixels left out), seconds, samples per pixel, efficiency caustic / Mitsuba (relMSE x
      seconds of Mitsuba over caustic's; higher is better), the same by each process's CPU
      time (steadier than wall time on a shared machine), and the image means with the
-     reference's, and each integrator's relMSE over caustic's path tracer's.
+     reference's, and each integrator's relMSE over caustic's path tracer's;
+  5. with --rounds 2 or more, caustic's own noise estimate also over half the relMSE
+     between its first two rounds' images (seeds 11 and 12): the error that differs
+     between seeds, what the estimate claims to measure, with no reference's noise in it.
 
 Needs `pip install mitsuba==3.9.1 numpy` and `apt-get install libllvm19` (with only LLVM 14 and 15
 present drjit aborted on this machine; see ../shared/tools/mitsuba_reference.py).
@@ -97,23 +100,34 @@ def main():
     ap.add_argument("--integrators", default="path",
                     help="caustic integrators to render, comma-separated (each against Mitsuba's path tracer)")
     ap.add_argument("--no-mitsuba", action="store_true", help="only caustic's integrators (the reference is still Mitsuba's)")
+    ap.add_argument("--no-reference", action="store_true",
+                    help="no Mitsuba at all (a scene Mitsuba cannot convert): with --rounds 2, only the noise "
+                         "estimate over the seeds' difference")
     a = ap.parse_args()
+    a.no_mitsuba |= a.no_reference
     times = [float(t) for t in a.seconds.split(",")]
     os.makedirs(os.path.join(a.out, "refs"), exist_ok=True)
     rows = []
+    between = {}  # (scene, seconds, integrator): half the relMSE between rounds 0 and 1
     for scene in a.scenes:
         name = os.path.splitext(os.path.basename(scene))[0]
         key = scene_key(scene)
         refs = []
-        for k in (1, 2):
+        for k in (() if a.no_reference else (1, 2)):
             p = os.path.join(a.out, "refs", f"{name}_{key}_{a.reference_spp}spp_twin{k}.exr")
             if not os.path.exists(p):
                 t, _ = mitsuba(scene, p, a.reference_spp, 1000 + k, a.mitsuba_pass_spp)
                 print(f"  reference {p}: {t:.1f} s", file=sys.stderr)
             refs.append(read_exr(p))
-        ref = 0.5 * (refs[0] + refs[1])
-        # relMSE(r1, r2) ~ 2 e; the mean of the twins carries e / 2.
-        ref_noise = 0.0 if a.no_twin_correction else 0.25 * rel_mse(refs[0], refs[1])
+        if a.no_reference:
+            ref, ref_noise = None, 0.0
+        else:
+            ref = 0.5 * (refs[0] + refs[1])
+            # relMSE(r1, r2) ~ 2 e; the mean of the twins carries e / 2.
+            ref_noise = 0.0 if a.no_twin_correction else 0.25 * rel_mse(refs[0], refs[1])
+        # Without a reference every error against it is NaN (shown as "-").
+        error = (lambda img: max(rel_mse(img, ref) - ref_noise, 0.0)) if ref is not None else (lambda img: float("nan"))
+        ref_mean = ref.mean() if ref is not None else float("nan")
 
         integrators = a.integrators.split(",")
         fixed = rate = None
@@ -135,28 +149,32 @@ def main():
                     cpath = os.path.join(a.out, f"{name}_{integ}_{tag}_{r}.exr")
                     t, spp = caustic(a.caustic, scene, cpath, seconds, 11 + r, a.threads, integ)
                     img = read_exr(cpath)
-                    res[integ].append((max(rel_mse(img, ref) - ref_noise, 0.0), t, spp, img.mean(), caustic.cpu,
+                    res[integ].append((error(img), t, spp, img.mean(), caustic.cpu,
                                        caustic.estimate))
+                    if r == 1:
+                        first = read_exr(os.path.join(a.out, f"{name}_{integ}_{tag}_0.exr"))
+                        between[(name, seconds, integ)] = 0.5 * rel_mse(first, img)
                 if not a.no_mitsuba:
                     mpath = os.path.join(a.out, f"{name}_mitsuba_{tag}_{r}.exr")
                     t, spp = mitsuba(scene, mpath, m_spp, 101 + r, a.mitsuba_pass_spp)
                     img = read_exr(mpath)
-                    res["mitsuba"].append((max(rel_mse(img, ref) - ref_noise, 0.0), t, spp, img.mean(), mitsuba.cpu,
+                    res["mitsuba"].append((error(img), t, spp, img.mean(), mitsuba.cpu,
                                            float("nan")))
             med = {k: tuple(float(np.median([x[i] for x in v])) for i in range(6)) for k, v in res.items()}
-            rows.append((name, seconds, med, ref.mean()))
+            rows.append((name, seconds, med, ref_mean))
             for k, c in med.items():
                 print(f"{name} {k} {tag}: relMSE {c[0]:.4g} in {c[1]:.1f} s ({c[2]:.0f} spp, mean {c[3]:.5f}, CPU {c[4]:.1f} s); "
-                      f"reference mean {ref.mean():.5f} (its noise {ref_noise:.2g})", file=sys.stderr, flush=True)
-        if len(times) > 1:
+                      f"reference mean {ref_mean:.5f} (its noise {ref_noise:.2g})", file=sys.stderr, flush=True)
+        if len(times) > 1 and not a.no_reference:
             plot(a, name, [row for row in rows if row[0] == name])
 
     for seconds in times:
-        print(f"\n{seconds:g} s each, {a.threads} threads, {a.rounds} round(s), reference: Mitsuba 2 x {a.reference_spp} spp"
-              f"{'' if a.no_twin_correction else ' (its noise subtracted)'}\n")
+        reference = "none" if a.no_reference else f"Mitsuba 2 x {a.reference_spp} spp" + (
+            "" if a.no_twin_correction else " (its noise subtracted)")
+        print(f"\n{seconds:g} s each, {a.threads} threads, {a.rounds} round(s), reference: {reference}\n")
         print("| scene | renderer | relMSE | s | spp | relMSE / caustic path's | efficiency / Mitsuba's | by CPU time "
-              "| mean / reference's | its estimate / relMSE |")
-        print("|---|---|---|---|---|---|---|---|---|---|")
+              "| mean / reference's | its estimate / relMSE | its estimate / seeds' difference |")
+        print("|---|---|---|---|---|---|---|---|---|---|---|")
         for name, sec, med, ref_mean in rows:
             if sec != seconds:
                 continue
@@ -167,8 +185,10 @@ def main():
                 vs_path = f"{c[0] / p[0]:.2f}" if p and p[0] > 0 else "-"
                 label = "Mitsuba 3 path" if k == "mitsuba" else f"caustic {k}"
                 est = f"{c[5] / c[0]:.2f}" if c[5] == c[5] and c[0] > 0 else "-"
+                b = between.get((name, sec, k), 0.0)
+                est_seeds = f"{c[5] / b:.2f}" if c[5] == c[5] and b > 0 else "-"
                 print(f"| {name} | {label} | {c[0]:.4g} | {c[1]:.1f} | {c[2]:.0f} | {vs_path} | {eff} | {eff_cpu} "
-                      f"| {c[3] / ref_mean:.4f} | {est} |")
+                      f"| {c[3] / ref_mean:.4f} | {est} | {est_seeds} |")
 
 
 def plot(a, name, rows):

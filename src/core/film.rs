@@ -1,5 +1,5 @@
 //! The film: per-pixel sums of radiance samples (and of their squares, for the spread the
-//! pixel inspector shows), with the sums of the last two blocks of each pixel's sequence
+//! pixel inspector shows), with the sums of the last three blocks of each pixel's sequence
 //! apart (`noise`), from which the mean image and its estimated error are read.
 
 use glam::Vec3;
@@ -9,10 +9,13 @@ pub struct PixelSum {
     pub sum: Vec3,
     pub sum_sq: Vec3,
     pub count: u32,
-    /// The samples of the last two blocks of the pixel's sequence (`noise::block_of`): the
-    /// top block reached, and the one before it.
+    /// The samples of the last three blocks of the pixel's sequence (`noise::block_of`):
+    /// the top block reached, the one before it, and the one before that.
     pub top: Block,
     pub below_top: Block,
+    pub two_below_top: Block,
+    /// The samples of odd number, for the split into alternate samples (`Film::iterations`).
+    pub odd: Block,
 }
 
 /// The sum of a pixel's samples in one block of its sequence.
@@ -39,27 +42,39 @@ impl PixelSum {
         self.add(l);
         let level = crate::core::noise::block_of(index);
         self.add_to_block(Block { level, sum: l, count: 1 });
+        if index % 2 == 1 {
+            self.odd.sum += l;
+            self.odd.count += 1;
+        }
     }
 
-    /// Counts `b` into the last two blocks: a higher block moves them on, a block below
+    /// Counts `b` into the last three blocks: a higher block moves them on, a block below
     /// them is already in the sum.
     #[inline]
     fn add_to_block(&mut self, b: Block) {
         if b.count == 0 {
             return;
         }
+        let into = |block: &mut Block| {
+            block.level = b.level;
+            block.sum += b.sum;
+            block.count += b.count;
+        };
         if b.level == self.top.level || self.top.count == 0 {
-            self.top.level = b.level;
-            self.top.sum += b.sum;
-            self.top.count += b.count;
+            into(&mut self.top);
         } else if b.level > self.top.level {
-            self.below_top =
-                if b.level == self.top.level + 1 { self.top } else { Block::default() };
+            let up = b.level - self.top.level;
+            self.two_below_top = match up {
+                1 => self.below_top,
+                2 => self.top,
+                _ => Block::default(),
+            };
+            self.below_top = if up == 1 { self.top } else { Block::default() };
             self.top = b;
         } else if b.level + 1 == self.top.level {
-            self.below_top.level = b.level;
-            self.below_top.sum += b.sum;
-            self.below_top.count += b.count;
+            into(&mut self.below_top);
+        } else if b.level + 2 == self.top.level {
+            into(&mut self.two_below_top);
         }
     }
 
@@ -83,9 +98,12 @@ impl PixelSum {
         self.sum += other.sum;
         self.sum_sq += other.sum_sq;
         self.count += other.count;
-        // The lower block first: the higher may move this pixel's blocks on past it.
+        // The lower blocks first: a higher one may move this pixel's blocks on past them.
+        self.add_to_block(other.two_below_top);
         self.add_to_block(other.below_top);
         self.add_to_block(other.top);
+        self.odd.sum += other.odd.sum;
+        self.odd.count += other.odd.count;
     }
 }
 
@@ -94,11 +112,16 @@ pub struct Film {
     pub width: u32,
     pub height: u32,
     pub pixels: Vec<PixelSum>,
+    /// The samples are iterations each drawn afresh and whose bias shrinks as they go
+    /// (SPPM's and VCM's radii): the noise estimate compares alternate samples, which share
+    /// that schedule, where the blocks' two sides would differ by the change of bias.
+    pub iterations: bool,
 }
 
 impl Film {
     pub fn new(width: u32, height: u32) -> Film {
-        Film { width, height, pixels: vec![PixelSum::default(); width as usize * height as usize] }
+        let pixels = vec![PixelSum::default(); width as usize * height as usize];
+        Film { width, height, pixels, iterations: false }
     }
 
     #[inline]

@@ -1,7 +1,7 @@
 //! The error a render measures of itself, with no reference. A pixel's samples are numbered
 //! (uniform sample k, iteration k), and the sequence is cut into blocks that double:
 //! sample 0, then [1, 2), [2, 4), [4, 8)..., so that each block holds as many samples as all
-//! the blocks before it. The film keeps the sums of the last two blocks apart, and the
+//! the blocks before it. The film keeps the sums of the last three blocks apart, and the
 //! difference between a block's mean and the mean of the samples before it measures the
 //! error of the pixel's mean. Under the Owen-scrambled, shuffled Sobol sampler every block
 //! is itself a stratified set in every dimension of the path (the shuffle maps each aligned
@@ -11,8 +11,12 @@
 //! alternate "class A" samples (Christensen et al. 2018) is stratified for a sequence
 //! shuffled once per pixel; ours is shuffled per decision, and on a step edge that split
 //! read 2.3 to 3.7 times the true error where the blocks read 1.1 to 1.5 times it. Where
-//! the error falls much faster than 1/n the two sides, each of half the samples, read high:
-//! 7x on a linear ramp under Sobol (the tests in this file).
+//! the error falls faster than 1/n the two sides, each of half the samples, read high (7x
+//! on a linear ramp under Sobol, 1.5x on the photon-mapped box and diffuse dragon, where
+//! independent samples read 1.0x): the variance of a mean of n samples falls as C n^-alpha,
+//! and two equal halves differ by 2^alpha - 1 times the whole's error. So the estimate is
+//! scaled by the image's rate (`rate_factor`), read from the two balanced splits below the
+//! top block: their ratio is 2^alpha.
 //!
 //! What it cannot see: error that both sides share. That is the bias of a consistent
 //! estimator (the photon map's and SPPM's blur), and noise in state that every sample reads
@@ -59,6 +63,116 @@ pub fn pixel_variance(p: &PixelSum) -> Option<Vec3> {
     Some(v * (before_top as f32 / p.count as f32))
 }
 
+/// The mean's (a - b)^2 of a pixel's samples summing to `total` (n of them) split into the
+/// `nb` that sum to `side` and the rest, with the rest's count; None when a side is empty.
+fn halves(total: Vec3, n: u32, side: Vec3, nb: u32) -> Option<(Vec3, u32)> {
+    let na = n.checked_sub(nb).filter(|&na| na > 0 && nb > 0)?;
+    let d = (total - side) / na as f32 - side / nb as f32;
+    Some((d * d, na))
+}
+
+/// The fewest samples before a pixel's top block for the rate correction to read it. With
+/// fewer the rate between 4 and 8 samples is not yet the rate further on: on a step edge
+/// under Sobol the corrected estimate read 1.7 times the true error at 12 and 16 samples,
+/// and 0.7 times at 24 and 32 (the blocks alone 1.2-1.5 times there).
+const RATE_FROM_SAMPLES: u32 = 32;
+
+/// What the quasi-Monte Carlo correction reads of one pixel: its count, the top split
+/// ((a - b)^2 of the P samples before the top block and the top block's n_b), and the
+/// variances (d^2 / 4) of the means of the P and the P / 2 samples before the top block from
+/// their two equal halves (the blocks below the top against the samples before each).
+#[derive(Clone, Copy, Debug)]
+struct RateSplits {
+    count: u32,
+    top_d2: Vec3,
+    before_top: u32,
+    below: Vec3,
+    two_below: Option<Vec3>,
+}
+
+impl RateSplits {
+    fn of(p: &PixelSum) -> Option<RateSplits> {
+        let finite = [p.sum, p.top.sum, p.below_top.sum, p.two_below_top.sum];
+        if !finite.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+        let (top_d2, before_top) = halves(p.sum, p.count, p.top.sum, p.top.count)?;
+        if before_top < RATE_FROM_SAMPLES {
+            return None;
+        }
+        let balanced = |b: &crate::core::film::Block, below: u32, of: u32| {
+            (b.level + below == p.top.level && 2 * b.count == of).then_some(())
+        };
+        balanced(&p.below_top, 1, before_top)?;
+        let below = halves(p.sum - p.top.sum, before_top, p.below_top.sum, p.below_top.count)?.0;
+        let rest = p.sum - p.top.sum - p.below_top.sum;
+        let two_below = balanced(&p.two_below_top, 2, before_top / 2).and_then(|_| {
+            halves(rest, before_top / 2, p.two_below_top.sum, p.two_below_top.count)
+                .map(|h| h.0 * 0.25)
+        });
+        Some(RateSplits { count: p.count, top_d2, before_top, below: below * 0.25, two_below })
+    }
+
+    /// The variance of the pixel's mean for a rate alpha: the mean of P samples has
+    /// V_A = below / (2^alpha - 1) (two equal halves of a set whose mean's variance falls as
+    /// C m^-alpha differ by E[d^2] / 4 = C m^-alpha (2^alpha - 1)); the top block's n_b
+    /// samples covary with them by kappa = V_A (2^(1 - alpha) - 1), the same for each of its
+    /// samples (so that the two full halves of 2P give C (2P)^-alpha); the top block's own
+    /// variance V_B = E[d^2] - V_A + 2 kappa; and the mean of all n = P + n_b has
+    /// (P^2 V_A + n_b^2 V_B + 2 P n_b kappa) / n^2.
+    fn variance(&self, alpha: f64) -> Vec3 {
+        let (p, nb, n) =
+            (self.before_top as f32, (self.count - self.before_top) as f32, self.count as f32);
+        let a = alpha as f32;
+        let v_a = self.below / (a.exp2() - 1.0);
+        let c = (1.0 - a).exp2() - 1.0;
+        (v_a * (p * p - nb * nb + 2.0 * c * nb * (nb + p)) + self.top_d2 * (nb * nb)) / (n * n)
+    }
+}
+
+/// The factor that turns the blocks' estimate (which assumes independent samples) into
+/// the quasi-Monte Carlo error: the rate alpha at which the mean's variance falls, from the
+/// pixels' two balanced splits at P and P / 2 samples (their variances' ratio is 2^alpha),
+/// then the error `RateSplits::variance` implies over the one the blocks read, summed over
+/// the pixels (relMSE weights, the largest 0.1% of the blocks' errors left out). 1 where no
+/// pixel has the splits.
+fn rate_factor(film: &Film, weights: &[Vec3], blocks: &[Option<f32>]) -> f64 {
+    let splits: Vec<Option<RateSplits>> = film.pixels.iter().map(RateSplits::of).collect();
+    let kept = trimmed_limit(blocks);
+    let rel = |v: Vec3, w: Vec3| ((v * w).element_sum() / 3.0) as f64;
+    let (mut at_p, mut at_half) = (0.0, 0.0);
+    for (s, w) in splits.iter().zip(weights) {
+        if let Some(RateSplits { below, two_below: Some(half), .. }) = s {
+            at_p += rel(*below, *w);
+            at_half += rel(*half, *w);
+        }
+    }
+    if at_p <= 0.0 || at_half <= 0.0 {
+        return 1.0;
+    }
+    let alpha = (at_half / at_p).log2().clamp(0.5, 3.0);
+    let (mut modelled, mut read) = (0.0, 0.0);
+    for ((s, w), b) in splits.iter().zip(weights).zip(blocks) {
+        if let (Some(s), Some(b)) = (s, b)
+            && *b <= kept
+        {
+            modelled += rel(s.variance(alpha), *w);
+            read += *b as f64;
+        }
+    }
+    if read > 0.0 && modelled > 0.0 { modelled / read } else { 1.0 }
+}
+
+/// The largest value `trimmed_mean` keeps.
+fn trimmed_limit(values: &[Option<f32>]) -> f32 {
+    let mut v: Vec<f32> = values.iter().flatten().copied().collect();
+    if v.is_empty() {
+        return f32::INFINITY;
+    }
+    let keep = v.len() - (v.len() as f64 * crate::core::metrics::DISCARD_FRACTION) as usize;
+    *v.select_nth_unstable_by(keep - 1, f32::total_cmp).1
+}
+
 /// Every pixel's share of the image's relMSE (row-major; None where `pixel_variance` has
 /// none): its mean's variance over (m^2 + 0.01), the mean of the three channels, as
 /// `metrics::compare` weighs a pixel's error against a reference r. Here m is the mean of
@@ -75,15 +189,40 @@ pub fn pixel_variance(p: &PixelSum) -> Option<Vec3> {
 pub fn pixel_errors(film: &Film) -> Vec<Option<f32>> {
     let (w, h) = (film.width as usize, film.height as usize);
     let means: Vec<Vec3> = film.pixels.iter().map(PixelSum::mean).collect();
-    (0..w * h)
+    let weights: Vec<Vec3> = (0..w * h)
         .into_par_iter()
         .map(|i| {
-            let var = pixel_variance(&film.pixels[i])?;
             let m = neighbours_mean(&means, w, h, i);
-            let e = var / (m * m + Vec3::splat(RELATIVE_EPSILON));
-            Some((e.x + e.y + e.z) / 3.0)
+            Vec3::ONE / (m * m + Vec3::splat(RELATIVE_EPSILON))
         })
-        .collect()
+        .collect();
+    let variance = if film.iterations { alternate_variance } else { pixel_variance };
+    let blocks: Vec<Option<f32>> = film
+        .pixels
+        .par_iter()
+        .zip(&weights)
+        .map(|(p, w)| Some((variance(p)? * *w).element_sum() / 3.0))
+        .collect();
+    if film.iterations {
+        return blocks;
+    }
+    let factor = rate_factor(film, &weights, &blocks) as f32;
+    blocks.into_iter().map(|e| e.map(|e| e * factor)).collect()
+}
+
+/// The variance of the pixel's mean, per channel, from its even and odd samples (the
+/// iterations of SPPM and VCM, `Film::iterations`): alternate iterations share the
+/// shrinking radius, so their means differ by noise alone, where the blocks' sides (the
+/// top block against the iterations before it) also differ by how much the bias shrank
+/// between them. On the glass dragon at 30 s the blocks read 9 (SPPM) and 7 (VCM) times
+/// the error between two seeds. The iterations are independent, so no rate correction.
+fn alternate_variance(p: &PixelSum) -> Option<Vec3> {
+    if !(p.sum.is_finite() && p.odd.sum.is_finite()) {
+        return None;
+    }
+    let (d2, evens) = halves(p.sum, p.count, p.odd.sum, p.odd.count)?;
+    let n = p.count as f32;
+    Some(d2 * (evens as f32 * p.odd.count as f32 / (n * n)))
 }
 
 /// The per-channel mean of the finite means of pixel `i`'s neighbours (of its own where it
@@ -148,17 +287,19 @@ mod tests {
             assert_eq!(merged, one, "{cuts:?}");
         }
         assert_eq!((one.top.level, one.top.count, one.below_top.count), (6, 5, 16));
+        assert_eq!((one.two_below_top.level, one.two_below_top.count), (4, 8));
     }
 
     /// Pixels whose samples are the value of `f` at the sampler's 2D points, `k` each: the
     /// film, and the true image (f's integral everywhere).
     fn film_of(kind: SamplerKind, k: u32, f: impl Fn(f32, f32) -> f32) -> Film {
-        film_seeded(kind, k, f, 99)
+        film_sized(kind, k, f, 40)
     }
 
-    fn film_seeded(kind: SamplerKind, k: u32, f: impl Fn(f32, f32) -> f32, seed: u64) -> Film {
-        let mut film = Film::new(40, 40);
-        let mut sampler = AnySampler::new(kind, seed);
+    /// `film_of`, `side` x `side` pixels.
+    fn film_sized(kind: SamplerKind, k: u32, f: impl Fn(f32, f32) -> f32, side: u32) -> Film {
+        let mut film = Film::new(side, side);
+        let mut sampler = AnySampler::new(kind, 99);
         for (i, p) in film.pixels.iter_mut().enumerate() {
             for s in 0..k {
                 sampler.start_pixel_sample(i as u64, s as u64);
@@ -172,11 +313,12 @@ mod tests {
 
     /// Independent samples of a known variance: the estimate is the expected relMSE, and the
     /// relMSE against the true image, each within a band of a few standard deviations of
-    /// their mean over 1600 pixels x 3 channels (about 2%).
+    /// their mean over 14 400 pixels x 3 channels (about 2.5%). Over 1600 pixels the fitted
+    /// rate alone spread by 0.06 about 1 (twelve seeds), and the estimate by 7%.
     #[test]
     fn independent_samples_of_a_known_variance_are_measured() {
         let k = 64;
-        let film = film_of(SamplerKind::Independent, k, |x, _| x);
+        let film = film_sized(SamplerKind::Independent, k, |x, _| x, 120);
         // A uniform variable on [0, 1): variance 1/12 a sample, mean 0.5.
         let expected = (1.0 / (12.0 * k as f64)) / (0.25 + RELATIVE_EPSILON as f64);
         let estimate = estimated_rel_mse(&film).unwrap();
@@ -218,6 +360,52 @@ mod tests {
                 / film.pixels.len() as f64;
             assert!(naive > 2.0 * actual, "{k} spp: the second moment {naive} against {actual}");
         }
+    }
+
+    /// A smooth integrand (a linear ramp) under Sobol, whose mean's variance falls as about
+    /// n^-3: the difference of two halves reads 2^3 - 1 = 7 times the error of the whole at
+    /// a power of two (and about twice it in between, where the top block is a partial
+    /// set), and the rate correction reads the error itself, once 32 samples lie before the
+    /// top block. Measured here: at 40, 64, 100, 200 and 256 samples 1.01, 1.30, 0.99, 0.99 and
+    /// 1.08 times the error (the blocks alone 1.9, 7.3, 1.8, 1.8 and 7.2); at 128 it reads 0.43
+    /// (the rate between 32 and 64 samples, 2.9, is not the one between 64 and 128).
+    #[test]
+    fn smooth_integrands_under_sobol_are_measured_at_their_rate() {
+        let ramp = |x: f32, y: f32| 0.2 + 0.5 * x + 0.3 * y;
+        for k in [40, 64, 100, 200, 256] {
+            let film = film_of(SamplerKind::Sobol, k, ramp);
+            let truth = vec![Vec3::splat(0.6); film.pixels.len()];
+            let actual = compare(&film.image(), &truth).unwrap().rel_mse;
+            let estimate = estimated_rel_mse(&film).unwrap();
+            let ratio = estimate / actual;
+            assert!((0.67..1.5).contains(&ratio), "{k} spp: {estimate} against {actual}");
+        }
+    }
+
+    /// Iterations whose bias shrinks as they go (SPPM's and VCM's radii): sample k is
+    /// 1 + (k + 1)^(-1/3) plus noise. The blocks' sides differ by the drift as well, and read
+    /// several times the noise's error; alternate iterations share the drift, and read the
+    /// error that differs between two seeds (the noise's, sigma^2 / n). Neighbouring
+    /// iterations still differ by the first iterations' fast drift: with a quarter of this
+    /// noise the alternate estimate read 1.4 times the noise's error.
+    #[test]
+    fn alternate_iterations_leave_a_shrinking_bias_out() {
+        let (n, sigma) = (200u32, 0.2f32);
+        let mut rng = Pcg32::new(8, 2);
+        let mut film = Film::new(60, 60);
+        for p in &mut film.pixels {
+            for k in 0..n {
+                let noise = sigma * 3f32.sqrt() * (2.0 * rng.next_f32() - 1.0);
+                p.add_numbered(Vec3::splat(1.0 + (k as f32 + 1.0).powf(-1.0 / 3.0) + noise), k);
+            }
+        }
+        let mean = film.pixels[0].mean().x as f64;
+        let expected = (sigma * sigma) as f64 / n as f64 / (mean * mean + RELATIVE_EPSILON as f64);
+        let blocks = estimated_rel_mse(&film).unwrap();
+        film.iterations = true;
+        let alternate = estimated_rel_mse(&film).unwrap();
+        assert!((0.8..1.25).contains(&(alternate / expected)), "{alternate} against {expected}");
+        assert!(blocks > 3.0 * expected, "the blocks read the drift: {blocks} against {expected}");
     }
 
     /// Fireflies in under 0.1% of the pixels: compare leaves them out, and so does the

@@ -375,7 +375,7 @@ impl Iterative for Sppm {
     /// The image so far: each pixel the mean of its iterations' images.
     fn film(&self) -> Film {
         let pixels = self.pixels.iter().map(|px| px.image).collect();
-        Film { width: self.width, height: self.height, pixels }
+        Film { width: self.width, height: self.height, pixels, iterations: true }
     }
 
     fn preview(&self) -> &Whitted {

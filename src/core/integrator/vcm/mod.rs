@@ -533,7 +533,12 @@ impl Iterative for Vcm {
 
     /// The image so far: each pixel the mean of its iterations' estimates.
     fn film(&self) -> Film {
-        Film { width: self.width, height: self.height, pixels: self.pixels.clone() }
+        Film {
+            width: self.width,
+            height: self.height,
+            pixels: self.pixels.clone(),
+            iterations: true,
+        }
     }
 
     fn preview(&self) -> &Whitted {
