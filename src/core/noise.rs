@@ -45,12 +45,8 @@ pub fn pixel_variance(p: &PixelSum) -> Option<Vec3> {
         return None;
     }
     let split = |total: Vec3, n: u32, side: Vec3, nb: u32| -> Option<Vec3> {
-        let na = n.checked_sub(nb)?;
-        if na == 0 || nb == 0 {
-            return None;
-        }
-        let d = (total - side) / na as f32 - side / nb as f32;
-        Some(d * d * (na as f32 * nb as f32 / (n as f32 * n as f32)))
+        let (d2, na) = halves(total, n, side, nb)?;
+        Some(d2 * (na as f32 * nb as f32 / (n as f32 * n as f32)))
     };
     let before_top = p.count.checked_sub(p.top.count)?;
     if 2 * p.top.count >= before_top {
@@ -139,12 +135,21 @@ impl RateSplits {
 fn rate_factor(film: &Film, weights: &[Vec3], blocks: &[Option<f32>]) -> f64 {
     let splits: Vec<Option<RateSplits>> = film.pixels.iter().map(RateSplits::of).collect();
     let kept = trimmed_limit(blocks);
-    let rel = |v: Vec3, w: Vec3| ((v * w).element_sum() / 3.0) as f64;
-    let (mut at_p, mut at_half) = (0.0, 0.0);
-    for (s, w) in splits.iter().zip(weights) {
-        if let Some(RateSplits { below, two_below: Some(half), .. }) = s {
-            at_p += rel(*below, *w);
-            at_half += rel(*half, *w);
+    let rel = |v: Vec3, w: Vec3| (v * w).element_sum() / 3.0;
+    // Each pixel's relative variances at P and at P / 2 samples, the largest 0.1% of each
+    // left out.
+    let pairs: Vec<(f32, f32)> = splits
+        .iter()
+        .zip(weights)
+        .filter_map(|(s, w)| Some((rel(s.as_ref()?.below, *w), rel(s.as_ref()?.two_below?, *w))))
+        .collect();
+    let limit_p = trimmed_limit(&pairs.iter().map(|p| Some(p.0)).collect::<Vec<_>>());
+    let limit_half = trimmed_limit(&pairs.iter().map(|p| Some(p.1)).collect::<Vec<_>>());
+    let (mut at_p, mut at_half) = (0.0f64, 0.0f64);
+    for &(p, half) in &pairs {
+        if p <= limit_p && half <= limit_half {
+            at_p += p as f64;
+            at_half += half as f64;
         }
     }
     if at_p <= 0.0 || at_half <= 0.0 {
@@ -156,7 +161,7 @@ fn rate_factor(film: &Film, weights: &[Vec3], blocks: &[Option<f32>]) -> f64 {
         if let (Some(s), Some(b)) = (s, b)
             && *b <= kept
         {
-            modelled += rel(s.variance(alpha), *w);
+            modelled += rel(s.variance(alpha), *w) as f64;
             read += *b as f64;
         }
     }
@@ -175,8 +180,10 @@ fn trimmed_limit(values: &[Option<f32>]) -> f32 {
 
 /// Every pixel's share of the image's relMSE (row-major; None where `pixel_variance` has
 /// none): its mean's variance over (m^2 + 0.01), the mean of the three channels, as
-/// `metrics::compare` weighs a pixel's error against a reference r. Here m is the mean of
-/// the means of the pixel's eight neighbours, per channel, not its own:
+/// `metrics::compare` weighs a pixel's error against a reference r. The variance is the
+/// blocks' (`pixel_variance`) times the image's `rate_factor`, or for SPPM's and VCM's
+/// iterations that of alternate ones (`alternate_variance`). Here m is the mean of the
+/// means of the pixel's eight neighbours, per channel, not its own:
 /// - a pixel's own mean divided its own firefly away (a firefly that lifts a dark pixel's
 ///   mean tenfold lowered its share a hundredfold), and the estimate read half the true
 ///   error on the path-traced box;

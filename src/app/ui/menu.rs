@@ -152,6 +152,7 @@ impl CausticApp {
 /// What the noise target and the status bar's noise figure measure, and what they miss.
 pub const NOISE_TARGET_HELP: &str = "Stops refining once the estimated relative error (the root of relMSE, \
 as `caustic compare` measures it against a reference) is at or below this, after at least 16 passes. \
-The estimate compares each pixel's latest block of samples with those before it. It cannot see \
-error every sample shares: the blur of photon mapping and SPPM, or the noise of one set of photon \
-maps.";
+The estimate compares each pixel's latest block of samples with those before it (SPPM and VCM: \
+its even iterations with its odd ones), scaled by the rate the image's error falls at. It cannot \
+see error every sample shares: the blur of photon mapping, SPPM and VCM, or the noise of one set \
+of photon maps.";
