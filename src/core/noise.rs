@@ -129,9 +129,12 @@ impl RateSplits {
 /// The factor that turns the blocks' estimate (which assumes independent samples) into
 /// the quasi-Monte Carlo error: the rate alpha at which the mean's variance falls, from the
 /// pixels' two balanced splits at P and P / 2 samples (their variances' ratio is 2^alpha),
-/// then the error `RateSplits::variance` implies over the one the blocks read, summed over
-/// the pixels (relMSE weights, the largest 0.1% of the blocks' errors left out). 1 where no
-/// pixel has the splits.
+/// then the error `RateSplits::variance` implies at that rate over the one it implies for
+/// independent samples, summed over the pixels (relMSE weights, the largest 0.1% left out). 1 where no
+/// pixel has the splits. The rate is at least 1: a rate below it would raise the estimate,
+/// and what gave one were not samples sharing their error but rare bright paths, which
+/// fewer samples have met less often (the path-traced box at 4 s read 2.3 times the error
+/// between two seeds with it, 1.5 times without).
 fn rate_factor(film: &Film, weights: &[Vec3], blocks: &[Option<f32>]) -> f64 {
     let splits: Vec<Option<RateSplits>> = film.pixels.iter().map(RateSplits::of).collect();
     let kept = trimmed_limit(blocks);
@@ -155,17 +158,29 @@ fn rate_factor(film: &Film, weights: &[Vec3], blocks: &[Option<f32>]) -> f64 {
     if at_p <= 0.0 || at_half <= 0.0 {
         return 1.0;
     }
-    let alpha = (at_half / at_p).log2().clamp(0.5, 3.0);
-    let (mut modelled, mut read) = (0.0, 0.0);
-    for ((s, w), b) in splits.iter().zip(weights).zip(blocks) {
-        if let (Some(s), Some(b)) = (s, b)
-            && *b <= kept
-        {
-            modelled += rel(s.variance(alpha), *w) as f64;
-            read += *b as f64;
-        }
+    let alpha = (at_half / at_p).log2().clamp(1.0, 3.0);
+    // The model at alpha over the model at 1 (independent samples), pixel by pixel on the
+    // same splits: where a top block of few samples met a rare bright path, both carry it
+    // alike. Against the blocks' own reading instead, such a pixel's top split (in the model)
+    // and block below the top (read while the top block is less than half full) disagreed,
+    // and the glass dragon's photon render at 30 s read 60-280 times the truth.
+    let models: Vec<(f32, f32)> = splits
+        .iter()
+        .zip(weights)
+        .zip(blocks)
+        .filter_map(|((s, w), b)| {
+            let s = s.as_ref()?;
+            (b.is_some_and(|b| b <= kept))
+                .then(|| (rel(s.variance(1.0), *w), rel(s.variance(alpha), *w)))
+        })
+        .collect();
+    let limit = trimmed_limit(&models.iter().map(|m| Some(m.0)).collect::<Vec<_>>());
+    let (mut independent, mut at_rate) = (0.0f64, 0.0f64);
+    for &(one, rate) in models.iter().filter(|m| m.0 <= limit) {
+        independent += one as f64;
+        at_rate += rate as f64;
     }
-    if read > 0.0 && modelled > 0.0 { modelled / read } else { 1.0 }
+    if independent > 0.0 && at_rate > 0.0 { at_rate / independent } else { 1.0 }
 }
 
 /// The largest value `trimmed_mean` keeps.
@@ -199,22 +214,30 @@ pub fn pixel_errors(film: &Film) -> Vec<Option<f32>> {
     let weights: Vec<Vec3> = (0..w * h)
         .into_par_iter()
         .map(|i| {
-            let m = neighbours_mean(&means, w, h, i);
+            let m = neighbours_mean(&means, w, h, i).max(own_floor(&film.pixels[i]));
             Vec3::ONE / (m * m + Vec3::splat(RELATIVE_EPSILON))
         })
         .collect();
-    let variance = if film.iterations { alternate_variance } else { pixel_variance };
-    let blocks: Vec<Option<f32>> = film
-        .pixels
-        .par_iter()
-        .zip(&weights)
-        .map(|(p, w)| Some((variance(p)? * *w).element_sum() / 3.0))
-        .collect();
-    if film.iterations {
+    let errors = |variance: fn(&PixelSum) -> Option<Vec3>| -> Vec<Option<f32>> {
+        film.pixels
+            .par_iter()
+            .zip(&weights)
+            .map(|(p, w)| Some((variance(p)? * *w).element_sum() / 3.0))
+            .collect()
+    };
+    let blocks = errors(pixel_variance);
+    let factor = rate_factor(film, &weights, &blocks) as f32;
+    let blocks: Vec<Option<f32>> = blocks.into_iter().map(|e| e.map(|e| e * factor)).collect();
+    if !film.iterations {
         return blocks;
     }
-    let factor = rate_factor(film, &weights, &blocks) as f32;
-    blocks.into_iter().map(|e| e.map(|e| e * factor)).collect()
+    // Iterations: the blocks read high where the bias shrinks between their sides, the
+    // alternate split where the camera samples' stratification is split apart; the smaller.
+    let alternate = errors(alternate_variance);
+    match (rel_mse_of(&blocks), rel_mse_of(&alternate)) {
+        (Some(b), Some(a)) if b < a => blocks,
+        _ => alternate,
+    }
 }
 
 /// The variance of the pixel's mean, per channel, from its even and odd samples (the
@@ -222,7 +245,10 @@ pub fn pixel_errors(film: &Film) -> Vec<Option<f32>> {
 /// shrinking radius, so their means differ by noise alone, where the blocks' sides (the
 /// top block against the iterations before it) also differ by how much the bias shrank
 /// between them. On the glass dragon at 30 s the blocks read 9 (SPPM) and 7 (VCM) times
-/// the error between two seeds. The iterations are independent, so no rate correction.
+/// the error between two seeds, the alternate split 1.05 and 1.15 times. But each half
+/// loses the camera samples' stratification (our sampler shuffles each decision's index on
+/// its own): on the box and the diffuse dragon, where the blocks read VCM at 1.02-1.06, the
+/// alternate split read 1.4-1.6. So `pixel_errors` takes the smaller of the two.
 fn alternate_variance(p: &PixelSum) -> Option<Vec3> {
     if !(p.sum.is_finite() && p.odd.sum.is_finite()) {
         return None;
@@ -230,6 +256,21 @@ fn alternate_variance(p: &PixelSum) -> Option<Vec3> {
     let (d2, evens) = halves(p.sum, p.count, p.odd.sum, p.odd.count)?;
     let n = p.count as f32;
     Some(d2 * (evens as f32 * p.odd.count as f32 / (n * n)))
+}
+
+/// What a pixel's own samples say it is at least, with no one firefly lifting it: the
+/// smaller of its top block's mean and the mean of the samples before it, per channel (0
+/// when either is empty or not finite). It keeps a pixel that is bright in every block
+/// (a one-pixel highlight seen through the glass dragon, dark around it) from being
+/// measured against its dark neighbours: there the neighbours' mean alone read the photon
+/// render at 200 spp 15 times the error between two seeds.
+fn own_floor(p: &PixelSum) -> Vec3 {
+    let before = p.count.saturating_sub(p.top.count);
+    if p.top.count == 0 || before == 0 {
+        return Vec3::ZERO;
+    }
+    let floor = (p.top.sum / p.top.count as f32).min((p.sum - p.top.sum) / before as f32);
+    if floor.is_finite() { floor.max(Vec3::ZERO) } else { Vec3::ZERO }
 }
 
 /// The per-channel mean of the finite means of pixel `i`'s neighbours (of its own where it
@@ -413,6 +454,31 @@ mod tests {
         let alternate = estimated_rel_mse(&film).unwrap();
         assert!((0.8..1.25).contains(&(alternate / expected)), "{alternate} against {expected}");
         assert!(blocks > 3.0 * expected, "the blocks read the drift: {blocks} against {expected}");
+    }
+
+    /// Iterations whose camera samples are stratified across them (a step edge under
+    /// Sobol): the alternate split reads high there, the blocks do not, and the estimate
+    /// takes the smaller.
+    #[test]
+    fn stratified_iterations_are_read_by_their_blocks() {
+        let step = |x: f32, y: f32| if x + 0.7 * y < 0.8 { 1.0 } else { 0.2 };
+        let mut film = film_of(SamplerKind::Sobol, 64, step);
+        let truth = vec![Vec3::splat(0.56); film.pixels.len()];
+        let actual = compare(&film.image(), &truth).unwrap().rel_mse;
+        film.iterations = true;
+        let estimate = estimated_rel_mse(&film).unwrap();
+        assert!((0.67..1.5).contains(&(estimate / actual)), "{estimate} against {actual}");
+        let weight = 1.0 / (0.56 * 0.56 + RELATIVE_EPSILON);
+        let alone: Vec<Option<f32>> = film
+            .pixels
+            .iter()
+            .map(|p| Some(alternate_variance(p)?.element_sum() / 3.0 * weight))
+            .collect();
+        let alternate = rel_mse_of(&alone).unwrap();
+        assert!(
+            alternate > 1.5 * actual,
+            "the alternate split alone: {alternate} against {actual}"
+        );
     }
 
     /// Fireflies in under 0.1% of the pixels: compare leaves them out, and so does the
