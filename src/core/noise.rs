@@ -16,11 +16,15 @@
 //! independent samples read 1.0x): the variance of a mean of n samples falls as C n^-alpha,
 //! and two equal halves differ by 2^alpha - 1 times the whole's error. So the estimate is
 //! scaled by the image's rate (`rate_factor`), read from the two balanced splits below the
-//! top block: their ratio is 2^alpha.
+//! top block: their ratio is 2^alpha. SPPM's and VCM's iterations, whose bias shrinks as
+//! they go, are also split into alternate ones (`alternate_variance`), and the smaller
+//! estimate is taken.
 //!
 //! What it cannot see: error that both sides share. That is the bias of a consistent
-//! estimator (the photon map's and SPPM's blur), and noise in state that every sample reads
-//! (one set of photon maps between refreshes).
+//! estimator (the photon map's, SPPM's and VCM's blur), and noise in state that every sample
+//! reads (one set of photon maps between refreshes). What it reads too high: a sub-pixel
+//! highlight that Sobol's stratification hits a fixed number of times, but in one side more
+//! than the other (the lamp seen through the glass dragon: up to 0.2% of its pixels).
 
 use crate::core::film::{Film, PixelSum};
 use crate::core::metrics::{RELATIVE_EPSILON, trimmed_mean};
@@ -414,9 +418,10 @@ mod tests {
     /// n^-3: the difference of two halves reads 2^3 - 1 = 7 times the error of the whole at
     /// a power of two (and about twice it in between, where the top block is a partial
     /// set), and the rate correction reads the error itself, once 32 samples lie before the
-    /// top block. Measured here: at 40, 64, 100, 200 and 256 samples 1.01, 1.30, 0.99, 0.99 and
-    /// 1.08 times the error (the blocks alone 1.9, 7.3, 1.8, 1.8 and 7.2); at 128 it reads 0.43
-    /// (the rate between 32 and 64 samples, 2.9, is not the one between 64 and 128).
+    /// top block. Measured here: at 40, 64, 100, 200 and 256 samples 0.83, 1.28, 1.37, 1.40 and
+    /// 1.05 times the error (the blocks alone 1.9, 7.3, 1.8, 1.8 and 7.2); at 48 0.71; at 128
+    /// it reads 0.40 (the rate between 32 and 64 samples, 2.9, is not the one between 64 and
+    /// 128).
     #[test]
     fn smooth_integrands_under_sobol_are_measured_at_their_rate() {
         let ramp = |x: f32, y: f32| 0.2 + 0.5 * x + 0.3 * y;
@@ -479,6 +484,32 @@ mod tests {
             alternate > 1.5 * actual,
             "the alternate split alone: {alternate} against {actual}"
         );
+    }
+
+    /// One-pixel highlights in a dark image, hit by every twelfth sample as a stratified
+    /// sampler hits a sub-pixel feature a fixed number of times (but unevenly between the
+    /// two sides: 3 of the first 32 samples, 2 of the next 32): measured against its own
+    /// floor, not its dark neighbours, a highlight barely moves the image's estimate.
+    #[test]
+    fn stratified_highlights_are_measured_against_themselves() {
+        let mut rng = Pcg32::new(4, 4);
+        let mut film = Film::new(60, 60);
+        for p in &mut film.pixels {
+            for k in 0..64 {
+                p.add_numbered(Vec3::splat(0.5 + 0.1 * (rng.next_f32() - 0.5)), k);
+            }
+        }
+        let plain = estimated_rel_mse(&film).unwrap();
+        for i in [400, 900, 1700, 2500, 3300] {
+            let p = &mut film.pixels[i];
+            *p = PixelSum::default();
+            for k in 0..64 {
+                let hit = if k % 12 == 5 { 40.0 } else { 0.0 };
+                p.add_numbered(Vec3::splat(0.5 + hit + 0.1 * (rng.next_f32() - 0.5)), k);
+            }
+        }
+        let with = estimated_rel_mse(&film).unwrap();
+        assert!(with < 1.5 * plain, "{with} against {plain} without the highlights");
     }
 
     /// Fireflies in under 0.1% of the pixels: compare leaves them out, and so does the
