@@ -29,7 +29,10 @@
 use crate::core::film::{Film, PixelSum};
 use crate::core::metrics::{RELATIVE_EPSILON, trimmed_mean};
 use glam::Vec3;
+use rate::rate_factor;
 use rayon::prelude::*;
+
+mod rate;
 
 /// The block of a pixel's sequence that sample `index` belongs to: 0 for sample 0, and L
 /// for the samples [2^(L-1), 2^L).
@@ -65,136 +68,10 @@ pub fn pixel_variance(p: &PixelSum) -> Option<Vec3> {
 
 /// The mean's (a - b)^2 of a pixel's samples summing to `total` (n of them) split into the
 /// `nb` that sum to `side` and the rest, with the rest's count; None when a side is empty.
-fn halves(total: Vec3, n: u32, side: Vec3, nb: u32) -> Option<(Vec3, u32)> {
+pub(crate) fn halves(total: Vec3, n: u32, side: Vec3, nb: u32) -> Option<(Vec3, u32)> {
     let na = n.checked_sub(nb).filter(|&na| na > 0 && nb > 0)?;
     let d = (total - side) / na as f32 - side / nb as f32;
     Some((d * d, na))
-}
-
-/// The fewest samples before a pixel's top block for the rate correction to read it. With
-/// fewer the rate between 4 and 8 samples is not yet the rate further on: on a step edge
-/// under Sobol the corrected estimate read 1.7 times the true error at 12 and 16 samples,
-/// and 0.7 times at 24 and 32 (the blocks alone 1.2-1.5 times there).
-const RATE_FROM_SAMPLES: u32 = 32;
-
-/// What the quasi-Monte Carlo correction reads of one pixel: its count, the top split
-/// ((a - b)^2 of the P samples before the top block and the top block's n_b), and the
-/// variances (d^2 / 4) of the means of the P and the P / 2 samples before the top block from
-/// their two equal halves (the blocks below the top against the samples before each).
-#[derive(Clone, Copy, Debug)]
-struct RateSplits {
-    count: u32,
-    top_d2: Vec3,
-    before_top: u32,
-    below: Vec3,
-    two_below: Option<Vec3>,
-}
-
-impl RateSplits {
-    fn of(p: &PixelSum) -> Option<RateSplits> {
-        let finite = [p.sum, p.top.sum, p.below_top.sum, p.two_below_top.sum];
-        if !finite.iter().all(|v| v.is_finite()) {
-            return None;
-        }
-        let (top_d2, before_top) = halves(p.sum, p.count, p.top.sum, p.top.count)?;
-        if before_top < RATE_FROM_SAMPLES {
-            return None;
-        }
-        let balanced = |b: &crate::core::film::Block, below: u32, of: u32| {
-            (b.level + below == p.top.level && 2 * b.count == of).then_some(())
-        };
-        balanced(&p.below_top, 1, before_top)?;
-        let below = halves(p.sum - p.top.sum, before_top, p.below_top.sum, p.below_top.count)?.0;
-        let rest = p.sum - p.top.sum - p.below_top.sum;
-        let two_below = balanced(&p.two_below_top, 2, before_top / 2).and_then(|_| {
-            halves(rest, before_top / 2, p.two_below_top.sum, p.two_below_top.count)
-                .map(|h| h.0 * 0.25)
-        });
-        Some(RateSplits { count: p.count, top_d2, before_top, below: below * 0.25, two_below })
-    }
-
-    /// The variance of the pixel's mean for a rate alpha: the mean of P samples has
-    /// V_A = below / (2^alpha - 1) (two equal halves of a set whose mean's variance falls as
-    /// C m^-alpha differ by E[d^2] / 4 = C m^-alpha (2^alpha - 1)); the top block's n_b
-    /// samples covary with them by kappa = V_A (2^(1 - alpha) - 1), the same for each of its
-    /// samples (so that the two full halves of 2P give C (2P)^-alpha); the top block's own
-    /// variance V_B = E[d^2] - V_A + 2 kappa; and the mean of all n = P + n_b has
-    /// (P^2 V_A + n_b^2 V_B + 2 P n_b kappa) / n^2.
-    fn variance(&self, alpha: f64) -> Vec3 {
-        let (p, nb, n) =
-            (self.before_top as f32, (self.count - self.before_top) as f32, self.count as f32);
-        let a = alpha as f32;
-        let v_a = self.below / (a.exp2() - 1.0);
-        let c = (1.0 - a).exp2() - 1.0;
-        (v_a * (p * p - nb * nb + 2.0 * c * nb * (nb + p)) + self.top_d2 * (nb * nb)) / (n * n)
-    }
-}
-
-/// The factor that turns the blocks' estimate (which assumes independent samples) into
-/// the quasi-Monte Carlo error: the rate alpha at which the mean's variance falls, from the
-/// pixels' two balanced splits at P and P / 2 samples (their variances' ratio is 2^alpha),
-/// then the error `RateSplits::variance` implies at that rate over the one it implies for
-/// independent samples, summed over the pixels (relMSE weights, the largest 0.1% left out). 1 where no
-/// pixel has the splits. The rate is at least 1: a rate below it would raise the estimate,
-/// and what gave one were not samples sharing their error but rare bright paths, which
-/// fewer samples have met less often (the path-traced box at 4 s read 2.3 times the error
-/// between two seeds with it, 1.5 times without).
-fn rate_factor(film: &Film, weights: &[Vec3], blocks: &[Option<f32>]) -> f64 {
-    let splits: Vec<Option<RateSplits>> = film.pixels.iter().map(RateSplits::of).collect();
-    let kept = trimmed_limit(blocks);
-    let rel = |v: Vec3, w: Vec3| (v * w).element_sum() / 3.0;
-    // Each pixel's relative variances at P and at P / 2 samples, the largest 0.1% of each
-    // left out.
-    let pairs: Vec<(f32, f32)> = splits
-        .iter()
-        .zip(weights)
-        .filter_map(|(s, w)| Some((rel(s.as_ref()?.below, *w), rel(s.as_ref()?.two_below?, *w))))
-        .collect();
-    let limit_p = trimmed_limit(&pairs.iter().map(|p| Some(p.0)).collect::<Vec<_>>());
-    let limit_half = trimmed_limit(&pairs.iter().map(|p| Some(p.1)).collect::<Vec<_>>());
-    let (mut at_p, mut at_half) = (0.0f64, 0.0f64);
-    for &(p, half) in &pairs {
-        if p <= limit_p && half <= limit_half {
-            at_p += p as f64;
-            at_half += half as f64;
-        }
-    }
-    if at_p <= 0.0 || at_half <= 0.0 {
-        return 1.0;
-    }
-    let alpha = (at_half / at_p).log2().clamp(1.0, 3.0);
-    // The model at alpha over the model at 1 (independent samples), pixel by pixel on the
-    // same splits: where a top block of few samples met a rare bright path, both carry it
-    // alike. Against the blocks' own reading instead, such a pixel's top split (in the model)
-    // and block below the top (read while the top block is less than half full) disagreed,
-    // and the glass dragon's photon render at 30 s read 60-280 times the truth.
-    let models: Vec<(f32, f32)> = splits
-        .iter()
-        .zip(weights)
-        .zip(blocks)
-        .filter_map(|((s, w), b)| {
-            let s = s.as_ref()?;
-            (b.is_some_and(|b| b <= kept))
-                .then(|| (rel(s.variance(1.0), *w), rel(s.variance(alpha), *w)))
-        })
-        .collect();
-    let limit = trimmed_limit(&models.iter().map(|m| Some(m.0)).collect::<Vec<_>>());
-    let (mut independent, mut at_rate) = (0.0f64, 0.0f64);
-    for &(one, rate) in models.iter().filter(|m| m.0 <= limit) {
-        independent += one as f64;
-        at_rate += rate as f64;
-    }
-    if independent > 0.0 && at_rate > 0.0 { at_rate / independent } else { 1.0 }
-}
-
-/// The largest value `trimmed_mean` keeps.
-fn trimmed_limit(values: &[Option<f32>]) -> f32 {
-    let mut v: Vec<f32> = values.iter().flatten().copied().collect();
-    if v.is_empty() {
-        return f32::INFINITY;
-    }
-    let keep = v.len() - (v.len() as f64 * crate::core::metrics::DISCARD_FRACTION) as usize;
-    *v.select_nth_unstable_by(keep - 1, f32::total_cmp).1
 }
 
 /// Every pixel's share of the image's relMSE (row-major; None where `pixel_variance` has
@@ -486,6 +363,17 @@ mod tests {
         );
     }
 
+    /// A 60 x 60 film of `k` grey samples a pixel, each `sample()`.
+    fn grey_film(k: u32, mut sample: impl FnMut() -> f32) -> Film {
+        let mut film = Film::new(60, 60);
+        for p in &mut film.pixels {
+            for s in 0..k {
+                p.add_numbered(Vec3::splat(sample()), s);
+            }
+        }
+        film
+    }
+
     /// One-pixel highlights in a dark image, hit by every twelfth sample as a stratified
     /// sampler hits a sub-pixel feature a fixed number of times (but unevenly between the
     /// two sides: 3 of the first 32 samples, 2 of the next 32): measured against its own
@@ -493,12 +381,7 @@ mod tests {
     #[test]
     fn stratified_highlights_are_measured_against_themselves() {
         let mut rng = Pcg32::new(4, 4);
-        let mut film = Film::new(60, 60);
-        for p in &mut film.pixels {
-            for k in 0..64 {
-                p.add_numbered(Vec3::splat(0.5 + 0.1 * (rng.next_f32() - 0.5)), k);
-            }
-        }
+        let mut film = grey_film(64, || 0.5 + 0.1 * (rng.next_f32() - 0.5));
         let plain = estimated_rel_mse(&film).unwrap();
         for i in [400, 900, 1700, 2500, 3300] {
             let p = &mut film.pixels[i];
@@ -517,12 +400,7 @@ mod tests {
     #[test]
     fn fireflies_are_left_out_and_one_sample_says_nothing() {
         let mut rng = Pcg32::new(3, 7);
-        let mut film = Film::new(60, 60);
-        for p in &mut film.pixels {
-            for s in 0..16 {
-                p.add_numbered(Vec3::splat(rng.next_f32()), s);
-            }
-        }
+        let film = grey_film(16, || rng.next_f32());
         let estimate = estimated_rel_mse(&film).unwrap();
         let mut fireflies = film.clone();
         for i in [5, 700, 2900] {
