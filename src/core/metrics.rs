@@ -156,6 +156,15 @@ pub fn trimmed_mean(mut values: Vec<f32>) -> Option<f64> {
     (!kept.is_empty()).then(|| kept.iter().map(|&e| e as f64).sum::<f64>() / kept.len() as f64)
 }
 
+/// The largest of `values` that `trimmed_mean` keeps (infinity when there are none), the
+/// cut a trimmed sum over other figures of the same pixels uses.
+pub fn trimmed_limit(mut values: Vec<f32>) -> f32 {
+    if values.is_empty() {
+        return f32::INFINITY;
+    }
+    kept(&mut values, |&e| e).iter().copied().fold(f32::NEG_INFINITY, f32::max)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -5,6 +5,7 @@
 
 use super::halves;
 use crate::core::film::{Block, Film, PixelSum};
+use crate::core::metrics::trimmed_limit;
 use glam::Vec3;
 
 /// The fewest samples before a pixel's top block for the rate correction to read it. With
@@ -77,7 +78,7 @@ impl RateSplits {
 /// 2.3 times the error between two seeds with it, 1.5 times without).
 pub fn rate_factor(film: &Film, weights: &[Vec3], blocks: &[Option<f32>]) -> f64 {
     let splits: Vec<Option<RateSplits>> = film.pixels.iter().map(RateSplits::of).collect();
-    let kept = trimmed_limit(blocks);
+    let kept = trimmed_limit(blocks.iter().flatten().copied().collect());
     let rel = |v: Vec3, w: Vec3| (v * w).element_sum() / 3.0;
     // Each pixel's relative variances at P and at P / 2 samples, the largest 0.1% of each
     // left out.
@@ -86,8 +87,8 @@ pub fn rate_factor(film: &Film, weights: &[Vec3], blocks: &[Option<f32>]) -> f64
         .zip(weights)
         .filter_map(|(s, w)| Some((rel(s.as_ref()?.below, *w), rel(s.as_ref()?.two_below?, *w))))
         .collect();
-    let limit_p = trimmed_limit(&pairs.iter().map(|p| Some(p.0)).collect::<Vec<_>>());
-    let limit_half = trimmed_limit(&pairs.iter().map(|p| Some(p.1)).collect::<Vec<_>>());
+    let limit_p = trimmed_limit(pairs.iter().map(|p| p.0).collect());
+    let limit_half = trimmed_limit(pairs.iter().map(|p| p.1).collect());
     let (mut at_p, mut at_half) = (0.0f64, 0.0f64);
     for &(p, half) in &pairs {
         if p <= limit_p && half <= limit_half {
@@ -114,21 +115,11 @@ pub fn rate_factor(film: &Film, weights: &[Vec3], blocks: &[Option<f32>]) -> f64
                 .then(|| (rel(s.variance(1.0), *w), rel(s.variance(alpha), *w)))
         })
         .collect();
-    let limit = trimmed_limit(&models.iter().map(|m| Some(m.0)).collect::<Vec<_>>());
+    let limit = trimmed_limit(models.iter().map(|m| m.0).collect());
     let (mut independent, mut at_rate) = (0.0f64, 0.0f64);
     for &(one, rate) in models.iter().filter(|m| m.0 <= limit) {
         independent += one as f64;
         at_rate += rate as f64;
     }
     if independent > 0.0 && at_rate > 0.0 { at_rate / independent } else { 1.0 }
-}
-
-/// The largest value `trimmed_mean` keeps.
-fn trimmed_limit(values: &[Option<f32>]) -> f32 {
-    let mut v: Vec<f32> = values.iter().flatten().copied().collect();
-    if v.is_empty() {
-        return f32::INFINITY;
-    }
-    let keep = v.len() - (v.len() as f64 * crate::core::metrics::DISCARD_FRACTION) as usize;
-    *v.select_nth_unstable_by(keep - 1, f32::total_cmp).1
 }
