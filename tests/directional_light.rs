@@ -42,7 +42,7 @@ fn radiance_at(scene: &Scene, kind: IntegratorKind, x: f32, z: f32, n: u32) -> V
     let integ = common::integrator(kind, scene);
     let mut sampler = AnySampler::new(SamplerKind::Independent, 5);
     let mut counter = Default::default();
-    let ray = Ray::new(Vec3::new(x, 3.0, z), Vec3::NEG_Y);
+    let ray = Ray::new(Vec3::new(x, 3.0, z), Vec3::NEG_Y).into();
     (0..n).map(|_| integ.radiance(scene, &ray, &mut sampler, &mut counter)).sum::<Vec3>() / n as f32
 }
 

@@ -98,7 +98,7 @@ fn grazing_rays_on_glass_keep_energy() {
             for i in 0..n {
                 let mut sampler = AnySampler::independent(k as u64);
                 sampler.start_pixel_sample(i, 0);
-                let l = integ.radiance(&scene, &ray, &mut sampler, &mut counter);
+                let l = integ.radiance(&scene, &ray.into(), &mut sampler, &mut counter);
                 assert!(l.is_finite(), "IOR {ior}, b = {b}: sample {l}");
                 sum += l.x as f64;
             }

@@ -49,6 +49,25 @@ impl Camera {
         Ray::new(self.position, d)
     }
 
+    /// The offset rays of a ray differential toward `q`: from the pinhole through the film
+    /// positions `step` pixels to the right of and below the one `q` is seen at (None when
+    /// `q` is behind the camera).
+    pub fn offset_rays(&self, q: Vec3, step: f32) -> Option<[Ray; 2]> {
+        let d = q - self.position;
+        let z = d.dot(self.forward);
+        if z <= 0.0 || !z.is_finite() {
+            return None;
+        }
+        // On the image plane at distance 1, a pixel is 2 |right| / width wide.
+        let on_plane = d / z;
+        let dx = self.right * (2.0 * step / self.width as f32);
+        let dy = -self.up * (2.0 * step / self.height as f32);
+        Some([
+            Ray::new(self.position, (on_plane + dx).normalize()),
+            Ray::new(self.position, (on_plane + dy).normalize()),
+        ])
+    }
+
     pub fn forward(&self) -> Vec3 {
         self.forward
     }

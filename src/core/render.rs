@@ -4,6 +4,7 @@
 //! threads and whether it is rendered in one call or pass by pass.
 
 use crate::core::film::{Film, PixelSum};
+use crate::core::integrator::footprint::CameraRay;
 use crate::core::integrator::{Integrator, PassStyle, RayCounter};
 use crate::core::sampler::{AnySampler, PixelSampler, streams};
 use crate::core::scene::Scene;
@@ -151,10 +152,11 @@ pub fn sample_at(
     x: u32,
     y: u32,
     jitter: Vec2,
+    sample: u32,
     sampler: &mut AnySampler,
     counter: &mut RayCounter,
 ) -> Vec3 {
-    let ray = scene.camera.ray(x as f32 + jitter.x, y as f32 + jitter.y);
+    let ray = CameraRay::through(scene, x as f32 + jitter.x, y as f32 + jitter.y, sample);
     let l = integrator.radiance(scene, &ray, sampler, counter);
     counter.finite_or_counted(l)
 }
@@ -204,7 +206,7 @@ pub fn uniform_sample(
 ) -> Vec3 {
     sampler.start_pixel_sample(y as u64 * scene.camera.width as u64 + x as u64, s as u64);
     let j = sampler.get_pixel_2d();
-    sample_at(scene, integrator, x, y, j, sampler, counter)
+    sample_at(scene, integrator, x, y, j, s, sampler, counter)
 }
 
 /// Adds the sums of one tile (row-major, as `shade_tile` makes them) to `film`.

@@ -1,10 +1,11 @@
 //! Every shape of a compiled scene in flat arrays, addressed by a compact [`PrimRef`].
 
+use super::spherical_uv::spherical_uv;
 use super::{
     Aabb, Mesh, Plane, PrimHit, Quadric, Sphere, SurfaceHit, triangle::intersect_triangle,
 };
 use crate::core::math::Ray;
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
 /// A reference to one primitive: a kind tag and an index into that kind's array.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -77,6 +78,42 @@ impl Shapes {
             unbounded.push(PrimRef::Plane(i as u32));
         }
         (bounded, boxes, unbounded)
+    }
+
+    /// The shading normal (not turned to any side) and the texture coordinates of `prim`'s
+    /// surface continued to `q`, a point on or beside it near a hit (on the hit's tangent
+    /// plane): what a ray differential's offset ray finds there. A triangle's attributes are
+    /// extended linearly past its edges; spheres and quadrics read them from `q`'s direction.
+    pub fn attributes_near(&self, prim: PrimRef, q: Vec3) -> (Vec3, Vec2) {
+        match prim {
+            PrimRef::Triangle(i) => {
+                let (mesh, face) = self.triangle_faces[i as usize];
+                self.meshes[mesh as usize].attributes_near(face as usize, q)
+            }
+            PrimRef::Sphere(i) => {
+                let s = &self.spheres[i as usize];
+                let n = (q - s.center).normalize_or_zero();
+                (n, spherical_uv(s.world_to_local * n))
+            }
+            PrimRef::Quadric(i) => {
+                let quadric = &self.quadrics[i as usize];
+                let q64 = q.as_dvec3();
+                let local = quadric.world_to_object.transform_point3(q64).as_vec3();
+                (quadric.normal_at(q64).as_vec3(), spherical_uv(local))
+            }
+            PrimRef::Plane(i) => {
+                let plane = &self.planes[i as usize];
+                let rel = q - plane.point;
+                let uv = Vec2::new(rel.dot(plane.tangent_u), rel.dot(plane.tangent_v));
+                (plane.normal, uv * plane.uv_scale)
+            }
+        }
+    }
+
+    /// Whether `prim`'s texture coordinates repeat once around it (u of spheres and
+    /// quadrics), so that a difference of u is taken the short way round.
+    pub fn wraps_u(&self, prim: PrimRef) -> bool {
+        matches!(prim, PrimRef::Sphere(_) | PrimRef::Quadric(_))
     }
 
     #[inline]

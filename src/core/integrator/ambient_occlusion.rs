@@ -4,11 +4,12 @@
 
 use super::IntegratorBuild;
 use super::counters::RayCounter;
+use super::footprint::CameraRay;
 use super::interface::Integrator;
 use crate::core::describe::{Description, Range, Spec, Stage};
 use crate::core::material::bsdf::Shading;
+use crate::core::math::Frame;
 use crate::core::math::sampling::cosine_hemisphere;
-use crate::core::math::{Frame, Ray};
 use crate::core::sampler::{AnySampler, Sampler};
 use crate::core::scene::Scene;
 use glam::Vec3;
@@ -35,8 +36,14 @@ pub struct AmbientOcclusion {
 }
 
 impl Integrator for AmbientOcclusion {
-    fn radiance(&self, scene: &Scene, ray: &Ray, s: &mut AnySampler, c: &mut RayCounter) -> Vec3 {
-        let first = scene.geometry.intersect(ray, f32::INFINITY);
+    fn radiance(
+        &self,
+        scene: &Scene,
+        &CameraRay { ray, .. }: &CameraRay,
+        s: &mut AnySampler,
+        c: &mut RayCounter,
+    ) -> Vec3 {
+        let first = scene.geometry.intersect(&ray, f32::INFINITY);
         c.rays += 1 + u64::from(first.is_some());
         let Some(hit) = first else { return scene.background };
         let material = scene.material(hit.material);
@@ -54,6 +61,7 @@ mod tests {
     use super::*;
     use crate::core::describe::Value;
     use crate::core::integrator::{IntegratorKind, create};
+    use crate::core::math::Ray;
     use crate::core::sampler::SamplerKind;
     use crate::core::scene::{Scene, load_scene};
 
@@ -72,7 +80,7 @@ mod tests {
         let mean_at = |scene: &Scene, x: f32| {
             let ao = create(IntegratorKind::Ao, scene);
             let mut sampler = AnySampler::new(SamplerKind::Independent, 3);
-            let down = Ray::new(Vec3::new(x, 1.0, 0.0), Vec3::NEG_Y);
+            let down = CameraRay::from(Ray::new(Vec3::new(x, 1.0, 0.0), Vec3::NEG_Y));
             let mut c = RayCounter::default();
             let total: f32 =
                 (0..4000).map(|_| ao.radiance(scene, &down, &mut sampler, &mut c).x).sum();

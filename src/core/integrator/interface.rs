@@ -7,9 +7,9 @@
 
 use super::counters::RayCounter;
 use super::density_image::DensityImage;
+use super::footprint::CameraRay;
 use super::report::Report;
 use crate::core::film::Film;
-use crate::core::math::Ray;
 use crate::core::sampler::AnySampler;
 use crate::core::scene::Scene;
 use crate::core::scene::edit::Invalidation;
@@ -57,11 +57,12 @@ pub enum RefreshSchedule {
 /// An estimator of the radiance arriving along camera rays, with what a progressive render
 /// needs around it. Implementations are shared across the render threads.
 pub trait Integrator: Send + Sync {
-    /// Radiance arriving along `ray`, drawing its random numbers from `sampler`.
+    /// Radiance arriving along `ray`, drawing its random numbers from `sampler`; its
+    /// footprint filters the textures the camera path sees.
     fn radiance(
         &self,
         scene: &Scene,
-        ray: &Ray,
+        ray: &CameraRay,
         sampler: &mut AnySampler,
         counter: &mut RayCounter,
     ) -> Vec3;

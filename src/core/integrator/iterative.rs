@@ -4,11 +4,11 @@
 //! restarts the image, one iteration per pass.
 
 use super::counters::RayCounter;
+use super::footprint::CameraRay;
 use super::interface::{Integrator, PassStyle, Redo};
 use super::report::Report;
 use super::whitted::Whitted;
 use crate::core::film::Film;
-use crate::core::math::Ray;
 use crate::core::sampler::AnySampler;
 use crate::core::scene::Scene;
 use crate::core::scene::edit::Invalidation;
@@ -42,7 +42,7 @@ impl<T: Iterative + Sized> Integrator for T {
     fn radiance(
         &self,
         scene: &Scene,
-        ray: &Ray,
+        ray: &CameraRay,
         sampler: &mut AnySampler,
         counter: &mut RayCounter,
     ) -> Vec3 {

@@ -7,6 +7,7 @@
 pub mod ambient_occlusion;
 pub mod counters;
 pub mod density_image;
+pub mod footprint;
 pub mod hash_grid;
 pub mod interface;
 pub mod iterative;

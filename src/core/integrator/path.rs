@@ -4,13 +4,12 @@
 
 use super::IntegratorBuild;
 use super::counters::RayCounter;
+use super::footprint::CameraRay;
 use super::interface::Integrator;
 pub use super::nee::LightStrategy;
 use super::nee::{NextEvent, emission_weight};
 use super::report::Report;
 use crate::core::describe::Description;
-use crate::core::material::bsdf::Shading;
-use crate::core::math::Ray;
 use crate::core::sampler::{AnySampler, Sampler};
 use crate::core::scene::Scene;
 use glam::Vec3;
@@ -40,14 +39,15 @@ impl Integrator for PathTracer {
     fn radiance(
         &self,
         scene: &Scene,
-        camera_ray: &Ray,
+        camera_ray: &CameraRay,
         sampler: &mut AnySampler,
         counter: &mut RayCounter,
     ) -> Vec3 {
         let nee = NextEvent { strategy: self.strategy, shadow_photons: None };
         let mut l = Vec3::ZERO;
         let mut beta = Vec3::ONE;
-        let mut ray = *camera_ray;
+        let mut ray = camera_ray.ray;
+        let mut footprint = camera_ray.footprint;
         let mut scatterings = 0u32;
         // The previous vertex: whether its sample was a delta lobe, its BSDF pdf, position.
         let mut prev_delta = true;
@@ -83,7 +83,7 @@ impl Integrator for PathTracer {
             if scatterings >= self.max_depth {
                 break;
             }
-            let sh = Shading::new(&hit, wo, material);
+            let sh = footprint.shading(scene, &hit, wo, material);
             // Light sampling sees every lobe that spreads light over directions.
             if material.lobes().has_non_delta() {
                 l += beta * nee.estimate(scene, &hit, material, &sh, wo, sampler, counter);
@@ -100,6 +100,11 @@ impl Integrator for PathTracer {
             prev_pdf = bs.pdf;
             prev_p = hit.p;
             ray = hit.spawn_ray(sh.ng, bs.wi);
+            footprint = if bs.is_delta {
+                footprint.past_delta(scene, &hit, material, bs.transmitted)
+            } else {
+                footprint.past_scattering()
+            };
 
             let rr = (beta * eta_scale).max_element();
             if rr <= 0.0 || !rr.is_finite() {

@@ -20,6 +20,7 @@
 
 use super::IntegratorBuild;
 use super::counters::RayCounter;
+use super::footprint::CameraRay;
 use super::hash_grid::BallGrid;
 use super::interface::Integrator;
 use super::iterative::Iterative;
@@ -226,7 +227,8 @@ impl Iterative for Sppm {
                     let (x, y) = (i % w, i / w);
                     sampler.start_pixel_sample(i as u64, k);
                     let j = sampler.get_pixel_2d();
-                    let ray = scene.camera.ray(x as f32 + j.x, y as f32 + j.y);
+                    let (fx, fy) = (x as f32 + j.x, y as f32 + j.y);
+                    let ray = CameraRay::through(scene, fx, fy, k as u32);
                     let mut ld = Vec3::ZERO;
                     let depth = scene.settings.max_depth + 1;
                     let end = walk_to_diffuse(
@@ -436,9 +438,16 @@ mod tests {
         let points: Vec<Option<VisiblePoint>> = (0..w * h)
             .map(|i| {
                 let ray = scene.camera.ray((i % w) as f32 + 0.5, (i / w) as f32 + 0.5);
-                let v =
-                    walk_to_diffuse(&scene, ray, Vec3::ONE, 4, &mut MostLikely, &mut counter, None)
-                        .vertex?;
+                let v = walk_to_diffuse(
+                    &scene,
+                    ray.into(),
+                    Vec3::ONE,
+                    4,
+                    &mut MostLikely,
+                    &mut counter,
+                    None,
+                )
+                .vertex?;
                 let max_bounces = i % 3;
                 Some(VisiblePoint { hit: v.hit, sh: v.sh, wo: v.wo, beta: v.beta, max_bounces })
             })

@@ -7,10 +7,10 @@
 //! "Glossy surfaces").
 
 use super::counters::RayCounter;
+use super::footprint::CameraRay;
 use super::nee::{NextEvent, emission_weight};
 use crate::core::geometry::SurfaceHit;
 use crate::core::material::bsdf::Shading;
-use crate::core::math::Ray;
 use crate::core::sampler::Sampler;
 use crate::core::scene::Scene;
 use glam::Vec3;
@@ -47,13 +47,14 @@ pub struct WalkEnd {
 /// lobe as often as its sampling picks that lobe, and is the walk's end otherwise.
 pub fn walk_to_diffuse(
     scene: &Scene,
-    mut ray: Ray,
+    start: CameraRay,
     mut beta: Vec3,
     max_vertices: u32,
     sampler: &mut impl Sampler,
     counter: &mut RayCounter,
     mut emitted: Option<&mut Vec3>,
 ) -> WalkEnd {
+    let CameraRay { mut ray, mut footprint } = start;
     let mut distance = 0.0;
     // The density and origin of the last glossy sample, for the MIS of emission it finds.
     let mut glossy_from: Option<(f32, Vec3)> = None;
@@ -74,7 +75,7 @@ pub fn walk_to_diffuse(
             let weight = glossy_from.map_or(1.0, |(pdf, p)| emission_weight(scene, pdf, p, &hit));
             *l += beta * radiance * weight;
         }
-        let sh = Shading::new(&hit, wo, material);
+        let sh = footprint.shading(scene, &hit, wo, material);
         let lobes = material.lobes();
         if lobes.has_diffuse() {
             // The walk stops at the first diffuse lobe: there the caller estimates.
@@ -87,6 +88,7 @@ pub fn walk_to_diffuse(
                     beta *= bs.weight;
                     glossy_from = None;
                     ray = hit.spawn_ray(sh.ng, bs.wi);
+                    footprint = footprint.past_delta(scene, &hit, material, bs.transmitted);
                     continue;
                 }
                 if p_delta >= 1.0 {
@@ -113,6 +115,11 @@ pub fn walk_to_diffuse(
         beta *= bs.weight;
         glossy_from = (!bs.is_delta).then_some((bs.pdf, hit.p));
         ray = hit.spawn_ray(sh.ng, bs.wi);
+        footprint = if bs.is_delta {
+            footprint.past_delta(scene, &hit, material, bs.transmitted)
+        } else {
+            footprint.past_scattering()
+        };
     }
     WalkEnd { vertex: None, distance }
 }

@@ -8,6 +8,7 @@
 
 use super::IntegratorBuild;
 use super::counters::RayCounter;
+use super::footprint::{CameraRay, PathFootprint};
 use super::interface::Integrator;
 use super::nee::unoccluded;
 use super::report::Report;
@@ -15,7 +16,6 @@ use crate::core::describe::Description;
 use crate::core::geometry::SurfaceHit;
 use crate::core::material::Material;
 use crate::core::material::bsdf::Shading;
-use crate::core::math::Ray;
 use crate::core::sampler::{AnySampler, Sampler};
 use crate::core::scene::Scene;
 use glam::Vec3;
@@ -46,14 +46,14 @@ impl Whitted {
     fn trace(
         &self,
         scene: &Scene,
-        ray: &Ray,
+        &CameraRay { ray, footprint }: &CameraRay,
         scatterings: u32,
         throughput: Vec3,
         sampler: &mut AnySampler,
         counter: &mut RayCounter,
     ) -> Vec3 {
         counter.rays += 1;
-        let Some(hit) = scene.geometry.intersect(ray, f32::INFINITY) else {
+        let Some(hit) = scene.geometry.intersect(&ray, f32::INFINITY) else {
             return scene.background;
         };
         let wo = -ray.d;
@@ -69,7 +69,7 @@ impl Whitted {
         if scatterings >= self.max_depth {
             return Vec3::ZERO;
         }
-        let sh = Shading::new(&hit, wo, material);
+        let sh = footprint.shading(scene, &hit, wo, material);
         let mut l = emitted;
         if lobes.has_non_delta() {
             // Diffuse and glossy lobes see the delta lights.
@@ -80,23 +80,26 @@ impl Whitted {
             if let Some(bs) = material.sample_bsdf(&sh, wo, u_lobe, u) {
                 let side = if bs.transmitted { -sh.ng } else { sh.ng };
                 let next = (scene, &hit, side, bs.wi, scatterings);
-                l += bs.weight * self.spawn(next, throughput * bs.weight, sampler, counter);
+                let past = footprint.past_scattering();
+                l += bs.weight * self.spawn(next, past, throughput * bs.weight, sampler, counter);
             }
         }
         for b in material.branches(&sh, wo).iter() {
             let side = if b.transmitted { -sh.ng } else { sh.ng };
             let next = (scene, &hit, side, b.wi, scatterings);
-            l += b.weight * self.spawn(next, throughput * b.weight, sampler, counter);
+            let past = footprint.past_delta(scene, &hit, material, b.transmitted);
+            l += b.weight * self.spawn(next, past, throughput * b.weight, sampler, counter);
         }
         l
     }
 
     /// Traces the continuation of a bounce: `(scene, hit, side, dir, scatterings)` says
     /// from where, on which side of the hit's normal, in which direction, after how many
-    /// scatterings.
+    /// scatterings; `footprint` is the continued path's.
     fn spawn(
         &self,
         (scene, hit, n, dir, scatterings): (&Scene, &SurfaceHit, Vec3, Vec3, u32),
+        footprint: PathFootprint,
         throughput: Vec3,
         sampler: &mut AnySampler,
         counter: &mut RayCounter,
@@ -104,7 +107,7 @@ impl Whitted {
         if throughput.max_element() < NEGLIGIBLE_THROUGHPUT {
             return Vec3::ZERO;
         }
-        let ray = hit.spawn_ray(n, dir);
+        let ray = CameraRay { ray: hit.spawn_ray(n, dir), footprint };
         self.trace(scene, &ray, scatterings + 1, throughput, sampler, counter)
     }
 }
@@ -142,7 +145,7 @@ impl Integrator for Whitted {
     fn radiance(
         &self,
         scene: &Scene,
-        ray: &Ray,
+        ray: &CameraRay,
         sampler: &mut AnySampler,
         counter: &mut RayCounter,
     ) -> Vec3 {

@@ -4,6 +4,7 @@
 //! (for Whitted's recursion), and the [`Model`] trait each material file implements.
 
 use super::Material;
+use super::texture_filter::Footprint;
 use glam::{Vec2, Vec3};
 
 /// The surface frame a BSDF works in, with normals turned to the side `wo` comes from.
@@ -25,8 +26,20 @@ pub struct Shading {
 }
 
 impl Shading {
-    /// The frame at `hit` of `material` (the hit's own) seen from `wo`.
+    /// The frame at `hit` of `material` (the hit's own) seen from `wo`, its texture read at
+    /// the point.
     pub fn new(hit: &crate::core::geometry::SurfaceHit, wo: Vec3, material: &Material) -> Shading {
+        Shading::filtered(hit, wo, material, None)
+    }
+
+    /// The frame at `hit` seen from `wo`, its texture filtered over `footprint` if given (a
+    /// camera path's hit).
+    pub fn filtered(
+        hit: &crate::core::geometry::SurfaceHit,
+        wo: Vec3,
+        material: &Material,
+        footprint: Option<&Footprint>,
+    ) -> Shading {
         let outside = hit.n.dot(wo) > 0.0;
         let s = if outside { 1.0 } else { -1.0 };
         Shading {
@@ -35,7 +48,7 @@ impl Shading {
             n_outward: hit.ns,
             outside,
             uv: hit.uv,
-            kd: material.diffuse_colour(hit.uv),
+            kd: material.diffuse_colour(hit.uv, footprint),
         }
     }
 }
@@ -173,8 +186,9 @@ impl Branches {
 pub trait Model {
     fn lobes(&self) -> Lobes;
 
-    /// The diffuse colour at `uv` (zero for a model with no diffuse part).
-    fn diffuse_colour(&self, _uv: Vec2) -> Vec3 {
+    /// The diffuse colour at `uv`, filtered over `footprint` if given (zero for a model with
+    /// no diffuse part).
+    fn diffuse_colour(&self, _uv: Vec2, _footprint: Option<&Footprint>) -> Vec3 {
         Vec3::ZERO
     }
 

@@ -1,6 +1,8 @@
 //! Lambertian diffuse reflection, its albedo constant or from a texture.
 
 use super::bsdf::{Lobes, Model, Shading, non_delta_sample};
+use super::color_source::{TEXTURE_FILTER, check_texture_filter};
+use super::texture_filter::Footprint;
 use super::{BsdfSample, BuildError, ColorSource, Material, MaterialBuild, TextureSource};
 use crate::core::describe::{Description, Params, Spec};
 use crate::core::math::Frame;
@@ -14,9 +16,11 @@ pub static DESCRIPTION: Description<MaterialBuild> = Description::new(
     &[
         Spec::color("color", "Colour", [0.5; 3]).doc("albedo (where there is no texture)"),
         Spec::file("texture", "Texture").doc("JPEG or PNG read by the UVs; replaces `color`"),
+        TEXTURE_FILTER,
     ],
     MaterialBuild { build, emits: false },
-);
+)
+.checked(check_texture_filter);
 
 fn build(p: &Params, textures: &mut dyn TextureSource) -> Result<Material, BuildError> {
     Ok(Material::Diffuse(Diffuse {
@@ -35,8 +39,8 @@ impl Model for Diffuse {
         Lobes::DIFFUSE
     }
 
-    fn diffuse_colour(&self, uv: Vec2) -> Vec3 {
-        self.albedo.eval(uv)
+    fn diffuse_colour(&self, uv: Vec2, footprint: Option<&Footprint>) -> Vec3 {
+        self.albedo.eval(uv, footprint)
     }
 
     fn is_textured(&self) -> bool {

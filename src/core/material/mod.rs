@@ -15,6 +15,7 @@ pub mod diffuse;
 pub mod emissive;
 pub mod fresnel;
 pub mod microfacet;
+pub mod mip;
 pub mod mirror;
 pub mod phong;
 pub mod plastic;
@@ -22,10 +23,12 @@ pub mod rough_interface;
 #[cfg(test)]
 pub mod testing;
 pub mod texture;
+pub mod texture_filter;
 
 pub use bsdf::{Branches, BsdfSample, Lobes, Model, Shading, Transport};
 pub use color_source::{BuildError, ColorSource, TextureSource};
 pub use texture::Texture;
+pub use texture_filter::{Footprint, TextureFilter};
 
 use crate::core::describe::Params;
 use glam::{Vec2, Vec3};
@@ -60,8 +63,8 @@ macro_rules! materials {
             /// The diffuse colour at `uv` (Lambertian albedo, Phong's diffuse part), zero
             /// for materials with no diffuse part.
             #[inline]
-            pub fn diffuse_colour(&self, uv: Vec2) -> Vec3 {
-                match self { $(Material::$variant(m) => m.diffuse_colour(uv)),+ }
+            pub fn diffuse_colour(&self, uv: Vec2, footprint: Option<&Footprint>) -> Vec3 {
+                match self { $(Material::$variant(m) => m.diffuse_colour(uv, footprint)),+ }
             }
 
             pub fn is_textured(&self) -> bool {

@@ -1,7 +1,9 @@
 //! Lambertian plus a normalised Phong lobe, each sampled in proportion to its luminance.
 
 use super::bsdf::{Lobes, Model, Shading, non_delta_sample};
+use super::color_source::{TEXTURE_FILTER, check_texture_filter};
 use super::fresnel::reflect;
+use super::texture_filter::Footprint;
 use super::{BsdfSample, BuildError, ColorSource, Material, MaterialBuild, TextureSource};
 use crate::core::color::luminance;
 use crate::core::describe::{Description, Params, Range, Spec};
@@ -22,9 +24,11 @@ pub static DESCRIPTION: Description<MaterialBuild> = Description::new(
             .slider(0.0, 10_000.0, 0.5)
             .doc("Phong exponent n: the lobe is cos^n about the mirror direction"),
         Spec::file("texture", "Texture").doc("JPEG or PNG for the diffuse albedo"),
+        TEXTURE_FILTER,
     ],
     MaterialBuild { build, emits: false },
-);
+)
+.checked(check_texture_filter);
 
 fn build(p: &Params, textures: &mut dyn TextureSource) -> Result<Material, BuildError> {
     Ok(Material::Phong(Phong {
@@ -54,8 +58,8 @@ impl Model for Phong {
         Lobes::DIFFUSE.with(Lobes::GLOSSY)
     }
 
-    fn diffuse_colour(&self, uv: Vec2) -> Vec3 {
-        self.diffuse.eval(uv)
+    fn diffuse_colour(&self, uv: Vec2, footprint: Option<&Footprint>) -> Vec3 {
+        self.diffuse.eval(uv, footprint)
     }
 
     fn is_textured(&self) -> bool {

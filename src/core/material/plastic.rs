@@ -5,8 +5,10 @@
 //! does: `kd / (1 - F_internal)`.
 
 use super::bsdf::{Branch, Branches, Lobes, Model, Shading, non_delta_sample};
+use super::color_source::{TEXTURE_FILTER, check_texture_filter};
 use super::fresnel::{fresnel_dielectric, reflect};
 use super::microfacet::Ggx;
+use super::texture_filter::Footprint;
 use super::{BsdfSample, BuildError, ColorSource, Material, MaterialBuild, TextureSource};
 use crate::core::describe::{Description, Params, Range, Spec};
 use crate::core::math::Frame;
@@ -26,9 +28,11 @@ pub static DESCRIPTION: Description<MaterialBuild> = Description::new(
             .slider(0.0, 1.0, 0.005)
             .doc("the coat's GGX alpha; 0 = a smooth coat"),
         Spec::file("texture", "Texture").doc("JPEG or PNG for the base's albedo"),
+        TEXTURE_FILTER,
     ],
     MaterialBuild { build, emits: false },
-);
+)
+.checked(check_texture_filter);
 
 fn build(p: &Params, textures: &mut dyn TextureSource) -> Result<Material, BuildError> {
     let base = ColorSource::from_params(p, "color", "texture", textures)?;
@@ -161,8 +165,8 @@ impl Model for Plastic {
         coat.with(Lobes::DIFFUSE)
     }
 
-    fn diffuse_colour(&self, uv: Vec2) -> Vec3 {
-        self.base.eval(uv)
+    fn diffuse_colour(&self, uv: Vec2, footprint: Option<&Footprint>) -> Vec3 {
+        self.base.eval(uv, footprint)
     }
 
     fn is_textured(&self) -> bool {

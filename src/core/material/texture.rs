@@ -1,17 +1,32 @@
-//! Image textures: JPEG or PNG through `image`, decoded from sRGB to linear, sampled
-//! bilinearly with repeat wrapping.
+//! Image textures: JPEG or PNG through `image`, decoded from sRGB to linear, with their MIP
+//! chain (built once when the scene is compiled, shared by every material that reads the
+//! file) and bilinear lookups with repeat wrapping in any level. The filtered lookups that
+//! choose levels by a footprint are in `texture_filter`.
 
+use super::mip::half_size;
 use crate::core::color::srgb_to_linear;
 use glam::{Vec2, Vec3};
 use std::path::Path;
+use std::time::{Duration, Instant};
 
 #[derive(Clone, Debug)]
 pub struct Texture {
     pub width: usize,
     pub height: usize,
-    /// Linear RGB texels, row 0 at the top of the image.
-    texels: Vec<Vec3>,
+    /// Level 0 (the image) first, each next one half as wide and high (rounded up), down to
+    /// 1 x 1.
+    levels: Vec<Level>,
     average: Vec3,
+    /// How long the MIP chain took to build.
+    pub build_time: Duration,
+}
+
+/// One level of a MIP chain: linear RGB texels, row-major, row 0 at the top of the image.
+#[derive(Clone, Debug)]
+pub struct Level {
+    pub width: usize,
+    pub height: usize,
+    pub texels: Vec<Vec3>,
 }
 
 /// A JPEG must end with its end-of-image marker: the decoder would otherwise fill the
@@ -52,24 +67,48 @@ impl Texture {
         Ok(Texture::from_linear(rgb.width() as usize, rgb.height() as usize, texels))
     }
 
-    /// A texture from linear texels (row-major, row 0 at the top).
+    /// A texture from linear texels (row-major, row 0 at the top), with its MIP chain.
     pub fn from_linear(width: usize, height: usize, texels: Vec<Vec3>) -> Texture {
         assert_eq!(texels.len(), width * height);
+        let start = Instant::now();
         let sum = texels.iter().fold(Vec3::ZERO, |a, &b| a + b);
         let average = sum / texels.len().max(1) as f32;
-        Texture { width, height, texels, average }
+        let mut levels = vec![Level { width, height, texels }];
+        while let Some(next) = levels.last().and_then(half_size) {
+            levels.push(next);
+        }
+        Texture { width, height, levels, average, build_time: start.elapsed() }
     }
 
     pub fn average(&self) -> Vec3 {
         self.average
     }
 
-    /// Bilinear lookup with repeat wrapping; v = 0 is the bottom row of the image.
+    /// The MIP chain, level 0 (the image) first.
+    pub fn levels(&self) -> &[Level] {
+        &self.levels
+    }
+
+    /// Bytes the texels of every level take.
+    pub fn memory(&self) -> usize {
+        self.levels.iter().map(|l| l.texels.len() * std::mem::size_of::<Vec3>()).sum()
+    }
+
+    /// Bilinear lookup in the image itself (no footprint: the lookup `texture_filter =
+    /// "nearest"` keeps); v = 0 is the bottom row of the image.
     #[inline]
     pub fn sample(&self, uv: Vec2) -> Vec3 {
         if !uv.is_finite() {
             return self.average;
         }
+        self.levels[0].bilinear(uv)
+    }
+}
+
+impl Level {
+    /// Bilinear lookup with repeat wrapping; v = 0 is the bottom row. `uv` must be finite.
+    #[inline]
+    pub fn bilinear(&self, uv: Vec2) -> Vec3 {
         let (x0, x1, fx) = wrapped_pair(uv.x, self.width);
         let (y0, y1, fy) = wrapped_pair(1.0 - uv.y, self.height);
         let row = |y: usize| &self.texels[y * self.width..(y + 1) * self.width];
@@ -77,6 +116,13 @@ impl Texture {
         let a = r0[x0].lerp(r0[x1], fx);
         let b = r1[x0].lerp(r1[x1], fx);
         a.lerp(b, fy)
+    }
+
+    /// The texel at column `x` and row `y` from the top, both wrapped.
+    #[inline]
+    pub fn texel(&self, x: i64, y: i64) -> Vec3 {
+        let (w, h) = (self.width as i64, self.height as i64);
+        self.texels[(y.rem_euclid(h) * w + x.rem_euclid(w)) as usize]
     }
 }
 

@@ -70,6 +70,10 @@ pub struct CompileStats {
     pub bvh_bytes: usize,
     /// Objects left out because their material is an invisible IOR-1 interface.
     pub skipped_invisible: usize,
+    /// Texture files loaded, the bytes of their MIP chains, and the chains' build time.
+    pub textures: usize,
+    pub texture_bytes: usize,
+    pub mip_time: Duration,
 }
 
 impl Scene {
@@ -119,6 +123,7 @@ impl Scene {
             doc.lights.iter().map(|l| (l.kind.description().build)(&l.params)).collect();
 
         let triangles = shapes.triangle_count();
+        let (texture_count, texture_bytes, mip_time) = textures.summary();
         // Spherical texture coordinates (atan2 and acos per hit) only where a texture reads them.
         shapes.skip_spherical_uvs = !materials.iter().any(|(_, m)| m.is_textured());
         let t1 = Instant::now();
@@ -143,6 +148,9 @@ impl Scene {
                 bvh_nodes: geometry.bvh().node_count(),
                 bvh_bytes: geometry.memory_bytes(),
                 skipped_invisible,
+                textures: texture_count,
+                texture_bytes,
+                mip_time,
             },
             objects,
             geometry,

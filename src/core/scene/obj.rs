@@ -6,6 +6,7 @@ use crate::core::geometry::Mesh;
 use crate::core::material::dielectric::Dielectric;
 use crate::core::material::diffuse::Diffuse;
 use crate::core::material::phong::Phong;
+use crate::core::material::texture_filter::TextureFilter;
 use crate::core::material::{ColorSource, Material};
 use glam::{DAffine3, DVec3, Vec2, Vec3};
 use std::path::Path;
@@ -160,7 +161,9 @@ fn convert_mtl(
     let kd = Vec3::from(m.diffuse.unwrap_or([0.8; 3]));
     let ks = Vec3::from(m.specular.unwrap_or([0.0; 3]));
     let diffuse = match &m.diffuse_texture {
-        Some(file) => ColorSource::Texture(textures.get(&dir.join(file))?),
+        Some(file) => {
+            ColorSource::Texture(textures.get(&dir.join(file))?, TextureFilter::default())
+        }
         None => ColorSource::Constant(kd),
     };
     let transparent =

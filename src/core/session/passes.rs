@@ -194,7 +194,16 @@ impl Worker {
                             for q in 0..4 {
                                 sampler.start_pixel_sample(i as u64, q as u64);
                                 let j = quadrant_jitter(q, sampler.get_2d());
-                                px.add(sample_at(scene, integ, x, y, j, &mut sampler, counter));
+                                px.add(sample_at(
+                                    scene,
+                                    integ,
+                                    x,
+                                    y,
+                                    j,
+                                    q + 1,
+                                    &mut sampler,
+                                    counter,
+                                ));
                             }
                         }
                         px

@@ -226,9 +226,10 @@ mod tests {
         let x = Vec3::new(1.0, 0.4, 0.1);
         let ray = Ray::new(Vec3::new(0.0, 0.4, 0.1), Vec3::X);
         let mut counter = RayCounter::default();
-        let v = walk_to_diffuse(&scene, ray, Vec3::ONE, 4, &mut MostLikely, &mut counter, None)
-            .vertex
-            .expect("the wall");
+        let v =
+            walk_to_diffuse(&scene, ray.into(), Vec3::ONE, 4, &mut MostLikely, &mut counter, None)
+                .vertex
+                .expect("the wall");
         assert!((v.hit.p - x).length() < 1e-4);
         // Photons of equal power on the square, total flux 2 (irradiance 2 W/m^2).
         let mut rng = Pcg32::new(7, 1);
@@ -290,7 +291,7 @@ mod tests {
         let mut counter = RayCounter::default();
         let walk = |from: Vec3, to: Vec3, counter: &mut RayCounter| {
             let ray = Ray::new(from, (to - from).normalize());
-            walk_to_diffuse(&scene, ray, Vec3::ONE, 4, &mut MostLikely, counter, None)
+            walk_to_diffuse(&scene, ray.into(), Vec3::ONE, 4, &mut MostLikely, counter, None)
                 .vertex
                 .expect("a diffuse hit")
         };

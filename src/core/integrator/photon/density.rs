@@ -19,7 +19,7 @@ fn first_diffuse(scene: &Scene, ray: Ray) -> Option<Vec3> {
     let mut counter = RayCounter::default();
     let end = walk_to_diffuse(
         scene,
-        ray,
+        ray.into(),
         Vec3::ONE,
         scene.settings.max_depth.max(1),
         &mut MostLikely,

@@ -21,6 +21,7 @@ pub use settings::PhotonSettings;
 
 use super::counters::RayCounter;
 use super::density_image::DensityImage;
+use super::footprint::CameraRay;
 use super::interface::{Integrator, Redo, RefreshSchedule};
 use super::nee::{LightStrategy, NextEvent, VisibilityCache};
 use super::report::Report;
@@ -155,7 +156,7 @@ impl PhotonMapper {
             }
             let ray = v.hit.spawn_ray(v.sh.ng, bs.wi);
             // The gather ray's vertices each take an event of `budget`.
-            let end = walk_to_diffuse(scene, ray, bs.weight, budget, sampler, counter, None);
+            let end = walk_to_diffuse(scene, ray.into(), bs.weight, budget, sampler, counter, None);
             if let Some(g) = end.vertex {
                 let left = budget - 1 - g.index;
                 // A caustic where the ray landed straight from `v` is also found by the
@@ -287,7 +288,7 @@ impl Integrator for PhotonMapper {
     fn radiance(
         &self,
         scene: &Scene,
-        camera_ray: &Ray,
+        camera_ray: &CameraRay,
         sampler: &mut AnySampler,
         counter: &mut RayCounter,
     ) -> Vec3 {
@@ -420,9 +421,10 @@ mod tests {
         let scene = compile_text(src);
         let ray = Ray::new(Vec3::new(0.15, 2.0, 0.0), -Vec3::Y);
         let mut counter = RayCounter::default();
-        let v = walk_to_diffuse(&scene, ray, Vec3::ONE, 4, &mut MostLikely, &mut counter, None)
-            .vertex
-            .expect("the floor inside the ring");
+        let v =
+            walk_to_diffuse(&scene, ray.into(), Vec3::ONE, 4, &mut MostLikely, &mut counter, None)
+                .vertex
+                .expect("the floor inside the ring");
         assert!((v.hit.p - Vec3::new(0.15, 0.0, 0.0)).length() < 1e-4);
         let across = Vec3::new(0.25, 0.0, 0.0);
         let same_side = Vec3::new(0.15, 0.0, 0.1);

@@ -22,6 +22,7 @@ pub mod settings;
 mod subpath;
 
 use super::counters::RayCounter;
+use super::footprint::{PathFootprint, pixel_step};
 use super::hash_grid::HashGrid;
 use super::iterative::Iterative;
 use super::nee::{NextEvent, unoccluded};
@@ -195,12 +196,20 @@ impl Pass<'_> {
         x: u32,
         y: u32,
         light_path: usize,
+        iteration: u32,
         sampler: &mut AnySampler,
         counter: &mut RayCounter,
     ) -> Vec3 {
         let (scene, c) = (self.scene, &self.c);
         let j = sampler.get_pixel_2d();
         let ray = scene.camera.ray(x as f32 + j.x, y as f32 + j.y);
+        // Every camera vertex's texture footprint is the camera's approximation (exact at the
+        // first hit): the sub-path's delta bounces are not followed by offset rays.
+        let footprint = if scene.stats.textures > 0 {
+            PathFootprint::FromCamera(pixel_step(iteration))
+        } else {
+            PathFootprint::None
+        };
         let cos_camera = scene.camera.forward().dot(ray.d);
         let plane = scene.camera.unit_pixel_plane_distance() / cos_camera;
         let camera_pdf_w = plane * plane / cos_camera;
@@ -220,7 +229,7 @@ impl Pass<'_> {
             };
             let wo = -s.ray.d;
             let material = scene.material(hit.material);
-            let sh = Shading::new(&hit, wo, material);
+            let sh = footprint.shading(scene, &hit, wo, material);
             let cos = wo.dot(sh.n).abs();
             if cos <= 0.0 {
                 break;
@@ -513,7 +522,8 @@ impl Iterative for Vcm {
                     }
                     sampler.start_pixel_sample(i as u64, k);
                     let light_path = (i as u64 % n.max(1)) as usize;
-                    let l = pass.camera_path(i % w, i / w, light_path, sampler, &mut counter);
+                    let l =
+                        pass.camera_path(i % w, i / w, light_path, k as u32, sampler, &mut counter);
                     (l, counter)
                 },
             )

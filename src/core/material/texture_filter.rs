@@ -1,0 +1,221 @@
+//! Filtered texture lookups: a footprint (how far the texture coordinates move between a
+//! sample and its neighbours one pixel step, scaled, away) chooses the MIP level whose
+//! texels are about as wide, as pbrt-v4's `MIPMap` does. `texture_filter` names the filter:
+//! "nearest" is the lookup with no footprint (one bilinear read of the image at the point,
+//! the lookup every light path makes), "bilinear" reads the one level nearest the footprint,
+//! "trilinear" blends the two levels around it, "ewa" weights the texels of an elliptical
+//! footprint by a Gaussian (Heckbert's elliptically weighted average) for footprints
+//! stretched along one axis, as floors toward the horizon are.
+
+use super::texture::{Level, Texture};
+use glam::{Vec2, Vec3};
+
+/// How a textured material filters its lookups (the `texture_filter` key).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum TextureFilter {
+    Nearest,
+    Bilinear,
+    #[default]
+    Trilinear,
+    Ewa,
+}
+
+impl TextureFilter {
+    pub const NAMES: &'static [&'static str] = &["nearest", "bilinear", "trilinear", "ewa"];
+
+    pub fn from_name(name: &str) -> Option<TextureFilter> {
+        Some(match name {
+            "nearest" => TextureFilter::Nearest,
+            "bilinear" => TextureFilter::Bilinear,
+            "trilinear" => TextureFilter::Trilinear,
+            "ewa" => TextureFilter::Ewa,
+            _ => return None,
+        })
+    }
+}
+
+/// The texture coordinates' differences from a sample to its two neighbours, one scaled
+/// pixel step to the right (`dx`) and down (`dy`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Footprint {
+    pub dx: Vec2,
+    pub dy: Vec2,
+}
+
+/// The most an EWA footprint's long axis may be over its short one: past it the short axis
+/// is widened (a coarser level), so a lookup reads a bounded number of texels.
+const MAX_ANISOTROPY: f32 = 8.0;
+
+/// The EWA ellipse's semi-axes over the footprint's steps: a Gaussian of this reach has about
+/// the spread of a box one step wide (the pixel a sample stands for).
+const EWA_REACH: f32 = 0.6;
+
+impl Texture {
+    /// The texture at `uv` read through `filter` over `footprint`.
+    pub fn filtered(&self, uv: Vec2, footprint: &Footprint, filter: TextureFilter) -> Vec3 {
+        let levels = self.levels();
+        let size = Vec2::new(self.width as f32, self.height as f32);
+        let (dx, dy) = (footprint.dx * size, footprint.dy * size);
+        if filter == TextureFilter::Nearest || !uv.is_finite() || !(dx + dy).is_finite() {
+            return self.sample(uv);
+        }
+        let last = (levels.len() - 1) as f32;
+        if filter == TextureFilter::Ewa {
+            return ewa_between_levels(levels, uv, dx, dy, last);
+        }
+        // The footprint's width in texels of the image, and the level whose texels are as wide.
+        let width = dx.length().max(dy.length());
+        let lod = if width > 0.0 { width.log2().clamp(0.0, last) } else { 0.0 };
+        if filter == TextureFilter::Bilinear {
+            return levels[lod.round() as usize].bilinear(uv);
+        }
+        let below = lod.floor();
+        let t = lod - below;
+        let near = levels[below as usize].bilinear(uv);
+        if t == 0.0 { near } else { near.lerp(levels[below as usize + 1].bilinear(uv), t) }
+    }
+}
+
+/// EWA in the two levels around the one whose texels are as wide as the ellipse's short
+/// axis (its long one held to `MAX_ANISOTROPY` times that), blended.
+fn ewa_between_levels(levels: &[Level], uv: Vec2, dx: Vec2, dy: Vec2, last: f32) -> Vec3 {
+    let (mut major, mut minor) = (dx * EWA_REACH, dy * EWA_REACH);
+    if minor.length_squared() > major.length_squared() {
+        std::mem::swap(&mut major, &mut minor);
+    }
+    let (long, mut short) = (major.length(), minor.length());
+    if short * MAX_ANISOTROPY < long && short > 0.0 {
+        minor *= long / (MAX_ANISOTROPY * short);
+        short = long / MAX_ANISOTROPY;
+    }
+    if short == 0.0 {
+        return levels[0].bilinear(uv);
+    }
+    let lod = short.log2().clamp(0.0, last);
+    let below = lod.floor() as usize;
+    let t = lod - below as f32;
+    let near = ewa(&levels[below], uv, major, minor, levels[0].width, levels[0].height);
+    if t == 0.0 || below + 1 >= levels.len() {
+        return near;
+    }
+    let far = ewa(&levels[below + 1], uv, major, minor, levels[0].width, levels[0].height);
+    near.lerp(far, t)
+}
+
+/// The Gaussian-weighted mean of `level`'s texels inside the ellipse of semi-axes `major` and
+/// `minor` (in texels of the image, `w0` x `h0`) around `uv` (Heckbert 1989, as pbrt-v4
+/// evaluates it; a texel's worth is added to each axis so that a lookup reads at least one).
+fn ewa(level: &Level, uv: Vec2, major: Vec2, minor: Vec2, w0: usize, h0: usize) -> Vec3 {
+    let scale = Vec2::new(level.width as f32 / w0 as f32, level.height as f32 / h0 as f32);
+    let (a_axis, b_axis) = (major * scale, minor * scale);
+    let s = (uv.x - uv.x.floor()) * level.width as f32 - 0.5;
+    let t = (1.0 - (uv.y - uv.y.floor())) * level.height as f32 - 0.5;
+    // The ellipse A s^2 + B s t + C t^2 < F, its axes `a_axis` and `b_axis` (t grows down,
+    // as rows do; v grows up, so the axes' second components change sign).
+    let (a0, a1) = (a_axis.x, -a_axis.y);
+    let (b0, b1) = (b_axis.x, -b_axis.y);
+    let mut a = a1 * a1 + b1 * b1 + 1.0;
+    let mut b = -2.0 * (a0 * a1 + b0 * b1);
+    let mut c = a0 * a0 + b0 * b0 + 1.0;
+    let inv_f = 1.0 / (a * c - b * b * 0.25);
+    a *= inv_f;
+    b *= inv_f;
+    c *= inv_f;
+    let det = -b * b + 4.0 * a * c;
+    let inv_det = 1.0 / det;
+    let (u_reach, v_reach) = ((det * c).sqrt() * inv_det * 2.0, (det * a).sqrt() * inv_det * 2.0);
+    let (s0, s1) = ((s - u_reach).ceil() as i64, (s + u_reach).floor() as i64);
+    let (t0, t1) = ((t - v_reach).ceil() as i64, (t + v_reach).floor() as i64);
+    let (mut sum, mut weights) = (Vec3::ZERO, 0.0f32);
+    for y in t0..=t1 {
+        let ty = y as f32 - t;
+        for x in s0..=s1 {
+            let sx = x as f32 - s;
+            let r2 = a * sx * sx + b * sx * ty + c * ty * ty;
+            if r2 < 1.0 {
+                let w = (-2.0 * r2).exp() - (-2.0f32).exp();
+                sum += level.texel(x, y) * w;
+                weights += w;
+            }
+        }
+    }
+    if weights > 0.0 { sum / weights } else { level.bilinear(uv) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::math::Pcg32;
+
+    fn random_texture(w: usize, h: usize) -> Texture {
+        let mut rng = Pcg32::new(w as u64, h as u64);
+        Texture::from_linear(w, h, (0..w * h).map(|_| Vec3::splat(rng.next_f32())).collect())
+    }
+
+    /// At footprint zero every filter but EWA reads the image bilinearly, as "nearest" does.
+    #[test]
+    fn a_zero_footprint_reads_the_image_bilinearly() {
+        let t = random_texture(37, 20);
+        let mut rng = Pcg32::new(1, 2);
+        for _ in 0..200 {
+            let uv = Vec2::new(rng.next_f32() * 3.0 - 1.0, rng.next_f32() * 3.0 - 1.0);
+            let want = t.sample(uv);
+            for f in [TextureFilter::Nearest, TextureFilter::Bilinear, TextureFilter::Trilinear] {
+                assert_eq!(t.filtered(uv, &Footprint::default(), f), want, "{f:?} at {uv}");
+            }
+        }
+    }
+
+    /// A footprint as wide as the whole texture reads its mean (EWA nearly); one 2^k texels wide reads
+    /// level k alone (trilinear at a whole level is that level's bilinear lookup).
+    #[test]
+    fn the_footprint_picks_the_level_as_wide_as_it() {
+        let t = random_texture(64, 64);
+        let uv = Vec2::new(0.3, 0.7);
+        let whole = Footprint { dx: Vec2::new(1.0, 0.0), dy: Vec2::new(0.0, 1.0) };
+        for f in [TextureFilter::Bilinear, TextureFilter::Trilinear, TextureFilter::Ewa] {
+            // EWA's Gaussian weighs the last levels' few texels unevenly.
+            let tolerance = if f == TextureFilter::Ewa { 0.02 } else { 1e-4 };
+            let got = t.filtered(uv, &whole, f);
+            assert!((got - t.average()).abs().max_element() < tolerance, "{f:?}: {got}");
+        }
+        for k in 0..6 {
+            let step = (1 << k) as f32 / 64.0;
+            let fp = Footprint { dx: Vec2::new(step, 0.0), dy: Vec2::new(0.0, step * 0.5) };
+            let want = t.levels()[k].bilinear(uv);
+            assert_eq!(t.filtered(uv, &fp, TextureFilter::Trilinear), want, "level {k}");
+            assert_eq!(t.filtered(uv, &fp, TextureFilter::Bilinear), want, "level {k}");
+        }
+    }
+
+    /// EWA over a footprint stretched along u on a texture of vertical stripes (one texel
+    /// each, black and white) reads their mean; across the stripes' direction (along v) a
+    /// narrow footprint keeps them apart.
+    #[test]
+    fn ewa_averages_along_its_long_axis_only() {
+        let (w, h) = (64, 64);
+        let texels = (0..w * h).map(|i| Vec3::splat((i % w % 2) as f32)).collect();
+        let t = Texture::from_linear(w, h, texels);
+        let texel = 1.0 / 64.0;
+        let uv = Vec2::new(10.5 * texel, 0.5);
+        let along = Footprint { dx: Vec2::new(8.0 * texel, 0.0), dy: Vec2::new(0.0, 0.1 * texel) };
+        let across = Footprint { dx: Vec2::new(0.0, 8.0 * texel), dy: Vec2::new(0.1 * texel, 0.0) };
+        let mean = t.filtered(uv, &along, TextureFilter::Ewa).x;
+        let stripe = t.filtered(uv, &across, TextureFilter::Ewa).x;
+        assert!((mean - 0.5).abs() < 0.1, "along the stripes' row: {mean}");
+        assert!(stripe < 0.35, "down one black stripe: {stripe}");
+    }
+
+    #[test]
+    fn one_texel_and_very_wide_textures_filter() {
+        let one = Texture::from_linear(1, 1, vec![Vec3::new(0.2, 0.4, 0.6)]);
+        let wide = random_texture(16384, 1);
+        let fp = Footprint { dx: Vec2::new(1e-3, 0.0), dy: Vec2::new(0.0, 1e-3) };
+        for f in [TextureFilter::Bilinear, TextureFilter::Trilinear, TextureFilter::Ewa] {
+            let v = one.filtered(Vec2::new(0.3, 0.9), &fp, f);
+            assert!((v - Vec3::new(0.2, 0.4, 0.6)).abs().max_element() < 1e-6, "{f:?}: {v}");
+            let v = wide.filtered(Vec2::new(0.37, 0.5), &fp, f);
+            assert!(v.is_finite() && v.x >= 0.0 && v.x <= 1.0, "{f:?}: {v}");
+        }
+    }
+}
