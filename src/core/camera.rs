@@ -51,7 +51,8 @@ impl Camera {
 
     /// The offset rays of a ray differential toward `q`: from the pinhole through the film
     /// positions `step` pixels to the right of and below the one `q` is seen at (None when
-    /// `q` is behind the camera).
+    /// `q` is behind the camera). Their directions are not unit: a tangent plane is met
+    /// along any multiple of them.
     pub fn offset_rays(&self, q: Vec3, step: f32) -> Option<[Ray; 2]> {
         let d = q - self.position;
         let z = d.dot(self.forward);
@@ -62,10 +63,7 @@ impl Camera {
         let on_plane = d / z;
         let dx = self.right * (2.0 * step / self.width as f32);
         let dy = -self.up * (2.0 * step / self.height as f32);
-        Some([
-            Ray::new(self.position, (on_plane + dx).normalize()),
-            Ray::new(self.position, (on_plane + dy).normalize()),
-        ])
+        Some([Ray::new(self.position, on_plane + dx), Ray::new(self.position, on_plane + dy)])
     }
 
     pub fn forward(&self) -> Vec3 {

@@ -29,21 +29,36 @@ impl Mesh {
         Aabb::from_points(&self.vertices(face))
     }
 
-    /// The shading normal and texture coordinates of face `face` at `q` (on or beside the
-    /// face's plane), interpolated by `q`'s barycentrics, which past an edge extend them.
-    pub fn attributes_near(&self, face: usize, q: Vec3) -> (Vec3, Vec2) {
+    /// The barycentrics (b1, b2) of `q` on or beside face `face`'s plane.
+    fn barycentrics_near(&self, face: usize, q: Vec3) -> (f32, f32) {
         let [p0, p1, p2] = self.vertices(face);
         let (e1, e2, v) = (p1 - p0, p2 - p0, q - p0);
         let (d00, d01, d11) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
         let (d20, d21) = (v.dot(e1), v.dot(e2));
         let denom = d00 * d11 - d01 * d01;
-        let (b1, b2) = if denom != 0.0 {
+        if denom != 0.0 {
             ((d11 * d20 - d01 * d21) / denom, (d00 * d21 - d01 * d20) / denom)
         } else {
             (0.0, 0.0)
-        };
-        let s = self.surface(face, &PrimHit { t: 0.0, b1, b2 }, PrimRef::Triangle(0));
-        (s.ns, s.uv)
+        }
+    }
+
+    /// The shading normal of face `face` at `q` (on or beside its plane), interpolated by
+    /// `q`'s barycentrics, which past an edge extend it.
+    pub fn normal_near(&self, face: usize, q: Vec3) -> Vec3 {
+        let (b1, b2) = self.barycentrics_near(face, q);
+        self.surface(face, &PrimHit { t: 0.0, b1, b2 }, PrimRef::Triangle(0)).ns
+    }
+
+    /// The texture coordinates of face `face` at `q`, interpolated likewise.
+    pub fn uv_near(&self, face: usize, q: Vec3) -> Vec2 {
+        let (b1, b2) = self.barycentrics_near(face, q);
+        let [i0, i1, i2] = self.indices[face].map(|i| i as usize);
+        if self.uvs.is_empty() {
+            Vec2::new(b1, b2)
+        } else {
+            self.uvs[i0] * (1.0 - b1 - b2) + self.uvs[i1] * b1 + self.uvs[i2] * b2
+        }
     }
 
     /// Builds the surface record of a hit on face `face` (barycentrics in `hit`).

@@ -1,6 +1,6 @@
 //! Every shape of a compiled scene in flat arrays, addressed by a compact [`PrimRef`].
 
-use super::spherical_uv::spherical_uv;
+use super::spherical_uv::spherical_uv_step;
 use super::{
     Aabb, Mesh, Plane, PrimHit, Quadric, Sphere, SurfaceHit, triangle::intersect_triangle,
 };
@@ -80,40 +80,50 @@ impl Shapes {
         (bounded, boxes, unbounded)
     }
 
-    /// The shading normal (not turned to any side) and the texture coordinates of `prim`'s
-    /// surface continued to `q`, a point on or beside it near a hit (on the hit's tangent
-    /// plane): what a ray differential's offset ray finds there. A triangle's attributes are
-    /// extended linearly past its edges; spheres and quadrics read them from `q`'s direction.
-    pub fn attributes_near(&self, prim: PrimRef, q: Vec3) -> (Vec3, Vec2) {
+    /// The shading normal (not turned to any side) of `prim`'s surface continued to `q`, a
+    /// point on or beside it near a hit (on the hit's tangent plane): what a ray
+    /// differential's offset ray is reflected or refracted by there. A triangle's normals are
+    /// extended linearly past its edges; a sphere's and a quadric's are their own at `q`.
+    pub fn normal_near(&self, prim: PrimRef, q: Vec3) -> Vec3 {
         match prim {
             PrimRef::Triangle(i) => {
                 let (mesh, face) = self.triangle_faces[i as usize];
-                self.meshes[mesh as usize].attributes_near(face as usize, q)
+                self.meshes[mesh as usize].normal_near(face as usize, q)
             }
-            PrimRef::Sphere(i) => {
-                let s = &self.spheres[i as usize];
-                let n = (q - s.center).normalize_or_zero();
-                (n, spherical_uv(s.world_to_local * n))
-            }
-            PrimRef::Quadric(i) => {
-                let quadric = &self.quadrics[i as usize];
-                let q64 = q.as_dvec3();
-                let local = quadric.world_to_object.transform_point3(q64).as_vec3();
-                (quadric.normal_at(q64).as_vec3(), spherical_uv(local))
-            }
-            PrimRef::Plane(i) => {
-                let plane = &self.planes[i as usize];
-                let rel = q - plane.point;
-                let uv = Vec2::new(rel.dot(plane.tangent_u), rel.dot(plane.tangent_v));
-                (plane.normal, uv * plane.uv_scale)
-            }
+            PrimRef::Sphere(i) => (q - self.spheres[i as usize].center).normalize_or_zero(),
+            PrimRef::Quadric(i) => self.quadrics[i as usize].normal_at(q.as_dvec3()).as_vec3(),
+            PrimRef::Plane(i) => self.planes[i as usize].normal,
         }
     }
 
-    /// Whether `prim`'s texture coordinates repeat once around it (u of spheres and
-    /// quadrics), so that a difference of u is taken the short way round.
-    pub fn wraps_u(&self, prim: PrimRef) -> bool {
-        matches!(prim, PrimRef::Sphere(_) | PrimRef::Quadric(_))
+    /// How far the texture coordinates move from `hit` (on `hit.prim`) to `q` beside it, on
+    /// its tangent plane: exact on planes and triangles (extended linearly past their
+    /// edges); on spheres and quadrics, spherical angles to first order in the direction's
+    /// change (no seam: u's step is taken the short way round).
+    pub fn uv_step(&self, hit: &SurfaceHit, q: Vec3) -> Vec2 {
+        match hit.prim {
+            PrimRef::Triangle(i) => {
+                let (mesh, face) = self.triangle_faces[i as usize];
+                self.meshes[mesh as usize].uv_near(face as usize, q) - hit.uv
+            }
+            PrimRef::Sphere(i) => {
+                let s = &self.spheres[i as usize];
+                let to = s.world_to_local * (q - s.center).normalize_or_zero();
+                spherical_uv_step(s.world_to_local * hit.n, to)
+            }
+            PrimRef::Quadric(i) => {
+                let quadric = &self.quadrics[i as usize];
+                let local = |p: Vec3| {
+                    quadric.world_to_object.transform_point3(p.as_dvec3()).as_vec3().normalize()
+                };
+                spherical_uv_step(local(hit.p), local(q))
+            }
+            PrimRef::Plane(i) => {
+                let plane = &self.planes[i as usize];
+                let d = q - hit.p;
+                Vec2::new(d.dot(plane.tangent_u), d.dot(plane.tangent_v)) * plane.uv_scale
+            }
+        }
     }
 
     #[inline]

@@ -12,6 +12,17 @@ pub fn spherical_uv(local: Vec3) -> Vec2 {
     Vec2::new(u, v)
 }
 
+/// How far [`spherical_uv`] moves from unit direction `from` to the nearby unit direction
+/// `to`, to first order (by the angles' derivatives at `from`): no atan2 or acos, and no
+/// seam where u wraps.
+pub fn spherical_uv_step(from: Vec3, to: Vec3) -> Vec2 {
+    let d = to - from;
+    let around = from.x * from.x + from.z * from.z;
+    let du = (from.z * d.x - from.x * d.z) / (2.0 * PI * around);
+    let dv = d.y / (PI * around.sqrt());
+    Vec2::new(du, dv)
+}
+
 /// [`spherical_uv`] of the direction `local()` when texture coordinates are wanted, else
 /// zero without computing the direction or the angles.
 #[inline]

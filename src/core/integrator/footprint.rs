@@ -29,13 +29,10 @@ impl CameraRay {
     /// `sample`: with its offset rays where the scene has textures to filter.
     pub fn through(scene: &Scene, x: f32, y: f32, sample: u32) -> CameraRay {
         let ray = scene.camera.ray(x, y);
-        if scene.stats.textures == 0 {
-            return CameraRay::from(ray);
-        }
-        let step = pixel_step(sample);
-        let footprint = match scene.camera.offset_rays(ray.o + ray.d, step) {
-            Some([x, y]) => PathFootprint::Offsets { x, y, step },
-            None => PathFootprint::None,
+        let footprint = if scene.stats.textures == 0 {
+            PathFootprint::None
+        } else {
+            PathFootprint::Camera(pixel_step(sample, scene.settings.samples))
         };
         CameraRay { ray, footprint }
     }
@@ -51,7 +48,11 @@ impl From<Ray> for CameraRay {
 /// How a camera path finds the footprint of its next hit.
 #[derive(Clone, Copy, Debug)]
 pub enum PathFootprint {
-    /// The offset rays, while the path has met only delta lobes; `step` is their pixel step.
+    /// The camera ray itself, its offset rays `step` pixels apart (made only where a hit needs
+    /// them: at a textured surface, or to follow a mirror).
+    Camera(f32),
+    /// The offset rays (their directions not always unit), while the path has met only delta
+    /// lobes; `step` is their pixel step.
     Offsets { x: Ray, y: Ray, step: f32 },
     /// Past a non-delta bounce: approximated at each hit from the camera, with this step.
     FromCamera(f32),
@@ -59,9 +60,13 @@ pub enum PathFootprint {
     None,
 }
 
-/// The offset rays' step, in pixels, for a pixel's sample `n` (0 the first).
-pub fn pixel_step(n: u32) -> f32 {
-    (1.0 / ((n + 1) as f32).sqrt()).max(1.0 / 8.0)
+/// The offset rays' step, in pixels, for a pixel's sample `n` (0 the first) of a render that
+/// plans `planned` samples a pixel: 1 / sqrt(planned), as pbrt-v4 scales them, for the
+/// samples a render plans, and 1 / sqrt(n + 1) past them, never below 1/8. Scaled by each
+/// sample's own count alone, the first samples' blur stayed in the image: 4x the error at 64
+/// samples on scenes/texture_horizon.toml (EWA), 3x today's.
+pub fn pixel_step(n: u32, planned: u32) -> f32 {
+    (1.0 / ((n + 1).max(planned) as f32).sqrt()).max(1.0 / 8.0)
 }
 
 /// The most a footprint may span, in texture repeats: past it a lookup reads the coarsest
@@ -73,17 +78,14 @@ impl PathFootprint {
     pub fn at(&self, scene: &Scene, hit: &SurfaceHit) -> Option<Footprint> {
         let [x, y] = match *self {
             PathFootprint::Offsets { x, y, .. } => [x, y],
-            PathFootprint::FromCamera(step) => scene.camera.offset_rays(hit.p, step)?,
+            PathFootprint::Camera(step) | PathFootprint::FromCamera(step) => {
+                scene.camera.offset_rays(hit.p, step)?
+            }
             PathFootprint::None => return None,
         };
         let shapes = &scene.geometry.shapes;
-        let wraps = shapes.wraps_u(hit.prim);
         let delta = |r: &Ray| {
-            let q = on_tangent_plane(r, hit)?;
-            let mut d = shapes.attributes_near(hit.prim, q).1 - hit.uv;
-            if wraps {
-                d.x -= d.x.round();
-            }
+            let d = shapes.uv_step(hit, on_tangent_plane(r, hit)?);
             (d.is_finite() && d.abs().max_element() < MAX_SPAN).then_some(d)
         };
         Some(Footprint { dx: delta(&x)?, dy: delta(&y)? })
@@ -102,28 +104,55 @@ impl PathFootprint {
         Shading::filtered(hit, wo, material, footprint.as_ref())
     }
 
-    /// The footprint past a delta branch at `hit` (through the surface if `transmitted`):
-    /// each offset ray reflected or refracted by the material at its own point, with the
-    /// shape's normal there; the camera's approximation if an offset ray finds no such
-    /// branch (total internal reflection for it alone).
+    /// The footprint past a delta bounce at `hit`, where the path left `wo` for `wi` about
+    /// the shading normal `n` (on `wo`'s side): each offset ray reflected, or refracted with
+    /// the same ratio of tangential components (Snell's law at the same relative index), about
+    /// the shape's own normal at its point. The camera's approximation where that cannot be
+    /// done (an offset ray meets total internal reflection, or the bounce is at normal
+    /// incidence and the index cannot be read from it).
     pub fn past_delta(
         &self,
         scene: &Scene,
         hit: &SurfaceHit,
-        material: &Material,
-        transmitted: bool,
+        bounce: DeltaBounce,
     ) -> PathFootprint {
-        let PathFootprint::Offsets { x, y, step } = *self else {
-            return *self;
+        let (x, y, step) = match *self {
+            PathFootprint::Offsets { x, y, step } => (x, y, step),
+            PathFootprint::Camera(step) => match scene.camera.offset_rays(hit.p, step) {
+                Some([x, y]) => (x, y, step),
+                None => return PathFootprint::FromCamera(step),
+            },
+            other => return other,
+        };
+        let DeltaBounce { wo, n, wi } = bounce;
+        let transmitted = wi.dot(n) < 0.0;
+        // Snell's law as the ratio of the tangential components, sin(out) / sin(in).
+        let ratio = if transmitted {
+            let (t_in, t_out) = ((wo - n * wo.dot(n)).length(), (wi - n * wi.dot(n)).length());
+            if t_in < 1e-4 {
+                return PathFootprint::FromCamera(step);
+            }
+            t_out / t_in
+        } else {
+            0.0
         };
         let follow = |r: &Ray| {
             let q = on_tangent_plane(r, hit)?;
-            let n = scene.geometry.shapes.attributes_near(hit.prim, q).0;
-            let ns = if n.dot(hit.ns) < 0.0 { -n } else { n };
-            let at = SurfaceHit { p: q, ns, ..*hit };
-            let sh = Shading::new(&at, -r.d, material);
-            let b = material.branches(&sh, -r.d).iter().find(|b| b.transmitted == transmitted)?.wi;
-            Some(Ray::new(q, b))
+            let wo_x = -r.d.normalize();
+            let m = scene.geometry.shapes.normal_near(hit.prim, q);
+            let m = if m.dot(n) < 0.0 { -m } else { m };
+            let cos = wo_x.dot(m);
+            let d = if transmitted {
+                let tangent = wo_x - m * cos;
+                let sin2 = ratio * ratio * tangent.length_squared();
+                if sin2 >= 1.0 {
+                    return None;
+                }
+                -tangent * ratio - m * (1.0 - sin2).sqrt()
+            } else {
+                m * (2.0 * cos) - wo_x
+            };
+            Some(Ray::new(q, d))
         };
         match (follow(&x), follow(&y)) {
             (Some(x), Some(y)) => PathFootprint::Offsets { x, y, step },
@@ -134,10 +163,21 @@ impl PathFootprint {
     /// The footprint past a glossy or diffuse bounce: the camera's approximation.
     pub fn past_scattering(&self) -> PathFootprint {
         match *self {
-            PathFootprint::Offsets { step, .. } => PathFootprint::FromCamera(step),
+            PathFootprint::Offsets { step, .. } | PathFootprint::Camera(step) => {
+                PathFootprint::FromCamera(step)
+            }
             other => other,
         }
     }
+}
+
+/// A delta bounce as the path took it: from `wo` to `wi` about the shading normal `n` on
+/// `wo`'s side (`wi` through the surface for a refraction).
+#[derive(Clone, Copy, Debug)]
+pub struct DeltaBounce {
+    pub wo: Vec3,
+    pub n: Vec3,
+    pub wi: Vec3,
 }
 
 /// Where `r` meets the tangent plane of `hit` (None if it runs along it or away).
@@ -160,7 +200,7 @@ mod tests {
         let wall_normal = if wall_z > 3.0 { "[0.0, 0.0, -1.0]" } else { "[0.0, 0.0, 1.0]" };
         compile_text(&format!(
             "[camera]\nposition = [0.0, 0.0, 3.0]\nlook_at = [0.0, 0.0, 0.0]\nfov_y = 40.0\n\
-             width = 64\nheight = 64\n\
+             width = 64\nheight = 64\n[render]\nsamples = 1\n\
              [materials.wall]\nkind = \"diffuse\"\ntexture = \"assets/checker.png\"\n\
              [materials.mirror]\nkind = \"mirror\"\ncolor = [1.0, 1.0, 1.0]\n\
              [[objects]]\nkind = \"plane\"\npoint = [0.0, 0.0, {wall_z}]\nnormal = {wall_normal}\n\
@@ -174,18 +214,20 @@ mod tests {
         let CameraRay { mut ray, mut footprint } = CameraRay::through(scene, x, y, n);
         loop {
             let hit = scene.geometry.intersect(&ray, f32::INFINITY).expect("a hit");
-            let material = scene.material(hit.material);
-            if material.is_textured() {
+            if scene.material(hit.material).is_textured() {
                 return (footprint.at(scene, &hit).expect("a footprint"), hit.uv);
             }
-            footprint = footprint.past_delta(scene, &hit, material, false);
-            ray = Ray::new(hit.p + hit.n * 1e-4, reflect(-ray.d, hit.n));
+            let (wo, n) = (-ray.d, if hit.n.dot(ray.d) < 0.0 { hit.n } else { -hit.n });
+            let wi = reflect(wo, n);
+            footprint = footprint.past_delta(scene, &hit, DeltaBounce { wo, n, wi });
+            ray = Ray::new(hit.p + n * 1e-4, wi);
         }
     }
 
     /// Seen straight on, a pixel's footprint is the pixel's size on the wall, in metres of
-    /// texture (one step for the first sample, 1/8 of it from sample 63 on); seen in a flat
-    /// mirror, it is the size at the unfolded distance, 3 + 4.
+    /// texture (one step for the first sample of a render planning one, 1/8 of it from
+    /// sample 63 on); seen in a flat mirror, it is the size at the unfolded distance, 3 + 4.
+    /// A render planning 16 samples steps 1/4 for those, and 1 / sqrt(n + 1) past them.
     #[test]
     fn a_facing_walls_footprint_is_the_pixels_size() {
         let direct = scene("", 0.0);
@@ -196,6 +238,10 @@ mod tests {
             assert!((fp.dy.length() / want - 1.0).abs() < 0.01, "sample {n}: {fp:?}, {want}");
             assert!(fp.dx.dot(fp.dy).abs() < 1e-3 * want * want, "square: {fp:?}");
         }
+        assert_eq!(pixel_step(0, 16), 0.25);
+        assert_eq!(pixel_step(15, 16), 0.25);
+        assert_eq!(pixel_step(24, 16), 0.2);
+        assert_eq!(pixel_step(5000, 16), 0.125);
         let mirror = "[[objects]]\nkind = \"plane\"\npoint = [0.0, 0.0, 0.0]\n\
                       normal = [0.0, 0.0, 1.0]\nmaterial = \"mirror\"\n";
         let mirrored = scene(mirror, 4.0);

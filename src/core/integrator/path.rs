@@ -4,7 +4,7 @@
 
 use super::IntegratorBuild;
 use super::counters::RayCounter;
-use super::footprint::CameraRay;
+use super::footprint::{CameraRay, DeltaBounce};
 use super::interface::Integrator;
 pub use super::nee::LightStrategy;
 use super::nee::{NextEvent, emission_weight};
@@ -101,7 +101,7 @@ impl Integrator for PathTracer {
             prev_p = hit.p;
             ray = hit.spawn_ray(sh.ng, bs.wi);
             footprint = if bs.is_delta {
-                footprint.past_delta(scene, &hit, material, bs.transmitted)
+                footprint.past_delta(scene, &hit, DeltaBounce { wo, n: sh.n, wi: bs.wi })
             } else {
                 footprint.past_scattering()
             };

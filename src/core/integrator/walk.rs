@@ -7,7 +7,7 @@
 //! "Glossy surfaces").
 
 use super::counters::RayCounter;
-use super::footprint::CameraRay;
+use super::footprint::{CameraRay, DeltaBounce};
 use super::nee::{NextEvent, emission_weight};
 use crate::core::geometry::SurfaceHit;
 use crate::core::material::bsdf::Shading;
@@ -88,7 +88,8 @@ pub fn walk_to_diffuse(
                     beta *= bs.weight;
                     glossy_from = None;
                     ray = hit.spawn_ray(sh.ng, bs.wi);
-                    footprint = footprint.past_delta(scene, &hit, material, bs.transmitted);
+                    footprint =
+                        footprint.past_delta(scene, &hit, DeltaBounce { wo, n: sh.n, wi: bs.wi });
                     continue;
                 }
                 if p_delta >= 1.0 {
@@ -116,7 +117,7 @@ pub fn walk_to_diffuse(
         glossy_from = (!bs.is_delta).then_some((bs.pdf, hit.p));
         ray = hit.spawn_ray(sh.ng, bs.wi);
         footprint = if bs.is_delta {
-            footprint.past_delta(scene, &hit, material, bs.transmitted)
+            footprint.past_delta(scene, &hit, DeltaBounce { wo, n: sh.n, wi: bs.wi })
         } else {
             footprint.past_scattering()
         };

@@ -8,7 +8,7 @@
 
 use super::IntegratorBuild;
 use super::counters::RayCounter;
-use super::footprint::{CameraRay, PathFootprint};
+use super::footprint::{CameraRay, DeltaBounce, PathFootprint};
 use super::interface::Integrator;
 use super::nee::unoccluded;
 use super::report::Report;
@@ -87,7 +87,7 @@ impl Whitted {
         for b in material.branches(&sh, wo).iter() {
             let side = if b.transmitted { -sh.ng } else { sh.ng };
             let next = (scene, &hit, side, b.wi, scatterings);
-            let past = footprint.past_delta(scene, &hit, material, b.transmitted);
+            let past = footprint.past_delta(scene, &hit, DeltaBounce { wo, n: sh.n, wi: b.wi });
             l += b.weight * self.spawn(next, past, throughput * b.weight, sampler, counter);
         }
         l

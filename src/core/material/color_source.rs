@@ -29,8 +29,10 @@ pub const TEXTURE_FILTER: Spec =
     Spec::choice("texture_filter", "Texture filter", "trilinear", TextureFilter::NAMES)
         .optional(DefaultValue::Choice("trilinear"))
         .doc(
-            "how the texture is filtered over a camera ray's footprint: nearest (one bilinear \
-              read at the point, as before MIP maps), bilinear (one MIP level), trilinear, ewa",
+            "how the texture is filtered over a camera ray's footprint (trilinear when left \
+             out): nearest (one bilinear read at the point, as before MIP maps), bilinear \
+             (one MIP level), trilinear (two, blended), ewa (elliptical: sharper toward a \
+             horizon, slower)",
         );
 
 /// A `texture_filter` is refused on a material without a `texture`: it would filter nothing.

@@ -431,7 +431,7 @@ fn skips(scene: &Scene, report: &Report) -> Vec<Skip> {
         v.push(Skip::new("area-light sampling", "no emissive spheres or triangles"));
     }
     if !f.textures {
-        v.push(Skip::new("texture lookups", "no textures"));
+        v.push(Skip::new("texture lookups and ray differentials", "no textures"));
     }
     if !f.unbounded {
         v.push(Skip::new("unbounded-object tests", "no planes or unclipped quadrics"));

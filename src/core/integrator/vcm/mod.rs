@@ -206,7 +206,7 @@ impl Pass<'_> {
         // Every camera vertex's texture footprint is the camera's approximation (exact at the
         // first hit): the sub-path's delta bounces are not followed by offset rays.
         let footprint = if scene.stats.textures > 0 {
-            PathFootprint::FromCamera(pixel_step(iteration))
+            PathFootprint::FromCamera(pixel_step(iteration, scene.settings.samples))
         } else {
             PathFootprint::None
         };
