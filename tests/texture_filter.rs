@@ -5,68 +5,30 @@
 
 mod common;
 
+use caustic::core::describe::Value;
 use caustic::core::metrics::compare;
-use caustic::core::scene::{IntegratorKind, Scene};
+use caustic::core::scene::IntegratorKind;
+use glam::Vec3;
 
-/// A textured wall and floor (uv_scale `scale` repeats a metre of a 512 x 256 grid), a mirror
-/// ball showing them and a lamp, at 48 x 36 and 16 samples a pixel.
-fn scene(filter: &str, scale: f32) -> Scene {
-    common::scene_from_str(&format!(
-        r#"
-        [camera]
-        position = [0.0, 1.0, 3.0]
-        look_at = [0.0, 0.5, 0.0]
-        fov_y = 45.0
-        width = 48
-        height = 36
-        [render]
-        samples = 16
-        max_depth = 6
-        [materials.grid]
-        kind = "diffuse"
-        texture = "../assets/uvgrid.png"
-        texture_filter = "{filter}"
-        [materials.mirror]
-        kind = "mirror"
-        color = [0.9, 0.9, 0.9]
-        [materials.lamp]
-        kind = "emissive"
-        radiance = [40.0, 40.0, 40.0]
-        [[objects]]
-        kind = "plane"
-        point = [0.0, 0.0, 0.0]
-        normal = [0.0, 1.0, 0.0]
-        material = "grid"
-        uv_scale = {scale}
-        [[objects]]
-        kind = "plane"
-        point = [0.0, 0.0, -1.5]
-        normal = [0.0, 0.0, 1.0]
-        material = "grid"
-        uv_scale = {scale}
-        [[objects]]
-        kind = "sphere"
-        center = [0.3, 0.4, 0.0]
-        radius = 0.4
-        material = "mirror"
-        [[objects]]
-        kind = "sphere"
-        center = [-1.0, 2.0, 1.0]
-        radius = 0.2
-        material = "lamp"
-        "#
-    ))
+/// `scenes/texture_horizon.toml` at 48 x 36, 16 samples, its checkered floor repeating
+/// `scale` times a metre (its globe left out: the test is about the floor's texel size),
+/// rendered with `filter` by `kind`.
+fn render(filter: &'static str, scale: f32, kind: IntegratorKind) -> Vec<Vec3> {
+    let (_, scene) = common::example_scene("texture_horizon.toml", 48, |d| {
+        d.render.samples = 16;
+        d.objects.retain(|o| o.name.as_deref() != Some("globe"));
+        let floor = d.objects.iter_mut().find(|o| o.name.as_deref() == Some("floor")).unwrap();
+        floor.shape.params.set("uv_scale", Value::Float(scale));
+        d.materials.get_mut("check").unwrap().params.set("texture_filter", Value::Choice(filter));
+    });
+    common::render_with(&scene, kind, 16, 7).0.image()
 }
 
-fn render(filter: &str, scale: f32, kind: IntegratorKind) -> Vec<glam::Vec3> {
-    let s = scene(filter, scale);
-    common::render_with(&s, kind, 16, 7).0.image()
-}
-
-/// At uv_scale 0.002 a texel is a metre wide, a pixel's footprint a few millimetres: the
+/// At uv_scale 0.002 a texel is two metres wide, a pixel's footprint centimetres: the
 /// filters read the image as "nearest" does and the path tracer's and the photon
-/// integrator's images are the unfiltered ones (relMSE below 1e-6: only rays the mirror ball spreads to far parts of the planes are minified); at uv_scale 50 a texel is
-/// under a tenth of a pixel and the filtered images differ from the unfiltered one.
+/// integrator's images are the unfiltered ones (relMSE below 1e-6: only toward the horizon,
+/// where the floor runs to infinity, is it minified); at uv_scale 50 a texel is under a
+/// tenth of a pixel and the filtered image differs from the unfiltered one.
 #[test]
 fn footprints_below_a_texel_leave_the_image_as_it_was() {
     for kind in [IntegratorKind::Path, IntegratorKind::Photon] {
