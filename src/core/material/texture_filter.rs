@@ -63,11 +63,17 @@ impl Texture {
         if filter == TextureFilter::Ewa {
             return ewa_between_levels(levels, uv, dx, dy, last);
         }
-        // The footprint's width in texels of the image (the side of a square of its area: the
-        // longer side blurred a floor toward the horizon across its rows, 5x today's error at
-        // 16 samples on scenes/texture_horizon.toml), and the level whose texels are as wide.
-        let width = dx.perp_dot(dy).abs().sqrt();
-        let lod = if width > 1.0 { fast_log2(width).min(last) } else { 0.0 };
+        // The footprint's width in texels of the image, and the level whose texels are as
+        // wide: short^(1/3) long^(2/3), the area's side (short long)^(1/2) leaned toward the
+        // longer side. The longer side alone (pbrt's) blurred a floor toward the horizon
+        // across its rows, 5x today's error at 16 samples on scenes/texture_horizon.toml;
+        // the area's side left it speckled at one sample (docs/performance.md).
+        let (area, long2) = (dx.perp_dot(dy).abs(), dx.length_squared().max(dy.length_squared()));
+        let lod = if area > 0.0 && long2 > 1.0 {
+            ((fast_log2(area) + 0.5 * fast_log2(long2)) / 3.0).clamp(0.0, last)
+        } else {
+            0.0
+        };
         if filter == TextureFilter::Bilinear {
             return levels[lod.round() as usize].bilinear(uv);
         }
