@@ -5,13 +5,14 @@
 //! by the shape's own normal at their points (which bends them as a curved mirror does:
 //! the dn/du terms of Igehy's differentials, for every shape alike); past a glossy or
 //! diffuse bounce the footprint at each hit is approximated from the camera, as if the
-//! point were seen directly (pbrt-v4's `Approximate_dp_dxy`). The step shrinks as a pixel's
-//! samples accumulate, 1 / sqrt(n + 1) pixels for its sample n but never below 1/8, so the
-//! image converges to the unfiltered one. Light paths have no footprint: they read the
+//! point were seen directly (pbrt-v4's `Approximate_dp_dxy`). The step shrinks with the
+//! samples a render plans (and past them with each pixel's count, `pixel_step`), never below
+//! 1/8 of a pixel, so the image converges to the unfiltered one. Light paths have no footprint: they read the
 //! texture at the point.
 
 use crate::core::geometry::SurfaceHit;
 use crate::core::material::bsdf::Shading;
+use crate::core::material::fresnel::{reflect, refract};
 use crate::core::material::{Footprint, Material};
 use crate::core::math::Ray;
 use crate::core::scene::Scene;
@@ -141,17 +142,8 @@ impl PathFootprint {
             let wo_x = -r.d.normalize();
             let m = scene.geometry.shapes.normal_near(hit.prim, q);
             let m = if m.dot(n) < 0.0 { -m } else { m };
-            let cos = wo_x.dot(m);
-            let d = if transmitted {
-                let tangent = wo_x - m * cos;
-                let sin2 = ratio * ratio * tangent.length_squared();
-                if sin2 >= 1.0 {
-                    return None;
-                }
-                -tangent * ratio - m * (1.0 - sin2).sqrt()
-            } else {
-                m * (2.0 * cos) - wo_x
-            };
+            // `m` is on `wo_x`'s side, so refract's index is the path's own, sin(in) / sin(out).
+            let d = if transmitted { refract(wo_x, m, 1.0 / ratio)?.0 } else { reflect(wo_x, m) };
             Some(Ray::new(q, d))
         };
         match (follow(&x), follow(&y)) {
@@ -190,7 +182,6 @@ fn on_tangent_plane(r: &Ray, hit: &SurfaceHit) -> Option<Vec3> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::core::material::fresnel::reflect;
     use crate::core::scene::compile_text;
 
     /// A camera at z = 3 looking down -z at a mirror (the plane z = 0) or a mirror ball, and
