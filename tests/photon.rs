@@ -352,3 +352,31 @@ fn final_gathering_under_a_lamp_keeps_the_path_tracers_mean() {
     let photon = mean(&image(&scene, IntegratorKind::Photon, 64).0);
     assert!((photon / path - 1.0).abs() < 0.004, "photon mean {photon}, path {path}");
 }
+
+/// tests/scenes/highlight_on_wall.toml: a glossy floor's highlight of a point light on the
+/// wall behind it. Final-gather rays from the wall found it only where they hit the floor's
+/// highlight and took next-event estimation there, so the wall was speckled: two renders
+/// of 4 spp with independent photons and samples differed by a relMSE of 4.5. The
+/// highlight of a light is now a caustic (Jensen's split at a glossy lobe over a diffuse
+/// one) and gather ends leave it out: 0.08. The mean stays where it was: 2.2-2.5% above
+/// the path tracer's (0.2011 at 4096 and 16384 spp), before and after (three 64-spp seeds
+/// each); where that bias comes from is not known yet.
+#[test]
+fn a_glossy_floors_highlight_on_the_wall_is_smooth_and_keeps_the_mean() {
+    let file = common::scenes_dir().join("../tests/scenes/highlight_on_wall.toml");
+    let src = std::fs::read_to_string(&file).unwrap();
+    let seeded = |seed: u64| {
+        common::scene_from_str(&src.replace("[render]\n", &format!("[render]\nseed = {seed}\n")))
+    };
+    let render = |seed| common::render_with(&seeded(seed), IntegratorKind::Photon, 4, seed).0;
+    let (a, b) = (render(1).image(), render(2).image());
+    let apart = caustic::core::metrics::compare(&a, &b).unwrap().rel_mse;
+    let mean =
+        |img: &[Vec3]| img.iter().map(|p| luminance(*p) as f64).sum::<f64>() / img.len() as f64;
+    let (photon, _) = image(&seeded(1), IntegratorKind::Photon, 64);
+    let (path, _) = image(&seeded(1), IntegratorKind::Path, 4096);
+    let (photon, path) = (mean(&photon), mean(&path));
+    println!("4-spp renders apart by relMSE {apart}; mean photon {photon}, path {path}");
+    assert!(apart < 0.3, "two 4-spp photon renders apart by relMSE {apart}");
+    assert!((photon / path - 1.0).abs() < 0.03, "photon mean {photon}, path {path}");
+}

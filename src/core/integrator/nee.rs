@@ -38,16 +38,23 @@ pub struct NextEvent<'a> {
     pub strategy: LightStrategy,
     /// Shadow photons: where those around the point agree, no shadow ray is traced.
     pub shadow_photons: Option<&'a dyn VisibilityCache>,
+    /// Leave out a glossy lobe over a diffuse one (`Material::glossy_over_diffuse`): the
+    /// photon mapper's final-gather ends, whose highlights of the lights its caustic map
+    /// holds.
+    pub without_highlights: bool,
 }
 
 impl NextEvent<'_> {
     /// The path tracer's estimate: MIS against BSDF sampling, shadow rays always.
     pub const MIS: NextEvent<'static> =
-        NextEvent { strategy: LightStrategy::Mis, shadow_photons: None };
+        NextEvent { strategy: LightStrategy::Mis, shadow_photons: None, without_highlights: false };
 
     /// Light sampling alone (weight 1), shadow rays always.
-    pub const LIGHT_ONLY: NextEvent<'static> =
-        NextEvent { strategy: LightStrategy::LightSamplingOnly, shadow_photons: None };
+    pub const LIGHT_ONLY: NextEvent<'static> = NextEvent {
+        strategy: LightStrategy::LightSamplingOnly,
+        shadow_photons: None,
+        without_highlights: false,
+    };
 
     /// Direct light reflected towards `wo` at a non-delta vertex `hit`: where the scene has
     /// a few lights ([`Lights::samples_each`]) one sample of each, else one sample of a
@@ -123,7 +130,10 @@ impl NextEvent<'_> {
         if ls.pdf <= 0.0 {
             return Vec3::ZERO;
         }
-        let (f, bsdf_pdf) = material.eval_bsdf(sh, wo, ls.wi);
+        let (mut f, bsdf_pdf) = material.eval_bsdf(sh, wo, ls.wi);
+        if self.without_highlights {
+            f = (f - material.glossy_over_diffuse(sh, wo, ls.wi)).max(Vec3::ZERO);
+        }
         if f == Vec3::ZERO {
             return Vec3::ZERO;
         }

@@ -43,7 +43,8 @@ impl Integrator for PathTracer {
         sampler: &mut AnySampler,
         counter: &mut RayCounter,
     ) -> Vec3 {
-        let nee = NextEvent { strategy: self.strategy, shadow_photons: None };
+        let nee =
+            NextEvent { strategy: self.strategy, shadow_photons: None, without_highlights: false };
         let mut l = Vec3::ZERO;
         let mut beta = Vec3::ONE;
         let mut ray = camera_ray.ray;

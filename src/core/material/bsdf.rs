@@ -118,12 +118,18 @@ impl Lobes {
         self.0 & Self::DIFFUSE.0 != 0
     }
 
-    /// Light through it can make a caustic: a delta lobe, or a glossy one with no diffuse
-    /// lobe beside it (which would store the photon and end the caustic). The photon mapper
-    /// aims caustic photons at such surfaces.
+    /// Light through it can make a caustic: a delta or a glossy lobe (a glossy lobe over a
+    /// diffuse one only for light straight from a light: docs/rendering.md, "Glossy
+    /// surfaces"). The photon mapper aims caustic photons at such surfaces.
     #[inline]
     pub fn makes_caustics(self) -> bool {
-        self.has_delta() || (self.has_glossy() && !self.has_diffuse())
+        self.has_delta() || self.has_glossy()
+    }
+
+    /// A glossy lobe beside a diffuse one (Phong, rough plastic).
+    #[inline]
+    pub fn has_glossy_over_diffuse(self) -> bool {
+        self.has_glossy() && self.has_diffuse()
     }
 
     /// No lobe: the surface reflects nothing (a pure emitter).
@@ -211,6 +217,14 @@ pub trait Model {
     /// (`cos` = wi . n > 0); zero for delta lobes.
     fn eval(&self, _sh: &Shading, _wo: Vec3, _wi: Vec3, _cos: f32) -> (Vec3, f32) {
         (Vec3::ZERO, 0.0)
+    }
+
+    /// The part of `eval`'s value (same directions, `wi` above the surface) that a glossy
+    /// lobe lying over a diffuse one gives (Phong's highlight, a rough plastic's coat): the
+    /// f_S of Jensen's split f = f_S + f_D, whose light from the lights the photon mapper
+    /// reads from its caustic map. Zero for a model without such a lobe.
+    fn glossy_over_diffuse(&self, _sh: &Shading, _wo: Vec3, _wi: Vec3) -> Vec3 {
+        Vec3::ZERO
     }
 
     /// Samples an incident direction for outgoing `wo`; None when the path ends here.

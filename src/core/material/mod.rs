@@ -83,6 +83,16 @@ macro_rules! materials {
                 match self { $(Material::$variant(m) => m.lambertian(sh)),+ }
             }
 
+            /// The part of `eval_bsdf`'s value from a glossy lobe over a diffuse one
+            /// (`Model::glossy_over_diffuse`), for reflection; zero elsewhere.
+            #[inline]
+            pub fn glossy_over_diffuse(&self, sh: &Shading, wo: Vec3, wi: Vec3) -> Vec3 {
+                if wi.dot(sh.ng) <= 0.0 || wi.dot(sh.n) <= 0.0 || wo.dot(sh.n) <= 0.0 {
+                    return Vec3::ZERO;
+                }
+                match self { $(Material::$variant(m) => m.glossy_over_diffuse(sh, wo, wi)),+ }
+            }
+
             /// BSDF value (no cosine) and the pdf `sample_bsdf` would give `wi`, for the
             /// non-delta lobes, as radiance sees it; zero for delta lobes and for
             /// directions on a side the surface sends nothing to.

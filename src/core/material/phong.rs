@@ -47,6 +47,19 @@ pub struct Phong {
     pub shininess: f32,
 }
 
+impl Phong {
+    /// The Phong lobe's sampling density of `wi`: cos^n about the mirror direction of `wo`.
+    fn lobe_pdf(&self, sh: &Shading, wo: Vec3, wi: Vec3) -> f32 {
+        power_cosine_pdf(reflect(wo, sh.n).dot(wi).max(0.0), self.shininess)
+    }
+
+    /// The highlight's BSDF value, from the lobe's density there.
+    fn highlight(&self, lobe_pdf: f32) -> Vec3 {
+        let n = self.shininess;
+        self.specular * ((n + 2.0) / (n + 1.0) * lobe_pdf)
+    }
+}
+
 /// Probability of choosing the diffuse lobe.
 fn diffuse_probability(kd: Vec3, ks: Vec3) -> f32 {
     let (d, s) = (luminance(kd), luminance(ks));
@@ -55,7 +68,11 @@ fn diffuse_probability(kd: Vec3, ks: Vec3) -> f32 {
 
 impl Model for Phong {
     fn lobes(&self) -> Lobes {
-        Lobes::DIFFUSE.with(Lobes::GLOSSY)
+        if self.specular == Vec3::ZERO {
+            Lobes::DIFFUSE
+        } else {
+            Lobes::DIFFUSE.with(Lobes::GLOSSY)
+        }
     }
 
     fn diffuse_colour(&self, uv: Vec2, footprint: Option<&Footprint>) -> Vec3 {
@@ -67,13 +84,14 @@ impl Model for Phong {
     }
 
     fn eval(&self, sh: &Shading, wo: Vec3, wi: Vec3, cos: f32) -> (Vec3, f32) {
-        let (specular, shininess) = (self.specular, self.shininess);
-        let kd = sh.kd;
-        let pd = diffuse_probability(kd, specular);
-        let cos_alpha = reflect(wo, sh.n).dot(wi).max(0.0);
-        let lobe = power_cosine_pdf(cos_alpha, shininess);
-        let f = kd * FRAC_1_PI + specular * ((shininess + 2.0) / (shininess + 1.0) * lobe);
+        let pd = diffuse_probability(sh.kd, self.specular);
+        let lobe = self.lobe_pdf(sh, wo, wi);
+        let f = sh.kd * FRAC_1_PI + self.highlight(lobe);
         (f, pd * cosine_hemisphere_pdf(cos) + (1.0 - pd) * lobe)
+    }
+
+    fn glossy_over_diffuse(&self, sh: &Shading, wo: Vec3, wi: Vec3) -> Vec3 {
+        self.highlight(self.lobe_pdf(sh, wo, wi))
     }
 
     fn sample(&self, sh: &Shading, wo: Vec3, u_lobe: f32, u: Vec2) -> Option<BsdfSample> {

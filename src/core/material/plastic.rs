@@ -147,6 +147,16 @@ impl Plastic {
         if s + d > 0.0 { s / (s + d) } else { 0.0 }
     }
 
+    /// The rough coat's reflection from `wi` towards `wo`: its BSDF value (one for every
+    /// channel) and its sampling density; None for a smooth coat or where it sends nothing.
+    fn coat_reflection(&self, sh: &Shading, wo: Vec3, wi: Vec3) -> Option<(f32, f32)> {
+        let coat = self.coat.as_ref()?;
+        let frame = Frame::from_normal(sh.n);
+        let o = frame.to_local(wo);
+        let r = coat.ggx.reflection(o, frame.to_local(wi))?;
+        Some((fresnel_dielectric(o.dot(r.h), self.eta) * r.value, r.pdf))
+    }
+
     /// The base's BSDF seen through the coat, towards a viewer whose transmittance is `t_o`,
     /// from `cos_i`.
     fn base(&self, kd: Vec3, t_o: f32, cos_i: f32) -> Vec3 {
@@ -182,15 +192,15 @@ impl Model for Plastic {
         let p_coat = self.coat_probability(t_o);
         let mut f = self.base(sh.kd, t_o, cos_i);
         let mut pdf = (1.0 - p_coat) * cosine_hemisphere_pdf(cos_i);
-        if let Some(coat) = &self.coat {
-            let frame = Frame::from_normal(sh.n);
-            let o = frame.to_local(wo);
-            if let Some(r) = coat.ggx.reflection(o, frame.to_local(wi)) {
-                f += Vec3::splat(fresnel_dielectric(o.dot(r.h), self.eta) * r.value);
-                pdf += p_coat * r.pdf;
-            }
+        if let Some((value, coat_pdf)) = self.coat_reflection(sh, wo, wi) {
+            f += Vec3::splat(value);
+            pdf += p_coat * coat_pdf;
         }
         (f, pdf)
+    }
+
+    fn glossy_over_diffuse(&self, sh: &Shading, wo: Vec3, wi: Vec3) -> Vec3 {
+        self.coat_reflection(sh, wo, wi).map_or(Vec3::ZERO, |(value, _)| Vec3::splat(value))
     }
 
     fn sample(&self, sh: &Shading, wo: Vec3, u_lobe: f32, u: Vec2) -> Option<BsdfSample> {

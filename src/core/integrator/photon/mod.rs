@@ -109,7 +109,7 @@ impl PhotonMapper {
         scratch: &mut Vec<(u32, f32)>,
     ) -> Vec3 {
         let material = scene.material(v.hit.material);
-        let direct = self.direct(scene, v, material, sampler, counter);
+        let direct = self.direct(scene, v, material, false, sampler, counter);
         // The caustic is read from the cache (no k-nearest estimate, so none is counted):
         // outside every cached caustic disc there is none, and a site counts only if no wall
         // stands between it and the vertex.
@@ -194,7 +194,8 @@ impl PhotonMapper {
         scratch: &mut Vec<(u32, f32)>,
     ) -> Vec3 {
         let m = scene.material(g.hit.material);
-        let mut direct = self.direct(scene, g, m, sampler, counter);
+        // A highlight of a light seen from `v` is a caustic there (the caustic map's).
+        let mut direct = self.direct(scene, g, m, true, sampler, counter);
         if caustic > 0.0 && !self.maps.caustic_sites.is_empty() {
             let cache = &self.maps.caustic_irradiance;
             let read = self.cached(cache, g, m, 0..=budget, |_, _| true);
@@ -208,18 +209,21 @@ impl PhotonMapper {
     }
 
     /// Direct light leaving `v` towards the walk, by sampling the lights (shadow rays,
-    /// skipped where shadow photons agree).
+    /// skipped where shadow photons agree), `without_highlights` of glossy lobes over
+    /// diffuse ones.
     fn direct(
         &self,
         scene: &Scene,
         v: &DiffuseVertex,
         material: &Material,
+        without_highlights: bool,
         sampler: &mut AnySampler,
         counter: &mut RayCounter,
     ) -> Vec3 {
         let nee = NextEvent {
             strategy: LightStrategy::LightSamplingOnly,
             shadow_photons: self.maps.visibility.as_ref().map(|v| v as &dyn VisibilityCache),
+            without_highlights,
         };
         nee.estimate(scene, &v.hit, material, &v.sh, v.wo, sampler, counter)
     }

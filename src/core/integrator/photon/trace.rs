@@ -6,9 +6,10 @@
 //! photons continue each first hit through the scene and mark where that light is blocked.
 
 use super::map::Photon;
+use crate::core::color::luminance;
 use crate::core::light::{EmissionPoint, Light, emission_ray};
-use crate::core::material::Material;
-use crate::core::material::bsdf::Shading;
+use crate::core::material::bsdf::{Lobes, Shading};
+use crate::core::material::{BsdfSample, Material};
 use crate::core::math::rng::mix64;
 use crate::core::math::sampling::{uniform_cone, uniform_sphere};
 use crate::core::math::{Frame, Pcg32, Ray};
@@ -295,6 +296,39 @@ fn shadow_photons(scene: &Scene, ray: &Ray, first_t: f32, light: u32, out: &mut 
     }
 }
 
+/// Whether a photon of `kind` scattered at its `bounce` off a surface of `lobes` is split
+/// into its highlight and the rest (Jensen's f = f_S + f_D): a glossy lobe over a diffuse
+/// one reflecting light straight from a light, for the maps that tell caustics apart.
+/// The final gather leaves that highlight out where its rays end
+/// (`NextEvent::without_highlights`), so the caustic map holds it alone.
+fn highlight_splits(kind: MapKind, bounce: u32, lobes: Lobes) -> bool {
+    bounce == 0 && kind != MapKind::Progressive && lobes.has_glossy_over_diffuse()
+}
+
+/// Splits the sample `bs` of a glossy lobe over a diffuse one: with the highlight's share
+/// of the BSDF there (by luminance), `u` picks the highlight and returns true, else the
+/// rest; `bs.weight` becomes the picked part's over the chance of picking it.
+fn split_highlight(
+    material: &Material,
+    sh: &Shading,
+    wo: Vec3,
+    bs: &mut BsdfSample,
+    u: f32,
+) -> bool {
+    let cos = bs.wi.dot(sh.n).abs();
+    if bs.pdf <= 0.0 || cos <= 0.0 {
+        return false;
+    }
+    let f = bs.weight * (bs.pdf / cos);
+    let highlight = material.glossy_over_diffuse(sh, wo, bs.wi).min(f);
+    let total = luminance(f);
+    let share = if total > 0.0 { (luminance(highlight) / total).clamp(0.0, 1.0) } else { 0.0 };
+    let picked = u < share;
+    let (part, chance) = if picked { (highlight, share) } else { (f - highlight, 1.0 - share) };
+    bs.weight = if chance > 0.0 { part * (cos / (bs.pdf * chance)) } else { Vec3::ZERO };
+    picked
+}
+
 #[allow(clippy::too_many_arguments)]
 fn trace_one(
     scene: &Scene,
@@ -335,23 +369,32 @@ fn trace_one(
                 MapKind::Progressive => {}
             }
             // A caustic photon ends at its diffuse surface, unless a delta lobe there (a
-            // smooth plastic's coat) passes it on below.
-            if kind == MapKind::Caustic && !material.lobes().has_delta() {
+            // smooth plastic's coat) passes it on below, or a highlight can (below).
+            let lobes = material.lobes();
+            if kind == MapKind::Caustic
+                && !lobes.has_delta()
+                && !highlight_splits(kind, bounce, lobes)
+            {
                 return;
             }
         } else if material.lobes().is_empty() {
             return; // an emitter that reflects nothing absorbs the photon
         }
         let sh = Shading::new(&hit, wo, material);
-        let Some(bs) = material.sample_bsdf(&sh, wo, rng.get_1d(), rng.get_2d()) else {
+        let Some(mut bs) = material.sample_bsdf(&sh, wo, rng.get_1d(), rng.get_2d()) else {
             return;
         };
-        // A path is a caustic until it scatters off a diffuse lobe.
+        // A path is a caustic until it scatters off a diffuse lobe, or off a glossy lobe
+        // over one after its first bounce.
         if stores && !bs.is_delta {
-            if kind == MapKind::Caustic {
-                return;
+            let highlight = highlight_splits(kind, bounce, material.lobes())
+                && split_highlight(material, &sh, wo, &mut bs, rng.get_1d());
+            if !highlight {
+                if kind == MapKind::Caustic {
+                    return;
+                }
+                diffuse_seen = true;
             }
-            diffuse_seen = true;
         }
         // Importance transport: undo the radiance compression of refraction.
         let weight = if bs.transmitted { bs.weight * (bs.eta * bs.eta) } else { bs.weight };
