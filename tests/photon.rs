@@ -356,11 +356,12 @@ fn final_gathering_under_a_lamp_keeps_the_path_tracers_mean() {
 /// tests/scenes/highlight_on_wall.toml: a glossy floor's highlight of a point light on the
 /// wall behind it. Final-gather rays from the wall found it only where they hit the floor's
 /// highlight and took next-event estimation there, so the wall was speckled: two renders
-/// of 4 spp with independent photons and samples differed by a relMSE of 4.5. The
+/// of 4 spp with independent photons and samples differed by a relMSE of 4.1 (now 0.008). The
 /// highlight of a light is now a caustic (Jensen's split at a glossy lobe over a diffuse
-/// one) and gather ends leave it out: 0.08. The mean stays where it was: 2.2-2.5% above
-/// the path tracer's (0.2011 at 4096 and 16384 spp), before and after (three 64-spp seeds
-/// each); where that bias comes from is not known yet.
+/// one) and gather ends leave it out. Its mean was 2.5-4.6% above the path tracer's,
+/// more with more photons: a gather ray's end on the glossy floor read cached irradiance,
+/// which has one mean direction, and the Phong lobe turned that into one highlight of the
+/// whole wall's light; such ends are now estimated photon by photon.
 #[test]
 fn a_glossy_floors_highlight_on_the_wall_is_smooth_and_keeps_the_mean() {
     let file = common::scenes_dir().join("../tests/scenes/highlight_on_wall.toml");
@@ -377,6 +378,6 @@ fn a_glossy_floors_highlight_on_the_wall_is_smooth_and_keeps_the_mean() {
     let (path, _) = image(&seeded(1), IntegratorKind::Path, 4096);
     let (photon, path) = (mean(&photon), mean(&path));
     println!("4-spp renders apart by relMSE {apart}; mean photon {photon}, path {path}");
-    assert!(apart < 0.3, "two 4-spp photon renders apart by relMSE {apart}");
-    assert!((photon / path - 1.0).abs() < 0.03, "photon mean {photon}, path {path}");
+    assert!(apart < 0.1, "two 4-spp photon renders apart by relMSE {apart}");
+    assert!((photon / path - 1.0).abs() < 0.01, "photon mean {photon}, path {path}");
 }

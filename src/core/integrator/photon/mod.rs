@@ -177,8 +177,10 @@ impl PhotonMapper {
     /// Radiance leaving a diffuse-like surface where a final-gather ray landed, with photons
     /// of at most `budget` bounces: direct light by next-event estimation, the caustic from
     /// the caustic cache (times `caustic`, its MIS weight against the connections), the rest
-    /// read from the precomputed irradiance, else (no cached point on this surface nearby) by
-    /// a k-nearest estimate from the full map. Read from photons, direct light was blurred
+    /// read from the precomputed irradiance, else (no cached point on this surface nearby, or
+    /// a glossy surface) by a k-nearest estimate from the full map. A glossy surface read
+    /// from the cache came out 2.5-4.6% bright on tests/scenes/highlight_on_wall.toml (its
+    /// Phong floor reflecting the wall), more with more photons. Read from photons, direct light was blurred
     /// over the estimate's disc, and on a floor under a lamp that blur lowered the light a
     /// wall gathered from it: 0.5% of the image (scenes/glass_dragon.toml without its dragon,
     /// against the path tracer), growing with k.
@@ -201,7 +203,11 @@ impl PhotonMapper {
             let read = self.cached(cache, g, m, 0..=budget, |_, _| true);
             direct += caustic * read.unwrap_or(Vec3::ZERO);
         }
-        if let Some(l) = self.cached(&self.maps.irradiance, g, m, 1..=budget, |_, _| true) {
+        // Cached irradiance comes with one mean direction, which a glossy lobe would turn
+        // into one highlight of light that came from many: such a surface is estimated
+        // from its photons, each by its own direction.
+        let cache = if m.lobes().has_glossy() { None } else { Some(&self.maps.irradiance) };
+        if let Some(l) = cache.and_then(|c| self.cached(c, g, m, 1..=budget, |_, _| true)) {
             return direct + l;
         }
         counter.estimates += 1;
