@@ -174,6 +174,7 @@ fn skipping_the_aa_pass_changes_no_pixel() {
     // With a threshold no pixel reaches, the AA pass is skipped; the image equals the plain
     // renderer's (which has no AA pass at all).
     let mut d = doc("default.toml", 48);
+    d.render.integrator = IntegratorKind::Whitted;
     d.render.aa_threshold = 100.0;
     let mut o = options(3);
     o.previews = false;

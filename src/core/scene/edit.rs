@@ -146,6 +146,7 @@ mod tests {
         }
         // The final gather re-estimates, but turning it off or on retraces.
         a.render.integrator = IntegratorKind::Photon;
+        a.render.params.set("final_gather", Value::Int(1));
         let mut b = a.clone();
         b.render.params.set("final_gather", Value::Int(0));
         assert!(classify(&a, &b).retrace);
