@@ -9,13 +9,8 @@ bin=${1:?binary}
 out=${2:-/tmp/caustic-ui-frames}
 mkdir -p "$out"
 scene=$(cd "$(dirname "$0")/.." && pwd)/scenes/dragon_full.toml
-state=$(mktemp -d)
-export XDG_STATE_HOME="$state" XDG_DATA_HOME="$state" XDG_CONFIG_HOME="$state"
-export DISPLAY=:$((80 + RANDOM % 9))
-Xvfb "$DISPLAY" -screen 0 1280x800x24 -nolisten tcp >/dev/null 2>&1 &
-xvfb=$!
-trap 'kill ${app:-} $xvfb 2>/dev/null || true; rm -rf "$state"' EXIT
-sleep 1
+# shellcheck source=scripts/xvfb_session.sh
+source "$(dirname "$0")/xvfb_session.sh"
 start=$(date +%s.%N)
 CAUSTIC_PROFILE_UI=1 LIBGL_ALWAYS_SOFTWARE=1 "$bin" "$scene" > "$out/app.log" 2>&1 &
 app=$!
