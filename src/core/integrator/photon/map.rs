@@ -66,8 +66,8 @@ pub struct PhotonMap {
     /// Built by `new`, or on the first query for a map made by `new_lazy`.
     tree: OnceLock<Option<PhotonTree>>,
     /// For a map queried mostly where photons are sparse (`with_sparse_grid`): a grid of
-    /// the photon positions at the maximum radius, which answers a query with at most k
-    /// photons within it without the tree.
+    /// the photon positions at the maximum radius, which answers a query with at most
+    /// `GRID_SELECT_LIMIT` photons within it without the tree.
     sparse: Option<SparseGrid>,
 }
 
@@ -98,7 +98,8 @@ impl PhotonMap {
     /// Adds a grid at `max_radius` for the queries that find few photons: the final
     /// gather's map is queried only where no cached site reaches, and on the default scene
     /// 55% of those queries found no photon and 43% fewer than 16 (k = 64), each a tree
-    /// descent before.
+    /// descent before. The global map read without a final gather has it too: on the
+    /// default scene the one-sample frame took 0.93x the time the tree alone did.
     pub fn with_sparse_grid(mut self, max_radius: f32) -> PhotonMap {
         let positions: Vec<Vec3> = self.photons.iter().map(|p| p.position).collect();
         let grid = HashGrid::build(&positions, max_radius);
@@ -159,12 +160,18 @@ impl PhotonMap {
         if let Some(sparse) = &self.sparse
             && sparse.radius == max_radius
         {
+            // Every photon within the maximum radius, unless there are more than the grid
+            // should sort through: then the tree.
+            let limit = GRID_SELECT_LIMIT.max(k + 1);
             let flow = sparse.grid.try_for_each_within(&sparse.positions, p, |i, d2| {
                 out.push((i as u32, d2));
-                if out.len() > k { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
+                if out.len() > limit { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
             });
             if flow.is_continue() {
-                return max_r2; // at most k within the maximum radius: all of them
+                if out.len() <= k {
+                    return max_r2; // at most k within the maximum radius: all of them
+                }
+                return nearest_of(out, k);
             }
             out.clear();
         }
@@ -185,13 +192,22 @@ impl PhotonMap {
         if out.len() <= k {
             return max_r2;
         }
-        // The (k+1)-th nearest marks the edge.
-        out.select_nth_unstable_by(k, |a, b| a.1.total_cmp(&b.1));
-        let r2 = out[k].1;
-        out.truncate(k);
-        r2
+        nearest_of(out, k)
     }
 }
+
+/// Keeps the `k` nearest of `found` (more than `k` photons, with squared distances) and
+/// returns the squared distance of the (k+1)-th, which marks the disc's edge.
+fn nearest_of(found: &mut Vec<(u32, f32)>, k: usize) -> f32 {
+    found.select_nth_unstable_by(k, |a, b| a.1.total_cmp(&b.1));
+    let r2 = found[k].1;
+    found.truncate(k);
+    r2
+}
+
+/// The most photons within the maximum radius that a query sorts through from the grid
+/// (more go to the tree): a dense caustic's thousands are the tree's.
+const GRID_SELECT_LIMIT: usize = 512;
 
 /// Sorts photons along the Z-order curve through their bounding box (21 bits per axis).
 pub fn sort_by_morton_code(photons: &mut Vec<Photon>) {
@@ -242,7 +258,8 @@ mod tests {
     }
 
     /// A map with the sparse grid answers every query as the tree alone does: in an empty
-    /// region, among a few photons, and in a dense cluster (where the grid gives up).
+    /// region, among a few photons (fewer than k, or a few more, which the grid sorts), and
+    /// in a dense cluster (more than `GRID_SELECT_LIMIT`: the tree's).
     #[test]
     fn the_sparse_grid_gives_the_trees_nearest_photons() {
         let mut rng = crate::core::math::Pcg32::new(2, 5);

@@ -147,7 +147,7 @@ impl PhotonMaps {
                 if s.final_gather > 0 {
                     PhotonMap::new_lazy(global.indirect)
                 } else {
-                    PhotonMap::new(global.indirect)
+                    PhotonMap::new(global.indirect).with_sparse_grid(s.max_radius)
                 }
             },
             || {
