@@ -361,7 +361,9 @@ fn final_gathering_under_a_lamp_keeps_the_path_tracers_mean() {
 /// one) and gather ends leave it out. Its mean was 2.5-4.6% above the path tracer's,
 /// more with more photons: a gather ray's end on the glossy floor read cached irradiance,
 /// which has one mean direction, and the Phong lobe turned that into one highlight of the
-/// whole wall's light; such ends are now estimated photon by photon.
+/// whole wall's light; such ends are now estimated photon by photon. With
+/// `caustic_photons = 0` the split was made regardless and the highlight lost (the mean
+/// 15% low); now it is made only where a caustic map holds it.
 #[test]
 fn a_glossy_floors_highlight_on_the_wall_is_smooth_and_keeps_the_mean() {
     let file = common::scenes_dir().join("../tests/scenes/highlight_on_wall.toml");
@@ -377,7 +379,17 @@ fn a_glossy_floors_highlight_on_the_wall_is_smooth_and_keeps_the_mean() {
     let (photon, _) = image(&seeded(1), IntegratorKind::Photon, 64);
     let (path, _) = image(&seeded(1), IntegratorKind::Path, 4096);
     let (photon, path) = (mean(&photon), mean(&path));
-    println!("4-spp renders apart by relMSE {apart}; mean photon {photon}, path {path}");
+    // Without a caustic map to hold them, the highlights stay with the global map and the
+    // gather's ends (when they were split regardless, that light was lost: the mean fell).
+    let unmapped =
+        common::scene_from_str(&src.replace("caustic_photons = 1000000", "caustic_photons = 0"));
+    let (no_caustics, _) = image(&unmapped, IntegratorKind::Photon, 64);
+    let no_caustics = mean(&no_caustics);
+    println!(
+        "4-spp renders apart by relMSE {apart}; mean photon {photon}, without caustic photons \
+         {no_caustics}, path {path}"
+    );
     assert!(apart < 0.1, "two 4-spp photon renders apart by relMSE {apart}");
     assert!((photon / path - 1.0).abs() < 0.01, "photon mean {photon}, path {path}");
+    assert!((no_caustics / path - 1.0).abs() < 0.02, "no caustic map: {no_caustics}, path {path}");
 }

@@ -161,7 +161,7 @@ impl Sppm {
     pub fn new(scene: &Scene) -> Sppm {
         let (w, h) = (scene.camera.width, scene.camera.height);
         let s = &scene.settings.params;
-        let targets = CausticTargets::of(scene);
+        let targets = CausticTargets::of(scene, false);
         // `photons` per iteration, but no more than PHOTONS_PER_PIXEL per pixel: on a small
         // image a big batch would spend the time on photons its few pixels cannot use,
         // where more iterations (camera samples, radius reduction) pay more.
@@ -278,6 +278,7 @@ impl Iterative for Sppm {
             seed: seed.wrapping_add(streams::SPPM_PHOTON_STEP.wrapping_mul(k + 1)),
             keep_first_hits: false,
             shadow_photons: false,
+            split_highlights: false,
         };
         let global_count = self.photons_per_iteration - self.caustic_per_iteration;
         let (photons, rays) = if self.caustic_per_iteration > 0 {

@@ -118,12 +118,13 @@ impl Lobes {
         self.0 & Self::DIFFUSE.0 != 0
     }
 
-    /// Light through it can make a caustic: a delta or a glossy lobe (a glossy lobe over a
-    /// diffuse one only for light straight from a light: docs/rendering.md, "Glossy
-    /// surfaces"). The photon mapper aims caustic photons at such surfaces.
+    /// Light through it can make a caustic: a delta lobe, or a glossy one with no diffuse
+    /// lobe beside it (which would store the photon and end the caustic). The photon
+    /// integrators aim caustic photons at such surfaces (the photon mapper also at a glossy
+    /// lobe over a diffuse one, whose highlights of the lights it maps as caustics).
     #[inline]
     pub fn makes_caustics(self) -> bool {
-        self.has_delta() || self.has_glossy()
+        self.has_delta() || (self.has_glossy() && !self.has_diffuse())
     }
 
     /// A glossy lobe beside a diffuse one (Phong, rough plastic).

@@ -96,7 +96,8 @@ impl PhotonMap {
     }
 
     /// Adds a grid at `max_radius` for the queries that find few photons: the final
-    /// gather's map is queried only where no cached site reaches, and on the default scene
+    /// gather's map is queried only where no cached site reaches (and at its rays' ends on
+    /// glossy surfaces), and on the default scene
     /// 55% of those queries found no photon and 43% fewer than 16 (k = 64), each a tree
     /// descent before. The global map read without a final gather has it too: on the
     /// default scene the one-sample frame took 0.93x the time the tree alone did.
@@ -157,6 +158,9 @@ impl PhotonMap {
     pub fn nearest(&self, p: Vec3, k: usize, max_radius: f32, out: &mut Vec<(u32, f32)>) -> f32 {
         out.clear();
         let max_r2 = max_radius * max_radius;
+        if k == 0 {
+            return max_r2;
+        }
         if let Some(sparse) = &self.sparse
             && sparse.radius == max_radius
         {
@@ -178,9 +182,6 @@ impl PhotonMap {
         let Some(tree) = self.tree() else {
             return max_r2;
         };
-        if k == 0 {
-            return max_r2;
-        }
         let wanted = NonZeroUsize::MIN.saturating_add(k);
         let found = tree
             .query(&p.to_array())

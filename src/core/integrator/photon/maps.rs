@@ -1,7 +1,7 @@
 //! The maps of one photon pass (pass 1 of Jensen's method): a caustic map of photons aimed
-//! at the specular objects, a global map, shadow photons, and for final gathering the full
-//! global map with irradiance precomputed at every few of its photons; and the k-nearest
-//! radiance estimate that reads a map.
+//! at the specular (and glossy) objects, a global map, shadow photons, and for final
+//! gathering the full global map with irradiance precomputed at every few of its photons;
+//! and the k-nearest radiance estimate that reads a map.
 
 use super::connection::CausticSites;
 use super::irradiance::{CAUSTIC_REACH, GATHER_REACH, IrradianceCache, estimator_map, split_sites};
@@ -41,7 +41,8 @@ pub struct PhotonMaps {
     /// Irradiance precomputed at every few of the global photons' diffuse hits, from the
     /// photons of `global_all` (final gathering only).
     pub irradiance: IrradianceCache,
-    /// Light -> specular+ -> diffuse hits but the caustic cache's sites, their power scaled.
+    /// Light -> specular+ -> diffuse hits (a light's highlight counting as specular) but the
+    /// caustic cache's sites, their power scaled.
     pub caustic: PhotonMap,
     /// Caustic irradiance precomputed at every few caustic photons, from those of `caustic`:
     /// what a camera ray reads on a diffuse surface.
@@ -50,6 +51,9 @@ pub struct PhotonMaps {
     /// `caustic_connections`; else empty).
     pub caustic_sites: CausticSites,
     pub visibility: Option<VisibilityMap>,
+    /// The lights' highlights off glossy lobes over diffuse ones went to the caustic map
+    /// (`TraceOptions::split_highlights`): the final gather's ends leave them out.
+    pub highlights_are_caustics: bool,
     pub stats: PhotonStats,
 }
 
@@ -64,6 +68,7 @@ impl Default for PhotonMaps {
             caustic_irradiance: IrradianceCache::default(),
             caustic_sites: CausticSites::default(),
             visibility: None,
+            highlights_are_caustics: false,
             stats: PhotonStats::default(),
         }
     }
@@ -72,7 +77,11 @@ impl Default for PhotonMaps {
 impl PhotonMaps {
     pub fn build(scene: &Scene, s: &PhotonSettings) -> PhotonMaps {
         let mut stats = PhotonStats::default();
-        let mut targets = CausticTargets::of(scene);
+        let lights = !scene.lights.is_empty();
+        // A light's highlights are caustics only where a caustic map is traced to hold them;
+        // else the global map and the gather's ends keep them, as before.
+        let highlights = lights && s.caustic_photons > 0;
+        let mut targets = CausticTargets::of(scene, highlights);
         if s.force_caustic_map && targets.is_empty() {
             targets.everywhere = true;
         }
@@ -81,9 +90,9 @@ impl PhotonMaps {
             seed: s.seed,
             keep_first_hits: s.final_gather > 0,
             shadow_photons: s.shadow_photons,
+            split_highlights: highlights && !targets.is_empty(),
         };
         let t0 = Instant::now();
-        let lights = !scene.lights.is_empty();
         if !lights {
             stats.skipped.push(Skip::new("photon tracing", "no lights"));
         }
@@ -195,6 +204,7 @@ impl PhotonMaps {
             caustic_irradiance,
             caustic_sites: connections,
             visibility,
+            highlights_are_caustics: opts.split_highlights,
             stats,
         }
     }

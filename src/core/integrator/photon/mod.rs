@@ -1,9 +1,10 @@
 //! Jensen's two-pass photon mapping. Pass 1 (`maps`, `trace`) fills a caustic map with
-//! photons aimed at the specular objects and a global map; pass 2 (`PhotonMapper::radiance`)
-//! follows camera rays through specular bounces to the first diffuse hit and sums direct
-//! light (shadow rays, skipped where shadow photons agree), caustics from the caustic map and
-//! indirect light from the global map, read directly or by final gathering (whose rays'
-//! ends take direct light by shadow rays too, and the rest from photons).
+//! photons aimed at the specular (and glossy) objects and a global map; pass 2
+//! (`PhotonMapper::radiance`) follows camera rays through specular bounces to the first
+//! diffuse hit and sums direct light (shadow rays, skipped where shadow photons agree),
+//! caustics from the caustic map and indirect light from the global map, read directly or by
+//! final gathering (whose rays' ends take direct light by shadow rays too, and the rest from
+//! photons).
 
 pub mod connection;
 pub mod density;
@@ -180,10 +181,10 @@ impl PhotonMapper {
     /// read from the precomputed irradiance, else (no cached point on this surface nearby, or
     /// a glossy surface) by a k-nearest estimate from the full map. A glossy surface read
     /// from the cache came out 2.5-4.6% bright on tests/scenes/highlight_on_wall.toml (its
-    /// Phong floor reflecting the wall), more with more photons. Read from photons, direct light was blurred
-    /// over the estimate's disc, and on a floor under a lamp that blur lowered the light a
-    /// wall gathered from it: 0.5% of the image (scenes/glass_dragon.toml without its dragon,
-    /// against the path tracer), growing with k.
+    /// Phong floor reflecting the wall), more with more photons. Read from photons, direct
+    /// light was blurred over the estimate's disc, and on a floor under a lamp that blur
+    /// lowered the light a wall gathered from it: 0.5% of the image (scenes/glass_dragon.toml
+    /// without its dragon, against the path tracer), growing with k.
     #[allow(clippy::too_many_arguments)]
     fn gathered(
         &self,
@@ -196,8 +197,9 @@ impl PhotonMapper {
         scratch: &mut Vec<(u32, f32)>,
     ) -> Vec3 {
         let m = scene.material(g.hit.material);
-        // A highlight of a light seen from `v` is a caustic there (the caustic map's).
-        let mut direct = self.direct(scene, g, m, true, sampler, counter);
+        // A highlight of a light seen from `v` is a caustic there, if the caustic map has it.
+        let highlights = self.maps.highlights_are_caustics;
+        let mut direct = self.direct(scene, g, m, highlights, sampler, counter);
         if caustic > 0.0 && !self.maps.caustic_sites.is_empty() {
             let cache = &self.maps.caustic_irradiance;
             let read = self.cached(cache, g, m, 0..=budget, |_, _| true);

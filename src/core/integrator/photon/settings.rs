@@ -40,7 +40,7 @@ pub const CAUSTIC_PHOTONS: Spec =
         .slider(0.0, MAX_PHOTONS as f64, 1000.0)
         .check(fits_in_memory)
         .invalidates(Stage::Photons)
-        .doc("photons in the caustic map, aimed at the specular objects");
+        .doc("photons in the caustic map, aimed at the specular and glossy objects");
 pub const K_NEAREST: Spec = Spec::int("k_nearest", "k nearest", 64, 1, u32::MAX as u64)
     .slider(1.0, 4096.0, 1.0)
     .invalidates(Stage::Estimate)

@@ -1,8 +1,9 @@
 //! Pass 1 of photon mapping: photons leave the lights in proportion to their power, are
 //! traced with importance transport (no 1/eta^2 scaling), and Russian roulette at each hit
 //! picks absorb, reflect or refract. Photons are stored only on non-delta surfaces: the
-//! caustic map keeps light -> specular+ -> diffuse paths, from photons aimed at the
-//! specular objects; the global map keeps every diffuse hit after the first. Shadow
+//! caustic map keeps light -> specular+ -> diffuse paths (for the photon mapper a light's
+//! highlight off a glossy lobe over a diffuse one counts as specular), from photons aimed at
+//! those objects; the global map keeps every diffuse hit after the first. Shadow
 //! photons continue each first hit through the scene and mark where that light is blocked.
 
 use super::map::Photon;
@@ -46,10 +47,15 @@ pub struct CausticTargets {
 }
 
 impl CausticTargets {
-    pub fn of(scene: &Scene) -> CausticTargets {
+    /// The objects whose lobes make caustics, and with `highlights` those with a glossy lobe
+    /// over a diffuse one too (whose highlights of the lights are then caustics).
+    pub fn of(scene: &Scene, highlights: bool) -> CausticTargets {
         let shapes = &scene.geometry.shapes;
         // Caustic photons are aimed at whatever passes light on to a caustic.
-        let specular = |m: u32| scene.material(m).lobes().makes_caustics();
+        let specular = |m: u32| {
+            let lobes = scene.material(m).lobes();
+            lobes.makes_caustics() || (highlights && lobes.has_glossy_over_diffuse())
+        };
         let mut t = CausticTargets::default();
         for s in &shapes.spheres {
             if specular(s.material) {
@@ -174,6 +180,9 @@ pub struct TraceOptions {
     pub seed: u64,
     pub keep_first_hits: bool,
     pub shadow_photons: bool,
+    /// Split a light's highlights off glossy lobes over diffuse ones into the caustics
+    /// (`highlight_splits`): only where a caustic map is traced to hold them.
+    pub split_highlights: bool,
 }
 
 /// Traces `count` photons for `kind`; their powers are divided by `count`.
@@ -296,13 +305,13 @@ fn shadow_photons(scene: &Scene, ray: &Ray, first_t: f32, light: u32, out: &mut 
     }
 }
 
-/// Whether a photon of `kind` scattered at its `bounce` off a surface of `lobes` is split
-/// into its highlight and the rest (Jensen's f = f_S + f_D): a glossy lobe over a diffuse
-/// one reflecting light straight from a light, for the maps that tell caustics apart.
+/// Whether a photon scattered at its `bounce` off a surface of `lobes` is split into its
+/// highlight and the rest (Jensen's f = f_S + f_D): a glossy lobe over a diffuse one
+/// reflecting light straight from a light, where `opts` asks for it.
 /// The final gather leaves that highlight out where its rays end
 /// (`NextEvent::without_highlights`), so the caustic map holds it alone.
-fn highlight_splits(kind: MapKind, bounce: u32, lobes: Lobes) -> bool {
-    bounce == 0 && kind != MapKind::Progressive && lobes.has_glossy_over_diffuse()
+fn highlight_splits(opts: &TraceOptions, bounce: u32, lobes: Lobes) -> bool {
+    opts.split_highlights && bounce == 0 && lobes.has_glossy_over_diffuse()
 }
 
 /// Splits the sample `bs` of a glossy lobe over a diffuse one: with the highlight's share
@@ -373,7 +382,7 @@ fn trace_one(
             let lobes = material.lobes();
             if kind == MapKind::Caustic
                 && !lobes.has_delta()
-                && !highlight_splits(kind, bounce, lobes)
+                && !highlight_splits(opts, bounce, lobes)
             {
                 return;
             }
@@ -385,9 +394,9 @@ fn trace_one(
             return;
         };
         // A path is a caustic until it scatters off a diffuse lobe, or off a glossy lobe
-        // over one after its first bounce.
+        // over one other than by a highlight of its light at its first bounce.
         if stores && !bs.is_delta {
-            let highlight = highlight_splits(kind, bounce, material.lobes())
+            let highlight = highlight_splits(opts, bounce, material.lobes())
                 && split_highlight(material, &sh, wo, &mut bs, rng.get_1d());
             if !highlight {
                 if kind == MapKind::Caustic {
