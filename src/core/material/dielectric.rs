@@ -28,12 +28,11 @@ pub static DESCRIPTION: Description<MaterialBuild> = Description::new(
 );
 
 fn build(p: &Params, _: &mut dyn TextureSource) -> Result<Material, BuildError> {
-    Ok(Material::Dielectric(Dielectric {
-        ior: p.f32("ior"),
-        tint: Vec3::from(p.triple("color")),
-        roughness: Ggx::of_roughness(p.f32("roughness"))
-            .map(|ggx| RoughInterface { ior: p.f32("ior"), ggx }),
-    }))
+    Ok(Material::Dielectric(Dielectric::new(
+        p.f32("ior"),
+        Vec3::from(p.triple("color")),
+        p.f32("roughness"),
+    )))
 }
 
 /// Dielectric interface with relative index `ior` (inside over outside); the transmitted
@@ -49,6 +48,15 @@ impl Dielectric {
     /// A smooth interface.
     pub fn smooth(ior: f32, tint: Vec3) -> Dielectric {
         Dielectric { ior, tint, roughness: None }
+    }
+
+    /// An interface of GGX `roughness` (0: smooth). At `ior` 1 every microfacet passes light
+    /// straight on, so a rough interface is the smooth one (pbrt-v4's rule too); its
+    /// microfacet refraction would divide by a half-vector of length zero (VCM's
+    /// connections read NaN there: `caustic bench stress`, a rough tinted glass of IOR 1).
+    pub fn new(ior: f32, tint: Vec3, roughness: f32) -> Dielectric {
+        let ggx = Ggx::of_roughness(roughness).filter(|_| ior != 1.0);
+        Dielectric { ior, tint, roughness: ggx.map(|ggx| RoughInterface { ior, ggx }) }
     }
 
     /// The rough interface's BSDF from `wo` to `wi`, tinted where it transmits.
@@ -227,5 +235,27 @@ mod tests {
         }
         assert!(!Dielectric::smooth(1.0, Vec3::splat(0.9)).is_invisible());
         assert!(!Dielectric::smooth(1.01, Vec3::ONE).is_invisible());
+    }
+
+    /// A rough tinted interface of IOR 1 is the smooth one: straight on, tinted, finite for
+    /// every pair of directions (its microfacet refraction had a half-vector of length 0).
+    #[test]
+    fn rough_glass_of_ior_one_is_smooth_and_finite() {
+        let tint = Vec3::new(0.24, 0.05, 0.68);
+        let d = Dielectric::new(1.0, tint, 0.44);
+        assert!(d.roughness.is_none());
+        assert!(Dielectric::new(1.2, tint, 0.44).roughness.is_some());
+        let m = Material::Dielectric(d);
+        let mut r = Pcg32::new(3, 9);
+        for _ in 0..200 {
+            let wo = crate::core::math::sampling::uniform_sphere(r.next_2d());
+            let sh = Shading::new(&flat_hit(), wo, &m);
+            let wi = crate::core::math::sampling::uniform_sphere(r.next_2d());
+            let (f, pdf) = m.eval_bsdf(&sh, wo, wi);
+            assert!(f.is_finite() && pdf.is_finite());
+            let s = m.sample_bsdf(&sh, wo, r.next_f32(), r.next_2d()).unwrap();
+            assert!(s.transmitted && (s.wi + wo).length() < 1e-5);
+            assert!((s.weight - tint).abs().max_element() < 1e-5, "{:?}", s.weight);
+        }
     }
 }
