@@ -316,8 +316,10 @@ fn highlight_splits(opts: &TraceOptions, bounce: u32, lobes: Lobes) -> bool {
 
 /// Splits the sample `bs` of a glossy lobe over a diffuse one: with the highlight's share
 /// of the BSDF there (by luminance), `u` picks the highlight and returns true, else the
-/// rest; `bs.weight` becomes the picked part's over the chance of picking it.
+/// rest; `bs.weight` becomes the picked part's over the chance of picking it. A caustic
+/// photon, which the rest would end, always keeps the highlight, by its own weight.
 fn split_highlight(
+    kind: MapKind,
     material: &Material,
     sh: &Shading,
     wo: Vec3,
@@ -330,6 +332,10 @@ fn split_highlight(
     }
     let f = bs.weight * (bs.pdf / cos);
     let highlight = material.glossy_over_diffuse(sh, wo, bs.wi).min(f);
+    if kind == MapKind::Caustic {
+        bs.weight = highlight * (cos / bs.pdf);
+        return true;
+    }
     let total = luminance(f);
     let share = if total > 0.0 { (luminance(highlight) / total).clamp(0.0, 1.0) } else { 0.0 };
     let picked = u < share;
@@ -397,7 +403,7 @@ fn trace_one(
         // over one other than by a highlight of its light at its first bounce.
         if stores && !bs.is_delta {
             let highlight = highlight_splits(opts, bounce, material.lobes())
-                && split_highlight(material, &sh, wo, &mut bs, rng.get_1d());
+                && split_highlight(kind, material, &sh, wo, &mut bs, rng.get_1d());
             if !highlight {
                 if kind == MapKind::Caustic {
                     return;
