@@ -11,16 +11,11 @@ bin=${1:?binary}
 out=${2:?output directory}
 mkdir -p "$out"
 root=$(cd "$(dirname "$0")/.." && pwd)
-state=$(mktemp -d)
-export XDG_STATE_HOME="$state" XDG_DATA_HOME="$state" XDG_CONFIG_HOME="$state"
+# shellcheck source=scripts/xvfb_session.sh
+source "$root/scripts/xvfb_session.sh"
 scene=${SCENE:-$root/scenes/default.toml}
 # shellcheck disable=SC2086
 "$bin" render "$scene" -o "$state/reference.exr" ${REFERENCE:---spp 256 --seed 99} | head -1
-export DISPLAY=:$((80 + RANDOM % 9))
-Xvfb "$DISPLAY" -screen 0 1280x800x24 -nolisten tcp >/dev/null 2>&1 &
-xvfb=$!
-trap 'kill ${app:-} $xvfb 2>/dev/null || true; rm -rf "$state"' EXIT
-sleep 1
 LIBGL_ALWAYS_SOFTWARE=1 "$bin" "$scene" --reference "$state/reference.exr" \
     > "$state/app.log" 2>&1 &
 app=$!
