@@ -16,7 +16,7 @@ use crate::core::material::fresnel::{reflect, refract};
 use crate::core::material::{Footprint, Material};
 use crate::core::math::Ray;
 use crate::core::scene::Scene;
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
 /// A ray from the camera with what its path knows of its footprint.
 #[derive(Clone, Copy, Debug)]
@@ -33,7 +33,8 @@ impl CameraRay {
         let footprint = if scene.stats.textures == 0 {
             PathFootprint::None
         } else {
-            PathFootprint::Camera(pixel_step(sample, scene.settings.samples))
+            let planned = scene.settings.samples;
+            PathFootprint::Camera(FilterCell::of(x, y, sample, planned))
         };
         CameraRay { ray, footprint }
     }
@@ -49,12 +50,12 @@ impl From<Ray> for CameraRay {
 /// How a camera path finds the footprint of its next hit.
 #[derive(Clone, Copy, Debug)]
 pub enum PathFootprint {
-    /// The camera ray itself, its offset rays `step` pixels apart (made only where a hit needs
-    /// them: at a textured surface, or to follow a mirror).
-    Camera(f32),
+    /// The camera ray itself, its offset rays the cell's step apart (made only where a hit
+    /// needs them: at a textured surface, or to follow a mirror).
+    Camera(FilterCell),
     /// The offset rays (their directions not always unit), while the path has met only delta
-    /// lobes; `step` is their pixel step.
-    Offsets { x: Ray, y: Ray, step: f32 },
+    /// lobes, and the camera sample's cell.
+    Offsets { x: Ray, y: Ray, cell: FilterCell },
     /// Past a non-delta bounce: approximated at each hit from the camera, with this step.
     FromCamera(f32),
     /// None kept (no texture in the scene, a preview, a test's ray): lookups at the point.
@@ -70,6 +71,42 @@ pub fn pixel_step(n: u32, planned: u32) -> f32 {
     (1.0 / ((n + 1).max(planned) as f32).sqrt()).max(1.0 / 8.0)
 }
 
+/// The part of its pixel a camera sample's texture lookups stand for: a cell `step` pixels
+/// wide, and the way from the sample to the cell's centre in steps. Its lookups are centred
+/// there: the filter then covers the cell the sample stands for, as the film's box does,
+/// instead of a cell's width around a point anywhere in it (pbrt-v4's, which blurs a texture
+/// by the pixel twice over and reads a magnified texel's ramp wherever the sample fell).
+///
+/// The cells: the first 2^k samples of a pixel under the Sobol sampler put one sample in each
+/// cell of a 2^ceil(k/2) x 2^floor(k/2) grid over the pixel (a (0, k, 2)-net), and so does
+/// each later block [2^k, 2^(k+1)). A sample is in the grid of the samples it is planned
+/// with, 2^floor(log2 planned), or past them in its block's, so every cell of a grid is read
+/// by as many samples; the step is [`pixel_step`]'s.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FilterCell {
+    pub step: f32,
+    pub to_centre: Vec2,
+}
+
+/// The finest grid of cells a sample is centred in, 2^k cells (64 x 64): past it the move to a
+/// cell's centre is below what a film position's f32 fraction resolves.
+const MAX_CELL_LEVEL: u32 = 12;
+
+impl FilterCell {
+    /// The cell of sample `n` (0 the first) at film position (x, y), in a render planning
+    /// `planned` samples a pixel.
+    pub fn of(x: f32, y: f32, n: u32, planned: u32) -> FilterCell {
+        let level = planned.max(1).ilog2().max(n.max(1).ilog2()).min(MAX_CELL_LEVEL);
+        let grid = Vec2::new((1u32 << level.div_ceil(2)) as f32, (1u32 << (level / 2)) as f32);
+        let at = Vec2::new(x, y);
+        let inside = at - at.floor();
+        let centre = ((inside * grid).floor() + 0.5) / grid;
+        let step = pixel_step(n, planned);
+        let to_centre = (centre - inside) / step;
+        FilterCell { step, to_centre: if to_centre.is_finite() { to_centre } else { Vec2::ZERO } }
+    }
+}
+
 /// The most a footprint may span, in texture repeats: past it a lookup reads the coarsest
 /// level anyway, and a grazing offset ray's tangent-plane point runs to infinity.
 const MAX_SPAN: f32 = 1e4;
@@ -77,10 +114,16 @@ const MAX_SPAN: f32 = 1e4;
 impl PathFootprint {
     /// The footprint at `hit`, where the path's ray arrived (None: read at the point).
     pub fn at(&self, scene: &Scene, hit: &SurfaceHit) -> Option<Footprint> {
-        let [x, y] = match *self {
-            PathFootprint::Offsets { x, y, .. } => [x, y],
-            PathFootprint::Camera(step) | PathFootprint::FromCamera(step) => {
-                scene.camera.offset_rays(hit.p, step)?
+        let (x, y, to_centre) = match *self {
+            PathFootprint::Offsets { x, y, cell } => (x, y, cell.to_centre),
+            PathFootprint::Camera(cell) => {
+                let [x, y] = scene.camera.offset_rays(hit.p, cell.step)?;
+                (x, y, cell.to_centre)
+            }
+            // Past a scattering bounce the camera's pixel is not where the hit is seen.
+            PathFootprint::FromCamera(step) => {
+                let [x, y] = scene.camera.offset_rays(hit.p, step)?;
+                (x, y, Vec2::ZERO)
             }
             PathFootprint::None => return None,
         };
@@ -89,7 +132,8 @@ impl PathFootprint {
             let d = shapes.uv_step(hit, on_tangent_plane(r, hit)?);
             (d.is_finite() && d.abs().max_element() < MAX_SPAN).then_some(d)
         };
-        Some(Footprint { dx: delta(&x)?, dy: delta(&y)? })
+        let (dx, dy) = (delta(&x)?, delta(&y)?);
+        Some(Footprint { dx, dy, to_centre })
     }
 
     /// The shading frame at `hit` of `material`, seen from `wo`, its texture filtered over
@@ -117,14 +161,15 @@ impl PathFootprint {
         hit: &SurfaceHit,
         bounce: DeltaBounce,
     ) -> PathFootprint {
-        let (x, y, step) = match *self {
-            PathFootprint::Offsets { x, y, step } => (x, y, step),
-            PathFootprint::Camera(step) => match scene.camera.offset_rays(hit.p, step) {
-                Some([x, y]) => (x, y, step),
-                None => return PathFootprint::FromCamera(step),
+        let (x, y, cell) = match *self {
+            PathFootprint::Offsets { x, y, cell } => (x, y, cell),
+            PathFootprint::Camera(cell) => match scene.camera.offset_rays(hit.p, cell.step) {
+                Some([x, y]) => (x, y, cell),
+                None => return PathFootprint::FromCamera(cell.step),
             },
             other => return other,
         };
+        let step = cell.step;
         let DeltaBounce { wo, n, wi } = bounce;
         let transmitted = wi.dot(n) < 0.0;
         // Snell's law as the ratio of the tangential components, sin(out) / sin(in).
@@ -147,7 +192,7 @@ impl PathFootprint {
             Some(Ray::new(q, d))
         };
         match (follow(&x), follow(&y)) {
-            (Some(x), Some(y)) => PathFootprint::Offsets { x, y, step },
+            (Some(x), Some(y)) => PathFootprint::Offsets { x, y, cell },
             _ => PathFootprint::FromCamera(step),
         }
     }
@@ -155,8 +200,8 @@ impl PathFootprint {
     /// The footprint past a glossy or diffuse bounce: the camera's approximation.
     pub fn past_scattering(&self) -> PathFootprint {
         match *self {
-            PathFootprint::Offsets { step, .. } | PathFootprint::Camera(step) => {
-                PathFootprint::FromCamera(step)
+            PathFootprint::Offsets { cell, .. } | PathFootprint::Camera(cell) => {
+                PathFootprint::FromCamera(cell.step)
             }
             other => other,
         }
@@ -212,6 +257,48 @@ mod tests {
             let wi = reflect(wo, n);
             footprint = footprint.past_delta(scene, &hit, DeltaBounce { wo, n, wi });
             ray = Ray::new(hit.p + n * 1e-4, wi);
+        }
+    }
+
+    /// The cells of a pixel's samples under the Sobol sampler: the first 2^k samples of a
+    /// render planning 2^k read each cell of the 2^ceil(k/2) x 2^floor(k/2) grid once, and
+    /// past the plan each block [2^j, 2^(j+1)) reads each cell of its own grid once; the
+    /// centre a cell names is the cell's. A cell rule that ignored the samples' nets (the
+    /// planned grid kept past the plan, or a square grid at odd k) reads some cells twice.
+    #[test]
+    fn each_cell_of_a_grid_is_read_by_one_sample_of_its_block() {
+        use crate::core::sampler::{PixelSampler, SobolSampler};
+        let mut sampler = SobolSampler::new(17);
+        let position = |sampler: &mut SobolSampler, n: u32| {
+            sampler.start_pixel_sample(4321, n as u64);
+            Vec2::new(12.0, 7.0) + sampler.get_pixel_2d()
+        };
+        let cells_read = |sampler: &mut SobolSampler, block: std::ops::Range<u32>, planned| {
+            let mut seen = std::collections::BTreeMap::new();
+            for n in block {
+                let at = position(sampler, n);
+                let cell = FilterCell::of(at.x, at.y, n, planned);
+                let centre = at + cell.to_centre * cell.step - Vec2::new(12.0, 7.0);
+                *seen
+                    .entry(((centre.x * 1e4).round() as i64, (centre.y * 1e4).round() as i64))
+                    .or_insert(0) += 1;
+            }
+            seen
+        };
+        for k in 0..=8u32 {
+            let (n, grid) = (1u32 << k, [1u32 << k.div_ceil(2), 1u32 << (k / 2)]);
+            let want: std::collections::BTreeMap<_, _> = (0..grid[0])
+                .flat_map(|i| (0..grid[1]).map(move |j| (i, j)))
+                .map(|(i, j)| {
+                    let c = Vec2::new(
+                        (i as f32 + 0.5) / grid[0] as f32,
+                        (j as f32 + 0.5) / grid[1] as f32,
+                    );
+                    (((c.x * 1e4).round() as i64, (c.y * 1e4).round() as i64), 1)
+                })
+                .collect();
+            assert_eq!(cells_read(&mut sampler, 0..n, n), want, "planned {n}");
+            assert_eq!(cells_read(&mut sampler, n..2 * n, 1), want, "block from {n}, planned 1");
         }
     }
 

@@ -118,12 +118,73 @@ impl Level {
         a.lerp(b, fy)
     }
 
+    /// The mean of the bilinear interpolant over a box `width` texels wide on each axis (at
+    /// most 2) centred at `uv`: what a pixel's box filter reads of a magnified texture,
+    /// where a point lookup reads the ramp between two texels wherever it fell. Each texel's
+    /// weight is the integral of its tent over the box, separable in the two axes.
+    pub fn box_mean(&self, uv: Vec2, width: Vec2) -> Vec3 {
+        if width.max_element() < MIN_BOX_WIDTH {
+            return self.bilinear(uv);
+        }
+        let s = (uv.x - uv.x.floor()) * self.width as f32 - 0.5;
+        let t = (1.0 - (uv.y - uv.y.floor())) * self.height as f32 - 0.5;
+        let (x0, wx) = tent_box_weights(s, width.x);
+        let (y0, wy) = tent_box_weights(t, width.y);
+        let (w, h) = (self.width as i64, self.height as i64);
+        // Wrapped, with the integer division only at a seam.
+        let wrap = |x: i64, n: i64| if (0..n).contains(&x) { x } else { x.rem_euclid(n) };
+        let columns: [usize; 4] = std::array::from_fn(|i| wrap(x0 + i as i64, w) as usize);
+        let mut sum = Vec3::ZERO;
+        for (j, &b) in (0i64..).zip(&wy) {
+            if b == 0.0 {
+                continue;
+            }
+            let row = wrap(y0 + j, h) as usize * self.width;
+            let row = &self.texels[row..row + self.width];
+            let mut along = Vec3::ZERO;
+            for (&x, &a) in columns.iter().zip(&wx) {
+                along += row[x] * a;
+            }
+            sum += along * b;
+        }
+        sum
+    }
+
     /// The texel at column `x` and row `y` from the top, both wrapped.
     #[inline]
     pub fn texel(&self, x: i64, y: i64) -> Vec3 {
         let (w, h) = (self.width as i64, self.height as i64);
         self.texels[(y.rem_euclid(h) * w + x.rem_euclid(w)) as usize]
     }
+}
+
+/// The narrowest box `Level::box_mean` integrates over, in texels: below it on both axes a
+/// lookup is the bilinear one (a zero footprint reads as "nearest" does).
+const MIN_BOX_WIDTH: f32 = 1e-3;
+
+/// The first of four texels along an axis and each one's share of the mean of the bilinear
+/// interpolant over the box `width` texels wide centred at `s` (texel i's centre at i): the
+/// integral of its tent over the box, over the box's width (the weights' sum). A width under `MIN_BOX_WIDTH`
+/// reads as that (the bilinear weights, within rounding).
+#[inline]
+fn tent_box_weights(s: f32, width: f32) -> (i64, [f32; 4]) {
+    /// The integral of the tent max(0, 1 - |x|) from -infinity to `x`.
+    fn ramp(x: f32) -> f32 {
+        let x = x.clamp(-1.0, 1.0);
+        if x <= 0.0 { 0.5 * (x + 1.0) * (x + 1.0) } else { 1.0 - 0.5 * (1.0 - x) * (1.0 - x) }
+    }
+    let w = width.clamp(MIN_BOX_WIDTH, 2.0);
+    let (lo, hi) = (s - 0.5 * w, s + 0.5 * w);
+    let first = lo.floor();
+    let mut weights = [0.0; 4];
+    for (k, weight) in weights.iter_mut().enumerate() {
+        let i = first + k as f32;
+        *weight = ramp(hi - i) - ramp(lo - i);
+    }
+    // The weights sum to the width; divided by their own sum they keep a constant constant
+    // where the differences of a narrow box round.
+    let sum: f32 = weights.iter().sum();
+    (first as i64, weights.map(|x| x / sum))
 }
 
 /// The two texel columns (or rows) of `n` that a bilinear lookup at the repeating coordinate
@@ -169,6 +230,40 @@ mod tests {
         assert!((t.sample(Vec2::new(-2.7, -0.4)) - a).length() < 1e-5);
         // Wrapping blends across the seam: u = 0 is halfway between the last and first texel.
         assert!((t.sample(Vec2::new(0.0, 0.75)) - Vec3::new(0.5, 0.5, 0.0)).length() < 1e-6);
+    }
+
+    /// The box mean is the bilinear reconstruction's mean over the box: against a 200 x 200
+    /// midpoint rule of bilinear lookups, on a random 7 x 5 texture, boxes from a hundredth
+    /// of a texel to two, across the seam and at texel centres; a zero box is the bilinear
+    /// lookup itself.
+    #[test]
+    fn the_box_mean_integrates_the_bilinear_reconstruction() {
+        let (w, h) = (7usize, 5usize);
+        let mut rng = crate::core::math::Pcg32::new(3, 4);
+        let t =
+            Texture::from_linear(w, h, (0..w * h).map(|_| Vec3::splat(rng.next_f32())).collect());
+        let level = &t.levels()[0];
+        let texel = Vec2::new(1.0 / w as f32, 1.0 / h as f32);
+        for (uv, width) in [
+            (Vec2::new(0.31, 0.62), Vec2::new(1.0, 1.0)),
+            (Vec2::new(0.5 / 7.0, 0.5 / 5.0), Vec2::new(2.0, 0.3)),
+            (Vec2::new(0.001, 0.999), Vec2::new(1.7, 1.7)),
+            (Vec2::new(0.77, 0.13), Vec2::new(0.01, 1.2)),
+        ] {
+            let n = 200;
+            let mut sum = Vec3::ZERO;
+            for i in 0..n {
+                for j in 0..n {
+                    let f = (Vec2::new(i as f32, j as f32) + 0.5) / n as f32 - 0.5;
+                    sum += level.bilinear(uv + f * width * texel);
+                }
+            }
+            let want = sum / (n * n) as f32;
+            let got = level.box_mean(uv, width);
+            assert!((got - want).abs().max_element() < 1e-4, "{uv} {width}: {got} vs {want}");
+        }
+        let uv = Vec2::new(0.4, 0.3);
+        assert_eq!(level.box_mean(uv, Vec2::ZERO), level.bilinear(uv));
     }
 
     /// Against the textbook lookup (integer wrap of each texel): a 5x3 texture, coordinates

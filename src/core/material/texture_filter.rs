@@ -35,11 +35,14 @@ impl TextureFilter {
 }
 
 /// The texture coordinates' differences from a sample to its two neighbours, one scaled
-/// pixel step to the right (`dx`) and down (`dy`).
+/// pixel step to the right (`dx`) and down (`dy`), and the way from the sample to the
+/// centre of the part of the pixel it stands for, in those steps (`to_centre`): a filtered
+/// lookup is centred there.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Footprint {
     pub dx: Vec2,
     pub dy: Vec2,
+    pub to_centre: Vec2,
 }
 
 /// The most an EWA footprint's long axis may be over its short one: past it the short axis
@@ -60,8 +63,11 @@ impl Texture {
             return self.sample(uv);
         }
         let last = (levels.len() - 1) as f32;
+        let c = footprint.to_centre;
         if filter == TextureFilter::Ewa {
-            return ewa_between_levels(levels, uv, dx, dy, last);
+            // EWA filters the whole footprint: centred on the sample's cell.
+            let centred = uv + footprint.dx * c.x + footprint.dy * c.y;
+            return ewa_between_levels(levels, centred, dx, dy, last);
         }
         // The footprint's width in texels of the image, and the level whose texels are as
         // wide: short^(1/3) long^(2/3), the area's side (short long)^(1/2) leaned toward the
@@ -77,6 +83,19 @@ impl Texture {
         if filter == TextureFilter::Bilinear {
             return levels[lod.round() as usize].bilinear(uv);
         }
+        // Centred on the sample's cell along each axis as far as the filter is as wide as
+        // the footprint there: where it is narrower (the long axis of a footprint toward the
+        // horizon) the cells' centres would sample the texture on a regular grid, and alias.
+        let width = lod.exp2();
+        let weight = |d: Vec2| {
+            let w = width / d.length();
+            if w < 1.0 { w } else { 1.0 }
+        };
+        let uv = uv + footprint.dx * (c.x * weight(dx)) + footprint.dy * (c.y * weight(dy));
+        if filter == TextureFilter::Trilinear && long2 <= 1.0 {
+            return levels[0].box_mean(uv, box_width(dx, dy));
+        }
+
         let below = lod.floor();
         let t = lod - below;
         let near = levels[below as usize].bilinear(uv);
@@ -95,6 +114,13 @@ fn fast_log2(x: f32) -> f32 {
     exponent + (mantissa - 1.0)
 }
 
+/// The width on each axis, in texels, of the box with the footprint's spread along it: the
+/// parallelogram of steps `dx` and `dy` around a point has the variance (dx^2 + dy^2) / 12
+/// along an axis, as a box of width sqrt(dx^2 + dy^2) has.
+fn box_width(dx: Vec2, dy: Vec2) -> Vec2 {
+    (dx * dx + dy * dy).map(f32::sqrt)
+}
+
 /// EWA in the two levels around the one whose texels are as wide as the ellipse's short
 /// axis (its long one held to `MAX_ANISOTROPY` times that), blended.
 fn ewa_between_levels(levels: &[Level], uv: Vec2, dx: Vec2, dy: Vec2, last: f32) -> Vec3 {
@@ -103,10 +129,11 @@ fn ewa_between_levels(levels: &[Level], uv: Vec2, dx: Vec2, dy: Vec2, last: f32)
         std::mem::swap(&mut major, &mut minor);
     }
     let (long, mut short) = (major.length(), minor.length());
-    // A footprint within a texel reads the image as a zero one does: EWA's least support of
-    // a texel would blur a magnified texture beyond its bilinear reconstruction.
+    // A footprint within a texel reads the image's bilinear reconstruction over its box, as
+    // the film's box filter does: EWA's least support of a texel would blur a magnified
+    // texture beyond it.
     if long <= 1.0 {
-        return levels[0].bilinear(uv);
+        return levels[0].box_mean(uv, box_width(dx, dy));
     }
     if short * MAX_ANISOTROPY < long && short > 0.0 {
         minor *= long / (MAX_ANISOTROPY * short);
@@ -153,7 +180,16 @@ fn ewa(level: &Level, uv: Vec2, major: Vec2, minor: Vec2, w0: usize, h0: usize) 
     let (mut sum, mut weights) = (Vec3::ZERO, 0.0f32);
     for y in t0..=t1 {
         let ty = y as f32 - t;
-        for x in s0..=s1 {
+        // The row's span inside the ellipse, a s^2 + (b t) s + (c t^2 - 1) < 0: a thin
+        // ellipse across the grid covers a small part of its bounding box.
+        let disc = (b * ty) * (b * ty) - 4.0 * a * (c * ty * ty - 1.0);
+        if disc <= 0.0 {
+            continue;
+        }
+        let (mid, half) = (-b * ty / (2.0 * a), disc.sqrt() / (2.0 * a));
+        let (x0, x1) =
+            (((s + mid - half).ceil() as i64).max(s0), ((s + mid + half).floor() as i64).min(s1));
+        for x in x0..=x1 {
             let sx = x as f32 - s;
             let r2 = a * sx * sx + b * sx * ty + c * ty * ty;
             if r2 < 1.0 {
@@ -190,13 +226,15 @@ mod tests {
         }
     }
 
-    /// A footprint as wide as the whole texture reads its mean (EWA nearly); one 2^k texels wide reads
-    /// level k alone (trilinear at a whole level is that level's bilinear lookup).
+    /// A footprint as wide as the whole texture reads its mean (EWA nearly); one 2^k texels
+    /// wide (k > 0) reads level k alone (trilinear at a whole level is that level's bilinear
+    /// lookup).
     #[test]
     fn the_footprint_picks_the_level_as_wide_as_it() {
         let t = random_texture(64, 64);
         let uv = Vec2::new(0.3, 0.7);
-        let whole = Footprint { dx: Vec2::new(1.0, 0.0), dy: Vec2::new(0.0, 1.0) };
+        let whole =
+            Footprint { dx: Vec2::new(1.0, 0.0), dy: Vec2::new(0.0, 1.0), to_centre: Vec2::ZERO };
         for f in [TextureFilter::Bilinear, TextureFilter::Trilinear, TextureFilter::Ewa] {
             // EWA's Gaussian weighs the last levels' few texels unevenly.
             let tolerance = if f == TextureFilter::Ewa { 0.02 } else { 1e-4 };
@@ -205,9 +243,16 @@ mod tests {
         }
         for k in 0..6 {
             let step = (1 << k) as f32 / 64.0;
-            let fp = Footprint { dx: Vec2::new(step, 0.0), dy: Vec2::new(0.0, step) };
+            let fp = Footprint {
+                dx: Vec2::new(step, 0.0),
+                dy: Vec2::new(0.0, step),
+                to_centre: Vec2::ZERO,
+            };
             let want = t.levels()[k].bilinear(uv);
-            assert_eq!(t.filtered(uv, &fp, TextureFilter::Trilinear), want, "level {k}");
+            // A footprint of one texel reads the bilinear reconstruction over its box.
+            let trilinear =
+                if k == 0 { t.levels()[0].box_mean(uv, Vec2::splat(step * 64.0)) } else { want };
+            assert_eq!(t.filtered(uv, &fp, TextureFilter::Trilinear), trilinear, "level {k}");
             assert_eq!(t.filtered(uv, &fp, TextureFilter::Bilinear), want, "level {k}");
         }
     }
@@ -222,8 +267,16 @@ mod tests {
         let t = Texture::from_linear(w, h, texels);
         let texel = 1.0 / 64.0;
         let uv = Vec2::new(10.5 * texel, 0.5);
-        let along = Footprint { dx: Vec2::new(8.0 * texel, 0.0), dy: Vec2::new(0.0, 0.1 * texel) };
-        let across = Footprint { dx: Vec2::new(0.0, 8.0 * texel), dy: Vec2::new(0.1 * texel, 0.0) };
+        let along = Footprint {
+            dx: Vec2::new(8.0 * texel, 0.0),
+            dy: Vec2::new(0.0, 0.1 * texel),
+            to_centre: Vec2::ZERO,
+        };
+        let across = Footprint {
+            dx: Vec2::new(0.0, 8.0 * texel),
+            dy: Vec2::new(0.1 * texel, 0.0),
+            to_centre: Vec2::ZERO,
+        };
         let mean = t.filtered(uv, &along, TextureFilter::Ewa).x;
         let stripe = t.filtered(uv, &across, TextureFilter::Ewa).x;
         assert!((mean - 0.5).abs() < 0.1, "along the stripes' row: {mean}");
@@ -234,7 +287,8 @@ mod tests {
     fn one_texel_and_very_wide_textures_filter() {
         let one = Texture::from_linear(1, 1, vec![Vec3::new(0.2, 0.4, 0.6)]);
         let wide = random_texture(16384, 1);
-        let fp = Footprint { dx: Vec2::new(1e-3, 0.0), dy: Vec2::new(0.0, 1e-3) };
+        let fp =
+            Footprint { dx: Vec2::new(1e-3, 0.0), dy: Vec2::new(0.0, 1e-3), to_centre: Vec2::ZERO };
         for f in [TextureFilter::Bilinear, TextureFilter::Trilinear, TextureFilter::Ewa] {
             let v = one.filtered(Vec2::new(0.3, 0.9), &fp, f);
             assert!((v - Vec3::new(0.2, 0.4, 0.6)).abs().max_element() < 1e-6, "{f:?}: {v}");
