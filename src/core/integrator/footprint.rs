@@ -114,16 +114,16 @@ const MAX_SPAN: f32 = 1e4;
 impl PathFootprint {
     /// The footprint at `hit`, where the path's ray arrived (None: read at the point).
     pub fn at(&self, scene: &Scene, hit: &SurfaceHit) -> Option<Footprint> {
-        let (x, y, to_centre) = match *self {
-            PathFootprint::Offsets { x, y, cell } => (x, y, cell.to_centre),
+        let (x, y, cell) = match *self {
+            PathFootprint::Offsets { x, y, cell } => (x, y, cell),
             PathFootprint::Camera(cell) => {
                 let [x, y] = scene.camera.offset_rays(hit.p, cell.step)?;
-                (x, y, cell.to_centre)
+                (x, y, cell)
             }
             // Past a scattering bounce the camera's pixel is not where the hit is seen.
             PathFootprint::FromCamera(step) => {
                 let [x, y] = scene.camera.offset_rays(hit.p, step)?;
-                (x, y, Vec2::ZERO)
+                (x, y, FilterCell { step, to_centre: Vec2::ZERO })
             }
             PathFootprint::None => return None,
         };
@@ -133,7 +133,7 @@ impl PathFootprint {
             (d.is_finite() && d.abs().max_element() < MAX_SPAN).then_some(d)
         };
         let (dx, dy) = (delta(&x)?, delta(&y)?);
-        Some(Footprint { dx, dy, to_centre })
+        Some(Footprint { dx, dy, to_centre: cell.to_centre, step: cell.step })
     }
 
     /// The shading frame at `hit` of `material`, seen from `wo`, its texture filtered over

@@ -35,13 +35,14 @@ impl TextureFilter {
 }
 
 /// The texture coordinates' differences from a sample to its two neighbours, one scaled
-/// pixel step to the right (`dx`) and down (`dy`), and the way from the sample to the
-/// centre of the part of the pixel it stands for, in those steps (`to_centre`): a filtered
-/// lookup is centred there.
+/// pixel step to the right (`dx`) and down (`dy`), the step in pixels (`step`, 1 /
+/// sqrt(samples)), and the way from the sample to the centre of the part of the pixel it
+/// stands for, in steps (`to_centre`): a filtered lookup is centred there.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Footprint {
     pub dx: Vec2,
     pub dy: Vec2,
+    pub step: f32,
     pub to_centre: Vec2,
 }
 
@@ -84,18 +85,20 @@ impl Texture {
             return levels[lod.round() as usize].bilinear(uv);
         }
         // Centred on the sample's cell along each axis as far as the filter is as wide as
-        // the footprint there: where it is narrower (the long axis of a footprint toward the
-        // horizon) the cells' centres would sample the texture on a regular grid, and alias.
-        let width = lod.exp2();
+        // the footprint there. Where it is narrower, by w (the long axis of a footprint
+        // toward the horizon), the cells' centres sample the texture on a regular grid and
+        // alias, where jittered samples would average: it moves w^(1 / step) of the way, w
+        // at one sample a pixel, w^8 from 64 on (w alone read 1.09x the point lookup's
+        // error at 64 samples on scenes/texture_horizon.toml, w^(1 / step) 0.42x).
+        let (width, sharpness) = (lod.exp2(), 1.0 / footprint.step.max(1e-3));
         let weight = |d: Vec2| {
             let w = width / d.length();
-            if w < 1.0 { w } else { 1.0 }
+            if w < 1.0 { w.powf(sharpness) } else { 1.0 }
         };
         let uv = uv + footprint.dx * (c.x * weight(dx)) + footprint.dy * (c.y * weight(dy));
         if filter == TextureFilter::Trilinear && long2 <= 1.0 {
             return levels[0].box_mean(uv, box_width(dx, dy));
         }
-
         let below = lod.floor();
         let t = lod - below;
         let near = levels[below as usize].bilinear(uv);
@@ -233,8 +236,12 @@ mod tests {
     fn the_footprint_picks_the_level_as_wide_as_it() {
         let t = random_texture(64, 64);
         let uv = Vec2::new(0.3, 0.7);
-        let whole =
-            Footprint { dx: Vec2::new(1.0, 0.0), dy: Vec2::new(0.0, 1.0), to_centre: Vec2::ZERO };
+        let whole = Footprint {
+            dx: Vec2::new(1.0, 0.0),
+            dy: Vec2::new(0.0, 1.0),
+            step: 1.0,
+            to_centre: Vec2::ZERO,
+        };
         for f in [TextureFilter::Bilinear, TextureFilter::Trilinear, TextureFilter::Ewa] {
             // EWA's Gaussian weighs the last levels' few texels unevenly.
             let tolerance = if f == TextureFilter::Ewa { 0.02 } else { 1e-4 };
@@ -246,6 +253,7 @@ mod tests {
             let fp = Footprint {
                 dx: Vec2::new(step, 0.0),
                 dy: Vec2::new(0.0, step),
+                step: 1.0,
                 to_centre: Vec2::ZERO,
             };
             let want = t.levels()[k].bilinear(uv);
@@ -270,11 +278,13 @@ mod tests {
         let along = Footprint {
             dx: Vec2::new(8.0 * texel, 0.0),
             dy: Vec2::new(0.0, 0.1 * texel),
+            step: 1.0,
             to_centre: Vec2::ZERO,
         };
         let across = Footprint {
             dx: Vec2::new(0.0, 8.0 * texel),
             dy: Vec2::new(0.1 * texel, 0.0),
+            step: 1.0,
             to_centre: Vec2::ZERO,
         };
         let mean = t.filtered(uv, &along, TextureFilter::Ewa).x;
@@ -287,8 +297,12 @@ mod tests {
     fn one_texel_and_very_wide_textures_filter() {
         let one = Texture::from_linear(1, 1, vec![Vec3::new(0.2, 0.4, 0.6)]);
         let wide = random_texture(16384, 1);
-        let fp =
-            Footprint { dx: Vec2::new(1e-3, 0.0), dy: Vec2::new(0.0, 1e-3), to_centre: Vec2::ZERO };
+        let fp = Footprint {
+            dx: Vec2::new(1e-3, 0.0),
+            dy: Vec2::new(0.0, 1e-3),
+            step: 1.0,
+            to_centre: Vec2::ZERO,
+        };
         for f in [TextureFilter::Bilinear, TextureFilter::Trilinear, TextureFilter::Ewa] {
             let v = one.filtered(Vec2::new(0.3, 0.9), &fp, f);
             assert!((v - Vec3::new(0.2, 0.4, 0.6)).abs().max_element() < 1e-6, "{f:?}: {v}");

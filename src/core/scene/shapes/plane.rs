@@ -14,9 +14,9 @@ pub static DESCRIPTION: Description<ShapeBuild> = Description::new(
         Spec::point("point", "Point", [0.0; 3]).required().unit("m"),
         Spec::direction("normal", "Normal", [0.0, 1.0, 0.0]).required(),
         Spec::float("uv_scale", "UV scale", 1.0, Range::Positive)
-            .unit("m")
+            .unit("1/m")
             .slider(1e-3, 1e3, 0.01)
-            .doc("metres per texture repeat"),
+            .doc("texture repeats per metre"),
     ],
     ShapeBuild {
         build,
