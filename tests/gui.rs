@@ -216,3 +216,21 @@ fn error_and_sample_count_overlays_have_legends() {
         assert!(legend.lo > 0.0 && legend.hi > legend.lo, "{legend:?}");
     }
 }
+
+/// The status bar says what the default scene's textures take, with their files and build
+/// time on hover (issue 30: texture memory in the stats).
+#[test]
+fn the_status_bar_shows_the_textures_memory() {
+    let mut h = harness();
+    let start = std::time::Instant::now();
+    while h.state().editor.session.stats().textures.is_none()
+        && start.elapsed() < std::time::Duration::from_secs(60)
+    {
+        h.step();
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    h.step();
+    let t = h.state().editor.session.stats().textures.expect("the default scene has textures");
+    assert_eq!(t.files, 3);
+    h.get_by_label_contains(&format!("textures {:.1} MiB", t.mebibytes()));
+}

@@ -162,7 +162,7 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
         args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let triangles = scene.stats.triangles;
     let bvh_time = scene.stats.bvh_time;
-    let textures = (scene.stats.textures, scene.stats.texture_bytes, scene.stats.mip_time);
+    let textures = scene.stats.texture_summary();
     let options = SessionOptions {
         budget,
         threads: Some(threads),
@@ -205,13 +205,8 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
         progress.elapsed.as_secs_f64(),
         progress.rays_per_second / 1e6,
     );
-    if textures.0 > 0 {
-        say!(
-            "  textures: {} files, {:.1} MiB with their MIP chains, built in {:.3} s",
-            textures.0,
-            textures.1 as f64 / (1024.0 * 1024.0),
-            textures.2.as_secs_f64()
-        );
+    if let Some(textures) = textures {
+        say!("  textures: {textures}");
     }
     if let Some(path) = &args.edge_mask {
         write_mask(path, film.width, film.height, &session.edge_mask())?;

@@ -379,6 +379,10 @@ impl CausticApp {
             if let Some(share) = st.adaptive_share {
                 ui.label(format!("| adaptive: {:.0}% of pixels a pass", 100.0 * share));
             }
+            if let Some(t) = &st.textures {
+                ui.label(format!("| textures {:.1} MiB", t.mebibytes()))
+                    .on_hover_text(format!("textures: {t}"));
+            }
             if !st.skipped.is_empty() {
                 let skipped: Vec<String> = st.skipped.iter().map(|s| s.to_string()).collect();
                 ui.label(format!("| skipped: {}", skipped.join("; ")))

@@ -76,6 +76,44 @@ pub struct CompileStats {
     pub mip_time: Duration,
 }
 
+impl CompileStats {
+    /// The scene's textures, or None when it reads none.
+    pub fn texture_summary(&self) -> Option<TextureSummary> {
+        (self.textures > 0).then_some(TextureSummary {
+            files: self.textures,
+            bytes: self.texture_bytes,
+            build_time: self.mip_time,
+        })
+    }
+}
+
+/// What a scene's textures cost: the files, the bytes of their MIP chains and their build
+/// time (the CLI's summary and the window's status say it).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TextureSummary {
+    pub files: usize,
+    pub bytes: usize,
+    pub build_time: Duration,
+}
+
+impl TextureSummary {
+    pub fn mebibytes(&self) -> f64 {
+        self.bytes as f64 / (1024.0 * 1024.0)
+    }
+}
+
+impl std::fmt::Display for TextureSummary {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} files, {:.1} MiB with their MIP chains, built in {:.3} s",
+            self.files,
+            self.mebibytes(),
+            self.build_time.as_secs_f64()
+        )
+    }
+}
+
 impl Scene {
     /// Checks and compiles `doc`; relative file names are resolved against `base_dir`.
     pub fn compile(doc: &SceneDoc, base_dir: &Path) -> Result<Scene, KeyError> {

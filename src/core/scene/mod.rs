@@ -16,7 +16,7 @@ pub mod raw;
 pub mod shapes;
 pub mod textures;
 
-pub use compile::{Scene, camera_from_doc};
+pub use compile::{Scene, TextureSummary, camera_from_doc};
 pub use doc::{IntegratorKind, RenderSettings, SceneDoc};
 pub use error::{KeyError, KeyPath, SceneError};
 

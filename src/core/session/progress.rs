@@ -76,6 +76,8 @@ pub struct SessionStats {
     pub adaptive_share: Option<f32>,
     /// What the scene contains.
     pub features: String,
+    /// The scene's textures: files, memory and build time (None: no texture).
+    pub textures: Option<crate::core::scene::TextureSummary>,
     /// The integrator's own report (photon counts and timings, its skips).
     pub report: Report,
     pub rays: u64,

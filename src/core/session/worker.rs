@@ -76,6 +76,7 @@ impl Worker {
             let mut st = shared.lock();
             st.stats.runs.compile += 1;
             st.stats.features = SceneFeatures::of(scene).summary();
+            st.stats.textures = scene.stats.texture_summary();
         }
         Worker {
             shared,
@@ -215,6 +216,7 @@ impl Worker {
                 let mut st = self.shared.lock();
                 st.stats.runs.compile += 1;
                 st.stats.features = features.summary();
+                st.stats.textures = scene.stats.texture_summary();
                 st.restart_image(w, h);
             }
             self.scene = Some(scene);
