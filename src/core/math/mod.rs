@@ -3,6 +3,7 @@
 
 pub mod frame;
 pub mod offset;
+pub mod piecewise;
 pub mod ray;
 pub mod rng;
 pub mod sampling;
