@@ -1,6 +1,7 @@
 //! Small numeric building blocks: rays, shading frames, robust ray offsets, random numbers
 //! and sampling routines.
 
+pub mod equirect;
 pub mod frame;
 pub mod offset;
 pub mod piecewise;
