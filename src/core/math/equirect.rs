@@ -60,14 +60,12 @@ mod tests {
     #[test]
     fn the_solid_angle_density_integrates_to_one() {
         let n = 2000;
-        let mut total = 0.0f64;
-        for j in 0..n {
-            let v = (j as f32 + 0.5) / n as f32;
-            let (_, sin_t) = direction_of(Vec2::new(0.0, v));
+        let band_mass = |j: usize| {
+            let (_, sin_t) = direction_of(Vec2::new(0.0, (j as f32 + 0.5) / n as f32));
             // The band's solid angle: 2 pi sin(theta) d(theta), d(theta) = pi / n.
-            let band = 2.0 * PI * sin_t * PI / n as f32;
-            total += (solid_angle_pdf(1.0, sin_t) * band) as f64;
-        }
+            (solid_angle_pdf(1.0, sin_t) * 2.0 * PI * sin_t * PI / n as f32) as f64
+        };
+        let total: f64 = (0..n).map(band_mass).sum();
         assert!((total - 1.0).abs() < 1e-4, "{total}");
         assert_eq!(solid_angle_pdf(1.0, 0.0), 0.0);
     }
