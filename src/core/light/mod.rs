@@ -6,6 +6,7 @@
 //! name: a new light is its own file and one line here.
 
 pub mod directional;
+pub mod environment;
 pub mod lights;
 pub mod model;
 pub mod point;
