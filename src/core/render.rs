@@ -8,7 +8,7 @@ use crate::core::integrator::footprint::CameraRay;
 use crate::core::integrator::{Integrator, PassStyle, RayCounter};
 use crate::core::sampler::{AnySampler, PixelSampler, streams};
 use crate::core::scene::Scene;
-use glam::{Vec2, Vec3};
+use glam::Vec3;
 use rayon::prelude::*;
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
@@ -142,22 +142,17 @@ pub fn never() -> bool {
     false
 }
 
-/// The radiance of one camera sample through film position (x, y) + `jitter`; a
-/// non-finite sample is counted and comes back as zero.
+/// The radiance of one camera sample along `ray`; a non-finite sample is counted and comes
+/// back as zero.
 #[inline]
-#[allow(clippy::too_many_arguments)]
 pub fn sample_at(
     scene: &Scene,
     integrator: &dyn Integrator,
-    x: u32,
-    y: u32,
-    jitter: Vec2,
-    sample: u32,
+    ray: &CameraRay,
     sampler: &mut AnySampler,
     counter: &mut RayCounter,
 ) -> Vec3 {
-    let ray = CameraRay::through(scene, x as f32 + jitter.x, y as f32 + jitter.y, sample);
-    let l = integrator.radiance(scene, &ray, sampler, counter);
+    let l = integrator.radiance(scene, ray, sampler, counter);
     counter.finite_or_counted(l)
 }
 
@@ -206,7 +201,8 @@ pub fn uniform_sample(
 ) -> Vec3 {
     sampler.start_pixel_sample(y as u64 * scene.camera.width as u64 + x as u64, s as u64);
     let j = sampler.get_pixel_2d();
-    sample_at(scene, integrator, x, y, j, s, sampler, counter)
+    let ray = CameraRay::through(scene, x as f32 + j.x, y as f32 + j.y, s);
+    sample_at(scene, integrator, &ray, sampler, counter)
 }
 
 /// Adds the sums of one tile (row-major, as `shade_tile` makes them) to `film`.

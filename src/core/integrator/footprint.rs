@@ -29,11 +29,16 @@ impl CameraRay {
     /// The camera ray through film position (x, y), in pixels, for a pixel's sample
     /// `sample`: with its offset rays where the scene has textures to filter.
     pub fn through(scene: &Scene, x: f32, y: f32, sample: u32) -> CameraRay {
+        CameraRay::planned(scene, x, y, sample, scene.settings.samples)
+    }
+
+    /// The camera ray for sample `sample` of a set of `planned` a pixel (the anti-aliasing
+    /// pass's four, one a quadrant: sample q of 4 stands for quadrant q).
+    pub fn planned(scene: &Scene, x: f32, y: f32, sample: u32, planned: u32) -> CameraRay {
         let ray = scene.camera.ray(x, y);
         let footprint = if scene.stats.textures == 0 {
             PathFootprint::None
         } else {
-            let planned = scene.settings.samples;
             PathFootprint::Camera(FilterCell::of(x, y, sample, planned))
         };
         CameraRay { ray, footprint }

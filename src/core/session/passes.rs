@@ -8,6 +8,7 @@ use super::state::State;
 use super::worker::Worker;
 use crate::core::aa::{edge_mask, quadrant_jitter};
 use crate::core::film::PixelSum;
+use crate::core::integrator::footprint::CameraRay;
 use crate::core::integrator::{RayCounter, Skip};
 use crate::core::render::{
     Tile, add_tile, for_each_tile, sample_at, shade_tile, tiles, uniform_sample, uniform_sampler,
@@ -194,16 +195,10 @@ impl Worker {
                             for q in 0..4 {
                                 sampler.start_pixel_sample(i as u64, q as u64);
                                 let j = quadrant_jitter(q, sampler.get_2d());
-                                px.add(sample_at(
-                                    scene,
-                                    integ,
-                                    x,
-                                    y,
-                                    j,
-                                    q + 1,
-                                    &mut sampler,
-                                    counter,
-                                ));
+                                // Sample q of four stands for quadrant q.
+                                let (fx, fy) = (x as f32 + j.x, y as f32 + j.y);
+                                let ray = CameraRay::planned(scene, fx, fy, q, 4);
+                                px.add(sample_at(scene, integ, &ray, &mut sampler, counter));
                             }
                         }
                         px
