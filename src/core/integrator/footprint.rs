@@ -32,8 +32,8 @@ impl CameraRay {
         CameraRay::planned(scene, x, y, sample, scene.settings.samples)
     }
 
-    /// The camera ray for sample `sample` of a set of `planned` a pixel (the anti-aliasing
-    /// pass's four, one a quadrant: sample q of 4 stands for quadrant q).
+    /// The camera ray for sample `sample` of `planned` samples a pixel (the anti-aliasing
+    /// pass plans four, one a quadrant: sample q of 4 stands for quadrant q).
     pub fn planned(scene: &Scene, x: f32, y: f32, sample: u32, planned: u32) -> CameraRay {
         let ray = scene.camera.ray(x, y);
         let footprint = if scene.stats.textures == 0 {
@@ -76,8 +76,10 @@ pub fn pixel_step(n: u32, planned: u32) -> f32 {
     (1.0 / ((n + 1).max(planned) as f32).sqrt()).max(1.0 / 8.0)
 }
 
-/// The part of its pixel a camera sample's texture lookups stand for: a cell `step` pixels
-/// wide, and the way from the sample to the cell's centre in steps. Its lookups are centred
+/// The part of its pixel a camera sample's texture lookups stand for: the way from the
+/// sample to its cell's centre, in steps of the footprint (`step` pixels, [`pixel_step`]'s,
+/// square: the cell's side where the grid is square, between its two sides where it is
+/// 2:1, and past the plan up to a factor sqrt(2) under the block's cell). Its lookups are centred
 /// there: the filter then covers the cell the sample stands for, as the film's box does,
 /// instead of a cell's width around a point anywhere in it (pbrt-v4's, which blurs a texture
 /// by the pixel twice over and reads a magnified texel's ramp wherever the sample fell).
@@ -85,8 +87,9 @@ pub fn pixel_step(n: u32, planned: u32) -> f32 {
 /// The cells: the first 2^k samples of a pixel under the Sobol sampler put one sample in each
 /// cell of a 2^ceil(k/2) x 2^floor(k/2) grid over the pixel (a (0, k, 2)-net), and so does
 /// each later block [2^k, 2^(k+1)). A sample is in the grid of the samples it is planned
-/// with, 2^floor(log2 planned), or past them in its block's, so every cell of a grid is read
-/// by as many samples; the step is [`pixel_step`]'s.
+/// with, 2^floor(log2 planned), or past them in its block's, so where the plan is a power of
+/// two every cell of a grid is read by as many samples (other plans read some cells once
+/// more than others).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FilterCell {
     pub step: f32,
@@ -94,7 +97,7 @@ pub struct FilterCell {
 }
 
 /// The finest grid of cells a sample is centred in, 2^k cells (64 x 64): past it the move to a
-/// cell's centre is below what a film position's f32 fraction resolves.
+/// cell's centre is under 1/128 of a pixel, where the footprint stays 1/8 of a pixel wide.
 const MAX_CELL_LEVEL: u32 = 12;
 
 impl FilterCell {

@@ -14,6 +14,9 @@ use crate::core::math::equirect::{direction_of, solid_angle_pdf, uv_of};
 use crate::core::math::piecewise::Piecewise2D;
 use glam::{Mat3, Vec2, Vec3};
 
+/// The rows of a constant environment's image.
+const CONSTANT_ROWS: usize = 64;
+
 #[derive(Clone, Debug)]
 pub struct EnvironmentMap {
     width: usize,
@@ -37,8 +40,8 @@ pub struct EnvironmentSample {
 
 impl EnvironmentMap {
     /// The map of a `width` x `height` image of linear radiance (row-major, top row first),
-    /// scaled by `intensity` and turned by `rotation` (map to world). An empty image or a
-    /// negative or non-finite texel is refused, with the texel named.
+    /// scaled by `intensity` and turned by `rotation` (map to world, a rotation). An empty
+    /// image, a negative or non-finite texel (named) or intensity is refused.
     pub fn new(
         width: usize,
         height: usize,
@@ -46,6 +49,11 @@ impl EnvironmentMap {
         intensity: f32,
         rotation: Mat3,
     ) -> Result<EnvironmentMap, String> {
+        if !(intensity.is_finite() && intensity >= 0.0) {
+            return Err(format!(
+                "an environment's intensity must be finite and not negative, not {intensity}"
+            ));
+        }
         if width == 0 || height == 0 || texels.len() != width * height {
             return Err(format!("an environment image of {width} x {height} texels is empty"));
         }
@@ -64,15 +72,18 @@ impl EnvironmentMap {
             width,
             height,
             texels,
-            to_map: rotation.transpose(),
+            to_map: rotation.inverse(),
             to_world: rotation,
             distribution: Piecewise2D::new(&weights, width, height),
         })
     }
 
-    /// A constant radiance from every direction (one texel).
+    /// A constant radiance from every direction: one column of `CONSTANT_ROWS` equal texels,
+    /// so that the rows' sin(theta) weights draw directions nearly uniformly over the sphere
+    /// (one texel would draw them uniformly in theta, crowded at the poles).
     pub fn constant(radiance: Vec3) -> Result<EnvironmentMap, String> {
-        EnvironmentMap::new(1, 1, vec![radiance], 1.0, Mat3::IDENTITY)
+        let texels = vec![radiance; CONSTANT_ROWS];
+        EnvironmentMap::new(1, CONSTANT_ROWS, texels, 1.0, Mat3::IDENTITY)
     }
 
     /// The radiance arriving along the unit direction `d` (from the environment towards
@@ -182,6 +193,17 @@ mod tests {
                 sum += (luminance(env.radiance(d)) * 2.0 * PI * PI * sin_theta) as f64;
             }
         }
+        // The density integrates to 1 over the sphere: its mean over uniform directions is
+        // 1 / 4 pi (a wrong solid-angle factor would move both estimates above alike).
+        let m = 400_000;
+        let mass: f64 = (0..m)
+            .map(|_| {
+                let d = uniform_sphere(Vec2::new(rng.next_f32(), rng.next_f32()));
+                (env.pdf(d) * 4.0 * PI) as f64
+            })
+            .sum::<f64>()
+            / m as f64;
+        assert!((mass - 1.0).abs() < 0.02, "the density integrates to {mass}");
         let (importance, quadrature) = (importance / n as f64, sum / (qu * qv) as f64);
         assert!((importance / quadrature - 1.0).abs() < 0.01, "{importance} against {quadrature}");
     }
@@ -214,5 +236,8 @@ mod tests {
         assert!(e.contains("texel (1, 1)"), "{e}");
         texels[4] = Vec3::new(1.0, -1.0, 1.0);
         assert!(EnvironmentMap::new(3, 2, texels, 1.0, Mat3::IDENTITY).is_err());
+        for intensity in [-1.0, f32::NAN] {
+            assert!(EnvironmentMap::new(1, 1, vec![Vec3::ONE], intensity, Mat3::IDENTITY).is_err());
+        }
     }
 }

@@ -174,7 +174,10 @@ fn tent_box_weights(s: f32, width: f32) -> (i64, [f32; 4]) {
         if x <= 0.0 { 0.5 * (x + 1.0) * (x + 1.0) } else { 1.0 - 0.5 * (1.0 - x) * (1.0 - x) }
     }
     let w = width.clamp(MIN_BOX_WIDTH, 2.0);
-    let (lo, hi) = (s - 0.5 * w, s + 0.5 * w);
+    // Relative to the texel below `s`, so that a narrow box stays resolved in a wide image
+    // (at s = 16384 an f32 steps by 2e-3 texels).
+    let base = s.floor();
+    let (lo, hi) = (s - base - 0.5 * w, s - base + 0.5 * w);
     let first = lo.floor();
     let mut weights = [0.0; 4];
     for (k, weight) in weights.iter_mut().enumerate() {
@@ -184,7 +187,8 @@ fn tent_box_weights(s: f32, width: f32) -> (i64, [f32; 4]) {
     // The weights sum to the width; divided by their own sum they keep a constant constant
     // where the differences of a narrow box round.
     let sum: f32 = weights.iter().sum();
-    (first as i64, weights.map(|x| x / sum))
+    let weights = if sum > 0.0 { weights.map(|x| x / sum) } else { [0.0, 1.0, 0.0, 0.0] };
+    (base as i64 + first as i64, weights)
 }
 
 /// The two texel columns (or rows) of `n` that a bilinear lookup at the repeating coordinate

@@ -98,7 +98,7 @@ impl Texture {
             if w < 1.0 { w.powf(sharpness) } else { 1.0 }
         };
         let uv = uv + footprint.dx * (c.x * weight(dx)) + footprint.dy * (c.y * weight(dy));
-        if filter == TextureFilter::Trilinear && long2 <= 1.0 {
+        if long2 <= 1.0 {
             return levels[0].box_mean(uv, box_width(dx, dy));
         }
         let below = lod.floor();

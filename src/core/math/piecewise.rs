@@ -55,6 +55,7 @@ impl Piecewise1D {
     /// The point for `u` in [0, 1), its density and its bin.
     pub fn sample(&self, u: f32) -> (f32, f32, usize) {
         let n = self.bins();
+        let u = u.min(1.0f32.next_down());
         // The last bin whose start is at or below u, past bins of no probability.
         let i = (self.cdf.partition_point(|&c| c <= u).max(1) - 1).min(n - 1);
         let (lo, hi) = (self.cdf[i], self.cdf[i + 1]);
