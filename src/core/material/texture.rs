@@ -268,6 +268,11 @@ mod tests {
         }
         let uv = Vec2::new(0.4, 0.3);
         assert_eq!(level.box_mean(uv, Vec2::ZERO), level.bilinear(uv));
+        // A box of a thousandth of a texel far along a 16384-wide image, where an f32 steps
+        // by two thousandths: the weights are taken relative to their texel.
+        let wide = Texture::from_linear(16384, 1, vec![Vec3::splat(0.25); 16384]);
+        let v = wide.levels()[0].box_mean(Vec2::new(0.99991, 0.5), Vec2::new(1e-3, 0.5));
+        assert!((v - Vec3::splat(0.25)).abs().max_element() < 1e-6, "{v}");
     }
 
     /// Against the textbook lookup (integer wrap of each texel): a 5x3 texture, coordinates
