@@ -48,6 +48,16 @@ pub struct Footprint {
     pub to_centre: Vec2,
 }
 
+impl Footprint {
+    /// `uv` moved toward the sample's cell centre, the share `along` of the way on each of
+    /// the footprint's axes.
+    #[inline]
+    fn centred(&self, uv: Vec2, along: Vec2) -> Vec2 {
+        let c = self.to_centre * along;
+        uv + self.dx * c.x + self.dy * c.y
+    }
+}
+
 /// The most an EWA footprint's long axis may be over its short one: past it the short axis
 /// is widened (a coarser level), so a lookup reads a bounded number of texels.
 const MAX_ANISOTROPY: f32 = 8.0;
@@ -66,11 +76,9 @@ impl Texture {
             return self.sample(uv);
         }
         let last = (levels.len() - 1) as f32;
-        let c = footprint.to_centre;
         if filter == TextureFilter::Ewa {
             // EWA filters the whole footprint: centred on the sample's cell.
-            let centred = uv + footprint.dx * c.x + footprint.dy * c.y;
-            return ewa_in_level(levels, centred, dx, dy, last);
+            return ewa_in_level(levels, footprint.centred(uv, Vec2::ONE), dx, dy, last);
         }
         // The footprint's width in texels of the image, and the level whose texels are as
         // wide: short^(1/3) long^(2/3), the area's side (short long)^(1/2) leaned toward the
@@ -92,12 +100,16 @@ impl Texture {
         // alias, where jittered samples would average: it moves w^(1 / step) of the way, w
         // at one sample a pixel, w^8 from 64 on (w alone read 1.09x the point lookup's
         // error at 64 samples on scenes/texture_horizon.toml, w^(1 / step) 0.42x).
-        let (width, sharpness) = (lod.exp2(), 1.0 / footprint.step.max(1e-3));
-        let weight = |d: Vec2| {
-            let w = width / d.length();
-            if w < 1.0 { w.powf(sharpness) } else { 1.0 }
+        let uv = if footprint.to_centre == Vec2::ZERO {
+            uv
+        } else {
+            let (width, sharpness) = (lod.exp2(), 1.0 / footprint.step.max(1e-3));
+            let weight = |d: Vec2| {
+                let w = width / d.length();
+                if w < 1.0 { w.powf(sharpness) } else { 1.0 }
+            };
+            footprint.centred(uv, Vec2::new(weight(dx), weight(dy)))
         };
-        let uv = uv + footprint.dx * (c.x * weight(dx)) + footprint.dy * (c.y * weight(dy));
         if long2 <= 1.0 {
             return levels[0].box_mean(uv, box_width(dx, dy));
         }
