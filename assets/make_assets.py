@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
-"""Regenerates the procedural assets in this folder (textures and the UV-mapped meshes).
+"""Regenerates the procedural assets in this folder (textures, the UV-mapped meshes and the
+sky).
 
-Uses only the Python standard library for PNG and OBJ; JPEG files are converted from
+Uses only the Python standard library for PNG, EXR and OBJ; JPEG files are converted from
 PNG with ImageMagick (`convert`). Run from anywhere: python3 assets/make_assets.py
 """
 import math
@@ -23,6 +24,49 @@ def write_png(path, w, h, pixel):
     png += chunk(b"IDAT", zlib.compress(rows, 9)) + chunk(b"IEND", b"")
     with open(path, "wb") as f:
         f.write(png)
+
+
+def write_exr(path, w, h, pixel):
+    """An uncompressed scanline OpenEXR of 32-bit float R, G, B (pixel(x, y) -> (r, g, b))."""
+    def attr(name, kind, data):
+        return name.encode() + b"\0" + kind.encode() + b"\0" + struct.pack("<i", len(data)) + data
+    chlist = b"".join(c.encode() + b"\0" + struct.pack("<iB3xii", 2, 0, 1, 1) for c in "BGR") + b"\0"
+    box = struct.pack("<iiii", 0, 0, w - 1, h - 1)
+    header = (attr("channels", "chlist", chlist) + attr("compression", "compression", b"\0")
+              + attr("dataWindow", "box2i", box) + attr("displayWindow", "box2i", box)
+              + attr("lineOrder", "lineOrder", b"\0") + attr("pixelAspectRatio", "float", struct.pack("<f", 1.0))
+              + attr("screenWindowCenter", "v2f", struct.pack("<ff", 0.0, 0.0))
+              + attr("screenWindowWidth", "float", struct.pack("<f", 1.0)) + b"\0")
+    start = 8 + len(header) + 8 * h
+    line_bytes = 12 * w
+    offsets = b"".join(struct.pack("<Q", start + y * (8 + line_bytes)) for y in range(h))
+    lines = b""
+    for y in range(h):
+        px = [pixel(x, y) for x in range(w)]
+        data = b"".join(struct.pack(f"<{w}f", *[p[c] for p in px]) for c in (2, 1, 0))
+        lines += struct.pack("<ii", y, len(data)) + data
+    with open(path, "wb") as f:
+        f.write(b"\x76\x2f\x31\x01" + struct.pack("<I", 2) + header + offsets + lines)
+
+
+def sky(x, y, w=128, h=64):
+    """An equirectangular sky (Mitsuba's envmap orientation: v down from +y, u = atan2(x, -z)
+    / 2 pi): a blue gradient above a brown ground, and a sun 4 degrees in radius, 40
+    degrees up, holding most of the light."""
+    u, v = (x + 0.5) / w, (y + 0.5) / h
+    theta, phi = v * math.pi, u * 2 * math.pi
+    d = (math.sin(theta) * math.sin(phi), math.cos(theta), -math.sin(theta) * math.cos(phi))
+    up = d[1]
+    if up > 0:
+        t = up ** 0.5
+        c = (0.55 - 0.35 * t, 0.7 - 0.3 * t, 1.0 - 0.1 * t)
+    else:
+        c = (0.25, 0.2, 0.15)
+    sun_theta, sun_phi = math.radians(50), math.radians(120)
+    s = (math.sin(sun_theta) * math.sin(sun_phi), math.cos(sun_theta), -math.sin(sun_theta) * math.cos(sun_phi))
+    if sum(a * b for a, b in zip(d, s)) > math.cos(math.radians(4.0)):
+        c = (900.0, 800.0, 650.0)
+    return c
 
 
 def clamp8(v):
@@ -120,3 +164,4 @@ if __name__ == "__main__":
     os.remove(tmp)
     torus_obj(os.path.join(HERE, "torus.obj"))
     mtl_cube(os.path.join(HERE, "mtl_cube.obj"), os.path.join(HERE, "mtl_cube.mtl"))
+    write_exr(os.path.join(HERE, "sky.exr"), 128, 64, sky)

@@ -62,33 +62,11 @@ fn whitted_and_the_path_tracer_see_the_suns_irradiance_and_shadow() {
     assert!(path.x >= want * 0.999 && path.x < want * 1.02, "path {} vs {want}", path.x);
 }
 
-fn mean(img: &[Vec3]) -> Vec3 {
-    img.iter().copied().sum::<Vec3>() / img.len() as f32
-}
-
-/// Means of the 4 x 4 blocks of 8 x 8 pixels of a 32 x 32 image (all channels).
-fn blocks(img: &[Vec3]) -> Vec<f64> {
-    let mut b = vec![0.0f64; 16];
-    for (i, p) in img.iter().enumerate() {
-        let (x, y) = (i % 32, i / 32);
-        b[(y / 8) * 4 + x / 8] += (p.x + p.y + p.z) as f64 / 64.0;
-    }
-    b
-}
-
-fn assert_agrees(name: &str, img: &[Vec3], reference: &[Vec3], mean_tol: f32, block_tol: f64) {
-    let (a, r) = (mean(img), mean(reference));
-    let rel = ((a - r).abs() / r).max_element();
-    assert!(rel < mean_tol, "{name}: mean {a} against the path tracer's {r}");
-    for (i, (a, r)) in blocks(img).iter().zip(blocks(reference)).enumerate() {
-        assert!((a / r - 1.0).abs() < block_tol, "{name}: block {i}: {a} against {r}");
-    }
-}
-
 #[test]
 fn photon_mapping_sppm_and_vcm_agree_with_the_path_tracer_under_the_sun() {
     let scene = sunny(true);
     let reference = common::render_with(&scene, IntegratorKind::Path, 2048, 1).0.image();
+    let assert_agrees = common::assert_agrees;
     let photon = common::render_with(&scene, IntegratorKind::Photon, 64, 2).0.image();
     assert_agrees("photon", &photon, &reference, 0.03, 0.08);
     let mut sppm = Sppm::new(&scene);

@@ -42,6 +42,17 @@ pub fn read_linear_image(path: &Path) -> Result<(u32, u32, Vec<Vec3>), String> {
     Ok((rgb.width(), rgb.height(), pixels))
 }
 
+/// Reads an image of radiance as linear RGB floats: EXR and Radiance HDR as they are, 8-
+/// and 16-bit formats (PNG, JPEG) decoded from sRGB, as Mitsuba reads them.
+pub fn read_radiance_image(path: &Path) -> Result<(u32, u32, Vec<Vec3>), String> {
+    let img = image::open(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let float = matches!(img.color(), image::ColorType::Rgb32F | image::ColorType::Rgba32F);
+    let rgb = img.to_rgb32f();
+    let decode = |c: f32| if float { c } else { crate::core::color::srgb_to_linear(c) };
+    let pixels = rgb.pixels().map(|p| Vec3::new(decode(p[0]), decode(p[1]), decode(p[2])));
+    Ok((rgb.width(), rgb.height(), pixels.collect()))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

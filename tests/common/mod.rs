@@ -11,6 +11,7 @@ use caustic::core::integrator::{self, Integrator};
 use caustic::core::render::{RenderOptions, RenderStats, render};
 use caustic::core::scene::{IntegratorKind, Scene, SceneDoc, parse_scene};
 use caustic::core::session::{Session, SessionOptions};
+use glam::Vec3;
 use std::path::{Path, PathBuf};
 
 /// The crate's `scenes/` folder, against which the tests' relative paths resolve.
@@ -82,6 +83,32 @@ pub fn render_scene(scene: &Scene, spp: u32, seed: u64) -> Film {
     let (film, stats, _) = render_with(scene, scene.settings.integrator, spp, seed);
     assert_eq!(stats.non_finite, 0, "non-finite samples");
     film
+}
+
+/// The mean of an image.
+pub fn mean(img: &[Vec3]) -> Vec3 {
+    img.iter().copied().sum::<Vec3>() / img.len() as f32
+}
+
+/// Means of the 4 x 4 blocks of 8 x 8 pixels of a 32 x 32 image (all channels).
+pub fn blocks(img: &[Vec3]) -> Vec<f64> {
+    let mut b = vec![0.0f64; 16];
+    for (i, p) in img.iter().enumerate() {
+        let (x, y) = (i % 32, i / 32);
+        b[(y / 8) * 4 + x / 8] += (p.x + p.y + p.z) as f64 / 64.0;
+    }
+    b
+}
+
+/// A 32 x 32 image agrees with the path tracer's `reference`: its mean within `mean_tol`
+/// (relative, per channel) and each block's within `block_tol`.
+pub fn assert_agrees(name: &str, img: &[Vec3], reference: &[Vec3], mean_tol: f32, block_tol: f64) {
+    let (a, r) = (mean(img), mean(reference));
+    let rel = ((a - r).abs() / r).max_element();
+    assert!(rel < mean_tol, "{name}: mean {a} against the path tracer's {r}");
+    for (i, (a, r)) in blocks(img).iter().zip(blocks(reference)).enumerate() {
+        assert!((a / r - 1.0).abs() < block_tol, "{name}: block {i}: {a} against {r}");
+    }
 }
 
 /// A progressive session on `doc`, its relative paths resolved against `scenes/`.

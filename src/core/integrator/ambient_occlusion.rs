@@ -45,7 +45,7 @@ impl Integrator for AmbientOcclusion {
     ) -> Vec3 {
         let first = scene.geometry.intersect(&ray, f32::INFINITY);
         c.rays += 1 + u64::from(first.is_some());
-        let Some(hit) = first else { return scene.background };
+        let Some(hit) = first else { return scene.lights.escaped(ray.d) };
         let material = scene.material(hit.material);
         let sh = Shading::new(&hit, -ray.d, material);
         let wi = Frame::from_normal(sh.n).to_world(cosine_hemisphere(s.get_2d()));

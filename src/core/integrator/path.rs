@@ -1,13 +1,14 @@
-//! The reference: an unbiased path tracer. Next-event estimation to point and area lights,
-//! combined with BSDF sampling by multiple importance sampling (power heuristic); Russian
-//! roulette after three bounces; `max_depth` counts scattering events (1 = direct light).
+//! The reference: an unbiased path tracer. Next-event estimation to point, area and
+//! environment lights, combined with BSDF sampling by multiple importance sampling (power
+//! heuristic); Russian roulette after three bounces; `max_depth` counts scattering events
+//! (1 = direct light).
 
 use super::IntegratorBuild;
 use super::counters::RayCounter;
 use super::footprint::{CameraRay, DeltaBounce};
 use super::interface::Integrator;
 pub use super::nee::LightStrategy;
-use super::nee::{NextEvent, emission_weight};
+use super::nee::{NextEvent, emission_weight, escape_weight};
 use super::report::Report;
 use crate::core::describe::Description;
 use crate::core::sampler::{AnySampler, Sampler};
@@ -32,6 +33,19 @@ const ROULETTE_AFTER: u32 = 3;
 impl PathTracer {
     pub fn new(max_depth: u32) -> PathTracer {
         PathTracer { max_depth, strategy: LightStrategy::Mis }
+    }
+
+    /// The weight of light that BSDF sampling found: 1 past a delta lobe (no light sample
+    /// could find it), else by the strategy, `mis` giving the power heuristic's.
+    fn found_weight(&self, prev_delta: bool, mis: impl FnOnce() -> f32) -> f32 {
+        if prev_delta {
+            return 1.0;
+        }
+        match self.strategy {
+            LightStrategy::BsdfSamplingOnly => 1.0,
+            LightStrategy::LightSamplingOnly => 0.0,
+            LightStrategy::Mis => mis(),
+        }
     }
 }
 
@@ -59,22 +73,20 @@ impl Integrator for PathTracer {
         loop {
             counter.rays += 1;
             let Some(hit) = scene.geometry.intersect(&ray, f32::INFINITY) else {
-                l += beta * scene.background;
+                if let Some(env) = scene.lights.environment() {
+                    let weight =
+                        self.found_weight(prev_delta, || escape_weight(scene, prev_pdf, ray.d));
+                    l += beta * env.radiance(ray.d) * weight;
+                }
                 break;
             };
             let wo = -ray.d;
             let material = scene.material(hit.material);
             if let Some(radiance) = material.emission() {
                 if hit.n.dot(wo) > 0.0 {
-                    let weight = if prev_delta {
-                        1.0
-                    } else {
-                        match self.strategy {
-                            LightStrategy::BsdfSamplingOnly => 1.0,
-                            LightStrategy::LightSamplingOnly => 0.0,
-                            LightStrategy::Mis => emission_weight(scene, prev_pdf, prev_p, &hit),
-                        }
-                    };
+                    let weight = self.found_weight(prev_delta, || {
+                        emission_weight(scene, prev_pdf, prev_p, &hit)
+                    });
                     l += beta * radiance * weight;
                 }
                 if !material.lobes().has_non_delta() {

@@ -402,8 +402,8 @@ mod tests {
     use crate::core::render::never;
     use crate::core::scene::{DEFAULT_SCENE, parse_scene};
 
-    /// A camera path that escapes to a non-finite background is counted and kept out of
-    /// the estimate, as the film's samples are.
+    /// A camera path that meets a non-finite radiance is counted and kept out of the
+    /// estimate, as the film's samples are.
     #[test]
     fn non_finite_camera_samples_are_counted_and_dropped() {
         let mut doc = parse_scene(DEFAULT_SCENE, None).unwrap();
@@ -414,7 +414,10 @@ mod tests {
         let mut sppm = Sppm::new(&scene);
         let clean = sppm.iterate_once(&scene, &never).unwrap();
         assert_eq!(clean.non_finite, 0);
-        scene.background = Vec3::NAN;
+        use crate::core::material::{Material, emissive::Emissive};
+        for m in &mut scene.materials {
+            *m = Material::Emissive(Emissive { radiance: Vec3::NAN, albedo: Vec3::ZERO });
+        }
         let mut sppm = Sppm::new(&scene);
         let counted = sppm.iterate_once(&scene, &never).unwrap();
         assert!(counted.non_finite > 0, "{counted:?}");

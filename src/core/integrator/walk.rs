@@ -8,7 +8,7 @@
 
 use super::counters::RayCounter;
 use super::footprint::{CameraRay, DeltaBounce};
-use super::nee::{NextEvent, emission_weight};
+use super::nee::{NextEvent, emission_weight, escape_weight};
 use crate::core::geometry::SurfaceHit;
 use crate::core::material::bsdf::Shading;
 use crate::core::sampler::Sampler;
@@ -61,8 +61,11 @@ pub fn walk_to_diffuse(
     for index in 0..max_vertices {
         counter.rays += 1;
         let Some(hit) = scene.geometry.intersect(&ray, f32::INFINITY) else {
-            if let Some(l) = emitted {
-                *l += beta * scene.background;
+            if let Some(l) = emitted
+                && let Some(env) = scene.lights.environment()
+            {
+                let weight = glossy_from.map_or(1.0, |(pdf, _)| escape_weight(scene, pdf, ray.d));
+                *l += beta * env.radiance(ray.d) * weight;
             }
             break;
         };

@@ -54,7 +54,7 @@ impl Whitted {
     ) -> Vec3 {
         counter.rays += 1;
         let Some(hit) = scene.geometry.intersect(&ray, f32::INFINITY) else {
-            return scene.background;
+            return scene.lights.escaped(ray.d);
         };
         let wo = -ray.d;
         let material = scene.material(hit.material);

@@ -1,17 +1,16 @@
 //! A directional light (a sun without an angle): parallel rays of a given irradiance from
 //! outside the scene. Next-event estimation sees it as a delta direction; photons and light
-//! sub-paths leave a disc across the scene's bounding sphere, upstream, so its power is the
-//! irradiance times the disc's area (pbrt-v4's DistantLight, SmallVCM's DirectionalLight).
+//! sub-paths leave a disc across the scene's bounding sphere (`scene_sphere.rs`), upstream,
+//! so its power is the irradiance times the disc's area (pbrt-v4's DistantLight, SmallVCM's
+//! DirectionalLight).
 
 use super::model::{DeltaIllumination, EmissionPoint, LightModel};
+use super::scene_sphere::SceneSphere;
 use super::{Light, LightBuild, LightSample};
 use crate::core::color::luminance;
 use crate::core::describe::{Description, KeyError, KeyPath, Params, Range, Spec};
 use crate::core::geometry::Aabb;
-use crate::core::math::Frame;
-use crate::core::math::sampling::concentric_disk;
 use glam::{Vec2, Vec3};
-use std::f32::consts::PI;
 
 pub static DESCRIPTION: Description<LightBuild> = Description::<LightBuild>::new(
     "directional",
@@ -47,44 +46,22 @@ fn build(p: &Params) -> Light {
     Light::Directional(DirectionalLight {
         direction: Vec3::from(p.triple("direction")).normalize(),
         irradiance: Vec3::from(p.triple("irradiance")),
-        center: Vec3::ZERO,
-        radius: 1.0,
+        bounds: SceneSphere::default(),
     })
 }
 
 /// Parallel light travelling along `direction` (unit) with `irradiance` (W/m^2 on a surface
-/// facing it), shining on the sphere (`center`, `radius`) that bounds the scene.
+/// facing it), shining on the sphere that bounds the scene.
 #[derive(Clone, Debug)]
 pub struct DirectionalLight {
     pub direction: Vec3,
     pub irradiance: Vec3,
-    pub center: Vec3,
-    pub radius: f32,
-}
-
-impl DirectionalLight {
-    /// The area of the disc photons leave: the bounding sphere's cross-section.
-    pub fn disc_area(&self) -> f32 {
-        PI * self.radius * self.radius
-    }
-
-    /// A point towards the light from `p`, beyond everything in the scene (a shadow ray's
-    /// target).
-    pub fn beyond(&self, p: Vec3) -> Vec3 {
-        p - self.direction * (2.0 * (self.radius + (p - self.center).length()))
-    }
-
-    /// A uniform point on the disc upstream of the bounding sphere, where emission starts.
-    pub fn point_on_disc(&self, u: Vec2) -> Vec3 {
-        let d = concentric_disk(u) * self.radius;
-        let frame = Frame::from_normal(self.direction);
-        self.center - self.direction * self.radius + frame.to_world(Vec3::new(d.x, d.y, 0.0))
-    }
+    pub bounds: SceneSphere,
 }
 
 impl LightModel for DirectionalLight {
     fn power(&self) -> f32 {
-        luminance(self.irradiance) * self.disc_area()
+        luminance(self.irradiance) * self.bounds.disc_area()
     }
 
     fn is_delta(&self) -> bool {
@@ -95,35 +72,30 @@ impl LightModel for DirectionalLight {
         false
     }
 
-    /// Shines on the sphere around `bounds` (left as it is for empty or unbounded bounds).
     fn cover(&mut self, bounds: Aabb) {
-        let (c, r) = (bounds.centroid(), 0.5 * bounds.extent().length());
-        if !bounds.is_empty() && c.is_finite() && r.is_finite() {
-            self.center = c;
-            self.radius = r.max(1e-3);
-        }
+        self.bounds = self.bounds.around(bounds);
     }
 
     fn delta_illumination(&self, p: Vec3) -> Option<DeltaIllumination> {
         Some(DeltaIllumination {
             wi: -self.direction,
-            target: self.beyond(p),
+            target: self.bounds.beyond(p, -self.direction),
             intensity: self.irradiance,
             dist2: 1.0,
         })
     }
 
     fn emission_point(&self, draw: &mut dyn FnMut() -> Vec2) -> EmissionPoint {
-        let x = self.point_on_disc(draw());
-        EmissionPoint { x, err: Vec3::ZERO, n: Vec3::ZERO, inv_pdf_area: self.disc_area() }
+        let x = self.bounds.point_on_disc(self.direction, draw());
+        EmissionPoint::distant(x, self.direction, self.bounds.disc_area())
     }
 
-    fn emission_direction(&self, _n: Vec3, _u: Vec2) -> (Vec3, f32) {
+    fn emission_direction(&self, _e: &EmissionPoint, _u: Vec2) -> (Vec3, f32) {
         (self.direction, 1.0)
     }
 
-    fn photon_flux(&self, inv_pdf_area: f32) -> Vec3 {
-        self.irradiance * inv_pdf_area
+    fn photon_flux(&self, e: &EmissionPoint) -> Vec3 {
+        self.irradiance * e.inv_pdf_area
     }
 
     fn aimable(&self) -> bool {
@@ -135,12 +107,12 @@ impl LightModel for DirectionalLight {
     }
 
     /// The disc's area density; the direction is a delta.
-    fn vcm_emission(&self, _cos: f32, choice: f32, inv_pdf_area: f32) -> (Vec3, f32) {
-        (self.irradiance, choice / inv_pdf_area)
+    fn vcm_emission(&self, e: &EmissionPoint, _cos: f32, choice: f32) -> (Vec3, f32) {
+        (self.irradiance, choice / e.inv_pdf_area)
     }
 
-    fn emission_pdf(&self, choice: f32, _cos: f32) -> f32 {
-        choice / self.disc_area()
+    fn emission_pdf(&self, choice: f32, _cos: f32, _wi: Vec3) -> f32 {
+        choice / self.bounds.disc_area()
     }
 
     fn vcm_illumination(&self, ls: &LightSample, _d2: f32) -> (Vec3, f32, f32) {
@@ -153,13 +125,13 @@ mod tests {
     use super::*;
 
     use crate::core::light::model::LightModel;
+    use std::f32::consts::PI;
 
     fn sun() -> DirectionalLight {
         let mut d = DirectionalLight {
             direction: Vec3::new(0.0, -1.0, 0.0),
             irradiance: Vec3::splat(3.0),
-            center: Vec3::ZERO,
-            radius: 1.0,
+            bounds: SceneSphere::default(),
         };
         d.cover(Aabb::from_points(&[Vec3::new(-1.0, 0.0, -1.0), Vec3::new(1.0, 2.0, 1.0)]));
         d
@@ -170,20 +142,21 @@ mod tests {
     #[test]
     fn the_disc_covers_the_scene_from_upstream() {
         let d = sun();
-        assert!((d.center - Vec3::new(0.0, 1.0, 0.0)).length() < 1e-6);
-        assert!((d.radius - 3f32.sqrt()).abs() < 1e-5);
+        let b = d.bounds;
+        assert!((b.center - Vec3::new(0.0, 1.0, 0.0)).length() < 1e-6);
+        assert!((b.radius - 3f32.sqrt()).abs() < 1e-5);
         let mut far = 0.0f32;
         for i in 0..64 {
             let u = Vec2::new((i % 8) as f32 / 8.0 + 0.06, (i / 8) as f32 / 8.0 + 0.06);
-            let x = d.point_on_disc(u);
-            assert!((x.y - (1.0 + d.radius)).abs() < 1e-5, "upstream plane: {x:?}");
+            let x = b.point_on_disc(d.direction, u);
+            assert!((x.y - (1.0 + b.radius)).abs() < 1e-5, "upstream plane: {x:?}");
             far = far.max(Vec2::new(x.x, x.z).length());
         }
-        assert!(far <= d.radius + 1e-5 && far > 0.8 * d.radius);
+        assert!(far <= b.radius + 1e-5 && far > 0.8 * b.radius);
         let p = Vec3::new(0.5, 0.1, 0.2);
-        let t = d.beyond(p);
+        let t = b.beyond(p, -d.direction);
         assert!((t - p).normalize().dot(Vec3::Y) > 0.99999);
-        assert!((t - d.center).length() > d.radius);
-        assert!((DirectionalLight::disc_area(&d) - PI * 3.0).abs() < 1e-4);
+        assert!((t - b.center).length() > b.radius);
+        assert!((b.disc_area() - PI * 3.0).abs() < 1e-4);
     }
 }

@@ -6,13 +6,18 @@
 //! pbrt-v4's `ImageInfiniteLight`. The radiance is read bilinearly (wrapping around the
 //! horizon, clamped at the poles), so a texel's weight is the brightest luminance of the
 //! texels its reads blend with: wherever the radiance is not zero the density is not.
-//!
-//! Issue 31 wires it into the scene format and the integrators; this is the model they share.
+//! Photons and light sub-paths from it leave a disc across the scene's bounding sphere,
+//! facing a direction drawn by the same density (`scene_sphere.rs`).
 
+use super::LightSample;
+use super::model::{EmissionPoint, LightModel};
+use super::scene_sphere::SceneSphere;
 use crate::core::color::luminance;
+use crate::core::geometry::Aabb;
 use crate::core::math::equirect::{direction_of, solid_angle_pdf, uv_of};
 use crate::core::math::piecewise::Piecewise2D;
 use glam::{Mat3, Vec2, Vec3};
+use std::f32::consts::PI;
 
 /// The rows of a constant environment's image.
 const CONSTANT_ROWS: usize = 64;
@@ -27,6 +32,10 @@ pub struct EnvironmentMap {
     to_map: Mat3,
     to_world: Mat3,
     distribution: Piecewise2D,
+    /// The luminance of the radiance integrated over the sphere (W/m^2 through a surface
+    /// facing every way at once): with the disc's area, the light's power.
+    luminance_integral: f32,
+    bounds: SceneSphere,
 }
 
 /// A direction drawn towards the environment: where it leads, the radiance arriving along
@@ -69,13 +78,20 @@ impl EnvironmentMap {
         let texels: Vec<Vec3> = texels.into_iter().map(|t| t * intensity).collect();
         let weights = sampling_weights(&texels, width, height);
         Ok(EnvironmentMap {
+            luminance_integral: luminance_integral(&texels, width, height),
             width,
             height,
             texels,
             to_map: rotation.inverse(),
             to_world: rotation,
             distribution: Piecewise2D::new(&weights, width, height),
+            bounds: SceneSphere::default(),
         })
+    }
+
+    /// The luminance of the radiance integrated over the sphere of directions.
+    pub fn luminance_integral(&self) -> f32 {
+        self.luminance_integral
     }
 
     /// A constant radiance from every direction: one column of `CONSTANT_ROWS` equal texels,
@@ -93,7 +109,7 @@ impl EnvironmentMap {
     }
 
     /// A direction towards the environment for `u` in [0, 1)^2, by the texels' density.
-    pub fn sample(&self, u: Vec2) -> Option<EnvironmentSample> {
+    pub fn sample_direction(&self, u: Vec2) -> Option<EnvironmentSample> {
         let (uv, pdf_uv) = self.distribution.sample(u);
         let (local, sin_theta) = direction_of(uv);
         let pdf = solid_angle_pdf(pdf_uv, sin_theta);
@@ -104,8 +120,8 @@ impl EnvironmentMap {
         })
     }
 
-    /// The solid-angle density with which `sample` draws the unit direction `d`.
-    pub fn pdf(&self, d: Vec3) -> f32 {
+    /// The solid-angle density with which `sample_direction` draws the unit direction `d`.
+    pub fn direction_pdf(&self, d: Vec3) -> f32 {
         let local = self.to_map * d;
         let sin_theta = (1.0 - local.y * local.y).max(0.0).sqrt();
         solid_angle_pdf(self.distribution.pdf(uv_of(local)), sin_theta)
@@ -125,6 +141,90 @@ impl EnvironmentMap {
         let bottom = texel(x0, y0 + 1).lerp(texel(x0 + 1, y0 + 1), fx);
         top.lerp(bottom, fy)
     }
+}
+
+impl LightModel for EnvironmentMap {
+    fn power(&self) -> f32 {
+        self.luminance_integral * self.bounds.disc_area()
+    }
+
+    fn is_finite(&self) -> bool {
+        false
+    }
+
+    fn cover(&mut self, bounds: Aabb) {
+        self.bounds = self.bounds.around(bounds);
+    }
+
+    /// A direction by the texels' density; the shadow ray's target lies beyond the scene.
+    fn sample(&self, p: Vec3, u: Vec2) -> Option<LightSample> {
+        let s = self.sample_direction(u)?;
+        Some(LightSample {
+            wi: s.wi,
+            point: self.bounds.beyond(p, s.wi),
+            radiance: s.radiance,
+            pdf: s.pdf,
+            is_delta: false,
+            light: 0,
+        })
+    }
+
+    /// The density of the direction from `p` to `point` (`n` is not read).
+    fn pdf(&self, p: Vec3, point: Vec3, _n: Vec3) -> f32 {
+        self.direction_pdf((point - p).normalize_or_zero())
+    }
+
+    /// A direction towards the sky by the texels' density, then a point of the disc whose
+    /// light travels back along it.
+    fn emission_point(&self, draw: &mut dyn FnMut() -> Vec2) -> EmissionPoint {
+        let towards = self.sample_direction(draw()).map_or(Vec3::Y, |s| s.wi);
+        let x = self.bounds.point_on_disc(-towards, draw());
+        EmissionPoint::distant(x, -towards, self.bounds.disc_area())
+    }
+
+    fn emission_direction(&self, e: &EmissionPoint, _u: Vec2) -> (Vec3, f32) {
+        (e.w, 1.0)
+    }
+
+    /// The radiance from where the photon comes over the joint density of its direction
+    /// and its point of the disc.
+    fn photon_flux(&self, e: &EmissionPoint) -> Vec3 {
+        let pdf = self.direction_pdf(-e.w);
+        if pdf > 0.0 { self.radiance(-e.w) * (e.inv_pdf_area / pdf) } else { Vec3::ZERO }
+    }
+
+    fn aimable(&self) -> bool {
+        false
+    }
+
+    fn aimed_flux(&self, _n: Vec3, _w: Vec3, _inv_pdf_area: f32, _pdf: f32) -> Option<Vec3> {
+        None
+    }
+
+    fn vcm_emission(&self, e: &EmissionPoint, _cos: f32, choice: f32) -> (Vec3, f32) {
+        (self.radiance(-e.w), choice * self.direction_pdf(-e.w) / e.inv_pdf_area)
+    }
+
+    fn emission_pdf(&self, choice: f32, _cos: f32, wi: Vec3) -> f32 {
+        choice * self.direction_pdf(wi) / self.bounds.disc_area()
+    }
+
+    fn vcm_illumination(&self, ls: &LightSample, _d2: f32) -> (Vec3, f32, f32) {
+        (ls.radiance, ls.pdf, 1.0)
+    }
+}
+
+/// The luminance integrated over the sphere, each texel's over the solid angle of its
+/// cell (its row's band of the sphere, split among the row's texels).
+fn luminance_integral(texels: &[Vec3], width: usize, height: usize) -> f32 {
+    (0..height)
+        .map(|y| {
+            let band =
+                (PI * y as f32 / height as f32).cos() - (PI * (y + 1) as f32 / height as f32).cos();
+            let row: f32 = texels[y * width..(y + 1) * width].iter().map(|&t| luminance(t)).sum();
+            row * band * 2.0 * PI / width as f32
+        })
+        .sum()
 }
 
 /// Each texel's sampling weight: the brightest luminance among it and its eight neighbours
@@ -152,7 +252,21 @@ mod tests {
     use super::*;
     use crate::core::math::Pcg32;
     use crate::core::math::sampling::uniform_sphere;
-    use std::f32::consts::PI;
+
+    /// The integral of `f` over the sphere, by a midpoint rule over a 1024 x 512 image of
+    /// directions (2 pi^2 sin(theta) du dv each).
+    fn over_the_sphere(f: impl Fn(Vec3) -> f32) -> f64 {
+        let (qu, qv) = (1024, 512);
+        let mut sum = 0.0f64;
+        for j in 0..qv {
+            for i in 0..qu {
+                let uv = Vec2::new((i as f32 + 0.5) / qu as f32, (j as f32 + 0.5) / qv as f32);
+                let (d, sin_theta) = direction_of(uv);
+                sum += (f(d) * 2.0 * PI * PI * sin_theta) as f64;
+            }
+        }
+        sum / (qu * qv) as f64
+    }
 
     /// A 16 x 8 sky of dim noise with a bright sun texel.
     fn sky(rotation: Mat3) -> EnvironmentMap {
@@ -173,8 +287,9 @@ mod tests {
         let n = 40_000;
         let mut importance = 0.0f64;
         for _ in 0..n {
-            let s = env.sample(Vec2::new(rng.next_f32(), rng.next_f32())).expect("a sample");
-            let pdf = env.pdf(s.wi);
+            let s =
+                env.sample_direction(Vec2::new(rng.next_f32(), rng.next_f32())).expect("a sample");
+            let pdf = env.direction_pdf(s.wi);
             assert!((pdf - s.pdf).abs() <= 2e-3 * s.pdf, "{} against {pdf}", s.pdf);
             assert!(
                 (env.radiance(s.wi) - s.radiance).abs().max_element()
@@ -182,30 +297,53 @@ mod tests {
             );
             importance += (luminance(s.radiance) / s.pdf) as f64;
         }
-        // The integral by a midpoint rule over the image: 2 pi^2 sin(theta) du dv.
-        let (qu, qv) = (1024, 512);
-        let mut sum = 0.0f64;
-        for j in 0..qv {
-            for i in 0..qu {
-                let uv = Vec2::new((i as f32 + 0.5) / qu as f32, (j as f32 + 0.5) / qv as f32);
-                let (local, sin_theta) = direction_of(uv);
-                let d = Mat3::from_rotation_y(0.7) * local;
-                sum += (luminance(env.radiance(d)) * 2.0 * PI * PI * sin_theta) as f64;
-            }
-        }
+        let quadrature = over_the_sphere(|d| luminance(env.radiance(d)));
+        let integral = env.luminance_integral() as f64;
+        assert!((integral / quadrature - 1.0).abs() < 0.01, "{integral} against {quadrature}");
         // The density integrates to 1 over the sphere: its mean over uniform directions is
         // 1 / 4 pi (a wrong solid-angle factor would move both estimates above alike).
         let m = 400_000;
         let mass: f64 = (0..m)
             .map(|_| {
                 let d = uniform_sphere(Vec2::new(rng.next_f32(), rng.next_f32()));
-                (env.pdf(d) * 4.0 * PI) as f64
+                (env.direction_pdf(d) * 4.0 * PI) as f64
             })
             .sum::<f64>()
             / m as f64;
         assert!((mass - 1.0).abs() < 0.02, "the density integrates to {mass}");
-        let (importance, quadrature) = (importance / n as f64, sum / (qu * qv) as f64);
+        let importance = importance / n as f64;
         assert!((importance / quadrature - 1.0).abs() < 0.01, "{importance} against {quadrature}");
+    }
+
+    /// Photons from the sky bring a square of floor inside the scene's bounds the flux the
+    /// sky's radiance gives it (its area times the integral of L cos over the upper
+    /// hemisphere, by quadrature), and VCM's emission carries the same weight per photon.
+    /// A disc of the wrong area, a missing direction density or a sky read upside down
+    /// each fail it.
+    #[test]
+    fn photons_bring_a_floor_the_flux_of_the_sky() {
+        let mut env = sky(Mat3::from_rotation_y(0.7));
+        env.cover(Aabb::from_points(&[Vec3::new(-1.0, -0.5, -1.0), Vec3::new(1.0, 0.5, 1.0)]));
+        let mut rng = Pcg32::new(4, 9);
+        let n = 200_000;
+        let mut arriving = 0.0f64;
+        for _ in 0..n {
+            let e = env.emission_point(&mut || Vec2::new(rng.next_f32(), rng.next_f32()));
+            let (w, cos) = env.emission_direction(&e, Vec2::new(rng.next_f32(), 0.5));
+            let flux = env.photon_flux(&e);
+            let (emitted, pdf) = env.vcm_emission(&e, cos, 0.5);
+            let vcm = emitted / pdf * 0.5;
+            assert!((vcm - flux).abs().max_element() <= 1e-3 * flux.max_element() + 1e-6);
+            if w.y < 0.0 {
+                let hit = e.x + w * (-e.x.y / w.y);
+                if hit.x.abs() <= 0.5 && hit.z.abs() <= 0.5 {
+                    arriving += luminance(flux) as f64;
+                }
+            }
+        }
+        let want = over_the_sphere(|d| luminance(env.radiance(d)) * d.y.max(0.0));
+        let got = arriving / n as f64;
+        assert!((got / want - 1.0).abs() < 0.02, "{got} W against {want} W");
     }
 
     /// A rotation turns the sky: the sun's direction moves with it, and the density follows.
@@ -215,7 +353,10 @@ mod tests {
         let (sun, _) = direction_of(Vec2::new(5.5 / 16.0, 2.5 / 8.0));
         let moved = Mat3::from_rotation_y(1.0) * sun;
         assert!((still.radiance(sun) - turned.radiance(moved)).length() < 1e-3);
-        assert!((still.pdf(sun) - turned.pdf(moved)).abs() < 1e-3 * still.pdf(sun));
+        assert!(
+            (still.direction_pdf(sun) - turned.direction_pdf(moved)).abs()
+                < 1e-3 * still.direction_pdf(sun)
+        );
         assert!(still.radiance(sun).x > 100.0 && turned.radiance(sun).x < 1.0);
     }
 

@@ -1,7 +1,8 @@
-//! The scene's lights and the choice among them: every listed light and every emissive
-//! sphere and triangle, chosen in proportion to power, and which primitive is which light.
+//! The scene's lights and the choice among them: every listed light, every emissive sphere
+//! and triangle and the environment, chosen in proportion to power; which primitive is which
+//! light, and what a ray that leaves the scene finds.
 
-use super::{Light, LightSample, SphereLight, TriangleLight};
+use super::{EnvironmentMap, Light, LightSample, SphereLight, TriangleLight};
 use crate::core::geometry::{Aabb, PrimRef, Shapes, SurfaceHit};
 use crate::core::material::Material;
 use glam::{Vec2, Vec3};
@@ -16,6 +17,8 @@ pub struct Lights {
     sphere_light: Vec<u32>,
     /// Light index of each triangle (u32::MAX: not a light).
     triangle_light: Vec<u32>,
+    /// Light index of the environment, if the scene has one.
+    environment: Option<usize>,
 }
 
 const NONE: u32 = u32::MAX;
@@ -24,15 +27,21 @@ const NONE: u32 = u32::MAX;
 pub const SAMPLE_EACH_UP_TO: usize = 4;
 
 impl Lights {
-    /// Collects the scene file's lights and every emissive sphere and triangle of `shapes`;
-    /// distant lights shine on `bounds` (the scene's finite geometry and the camera).
+    /// Collects the scene file's lights, every emissive sphere and triangle of `shapes` and
+    /// the environment; distant lights shine on `bounds` (the scene's finite geometry and the
+    /// camera).
     pub fn new(
         listed: Vec<Light>,
+        environment: Option<EnvironmentMap>,
         shapes: &Shapes,
         materials: &[Material],
         bounds: Aabb,
     ) -> Lights {
         let mut lights = listed;
+        let environment = environment.map(|e| {
+            lights.push(Light::Environment(e));
+            lights.len() - 1
+        });
         for l in &mut lights {
             l.cover(bounds);
         }
@@ -81,7 +90,35 @@ impl Lights {
                 (acc / total.max(f64::MIN_POSITIVE)) as f32
             })
             .collect();
-        Lights { lights, cdf, probability, sphere_light, triangle_light }
+        Lights { lights, cdf, probability, sphere_light, triangle_light, environment }
+    }
+
+    /// The environment, if the scene has one.
+    pub fn environment(&self) -> Option<&EnvironmentMap> {
+        match self.lights.get(self.environment?) {
+            Some(Light::Environment(e)) => Some(e),
+            _ => None,
+        }
+    }
+
+    /// The light index of the environment, if the scene has one.
+    pub fn environment_index(&self) -> Option<usize> {
+        self.environment
+    }
+
+    /// The radiance a ray leaving the scene along the unit direction `d` finds.
+    pub fn escaped(&self, d: Vec3) -> Vec3 {
+        self.environment().map_or(Vec3::ZERO, |e| e.radiance(d))
+    }
+
+    /// Solid-angle density with which next-event estimation samples the direction `d` of
+    /// the environment: including its choice, unless every light is sampled.
+    pub fn environment_pdf(&self, d: Vec3) -> f32 {
+        let (Some(i), Some(e)) = (self.environment, self.environment()) else {
+            return 0.0;
+        };
+        let choice = if self.samples_each() { 1.0 } else { self.probability[i] };
+        choice * e.direction_pdf(d)
     }
 
     pub fn is_empty(&self) -> bool {

@@ -1,5 +1,6 @@
-//! Light sources: the delta lights a scene lists (point, directional) and area lights (every
-//! emissive sphere and every emissive mesh triangle), one model a file behind
+//! Light sources: the delta lights a scene lists (point, directional), area lights (every
+//! emissive sphere and every emissive mesh triangle) and the environment (`[environment]`, or
+//! the render settings' `background` as a constant one), one model a file behind
 //! [`LightModel`]. Next-event estimation samples each light where there are a few, else one
 //! chosen in proportion to power (`lights.rs`); photons and light sub-paths leave lights
 //! chosen by power. The registry below lists every model and the kinds a scene file can
@@ -10,10 +11,12 @@ pub mod environment;
 pub mod lights;
 pub mod model;
 pub mod point;
+pub mod scene_sphere;
 pub mod sphere;
 pub mod triangle;
 
 pub use directional::DirectionalLight;
+pub use environment::EnvironmentMap;
 pub use lights::{Lights, SAMPLE_EACH_UP_TO};
 pub use model::{DeltaIllumination, EmissionPoint, LightModel, emission_ray};
 pub use point::PointLight;
@@ -27,7 +30,7 @@ use glam::Vec3;
 pub type LightBuild = fn(&Params) -> Light;
 
 /// Lists every light model: those a scene file names (with their descriptions), then the
-/// area lights the compile finds on emissive shapes. Generates the kind enum of the scene
+/// lights the compile finds: on emissive shapes, and the environment. Generates the kind enum of the scene
 /// format, the light enum, and the dispatch of [`LightModel`].
 macro_rules! lights {
     (
@@ -36,7 +39,8 @@ macro_rules! lights {
     ) => {
         crate::kinds! {
             /// The kinds of light a scene file lists under `[[lights]]` (area lights are
-            /// emissive objects, found by the scene's compile).
+            /// emissive objects, found by the scene's compile; the environment has a table of
+            /// its own).
             pub enum LightKind: LightBuild, "light" { $($variant => $desc),+ }
         }
 
@@ -71,6 +75,7 @@ lights! {
     area {
         Sphere(SphereLight),
         Triangle(TriangleLight),
+        Environment(EnvironmentMap),
     }
 }
 

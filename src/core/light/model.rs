@@ -13,14 +13,29 @@ use glam::{Vec2, Vec3};
 use std::f32::consts::{FRAC_1_PI, PI};
 
 /// A point where emission starts: its position, the error bound of that position, the
-/// surface normal there (zero for a delta light's point, which lies on no surface) and the
-/// reciprocal of its area density (1 for a point light).
+/// surface normal there (zero for a point that lies on no surface: a point light's, a distant
+/// light's disc), the reciprocal of its area density (1 for a point light), and the direction
+/// emission leaves in where the light chose it with the point (a distant light's disc faces
+/// its direction), else zero.
 #[derive(Clone, Copy, Debug)]
 pub struct EmissionPoint {
     pub x: Vec3,
     pub err: Vec3,
     pub n: Vec3,
     pub inv_pdf_area: f32,
+    pub w: Vec3,
+}
+
+impl EmissionPoint {
+    /// A point on a surface of normal `n` (zero for a point light's).
+    pub fn on_surface(x: Vec3, err: Vec3, n: Vec3, inv_pdf_area: f32) -> EmissionPoint {
+        EmissionPoint { x, err, n, inv_pdf_area, w: Vec3::ZERO }
+    }
+
+    /// A point of a distant light's disc of area `disc_area`, whose light leaves along `w`.
+    pub fn distant(x: Vec3, w: Vec3, disc_area: f32) -> EmissionPoint {
+        EmissionPoint { x, err: Vec3::ZERO, n: Vec3::ZERO, inv_pdf_area: disc_area, w }
+    }
 }
 
 /// A delta light's light at a point, as Whitted's direct lighting reads it: the direction
@@ -91,17 +106,17 @@ pub trait LightModel {
     /// A point where emission starts, drawing its numbers (if it needs any) from `draw`.
     fn emission_point(&self, draw: &mut dyn FnMut() -> Vec2) -> EmissionPoint;
 
-    /// A direction leaving a point of normal `n` by the light's emission distribution, and
-    /// its cosine to the normal (1 for delta lights).
-    fn emission_direction(&self, n: Vec3, u: Vec2) -> (Vec3, f32) {
+    /// A direction leaving the emission point `e` by the light's emission distribution, and
+    /// its cosine to the normal (1 for delta and distant lights).
+    fn emission_direction(&self, e: &EmissionPoint, u: Vec2) -> (Vec3, f32) {
         let local = cosine_hemisphere(u);
-        (Frame::from_normal(n).to_world(local), local.z)
+        (Frame::from_normal(e.n).to_world(local), local.z)
     }
 
-    /// The flux a photon leaving by the light's own distribution carries (before the choice
-    /// of the light is divided out).
-    fn photon_flux(&self, inv_pdf_area: f32) -> Vec3 {
-        self.radiance() * (PI * inv_pdf_area)
+    /// The flux a photon leaving `e` by the light's own distribution carries (before the
+    /// choice of the light is divided out).
+    fn photon_flux(&self, e: &EmissionPoint) -> Vec3 {
+        self.radiance() * (PI * e.inv_pdf_area)
     }
 
     /// Whether emission can be aimed (caustic photons sent towards the specular objects by a
@@ -117,15 +132,16 @@ pub trait LightModel {
         (cos > 0.0).then(|| self.radiance() * (cos * inv_pdf_area / pdf))
     }
 
-    /// VCM's emission: the radiance (intensity, irradiance) leaving at `cos` times the
-    /// cosine, and the joint density of point and direction, the light chosen with `choice`.
-    fn vcm_emission(&self, cos: f32, choice: f32, inv_pdf_area: f32) -> (Vec3, f32) {
-        (self.radiance() * cos, choice * cos * FRAC_1_PI / inv_pdf_area)
+    /// VCM's emission from `e`: the radiance (intensity, irradiance) leaving at `cos` times
+    /// the cosine, and the joint density of point and direction, the light chosen with
+    /// `choice`.
+    fn vcm_emission(&self, e: &EmissionPoint, cos: f32, choice: f32) -> (Vec3, f32) {
+        (self.radiance() * cos, choice * cos * FRAC_1_PI / e.inv_pdf_area)
     }
 
-    /// VCM's density of emission leaving a point of the light at `cos` to its normal, the
-    /// light chosen with `choice`.
-    fn emission_pdf(&self, choice: f32, cos: f32) -> f32 {
+    /// VCM's density of emission leaving a point of the light at `cos` to its normal
+    /// towards a point that sees the light along `wi`, the light chosen with `choice`.
+    fn emission_pdf(&self, choice: f32, cos: f32, _wi: Vec3) -> f32 {
         choice * cos.max(0.0) * FRAC_1_PI / self.area()
     }
 

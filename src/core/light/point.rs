@@ -57,14 +57,14 @@ impl LightModel for PointLight {
     }
 
     fn emission_point(&self, _draw: &mut dyn FnMut() -> Vec2) -> EmissionPoint {
-        EmissionPoint { x: self.position, err: Vec3::ZERO, n: Vec3::ZERO, inv_pdf_area: 1.0 }
+        EmissionPoint::on_surface(self.position, Vec3::ZERO, Vec3::ZERO, 1.0)
     }
 
-    fn emission_direction(&self, _n: Vec3, u: Vec2) -> (Vec3, f32) {
+    fn emission_direction(&self, _e: &EmissionPoint, u: Vec2) -> (Vec3, f32) {
         (uniform_sphere(u), 1.0)
     }
 
-    fn photon_flux(&self, _inv_pdf_area: f32) -> Vec3 {
+    fn photon_flux(&self, _e: &EmissionPoint) -> Vec3 {
         self.intensity * (4.0 * PI)
     }
 
@@ -72,11 +72,11 @@ impl LightModel for PointLight {
         Some(self.intensity / pdf)
     }
 
-    fn vcm_emission(&self, _cos: f32, choice: f32, _inv_pdf_area: f32) -> (Vec3, f32) {
+    fn vcm_emission(&self, _e: &EmissionPoint, _cos: f32, choice: f32) -> (Vec3, f32) {
         (self.intensity, choice / (4.0 * PI))
     }
 
-    fn emission_pdf(&self, choice: f32, _cos: f32) -> f32 {
+    fn emission_pdf(&self, choice: f32, _cos: f32, _wi: Vec3) -> f32 {
         choice / (4.0 * PI)
     }
 

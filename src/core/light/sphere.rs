@@ -91,7 +91,7 @@ impl LightModel for SphereLight {
         let n = uniform_sphere(draw());
         let x = self.center + n * self.radius;
         let err = gamma(5) * (self.center.abs() + (n * self.radius).abs());
-        EmissionPoint { x, err, n, inv_pdf_area: self.area() }
+        EmissionPoint::on_surface(x, err, n, self.area())
     }
 
     fn vcm_illumination(&self, ls: &LightSample, _d2: f32) -> (Vec3, f32, f32) {

@@ -68,7 +68,7 @@ impl LightModel for TriangleLight {
         let x = p[0] * b0 + p[1] * b1 + p[2] * (1.0 - b0 - b1);
         let err =
             gamma(7) * ((p[0] * b0).abs() + (p[1] * b1).abs() + (p[2] * (1.0 - b0 - b1)).abs());
-        EmissionPoint { x, err, n: self.normal, inv_pdf_area: self.area }
+        EmissionPoint::on_surface(x, err, self.normal, self.area)
     }
 
     fn vcm_illumination(&self, ls: &LightSample, _d2: f32) -> (Vec3, f32, f32) {

@@ -1,14 +1,15 @@
 //! Turns a validated [`SceneDoc`] into a renderable [`Scene`]: loads meshes and textures,
 //! applies transforms, flattens materials and builds the BVH.
 
-use super::doc::{CameraDoc, MaterialDoc, RenderSettings, SceneDoc};
+use super::doc::{CameraDoc, EnvironmentDoc, MaterialDoc, RenderSettings, SceneDoc};
 use super::error::{KeyError, KeyPath};
 use super::shapes::ShapeContext;
 use super::textures::TextureCache;
 use crate::core::accel::Aggregate;
 use crate::core::camera::Camera;
 use crate::core::geometry::{PrimRef, Shapes};
-use crate::core::light::{Light, Lights};
+use crate::core::image_io::read_radiance_image;
+use crate::core::light::{EnvironmentMap, Light, Lights};
 use crate::core::material::{Material, Texture, TextureSource};
 use glam::Vec3;
 use std::collections::HashMap;
@@ -24,7 +25,6 @@ pub struct Scene {
     pub material_names: Vec<String>,
     pub lights: Lights,
     pub geometry: Aggregate,
-    pub background: Vec3,
     pub stats: CompileStats,
     /// Which document object each primitive came from.
     pub objects: ObjectMap,
@@ -171,14 +171,14 @@ impl Scene {
             materials.into_iter().unzip();
         // Distant lights shine on the finite geometry and the camera (planes are unbounded).
         let lit = geometry.bounds().grow(camera.position);
-        let lights = Lights::new(doc_lights, &geometry.shapes, &materials, lit);
+        let environment = environment_of(doc, base_dir)?;
+        let lights = Lights::new(doc_lights, environment, &geometry.shapes, &materials, lit);
         Ok(Scene {
             camera,
             settings: doc.render.clone(),
             materials,
             material_names,
             lights,
-            background: Vec3::from(doc.render.background),
             stats: CompileStats {
                 triangles,
                 load_time,
@@ -205,6 +205,35 @@ impl Scene {
         let (prim, _) = self.geometry.intersect_prim(&ray, f32::INFINITY)?;
         self.objects.object_of(prim, &self.geometry.shapes)
     }
+}
+
+/// The scene's environment light: its `[environment]` (an image read from the scene file's
+/// folder, or a constant colour), else the render settings' `background` as a constant one,
+/// else none (nothing is built for a scene whose escaping rays find black).
+fn environment_of(doc: &SceneDoc, base_dir: &Path) -> Result<Option<EnvironmentMap>, KeyError> {
+    let path = KeyPath::root().key("environment");
+    let Some(env) = &doc.environment else {
+        let background = Vec3::from(doc.render.background);
+        if background == Vec3::ZERO {
+            return Ok(None);
+        }
+        let map = EnvironmentMap::constant(background)
+            .map_err(|e| KeyError::new(KeyPath::root().key("render").key("background"), e))?;
+        return Ok(Some(map));
+    };
+    let map = match env.image() {
+        Some(file) => image_environment(env, &base_dir.join(file)),
+        None => EnvironmentMap::constant(Vec3::from(env.color()) * env.intensity()),
+    };
+    let key = if env.image().is_some() { "image" } else { "color" };
+    map.map(Some).map_err(|e| KeyError::new(path.key(key), e))
+}
+
+/// The environment of the image at `file`, with `env`'s intensity and rotation.
+fn image_environment(env: &EnvironmentDoc, file: &Path) -> Result<EnvironmentMap, String> {
+    let (w, h, texels) = read_radiance_image(file)?;
+    EnvironmentMap::new(w as usize, h as usize, texels, env.intensity(), env.rotation())
+        .map_err(|e| format!("{}: {e}", file.display()))
 }
 
 /// The camera a scene document describes (already validated).

@@ -7,7 +7,8 @@ use crate::core::scene::SceneDoc;
 /// What an edit requires, from the most to the least expensive.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Invalidation {
-    /// Objects, materials or lights changed: recompile the scene (meshes, textures, BVH).
+    /// Objects, materials, lights or the environment (the background with it) changed:
+    /// recompile the scene (meshes, textures, BVH).
     pub recompile: bool,
     /// Light paths change (depth, seed, photon counts, shadow photons): integrators that
     /// trace photons trace them again.
@@ -31,7 +32,10 @@ impl Invalidation {
 
 pub fn classify(old: &SceneDoc, new: &SceneDoc) -> Invalidation {
     let mut inv = Invalidation::default();
-    if old.objects != new.objects || old.materials != new.materials || old.lights != new.lights {
+    let lights = old.lights != new.lights
+        || old.environment != new.environment
+        || old.render.background != new.render.background;
+    if old.objects != new.objects || old.materials != new.materials || lights {
         inv.recompile = true;
         inv.retrace = true;
         inv.restart_image = true;

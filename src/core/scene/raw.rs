@@ -17,6 +17,8 @@ pub struct RawScene {
     pub lights: Vec<Table>,
     #[serde(default)]
     pub objects: Vec<Table>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub environment: Option<Table>,
 }
 
 #[derive(Clone, Debug, Default, Deserialize, Serialize)]

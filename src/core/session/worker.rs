@@ -15,7 +15,6 @@ use crate::core::scene::edit::{Invalidation, classify};
 use crate::core::scene::features::SceneFeatures;
 use crate::core::scene::{IntegratorKind, Scene, SceneDoc};
 use crate::core::{adaptive, noise};
-use glam::Vec3;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::Ordering;
@@ -173,7 +172,6 @@ impl Worker {
                     st.stats.runs.camera += 1;
                 }
                 scene.settings = doc.render.clone();
-                scene.background = Vec3::from(doc.render.background);
                 match self.integrator.as_ref().map(|(_, i)| i.redo(&inv)) {
                     Some(Redo::Prepare) => self.steps.prepared = false,
                     Some(Redo::Estimate) => self.steps.estimator = false,

@@ -253,8 +253,8 @@ fn leave_unaimed(
     e: &EmissionPoint,
     rng: &mut impl Sampler,
 ) -> Option<(Ray, Vec3, u32)> {
-    let (w, _) = light.emission_direction(e.n, rng.get_2d());
-    let power = light.photon_flux(e.inv_pdf_area);
+    let (w, _) = light.emission_direction(e, rng.get_2d());
+    let power = light.photon_flux(e);
     (p_light > 0.0).then(|| (emission_ray(e.x, e.err, e.n, w), power / p_light, l as u32))
 }
 

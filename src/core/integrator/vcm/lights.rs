@@ -46,8 +46,8 @@ pub fn emit(scene: &Scene, sampler: &mut impl Sampler) -> Option<Emission> {
     let light = &scene.lights.lights[l];
     let e = light.emission_point(&mut || sampler.get_2d());
     let (x, err, n) = (e.x, e.err, e.n);
-    let (w, cos) = light.emission_direction(n, sampler.get_2d());
-    let (emitted, pdf_w) = light.vcm_emission(cos, choice, e.inv_pdf_area);
+    let (w, cos) = light.emission_direction(&e, sampler.get_2d());
+    let (emitted, pdf_w) = light.vcm_emission(&e, cos, choice);
     if pdf_w.is_nan() || pdf_w <= 0.0 {
         return None;
     }
@@ -64,11 +64,17 @@ pub fn emit(scene: &Scene, sampler: &mut impl Sampler) -> Option<Emission> {
     })
 }
 
-/// Area density with which next-event estimation from `from` picks `point` (normal `n`;
-/// zero for a point light, whose density is the choice alone) on `light`.
+/// Area density with which next-event estimation from `from` picks `point` (normal `n`) on
+/// `light`: for a delta light the choice alone; for the environment its solid-angle density
+/// of the direction to `point` (a point of its disc), which falls with no distance
+/// (SmallVCM's background light).
 pub fn direct_pdf_area(scene: &Scene, light: usize, from: Vec3, point: Vec3, n: Vec3) -> f32 {
-    if n == Vec3::ZERO {
+    let model = &scene.lights.lights[light];
+    if model.is_delta() {
         return scene.lights.probability(light);
+    }
+    if !model.is_finite() {
+        return scene.lights.pdf_chosen(light, from, point, n);
     }
     let to = from - point;
     let d2 = to.length_squared();
@@ -79,10 +85,20 @@ pub fn direct_pdf_area(scene: &Scene, light: usize, from: Vec3, point: Vec3, n: 
     scene.lights.pdf_chosen(light, from, point, n) * cos / d2
 }
 
-/// Density with which emission leaves `point` on the area light `light` in a direction at
-/// `cos` to its normal (point times direction, with the choice of the light).
-fn emission_pdf(scene: &Scene, light: usize, cos: f32) -> f32 {
-    scene.lights.lights[light].emission_pdf(scene.lights.probability(light), cos)
+/// Density with which emission leaves a point of `light` in a direction at `cos` to its
+/// normal, towards a point that sees it along `wi` (point times direction, with the choice
+/// of the light).
+pub fn emission_pdf(scene: &Scene, light: usize, cos: f32, wi: Vec3) -> f32 {
+    scene.lights.lights[light].emission_pdf(scene.lights.probability(light), cos, wi)
+}
+
+/// For a camera path escaping along `d` to the environment: next-event estimation's density
+/// of that direction (the choice with it; a distant light's area density is its solid-angle
+/// one) and emission's density of the reverse direction; None without an environment.
+pub fn escape_pdfs(scene: &Scene, d: Vec3) -> Option<(f32, f32)> {
+    let (light, env) = (scene.lights.environment_index()?, scene.lights.environment()?);
+    let direct = scene.lights.probability(light) * env.direction_pdf(d);
+    Some((direct, emission_pdf(scene, light, 1.0, d)))
 }
 
 /// A next-event sample of a light seen from a camera vertex.
@@ -113,7 +129,7 @@ pub fn illumination(scene: &Scene, ls: &LightSample, p: Vec3) -> Option<Illumina
         point: ls.point,
         radiance,
         direct_pdf_w,
-        emission_pdf_w: emission_pdf(scene, l, cos),
+        emission_pdf_w: emission_pdf(scene, l, cos, ls.wi),
         cos_at_light: cos,
         is_delta: ls.is_delta,
     })
@@ -123,6 +139,7 @@ pub fn illumination(scene: &Scene, ls: &LightSample, p: Vec3) -> Option<Illumina
 /// next-event estimation picking that point from `from`, and the emission density of the
 /// reverse direction.
 pub fn hit_pdfs(scene: &Scene, light: usize, from: Vec3, hit: &SurfaceHit) -> (f32, f32) {
-    let cos = hit.n.dot((from - hit.p).normalize_or_zero()).abs();
-    (direct_pdf_area(scene, light, from, hit.p, hit.n), emission_pdf(scene, light, cos))
+    let back = (from - hit.p).normalize_or_zero();
+    let cos = hit.n.dot(back).abs();
+    (direct_pdf_area(scene, light, from, hit.p, hit.n), emission_pdf(scene, light, cos, -back))
 }

@@ -224,7 +224,11 @@ impl Pass<'_> {
         loop {
             counter.rays += 1;
             let Some(hit) = scene.geometry.intersect(&s.ray, f32::INFINITY) else {
-                l += s.throughput * scene.background;
+                if let Some(env) = scene.lights.environment() {
+                    let d = s.ray.d;
+                    let weight = self.found_weight(&s, || lights::escape_pdfs(scene, d));
+                    l += s.throughput * env.radiance(d) * weight;
+                }
                 break;
             };
             let wo = -s.ray.d;
@@ -265,6 +269,14 @@ impl Pass<'_> {
     /// The MIS weight of emission a camera sub-path found by hitting the light at `hit`,
     /// coming from `from` (report eqs. 42-43).
     fn hit_weight(&self, s: &SubPath, hit: &SurfaceHit, from: Vec3) -> f32 {
+        let light = self.scene.lights.light_of(hit.prim);
+        self.found_weight(s, || light.map(|l| lights::hit_pdfs(self.scene, l, from, hit)))
+    }
+
+    /// The MIS weight of light a camera sub-path found (an emitter hit, the environment
+    /// escaped to), `pdfs` giving next-event estimation's area density of that point and
+    /// emission's density back (None: a light no other strategy samples).
+    fn found_weight(&self, s: &SubPath, pdfs: impl FnOnce() -> Option<(f32, f32)>) -> f32 {
         if s.length == 1 {
             return 1.0; // seen directly: no other strategy makes this path
         }
@@ -272,11 +284,10 @@ impl Pass<'_> {
             // Merging alone cannot make a path whose camera side is all delta lobes.
             return if s.specular { 1.0 } else { 0.0 };
         }
-        let Some(light) = self.scene.lights.light_of(hit.prim) else {
-            return 1.0;
-        };
-        let (direct_pdf_a, emission_pdf_w) = lights::hit_pdfs(self.scene, light, from, hit);
-        mis::hit(&s.mis, direct_pdf_a, emission_pdf_w)
+        match pdfs() {
+            Some((direct_pdf_a, emission_pdf_w)) => mis::hit(&s.mis, direct_pdf_a, emission_pdf_w),
+            None => 1.0,
+        }
     }
 
     /// Next-event estimation at a camera vertex (report eqs. 44-45).

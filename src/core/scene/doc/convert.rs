@@ -5,7 +5,8 @@
 
 use super::render::{COMMON, INTEGRATOR_KEY, integrator_specs};
 use super::{
-    CameraDoc, IntegratorKind, ObjectDoc, RenderSettings, SceneDoc, ShapeDoc, TransformDoc,
+    CameraDoc, EnvironmentDoc, IntegratorKind, ObjectDoc, RenderSettings, SceneDoc, ShapeDoc,
+    TransformDoc,
 };
 use crate::core::describe::toml_io::{invalid, read_params, triple, write_params};
 use crate::core::describe::{Kind, KindDoc};
@@ -122,7 +123,11 @@ impl SceneDoc {
         for (i, o) in raw.objects.iter().enumerate() {
             objects.push(object_from(o, &root.key("objects").index(i))?);
         }
-        Ok(SceneDoc { camera, render, materials, lights, objects })
+        let environment = match &raw.environment {
+            Some(t) => Some(EnvironmentDoc::from_table(t, &root.key("environment"))?),
+            None => None,
+        };
+        Ok(SceneDoc { camera, render, materials, lights, objects, environment })
     }
 
     /// The file schema for this document (what Save writes).
@@ -146,6 +151,7 @@ impl SceneDoc {
             materials: self.materials.iter().map(|(k, m)| (k.clone(), m.to_table())).collect(),
             lights: self.lights.iter().map(KindDoc::to_table).collect(),
             objects: self.objects.iter().map(object_to).collect(),
+            environment: self.environment.as_ref().map(EnvironmentDoc::to_table),
         }
     }
 

@@ -3,6 +3,7 @@
 //! the document and the code disagree (run it with `CAUSTIC_WRITE_KEY_TABLES=1` to rewrite
 //! the document's tables from the code).
 
+use super::environment::ENVIRONMENT;
 use super::render::COMMON;
 use crate::core::describe::doc_table::{kinds_tables, specs_table};
 use crate::core::integrator::IntegratorKind;
@@ -17,6 +18,7 @@ pub fn key_tables() -> Vec<(&'static str, String)> {
         ("integrators", kinds_tables::<IntegratorKind>("integrator")),
         ("materials", kinds_tables::<MaterialKind>("kind")),
         ("lights", kinds_tables::<LightKind>("kind")),
+        ("environment", specs_table(ENVIRONMENT)),
         ("objects", kinds_tables::<ShapeKind>("kind")),
     ]
 }

@@ -3,6 +3,7 @@
 //! `validate.rs`, and the bounds those checks enforce in [`limits`].
 
 mod convert;
+pub mod environment;
 pub mod key_tables;
 pub mod limits;
 pub mod render;
@@ -10,6 +11,7 @@ mod validate;
 
 pub use super::kernel::Kernel;
 pub use crate::core::sampler::SamplerKind;
+pub use environment::EnvironmentDoc;
 pub use limits::{MAX_DEPTH_LIMIT, MAX_IMAGE_SIDE, MAX_PHOTONS, PHOTON_BYTES};
 
 use super::shapes::ShapeKind;
@@ -26,6 +28,8 @@ pub struct SceneDoc {
     pub materials: BTreeMap<String, MaterialDoc>,
     pub lights: Vec<LightDoc>,
     pub objects: Vec<ObjectDoc>,
+    /// The `[environment]` table, if the file has one.
+    pub environment: Option<EnvironmentDoc>,
 }
 
 #[derive(Clone, Debug, PartialEq)]

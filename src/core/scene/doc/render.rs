@@ -20,8 +20,8 @@ pub static COMMON: &[Spec] = &[
         .invalidates(Stage::Aa)
         .doc("mean colour distance to the neighbours above which a pixel gets four more samples"),
     Spec::color("background", "Background", [0.0; 3])
-        .invalidates(Stage::Image)
-        .doc("radiance of rays that leave the scene"),
+        .invalidates(Stage::Scene)
+        .doc("radiance of rays that leave the scene: a constant environment light"),
     Spec::int("seed", "Seed", 1, 0, i64::MAX as u64)
         .invalidates(Stage::Photons)
         .doc("seed of every random stream"),

@@ -67,6 +67,16 @@ impl SceneDoc {
             l.validate(&root.key("lights").index(i))?;
         }
 
+        if let Some(env) = &self.environment {
+            let ep = root.key("environment");
+            env.validate(&ep)?;
+            if self.render.background.iter().any(|&c| c != 0.0) {
+                return Err(KeyError::new(
+                    rp.key("background"),
+                    "both render.background and [environment] give the light of rays that                      leave the scene: keep one (a constant [environment] color is the                      background)",
+                ));
+            }
+        }
         if self.objects.is_empty() {
             return Err(KeyError::new(root.key("objects"), "the scene has no objects"));
         }
