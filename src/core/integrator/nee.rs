@@ -163,13 +163,6 @@ pub fn emission_weight(scene: &Scene, bsdf_pdf: f32, from: Vec3, hit: &SurfaceHi
     }
 }
 
-/// The MIS weight of the environment's radiance that BSDF sampling found along the unit
-/// direction `d`, drawn with solid-angle density `bsdf_pdf`, against next-event estimation's
-/// density of the same direction.
-pub fn escape_weight(scene: &Scene, bsdf_pdf: f32, d: Vec3) -> f32 {
-    power_heuristic(bsdf_pdf, scene.lights.environment_pdf(d))
-}
-
 /// Whether `target` is visible from `hit`: a shadow ray from the hit point, offset to the
 /// side of the geometric normal `ng` that faces `dir`, stopping just short of the target.
 pub fn unoccluded(

@@ -8,7 +8,7 @@ use super::counters::RayCounter;
 use super::footprint::{CameraRay, DeltaBounce};
 use super::interface::Integrator;
 pub use super::nee::LightStrategy;
-use super::nee::{NextEvent, emission_weight, escape_weight};
+use super::nee::{NextEvent, emission_weight};
 use super::report::Report;
 use crate::core::describe::Description;
 use crate::core::sampler::{AnySampler, Sampler};
@@ -33,6 +33,20 @@ const ROULETTE_AFTER: u32 = 3;
 impl PathTracer {
     pub fn new(max_depth: u32) -> PathTracer {
         PathTracer { max_depth, strategy: LightStrategy::Mis }
+    }
+
+    /// The distant lights' radiance a ray leaving the scene along `d` finds, weighted as
+    /// [`Self::found_weight`] weights emission.
+    fn escaped(&self, scene: &Scene, d: Vec3, prev_delta: bool, prev_pdf: f32) -> Vec3 {
+        if scene.lights.distant().is_empty() {
+            return Vec3::ZERO;
+        }
+        match self.strategy {
+            _ if prev_delta => scene.lights.escaped(d),
+            LightStrategy::BsdfSamplingOnly => scene.lights.escaped(d),
+            LightStrategy::LightSamplingOnly => Vec3::ZERO,
+            LightStrategy::Mis => scene.lights.escaped_weighted(d, prev_pdf),
+        }
     }
 
     /// The weight of light that BSDF sampling found: 1 past a delta lobe (no light sample
@@ -73,11 +87,7 @@ impl Integrator for PathTracer {
         loop {
             counter.rays += 1;
             let Some(hit) = scene.geometry.intersect(&ray, f32::INFINITY) else {
-                if let Some(env) = scene.lights.environment() {
-                    let weight =
-                        self.found_weight(prev_delta, || escape_weight(scene, prev_pdf, ray.d));
-                    l += beta * env.radiance(ray.d) * weight;
-                }
+                l += beta * self.escaped(scene, ray.d, prev_delta, prev_pdf);
                 break;
             };
             let wo = -ray.d;

@@ -8,7 +8,7 @@
 
 use super::counters::RayCounter;
 use super::footprint::{CameraRay, DeltaBounce};
-use super::nee::{NextEvent, emission_weight, escape_weight};
+use super::nee::{NextEvent, emission_weight};
 use crate::core::geometry::SurfaceHit;
 use crate::core::material::bsdf::Shading;
 use crate::core::sampler::Sampler;
@@ -62,10 +62,13 @@ pub fn walk_to_diffuse(
         counter.rays += 1;
         let Some(hit) = scene.geometry.intersect(&ray, f32::INFINITY) else {
             if let Some(l) = emitted
-                && let Some(env) = scene.lights.environment()
+                && !scene.lights.distant().is_empty()
             {
-                let weight = glossy_from.map_or(1.0, |(pdf, _)| escape_weight(scene, pdf, ray.d));
-                *l += beta * env.radiance(ray.d) * weight;
+                let found = match glossy_from {
+                    Some((pdf, _)) => scene.lights.escaped_weighted(ray.d, pdf),
+                    None => scene.lights.escaped(ray.d),
+                };
+                *l += beta * found;
             }
             break;
         };

@@ -125,7 +125,7 @@ pub fn direct_delta_lights(
     let mut l = Vec3::ZERO;
     for light in &scene.lights.lights {
         // Area lights need the path tracer's sampling.
-        let Some(d) = light.delta_illumination(hit.p) else {
+        let Some(d) = light.whitted_illumination(hit.p) else {
             continue;
         };
         let (wi, dist2) = (d.wi, d.dist2);

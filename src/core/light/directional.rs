@@ -1,8 +1,12 @@
-//! A directional light (a sun without an angle): parallel rays of a given irradiance from
-//! outside the scene. Next-event estimation sees it as a delta direction; photons and light
-//! sub-paths leave a disc across the scene's bounding sphere (`scene_sphere.rs`), upstream,
-//! so its power is the irradiance times the disc's area (pbrt-v4's DistantLight, SmallVCM's
-//! DirectionalLight).
+//! A directional light (a sun): parallel rays of a given irradiance from outside the scene,
+//! or with an `angle`, a disc of the sky that angular radius wide, of uniform radiance, as
+//! bright in all as the irradiance says on a surface facing it (soft shadows). Without an
+//! angle next-event estimation sees it as a delta direction; with one it samples the disc's
+//! cone of directions, and rays that leave the scene into the cone see its radiance (weighted
+//! by MIS against that sample). Photons and light sub-paths leave a disc across the scene's
+//! bounding sphere (`scene_sphere.rs`), upstream, facing the sun's direction or one drawn
+//! from its cone, so its power is the irradiance (or the radiance times the cone's solid
+//! angle) times the disc's area (pbrt-v4's DistantLight, SmallVCM's DirectionalLight).
 
 use super::model::{DeltaIllumination, EmissionPoint, LightModel};
 use super::scene_sphere::SceneSphere;
@@ -10,11 +14,13 @@ use super::{Light, LightBuild, LightSample};
 use crate::core::color::luminance;
 use crate::core::describe::{Description, KeyError, KeyPath, Params, Range, Spec};
 use crate::core::geometry::Aabb;
+use crate::core::math::Frame;
 use glam::{Vec2, Vec3};
+use std::f32::consts::PI;
 
 pub static DESCRIPTION: Description<LightBuild> = Description::<LightBuild>::new(
     "directional",
-    "A distant light: parallel rays of the given irradiance (a sun without an angle).",
+    "A distant light (a sun): parallel rays of the given irradiance, or a disc of sky `angle` wide.",
     &[
         Spec::direction("direction", "Direction", [-0.3, -1.0, -0.2])
             .required()
@@ -25,47 +31,117 @@ pub static DESCRIPTION: Description<LightBuild> = Description::<LightBuild>::new
             .doc("on a surface facing the light"),
         Spec::float("angle", "Angle", 0.0, Range::NonNegative)
             .unit("degrees")
-            .slider(0.0, 0.0, 0.01)
-            .doc("angular radius; only 0 (a delta light) so far"),
+            .slider(0.0, 90.0, 0.01)
+            .doc("angular radius, at most 90 (the Sun's is 0.27); 0 = a delta light, hard shadows"),
     ],
     build,
 )
 .checked(check);
 
 fn check(p: &Params, path: &KeyPath) -> Result<(), KeyError> {
-    if p.f32("angle") != 0.0 {
+    let angle = p.f32("angle");
+    if angle > 90.0 {
         return Err(KeyError::new(
             path.key("angle"),
-            "a sun with an angle is not supported yet: only angle = 0, a delta light",
+            format!("a sun's angular radius is at most 90 degrees (a hemisphere), not {angle}"),
         ));
     }
     Ok(())
 }
 
 fn build(p: &Params) -> Light {
+    let direction = Vec3::from(p.triple("direction")).normalize();
+    let irradiance = Vec3::from(p.triple("irradiance"));
+    let angle = p.f32("angle");
     Light::Directional(DirectionalLight {
-        direction: Vec3::from(p.triple("direction")).normalize(),
-        irradiance: Vec3::from(p.triple("irradiance")),
+        direction,
+        irradiance,
         bounds: SceneSphere::default(),
+        disc: (angle > 0.0).then(|| SunDisc::new(-direction, angle.to_radians(), irradiance)),
     })
 }
 
-/// Parallel light travelling along `direction` (unit) with `irradiance` (W/m^2 on a surface
-/// facing it), shining on the sphere that bounds the scene.
+/// Light travelling along `direction` (unit) with `irradiance` (W/m^2 on a surface facing
+/// it), shining on the sphere that bounds the scene; from a disc of the sky if `disc`.
 #[derive(Clone, Debug)]
 pub struct DirectionalLight {
     pub direction: Vec3,
     pub irradiance: Vec3,
     pub bounds: SceneSphere,
+    pub disc: Option<SunDisc>,
+}
+
+/// A sun's disc in the sky: the directions within an angular radius of the one towards it,
+/// each bringing the same radiance, sampled uniformly over its cone.
+#[derive(Clone, Copy, Debug)]
+pub struct SunDisc {
+    frame: Frame,
+    /// 1 - cos of the angular radius, computed as 2 sin^2(angle / 2) so that a small sun
+    /// keeps its digits.
+    one_minus_cos: f32,
+    pub radiance: Vec3,
+}
+
+impl SunDisc {
+    /// The disc `angle` (radians, in (0, pi/2]) around the unit direction `towards`, whose
+    /// radiance gives `irradiance` on a surface facing it: L pi sin^2(angle) = E.
+    pub fn new(towards: Vec3, angle: f32, irradiance: Vec3) -> SunDisc {
+        let half = (0.5 * angle).sin();
+        let one_minus_cos = 2.0 * half * half;
+        let sin2 = one_minus_cos * (2.0 - one_minus_cos);
+        SunDisc {
+            frame: Frame::from_normal(towards),
+            one_minus_cos,
+            radiance: irradiance / (PI * sin2),
+        }
+    }
+
+    /// The solid-angle density of each direction of the cone.
+    pub fn pdf(&self) -> f32 {
+        1.0 / (2.0 * PI * self.one_minus_cos)
+    }
+
+    /// The cone's solid angle.
+    pub fn solid_angle(&self) -> f32 {
+        2.0 * PI * self.one_minus_cos
+    }
+
+    /// Whether the unit direction `d` looks into the disc.
+    pub fn contains(&self, d: Vec3) -> bool {
+        1.0 - d.dot(self.frame.n) <= self.one_minus_cos
+    }
+
+    /// A uniform direction of the cone for `u` in [0, 1)^2.
+    pub fn sample(&self, u: Vec2) -> Vec3 {
+        let t = u.x * self.one_minus_cos;
+        let (cos, sin) = (1.0 - t, (t * (2.0 - t)).max(0.0).sqrt());
+        let phi = 2.0 * PI * u.y;
+        self.frame.to_world(Vec3::new(sin * phi.cos(), sin * phi.sin(), cos))
+    }
+}
+
+impl DirectionalLight {
+    /// The density of the direction `wi` (towards the sun) of next-event estimation and
+    /// of emission (0 for a delta sun, whose direction no density describes).
+    fn direction_pdf(&self, wi: Vec3) -> f32 {
+        match &self.disc {
+            Some(disc) if disc.contains(wi) => disc.pdf(),
+            _ => 0.0,
+        }
+    }
 }
 
 impl LightModel for DirectionalLight {
     fn power(&self) -> f32 {
-        luminance(self.irradiance) * self.bounds.disc_area()
+        let flux = match &self.disc {
+            Some(disc) => luminance(disc.radiance) * disc.solid_angle(),
+            None => luminance(self.irradiance),
+        };
+        flux * self.bounds.disc_area()
     }
 
     fn is_delta(&self) -> bool {
-        true
+        self.disc.is_none()
     }
 
     fn is_finite(&self) -> bool {
@@ -77,6 +153,12 @@ impl LightModel for DirectionalLight {
     }
 
     fn delta_illumination(&self, p: Vec3) -> Option<DeltaIllumination> {
+        self.disc.is_none().then(|| self.whitted_illumination(p)).flatten()
+    }
+
+    /// A sun with an angle is seen by Whitted as its centre: its irradiance from one
+    /// direction, hard shadows.
+    fn whitted_illumination(&self, p: Vec3) -> Option<DeltaIllumination> {
         Some(DeltaIllumination {
             wi: -self.direction,
             target: self.bounds.beyond(p, -self.direction),
@@ -85,17 +167,56 @@ impl LightModel for DirectionalLight {
         })
     }
 
-    fn emission_point(&self, draw: &mut dyn FnMut() -> Vec2) -> EmissionPoint {
-        let x = self.bounds.point_on_disc(self.direction, draw());
-        EmissionPoint::distant(x, self.direction, self.bounds.disc_area())
+    /// A delta sun's one direction, or a direction of the disc's cone.
+    fn sample(&self, p: Vec3, u: Vec2) -> Option<LightSample> {
+        let Some(disc) = &self.disc else {
+            let d = self.delta_illumination(p)?;
+            return Some(LightSample {
+                wi: d.wi,
+                point: d.target,
+                radiance: d.intensity,
+                pdf: 1.0,
+                is_delta: true,
+                light: 0,
+            });
+        };
+        let wi = disc.sample(u);
+        Some(LightSample {
+            wi,
+            point: self.bounds.beyond(p, wi),
+            radiance: disc.radiance,
+            pdf: disc.pdf(),
+            is_delta: false,
+            light: 0,
+        })
     }
 
-    fn emission_direction(&self, _e: &EmissionPoint, _u: Vec2) -> (Vec3, f32) {
-        (self.direction, 1.0)
+    fn pdf(&self, p: Vec3, point: Vec3, _n: Vec3) -> f32 {
+        self.direction_pdf((point - p).normalize_or_zero())
+    }
+
+    fn arriving(&self, d: Vec3) -> Vec3 {
+        match &self.disc {
+            Some(disc) if disc.contains(d) => disc.radiance,
+            _ => Vec3::ZERO,
+        }
+    }
+
+    fn emission_point(&self, draw: &mut dyn FnMut() -> Vec2) -> EmissionPoint {
+        let w = self.disc.map_or(self.direction, |disc| -disc.sample(draw()));
+        let x = self.bounds.point_on_disc(w, draw());
+        EmissionPoint::distant(x, w, self.bounds.disc_area())
+    }
+
+    fn emission_direction(&self, e: &EmissionPoint, _u: Vec2) -> (Vec3, f32) {
+        (e.w, 1.0)
     }
 
     fn photon_flux(&self, e: &EmissionPoint) -> Vec3 {
-        self.irradiance * e.inv_pdf_area
+        match &self.disc {
+            Some(disc) => disc.radiance * (e.inv_pdf_area / disc.pdf()),
+            None => self.irradiance * e.inv_pdf_area,
+        }
     }
 
     fn aimable(&self) -> bool {
@@ -106,13 +227,18 @@ impl LightModel for DirectionalLight {
         None
     }
 
-    /// The disc's area density; the direction is a delta.
+    /// The disc's area density, times the cone's direction density for a sun with an angle
+    /// (a delta sun's direction takes none).
     fn vcm_emission(&self, e: &EmissionPoint, _cos: f32, choice: f32) -> (Vec3, f32) {
-        (self.irradiance, choice / e.inv_pdf_area)
+        match &self.disc {
+            Some(disc) => (disc.radiance, choice * disc.pdf() / e.inv_pdf_area),
+            None => (self.irradiance, choice / e.inv_pdf_area),
+        }
     }
 
-    fn emission_pdf(&self, choice: f32, _cos: f32, _wi: Vec3) -> f32 {
-        choice / self.bounds.disc_area()
+    fn emission_pdf(&self, choice: f32, _cos: f32, wi: Vec3) -> f32 {
+        let direction = if self.disc.is_some() { self.direction_pdf(wi) } else { 1.0 };
+        choice * direction / self.bounds.disc_area()
     }
 
     fn vcm_illumination(&self, ls: &LightSample, _d2: f32) -> (Vec3, f32, f32) {
@@ -132,6 +258,7 @@ mod tests {
             direction: Vec3::new(0.0, -1.0, 0.0),
             irradiance: Vec3::splat(3.0),
             bounds: SceneSphere::default(),
+            disc: None,
         };
         d.cover(Aabb::from_points(&[Vec3::new(-1.0, 0.0, -1.0), Vec3::new(1.0, 2.0, 1.0)]));
         d

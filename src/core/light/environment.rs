@@ -3,9 +3,12 @@
 //! `envmap` (`math/equirect.rs`) and turned by a rotation, scaled by an intensity. Its
 //! directions are importance-sampled by a piecewise-constant density over the image's
 //! texels (`math/piecewise.rs`), each weighted by its luminance and its row's sin(theta), as
-//! pbrt-v4's `ImageInfiniteLight`. The radiance is read bilinearly (wrapping around the
-//! horizon, clamped at the poles), so a texel's weight is the brightest luminance of the
-//! texels its reads blend with: wherever the radiance is not zero the density is not.
+//! pbrt-v4's `ImageInfiniteLight`. The radiance is read bilinearly as Mitsuba 3.9 reads it:
+//! across, texel x is centred at u = (x + 0.5) / width, wrapping around; down, row y lies at
+//! v = y / (height - 1), the top row at the north pole and the bottom row at the south (a
+//! texel-centred read instead moves a sun half a row, which on a 64-row sky moved a floor's
+//! mean by 1.5%). A texel's weight is the brightest luminance of the texels its reads blend
+//! with: wherever the radiance is not zero the density is not.
 //! Photons and light sub-paths from it leave a disc across the scene's bounding sphere,
 //! facing a direction drawn by the same density (`scene_sphere.rs`).
 
@@ -17,7 +20,6 @@ use crate::core::geometry::Aabb;
 use crate::core::math::equirect::{direction_of, solid_angle_pdf, uv_of};
 use crate::core::math::piecewise::Piecewise2D;
 use glam::{Mat3, Vec2, Vec3};
-use std::f32::consts::PI;
 
 /// The rows of a constant environment's image.
 const CONSTANT_ROWS: usize = 64;
@@ -127,11 +129,12 @@ impl EnvironmentMap {
         solid_angle_pdf(self.distribution.pdf(uv_of(local)), sin_theta)
     }
 
-    /// The bilinear read at `uv` (v down from the top row), wrapping in u, clamped in v.
+    /// The bilinear read at `uv` (v down from the top row): texels centred across and
+    /// wrapping, rows from pole to pole down.
     fn lookup(&self, uv: Vec2) -> Vec3 {
         let (w, h) = (self.width as i64, self.height as i64);
         let x = uv.x * w as f32 - 0.5;
-        let y = (uv.y * h as f32 - 0.5).clamp(0.0, (h - 1) as f32);
+        let y = (uv.y * (h - 1) as f32).clamp(0.0, (h - 1) as f32);
         let (x0, y0) = (x.floor(), y.floor());
         let (fx, fy) = (x - x0, y - y0);
         let (x0, y0) = (x0 as i64, y0 as i64);
@@ -167,6 +170,10 @@ impl LightModel for EnvironmentMap {
             is_delta: false,
             light: 0,
         })
+    }
+
+    fn arriving(&self, d: Vec3) -> Vec3 {
+        self.radiance(d)
     }
 
     /// The density of the direction from `p` to `point` (`n` is not read).
@@ -214,17 +221,38 @@ impl LightModel for EnvironmentMap {
     }
 }
 
-/// The luminance integrated over the sphere, each texel's over the solid angle of its
-/// cell (its row's band of the sphere, split among the row's texels).
+/// The luminance of the bilinear read integrated over the sphere: each texel's tent
+/// integrates to 1 / width across; down, each row's tent (around v = y / (height - 1))
+/// against the solid angle 2 pi^2 sin(pi v) dv, by a midpoint rule.
 fn luminance_integral(texels: &[Vec3], width: usize, height: usize) -> f32 {
-    (0..height)
+    const STEPS: usize = 64;
+    let row_weight = |y: usize| -> f64 {
+        if height == 1 {
+            return 4.0 * std::f64::consts::PI;
+        }
+        let spacing = 1.0 / (height - 1) as f64;
+        let centre = y as f64 * spacing;
+        (0..2 * STEPS)
+            .map(|k| {
+                let v = centre + ((k as f64 + 0.5) / STEPS as f64 - 1.0) * spacing;
+                let tent = 1.0 - ((v - centre) / spacing).abs();
+                let inside = (0.0..=1.0).contains(&v);
+                if inside { tent * (std::f64::consts::PI * v).sin() } else { 0.0 }
+            })
+            .sum::<f64>()
+            * (spacing / STEPS as f64)
+            * 2.0
+            * std::f64::consts::PI
+            * std::f64::consts::PI
+    };
+    let total: f64 = (0..height)
         .map(|y| {
-            let band =
-                (PI * y as f32 / height as f32).cos() - (PI * (y + 1) as f32 / height as f32).cos();
-            let row: f32 = texels[y * width..(y + 1) * width].iter().map(|&t| luminance(t)).sum();
-            row * band * 2.0 * PI / width as f32
+            let row: f64 =
+                texels[y * width..(y + 1) * width].iter().map(|&t| luminance(t) as f64).sum();
+            row * row_weight(y) / width as f64
         })
-        .sum()
+        .sum();
+    total as f32
 }
 
 /// Each texel's sampling weight: the brightest luminance among it and its eight neighbours
@@ -252,6 +280,32 @@ mod tests {
     use super::*;
     use crate::core::math::Pcg32;
     use crate::core::math::sampling::uniform_sphere;
+    use std::f32::consts::PI;
+
+    /// The read is Mitsuba 3.9's: these values are what its `envmap` plugin's `eval` gave
+    /// for an 8 x 4 image whose texel (x, y) holds (x + 1, 10 (y + 1), 1), at the same
+    /// directions (texels centred across, wrapping; rows from pole to pole down).
+    #[test]
+    fn the_bilinear_read_is_mitsubas() {
+        let texels = (0..4)
+            .flat_map(|y| {
+                (0..8).map(move |x| Vec3::new(x as f32 + 1.0, 10.0 * (y as f32 + 1.0), 1.0))
+            })
+            .collect();
+        let env = EnvironmentMap::new(8, 4, texels, 1.0, Mat3::IDENTITY).unwrap();
+        let at = |u: f32, v: f32| env.radiance(direction_of(Vec2::new(u, v)).0);
+        for (u, v, want) in [
+            (0.0, 0.5, Vec3::new(4.5, 25.0, 1.0)),
+            (0.5 / 8.0, 0.5, Vec3::new(1.0, 25.0, 1.0)),
+            (1.0 / 8.0, 0.5, Vec3::new(1.5, 25.0, 1.0)),
+            (1.5 / 8.0, 0.125, Vec3::new(2.0, 13.75, 1.0)),
+            (1.5 / 8.0, 1.0 / 3.0, Vec3::new(2.0, 20.0, 1.0)),
+            (1.5 / 8.0, 0.875, Vec3::new(2.0, 36.25, 1.0)),
+        ] {
+            let got = at(u, v);
+            assert!((got - want).abs().max_element() < 1e-3, "({u}, {v}): {got} against {want}");
+        }
+    }
 
     /// The integral of `f` over the sphere, by a midpoint rule over a 1024 x 512 image of
     /// directions (2 pi^2 sin(theta) du dv each).

@@ -5,6 +5,7 @@
 use super::{EnvironmentMap, Light, LightSample, SphereLight, TriangleLight};
 use crate::core::geometry::{Aabb, PrimRef, Shapes, SurfaceHit};
 use crate::core::material::Material;
+use crate::core::math::sampling::power_heuristic;
 use glam::{Vec2, Vec3};
 
 /// The scene's lights with their selection distribution.
@@ -19,6 +20,9 @@ pub struct Lights {
     triangle_light: Vec<u32>,
     /// Light index of the environment, if the scene has one.
     environment: Option<usize>,
+    /// The distant lights a ray that leaves the scene can see (the environment, suns with
+    /// an angle): none in most scenes, so escaping rays cost nothing there.
+    distant: Vec<usize>,
 }
 
 const NONE: u32 = u32::MAX;
@@ -90,7 +94,10 @@ impl Lights {
                 (acc / total.max(f64::MIN_POSITIVE)) as f32
             })
             .collect();
-        Lights { lights, cdf, probability, sphere_light, triangle_light, environment }
+        let distant = (0..lights.len())
+            .filter(|&i| !lights[i].is_finite() && !lights[i].is_delta())
+            .collect();
+        Lights { lights, cdf, probability, sphere_light, triangle_light, environment, distant }
     }
 
     /// The environment, if the scene has one.
@@ -101,24 +108,33 @@ impl Lights {
         }
     }
 
-    /// The light index of the environment, if the scene has one.
-    pub fn environment_index(&self) -> Option<usize> {
-        self.environment
+    /// The distant lights that escaping rays see, by light index.
+    pub fn distant(&self) -> &[usize] {
+        &self.distant
     }
 
-    /// The radiance a ray leaving the scene along the unit direction `d` finds.
+    /// The radiance a ray leaving the scene along the unit direction `d` finds: the
+    /// environment's, and a sun's where `d` looks into its disc.
     pub fn escaped(&self, d: Vec3) -> Vec3 {
-        self.environment().map_or(Vec3::ZERO, |e| e.radiance(d))
+        self.distant.iter().map(|&i| self.lights[i].arriving(d)).sum()
     }
 
-    /// Solid-angle density with which next-event estimation samples the direction `d` of
-    /// the environment: including its choice, unless every light is sampled.
-    pub fn environment_pdf(&self, d: Vec3) -> f32 {
-        let (Some(i), Some(e)) = (self.environment, self.environment()) else {
-            return 0.0;
-        };
-        let choice = if self.samples_each() { 1.0 } else { self.probability[i] };
-        choice * e.direction_pdf(d)
+    /// The same, each light's share weighted by the power heuristic against next-event
+    /// estimation's density of `d` (with the light's choice, unless every light is
+    /// sampled), for a ray that BSDF sampling drew with solid-angle density `bsdf_pdf`.
+    pub fn escaped_weighted(&self, d: Vec3, bsdf_pdf: f32) -> Vec3 {
+        let choice = |i: usize| if self.samples_each() { 1.0 } else { self.probability[i] };
+        self.distant
+            .iter()
+            .map(|&i| {
+                let l = self.lights[i].arriving(d);
+                if l == Vec3::ZERO {
+                    return l;
+                }
+                let light_pdf = choice(i) * self.lights[i].pdf(Vec3::ZERO, d, Vec3::ZERO);
+                l * power_heuristic(bsdf_pdf, light_pdf)
+            })
+            .sum()
     }
 
     pub fn is_empty(&self) -> bool {

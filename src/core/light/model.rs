@@ -84,6 +84,18 @@ pub trait LightModel {
         None
     }
 
+    /// What Whitted's direct light reads: a delta light's illumination, and a sun with an
+    /// angle's as if it had none.
+    fn whitted_illumination(&self, p: Vec3) -> Option<DeltaIllumination> {
+        self.delta_illumination(p)
+    }
+
+    /// The radiance a distant light that is not a delta (the environment, a sun with an
+    /// angle) sends along the unit direction `d` to a ray that leaves the scene that way.
+    fn arriving(&self, _d: Vec3) -> Vec3 {
+        Vec3::ZERO
+    }
+
     /// Next-event estimation's sample of a point seen from `p`; the pdf is the point's
     /// alone (no choice of the light). A delta light's is its illumination.
     fn sample(&self, p: Vec3, _u: Vec2) -> Option<LightSample> {

@@ -92,13 +92,13 @@ pub fn emission_pdf(scene: &Scene, light: usize, cos: f32, wi: Vec3) -> f32 {
     scene.lights.lights[light].emission_pdf(scene.lights.probability(light), cos, wi)
 }
 
-/// For a camera path escaping along `d` to the environment: next-event estimation's density
-/// of that direction (the choice with it; a distant light's area density is its solid-angle
-/// one) and emission's density of the reverse direction; None without an environment.
-pub fn escape_pdfs(scene: &Scene, d: Vec3) -> Option<(f32, f32)> {
-    let (light, env) = (scene.lights.environment_index()?, scene.lights.environment()?);
-    let direct = scene.lights.probability(light) * env.direction_pdf(d);
-    Some((direct, emission_pdf(scene, light, 1.0, d)))
+/// For a camera path escaping along `d` to the distant light `light` (the environment, a
+/// sun with an angle): next-event estimation's density of that direction (the choice with
+/// it; a distant light's area density is its solid-angle one) and emission's density of the
+/// reverse direction.
+pub fn escape_pdfs(scene: &Scene, light: usize, d: Vec3) -> (f32, f32) {
+    let direct = scene.lights.pdf_chosen(light, Vec3::ZERO, d, Vec3::ZERO);
+    (direct, emission_pdf(scene, light, 1.0, d))
 }
 
 /// A next-event sample of a light seen from a camera vertex.

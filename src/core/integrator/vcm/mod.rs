@@ -224,10 +224,14 @@ impl Pass<'_> {
         loop {
             counter.rays += 1;
             let Some(hit) = scene.geometry.intersect(&s.ray, f32::INFINITY) else {
-                if let Some(env) = scene.lights.environment() {
+                for &i in scene.lights.distant() {
                     let d = s.ray.d;
-                    let weight = self.found_weight(&s, || lights::escape_pdfs(scene, d));
-                    l += s.throughput * env.radiance(d) * weight;
+                    let radiance = scene.lights.lights[i].arriving(d);
+                    if radiance != Vec3::ZERO {
+                        let weight =
+                            self.found_weight(&s, || Some(lights::escape_pdfs(scene, i, d)));
+                        l += s.throughput * radiance * weight;
+                    }
                 }
                 break;
             };
