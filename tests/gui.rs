@@ -234,3 +234,40 @@ fn the_status_bar_shows_the_textures_memory() {
     assert_eq!(t.files, 3);
     h.get_by_label_contains(&format!("textures {:.1} MiB", t.mebibytes()));
 }
+
+/// The Environment panel adds a sky (the background becomes its colour, one light) and
+/// edits its intensity; a sun added from the Lights panel is turned by its elevation slider.
+#[test]
+fn the_environment_and_the_suns_angles_are_edited_in_the_panels() {
+    let mut h = harness();
+    let background = h.state().editor.doc.render.background;
+    h.get_by_label("Environment").click();
+    h.step();
+    h.get_by_label("Add environment").click();
+    h.step();
+    h.step();
+    let ed = &h.state().editor;
+    let env = ed.doc.environment.as_ref().expect("an environment");
+    assert_eq!(env.color(), background);
+    assert_eq!(ed.doc.render.background, [0.0; 3]);
+    assert!(ed.session.doc().environment.is_some(), "the session renders it");
+    h.get_by_role_and_label(egui::accesskit::Role::SpinButton, "Intensity")
+        .set_value_accesskit(2.5);
+    h.step();
+    h.step();
+    let intensity = h.state().editor.doc.environment.as_ref().map(|e| e.intensity());
+    assert_eq!(intensity, Some(2.5));
+
+    h.get_by_label("Lights").click();
+    h.step();
+    h.get_by_label("Add directional light").click();
+    h.step();
+    h.step();
+    h.get_by_role_and_label(egui::accesskit::Role::Slider, "Sun elevation")
+        .set_value_accesskit(60.0);
+    h.step();
+    h.step();
+    let sun = h.state().editor.doc.lights.last().expect("the sun").params.triple("direction");
+    let y = sun[1] / (sun[0] * sun[0] + sun[1] * sun[1] + sun[2] * sun[2]).sqrt();
+    assert!((y + 60f32.to_radians().sin()).abs() < 1e-3, "{sun:?}");
+}

@@ -10,6 +10,7 @@ pub mod frame_profile;
 pub mod panels;
 pub mod params_editor;
 pub mod picker;
+pub mod sky_editor;
 pub mod ui;
 pub mod viewport;
 

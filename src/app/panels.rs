@@ -1,9 +1,11 @@
 //! The side panel: the scene tree and the editors for objects (transforms, quadric
-//! coefficients with presets), materials, lights, camera and render settings. Widgets edit a
+//! coefficients with presets), materials, lights, the environment (`sky_editor.rs`), camera
+//! and render settings. Widgets edit a
 //! copy of the document; a change becomes one edit of the editor (a drag, one undo step).
 
 use super::editor::Editor;
 use super::params_editor::{params_editor, vec3};
+use super::sky_editor::{environment_editor, sun_angles_editor};
 use crate::core::describe::{ParamType, Value};
 use crate::core::light::LightKind;
 use crate::core::scene::SceneDoc;
@@ -15,14 +17,20 @@ use crate::core::scene::doc::{
 use crate::core::scene::presets::QUADRIC_PRESETS;
 use crate::core::scene::shapes::ShapeKind;
 
-/// A texture file the user asked to pick for a material's file parameter (the dialog runs
-/// off the UI thread).
-pub struct TextureRequest {
-    pub material: String,
+/// An image file the user asked to pick for a file parameter (the dialog runs off the UI
+/// thread): a material's texture, or the environment's sky.
+pub struct FileRequest {
+    pub owner: FileOwner,
     pub key: &'static str,
 }
 
-pub fn side_panel(ui: &mut egui::Ui, editor: &mut Editor) -> Option<TextureRequest> {
+/// Whose file parameter a [`FileRequest`] sets.
+pub enum FileOwner {
+    Material(String),
+    Environment,
+}
+
+pub fn side_panel(ui: &mut egui::Ui, editor: &mut Editor) -> Option<FileRequest> {
     let mut doc = editor.doc.clone();
     let mut request = None;
     let mut selected = editor.selected_object;
@@ -51,6 +59,11 @@ pub fn side_panel(ui: &mut egui::Ui, editor: &mut Editor) -> Option<TextureReque
         egui::CollapsingHeader::new("Lights")
             .default_open(false)
             .show(ui, |ui| lights_editor(ui, &mut doc));
+        egui::CollapsingHeader::new("Environment").default_open(false).show(ui, |ui| {
+            if let Some(key) = environment_editor(ui, &mut doc) {
+                request = Some(FileRequest { owner: FileOwner::Environment, key });
+            }
+        });
         egui::CollapsingHeader::new("Camera")
             .default_open(true)
             .show(ui, |ui| camera_editor(ui, &mut doc));
@@ -183,7 +196,7 @@ fn object_editor(ui: &mut egui::Ui, doc: &mut SceneDoc, i: usize) {
     }
 }
 
-fn material_editor(ui: &mut egui::Ui, doc: &mut SceneDoc, name: &str) -> Option<TextureRequest> {
+fn material_editor(ui: &mut egui::Ui, doc: &mut SceneDoc, name: &str) -> Option<FileRequest> {
     let m = doc.materials.get_mut(name)?;
     ui.label(egui::RichText::new(format!("Material \"{name}\"")).strong());
     let mut kind = m.kind;
@@ -197,7 +210,7 @@ fn material_editor(ui: &mut egui::Ui, doc: &mut SceneDoc, name: &str) -> Option<
     }
     let specs = m.kind.description().params;
     params_editor(ui, specs, &mut m.params)
-        .map(|pick| TextureRequest { material: name.to_string(), key: pick.0 })
+        .map(|pick| FileRequest { owner: FileOwner::Material(name.to_string()), key: pick.0 })
 }
 
 fn lights_editor(ui: &mut egui::Ui, doc: &mut SceneDoc) {
@@ -206,6 +219,9 @@ fn lights_editor(ui: &mut egui::Ui, doc: &mut SceneDoc) {
         ui.push_id(i, |ui| {
             ui.label(format!("{} light {i}", title(l.kind_name())));
             params_editor(ui, l.kind.description().params, &mut l.params);
+            if l.kind == LightKind::Directional {
+                sun_angles_editor(ui, &mut l.params);
+            }
             if ui.button("Remove").clicked() {
                 remove = Some(i);
             }

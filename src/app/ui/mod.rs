@@ -5,7 +5,7 @@
 mod menu;
 
 use super::editor::{Editor, StopAt, default_recovery_path};
-use super::panels::{TextureRequest, side_panel};
+use super::panels::{FileOwner, FileRequest, side_panel};
 use super::viewport::{Overlay, Viewport};
 use crate::core::describe::Value;
 use crate::core::image_io::write_image;
@@ -17,7 +17,7 @@ enum Chosen {
     Open(PathBuf),
     SaveAs(PathBuf),
     Export(PathBuf),
-    Texture(TextureRequest, PathBuf),
+    File(FileRequest, PathBuf),
     /// A scene file read and compiled on a loader thread.
     Loaded(PathBuf, Box<Result<(crate::core::scene::SceneDoc, crate::core::scene::Scene), String>>),
     /// A reference image, read on the dialog's thread.
@@ -227,16 +227,20 @@ impl CausticApp {
         });
     }
 
-    fn texture_dialog(&self, request: TextureRequest) {
+    fn file_dialog(&self, request: FileRequest) {
         let mailbox = self.mailbox();
         let dir = self.editor.base_dir.clone();
+        let extensions: &[&str] = match request.owner {
+            FileOwner::Material(_) => &["png", "jpg", "jpeg"],
+            FileOwner::Environment => &["exr", "hdr", "png", "jpg", "jpeg"],
+        };
         std::thread::spawn(move || {
             if let Some(p) = rfd::FileDialog::new()
                 .set_directory(&dir)
-                .add_filter("image", &["png", "jpg", "jpeg"])
+                .add_filter("image", extensions)
                 .pick_file()
             {
-                mailbox.send(Chosen::Texture(request, p));
+                mailbox.send(Chosen::File(request, p));
             }
         });
     }
@@ -311,13 +315,22 @@ impl CausticApp {
                 }
                 Chosen::Export(p) => self.export(&p),
                 Chosen::Reference(loaded) => self.use_reference(loaded),
-                Chosen::Texture(request, p) => {
-                    let file = p.to_string_lossy().to_string();
+                Chosen::File(request, p) => {
+                    let file = Value::File(Some(p.to_string_lossy().to_string()));
                     self.editor.edit(|d| {
-                        if let Some(m) = d.materials.get_mut(&request.material)
-                            && m.params.get(request.key).is_some()
+                        let params = match &request.owner {
+                            FileOwner::Material(name) => {
+                                d.materials.get_mut(name).map(|m| &mut m.params)
+                            }
+                            FileOwner::Environment => d.environment.as_mut().map(|e| &mut e.params),
+                        };
+                        if let Some(params) = params
+                            && params.get(request.key).is_some()
                         {
-                            m.params.set(request.key, Value::File(Some(file)));
+                            params.set(request.key, file);
+                            if request.key == "image" {
+                                params.set("color", Value::Unset);
+                            }
                         }
                     });
                 }
@@ -490,7 +503,7 @@ impl CausticApp {
         egui::Panel::bottom("status").show(ui, |ui| self.status(ui, &shown));
         egui::Panel::left("scene").resizable(true).default_size(360.0).show(ui, |ui| {
             if let Some(r) = side_panel(ui, &mut self.editor) {
-                self.texture_dialog(r);
+                self.file_dialog(r);
             }
         });
         egui::CentralPanel::default().show(ui, |ui| self.viewport.show(ui, &mut self.editor, snap));
