@@ -106,6 +106,36 @@ fn each_strategy_of_the_path_tracer_finds_the_same_sky() {
     assert_agrees("BSDF sampling", &img, &reference, 0.02, 0.06);
 }
 
+/// Importance sampling pays: under the sky with its sun, the path tracer's relMSE at equal
+/// samples (equal rays, and so about equal time) is at most a third of what the same sky
+/// sampled uniformly over the sphere gives.
+#[test]
+fn importance_sampling_the_sky_beats_uniform_directions() {
+    use caustic::core::light::Light;
+    use caustic::core::metrics::compare;
+    let scene = sky_floor();
+    let reference = render_with(&scene, IntegratorKind::Path, 4096, 1).0.image();
+    let timed = |scene: &Scene| {
+        let t = std::time::Instant::now();
+        let img = render_with(scene, IntegratorKind::Path, 64, 2).0.image();
+        (compare(&img, &reference).unwrap().rel_mse, t.elapsed().as_secs_f64())
+    };
+    let (importance, t_importance) = timed(&scene);
+    let mut uniform = sky_floor();
+    for l in &mut uniform.lights.lights {
+        if let Light::Environment(e) = l {
+            *e = e.clone().sampled_uniformly();
+        }
+    }
+    let (uniform_err, t_uniform) = timed(&uniform);
+    println!(
+        "sky_floor, 64 spp: relMSE {importance:.3e} in {t_importance:.2} s importance-sampled, \
+         {uniform_err:.3e} in {t_uniform:.2} s uniform: {:.1}x",
+        uniform_err / importance
+    );
+    assert!(importance * 3.0 < uniform_err, "{importance} against uniform {uniform_err}");
+}
+
 /// Photons and light sub-paths leave the sky from a disc across the scene: photon mapping,
 /// SPPM and VCM agree with the path tracer under the image sky.
 #[test]

@@ -91,6 +91,19 @@ impl EnvironmentMap {
         })
     }
 
+    /// The same sky sampled uniformly over the sphere (each row weighted by sin(theta)
+    /// alone): what importance sampling is measured against.
+    pub fn sampled_uniformly(mut self) -> EnvironmentMap {
+        let weights: Vec<f32> = (0..self.height)
+            .flat_map(|y| {
+                let theta = (y as f32 + 0.5) / self.height as f32 * std::f32::consts::PI;
+                std::iter::repeat_n(theta.sin(), self.width)
+            })
+            .collect();
+        self.distribution = Piecewise2D::new(&weights, self.width, self.height);
+        self
+    }
+
     /// The luminance of the radiance integrated over the sphere of directions.
     pub fn luminance_integral(&self) -> f32 {
         self.luminance_integral
