@@ -14,7 +14,8 @@ pub fn environment_editor(ui: &mut egui::Ui, doc: &mut SceneDoc) -> Option<&'sta
     let Some(env) = &mut doc.environment else {
         ui.label("No environment: rays that leave the scene find the background.");
         if ui.button("Add environment").clicked() {
-            // The background becomes the environment's colour: the same light, one table.
+            // A background becomes the environment's colour (the same light, one table);
+            // with none, the sky starts white, of radiance 1.
             let mut env = EnvironmentDoc::default();
             let background = std::mem::take(&mut doc.render.background);
             if background != [0.0; 3] {
@@ -26,6 +27,10 @@ pub fn environment_editor(ui: &mut egui::Ui, doc: &mut SceneDoc) -> Option<&'sta
     };
     let pick = params_editor(ui, ENVIRONMENT, &mut env.params).map(|p| p.0);
     if ui.button("Remove environment").clicked() {
+        // A constant sky goes back to the background it may have come from.
+        if env.image().is_none() && env.params.is_set("color") {
+            doc.render.background = env.color().map(|x| x * env.intensity());
+        }
         doc.environment = None;
     }
     pick

@@ -57,7 +57,7 @@ fn build(p: &Params) -> Light {
         direction,
         irradiance,
         bounds: SceneSphere::default(),
-        disc: (angle > 0.0).then(|| SunDisc::new(-direction, angle.to_radians(), irradiance)),
+        disc: SunDisc::new(-direction, angle.to_radians(), irradiance),
     })
 }
 
@@ -83,17 +83,19 @@ pub struct SunDisc {
 }
 
 impl SunDisc {
-    /// The disc `angle` (radians, in (0, pi/2]) around the unit direction `towards`, whose
-    /// radiance gives `irradiance` on a surface facing it: L pi sin^2(angle) = E.
-    pub fn new(towards: Vec3, angle: f32, irradiance: Vec3) -> SunDisc {
+    /// The disc `angle` (radians, at most pi/2) around the unit direction `towards`, whose
+    /// radiance gives `irradiance` on a surface facing it: L pi sin^2(angle) = E. None for
+    /// an angle so small (or 0) that its radiance would not be a finite number: a delta sun.
+    pub fn new(towards: Vec3, angle: f32, irradiance: Vec3) -> Option<SunDisc> {
         let half = (0.5 * angle).sin();
         let one_minus_cos = 2.0 * half * half;
         let sin2 = one_minus_cos * (2.0 - one_minus_cos);
-        SunDisc {
+        let radiance = irradiance / (PI * sin2);
+        (one_minus_cos > 0.0 && radiance.is_finite()).then(|| SunDisc {
             frame: Frame::from_normal(towards),
             one_minus_cos,
-            radiance: irradiance / (PI * sin2),
-        }
+            radiance,
+        })
     }
 
     /// The solid-angle density of each direction of the cone.
@@ -106,9 +108,10 @@ impl SunDisc {
         2.0 * PI * self.one_minus_cos
     }
 
-    /// Whether the unit direction `d` looks into the disc.
+    /// Whether the unit direction `d` looks into the disc: |d - n|^2 = 2 (1 - cos), which
+    /// keeps its digits for a disc far narrower than 1 - cos can tell from 1 in f32.
     pub fn contains(&self, d: Vec3) -> bool {
-        1.0 - d.dot(self.frame.n) <= self.one_minus_cos
+        (d - self.frame.n).length_squared() <= 2.0 * self.one_minus_cos
     }
 
     /// A uniform direction of the cone for `u` in [0, 1)^2.
@@ -285,5 +288,25 @@ mod tests {
         assert!((t - p).normalize().dot(Vec3::Y) > 0.99999);
         assert!((t - b.center).length() > b.radius);
         assert!((b.disc_area() - PI * 3.0).abs() < 1e-4);
+    }
+
+    /// A sun a hundredth of a degree wide keeps its cone: its samples lie in it and a
+    /// direction twice as far out does not (1 - cos would round to 0 in f32 there); a sun
+    /// too small for a finite radiance is a delta one.
+    #[test]
+    fn a_tiny_sun_keeps_its_cone() {
+        let angle = 0.01f32.to_radians();
+        let disc = SunDisc::new(Vec3::Y, angle, Vec3::ONE).expect("a disc");
+        let frame = Frame::from_normal(Vec3::Y);
+        for i in 0..256 {
+            let u = Vec2::new((i % 16) as f32 / 16.0 + 0.03, (i / 16) as f32 / 16.0 + 0.03);
+            assert!(disc.contains(disc.sample(u)));
+        }
+        let out = frame.to_world(Vec3::new((2.0 * angle).sin(), 0.0, (2.0 * angle).cos()));
+        let edge = frame.to_world(Vec3::new((0.9 * angle).sin(), 0.0, (0.9 * angle).cos()));
+        assert!(!disc.contains(out) && disc.contains(edge));
+        let e = disc.radiance.x * PI * angle.sin() * angle.sin();
+        assert!((e - 1.0).abs() < 1e-3, "irradiance {e}");
+        assert!(SunDisc::new(Vec3::Y, 1e-30, Vec3::ONE).is_none());
     }
 }

@@ -65,8 +65,14 @@ impl EnvironmentMap {
                 "an environment's intensity must be finite and not negative, not {intensity}"
             ));
         }
-        if width == 0 || height == 0 || texels.len() != width * height {
+        if width == 0 || height == 0 {
             return Err(format!("an environment image of {width} x {height} texels is empty"));
+        }
+        if texels.len() != width * height {
+            return Err(format!(
+                "an environment image of {width} x {height} texels holds {} texels",
+                texels.len()
+            ));
         }
         if let Some(i) = texels.iter().position(|t| !t.is_finite() || t.min_element() < 0.0) {
             return Err(format!(
@@ -78,6 +84,14 @@ impl EnvironmentMap {
             ));
         }
         let texels: Vec<Vec3> = texels.into_iter().map(|t| t * intensity).collect();
+        if let Some(i) = texels.iter().position(|t| !t.is_finite()) {
+            return Err(format!(
+                "texel ({}, {}) of the environment image times the intensity {intensity} is \
+                 not finite",
+                i % width,
+                i / width
+            ));
+        }
         let weights = sampling_weights(&texels, width, height);
         Ok(EnvironmentMap {
             luminance_integral: luminance_integral(&texels, width, height),
@@ -444,6 +458,9 @@ mod tests {
         assert!(e.contains("texel (1, 1)"), "{e}");
         texels[4] = Vec3::new(1.0, -1.0, 1.0);
         assert!(EnvironmentMap::new(3, 2, texels, 1.0, Mat3::IDENTITY).is_err());
+        let e =
+            EnvironmentMap::new(1, 1, vec![Vec3::splat(1e30)], 1e10, Mat3::IDENTITY).unwrap_err();
+        assert!(e.contains("not finite"), "{e}");
         for intensity in [-1.0, f32::NAN] {
             assert!(EnvironmentMap::new(1, 1, vec![Vec3::ONE], intensity, Mat3::IDENTITY).is_err());
         }

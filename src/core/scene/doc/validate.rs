@@ -73,7 +73,8 @@ impl SceneDoc {
             if self.render.background.iter().any(|&c| c != 0.0) {
                 return Err(KeyError::new(
                     rp.key("background"),
-                    "both render.background and [environment] give the light of rays that                      leave the scene: keep one (a constant [environment] color is the                      background)",
+                    "both render.background and [environment] give the light of rays that leave the \
+                     scene: keep one (a constant [environment] color is the background)",
                 ));
             }
         }
