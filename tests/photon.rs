@@ -393,3 +393,43 @@ fn a_glossy_floors_highlight_on_the_wall_is_smooth_and_keeps_the_mean() {
     assert!((photon / path - 1.0).abs() < 0.01, "photon mean {photon}, path {path}");
     assert!((no_caustics / path - 1.0).abs() < 0.02, "no caustic map: {no_caustics}, path {path}");
 }
+
+/// A distant light's caustic photons start on the glass ball's disc across the sun
+/// (`parallel_aim.rs`) instead of the whole disc over the scene: the caustic map holds
+/// the same flux as with unaimed photons (within their noise: about 1% of them reach it
+/// unaimed, some 15,000 here), from far more photons.
+#[test]
+fn aimed_sun_photons_carry_the_caustic_flux_of_unaimed_ones() {
+    use caustic::core::integrator::photon::trace::{
+        CausticTargets, MapKind, TraceOptions, trace_photons,
+    };
+    let (doc, _) =
+        caustic::core::scene::load_scene(&common::scenes_dir().join("sun_caustic.toml")).unwrap();
+    let mut doc = doc;
+    doc.environment = None; // the sun alone
+    let scene = common::compile(&doc);
+    let opts = |seed| TraceOptions {
+        max_depth: 8,
+        seed,
+        keep_first_hits: false,
+        shadow_photons: false,
+        split_highlights: false,
+    };
+    let aimed = CausticTargets::of(&scene, false);
+    let unaimed = CausticTargets { everywhere: true, ..aimed.clone() };
+    let flux = |targets: &CausticTargets, count: u64| {
+        let t = trace_photons(&scene, MapKind::Caustic, count, targets, &opts(3));
+        let power: f64 = t.caustic.iter().map(|p| luminance(p.power) as f64).sum();
+        (power, t.caustic.len())
+    };
+    let (a, na) = flux(&aimed, 200_000);
+    let (u, nu) = flux(&unaimed, 2_000_000);
+    println!(
+        "caustic map: aimed {a:.5} W in {na} photons of 200000, unaimed {u:.5} W in {nu} of 2000000"
+    );
+    assert!(na > 20 * nu / 10, "aimed {na} photons stored, unaimed {nu}");
+    assert!(
+        (a / u - 1.0).abs() < 0.03,
+        "aimed {a} W against unaimed {u} W ({na} and {nu} photons)"
+    );
+}

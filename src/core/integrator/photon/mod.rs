@@ -12,6 +12,7 @@ pub mod irradiance;
 pub mod kernel;
 pub mod map;
 pub mod maps;
+pub mod parallel_aim;
 pub mod settings;
 pub mod site_grid;
 pub mod trace;

@@ -8,6 +8,7 @@
 
 use super::map::Photon;
 use crate::core::color::luminance;
+use crate::core::light::scene_sphere::SceneSphere;
 use crate::core::light::{EmissionPoint, Light, emission_ray};
 use crate::core::material::bsdf::{Lobes, Shading};
 use crate::core::material::{BsdfSample, Material};
@@ -39,11 +40,14 @@ pub struct Target {
 }
 
 /// Where caustic photons go: cones towards each specular object's bounding sphere, and the
-/// whole sphere of directions if an unbounded specular surface (plane, open quadric) exists.
+/// whole sphere of directions if an unbounded specular surface (plane, open quadric) exists;
+/// a distant light's start on the spheres' discs across its direction, upstream of `scene`,
+/// the sphere around the finite geometry (`parallel_aim.rs`).
 #[derive(Clone, Debug, Default)]
 pub struct CausticTargets {
     pub targets: Vec<Target>,
     pub everywhere: bool,
+    pub scene: SceneSphere,
 }
 
 impl CausticTargets {
@@ -56,7 +60,10 @@ impl CausticTargets {
             let lobes = scene.material(m).lobes();
             lobes.makes_caustics() || (highlights && lobes.has_glossy_over_diffuse())
         };
-        let mut t = CausticTargets::default();
+        let mut t = CausticTargets {
+            scene: SceneSphere::default().around(scene.geometry.bounds()),
+            ..Default::default()
+        };
         for s in &shapes.spheres {
             if specular(s.material) {
                 t.targets.push(Target { center: s.center, radius: s.radius });
@@ -260,7 +267,9 @@ fn leave_unaimed(
 
 /// A caustic photon: aimed at the specular objects by the cone mixture; its flux is the
 /// emitted radiance (or intensity) over the joint pdf of point and direction. A distant
-/// light's one direction cannot be aimed: its caustic photons leave as global ones do.
+/// light's direction is its own; its photon starts on the specular objects' discs across
+/// it instead (`parallel_aim.rs`), or where they cannot be aimed at, leaves as a global
+/// one does.
 fn emit_caustic(
     scene: &Scene,
     targets: &CausticTargets,
@@ -271,6 +280,17 @@ fn emit_caustic(
     let light = &scene.lights.lights[l];
     let e = light.emission_point(&mut || rng.get_2d());
     if !light.aimable() {
+        if !light.is_finite()
+            && p_light > 0.0
+            && let Some(s) = targets.parallel_start(e.w, &targets.scene, rng.get_1d(), rng.get_2d())
+        {
+            let power = light.photon_flux(&EmissionPoint::distant(s.x, e.w, s.area));
+            return Some((
+                emission_ray(s.x, Vec3::ZERO, Vec3::ZERO, e.w),
+                power / p_light,
+                l as u32,
+            ));
+        }
         return leave_unaimed(light, l, p_light, &e, rng);
     }
     let (w, pdf) = targets.sample(e.x, rng)?;
