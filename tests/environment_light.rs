@@ -58,13 +58,16 @@ fn a_white_ball_under_a_white_sky_reads_one_in_every_integrator() {
 }
 
 /// Whitted's rule: the sky is seen by the rays that leave the scene (a mirror shows it),
-/// not gathered at diffuse surfaces (those see only the delta lights, as they do not see
-/// area lights). A perfect mirror ball under a white sky reads 1 exactly.
+/// and a diffuse surface sends back its albedo times the sky's mean radiance, unshadowed.
+/// A perfect mirror ball and a white ball under a white sky read 1 exactly.
 #[test]
-fn whitted_sees_the_sky_in_a_mirror() {
-    let scene = scene_from_str(&ball_under("kind = \"mirror\"", WHITE_SKY));
-    let img = render_with(&scene, IntegratorKind::Whitted, 1, 1).0.image();
-    assert!(img.iter().all(|p| (*p - Vec3::ONE).abs().max_element() < 1e-5), "{:?}", img[0]);
+fn whitted_sees_the_sky_in_a_mirror_and_its_mean_on_a_white_ball() {
+    for material in ["kind = \"mirror\"", "kind = \"diffuse\"\ncolor = [1.0, 1.0, 1.0]"] {
+        let scene = scene_from_str(&ball_under(material, WHITE_SKY));
+        let img = render_with(&scene, IntegratorKind::Whitted, 1, 1).0.image();
+        let off = img.iter().map(|p| (*p - Vec3::ONE).abs().max_element()).fold(0.0, f32::max);
+        assert!(off < 1e-4, "{material}: {off}");
+    }
 }
 
 /// `background` is a constant environment: the same light as an `[environment]` of its
@@ -214,4 +217,23 @@ fn the_environment_round_trips_and_turns() {
     let turned = env.rotation() * Vec3::Z;
     let want = Vec3::new(30f32.to_radians().sin(), 0.0, 30f32.to_radians().cos());
     assert!((turned - want).length() < 1e-5, "{turned}");
+}
+
+/// A Radiance HDR sky is read as linear radiance (RGBE keeps about 1% of each value).
+#[test]
+fn a_radiance_hdr_sky_is_read() {
+    use image::Rgb;
+    use image::codecs::hdr::HdrEncoder;
+    let dir = tempfile::tempdir().unwrap();
+    let px: Vec<Rgb<f32>> = (0..8).map(|i| Rgb([0.5 + i as f32, 2.0, 100.0])).collect();
+    let file = std::fs::File::create(dir.path().join("sky.hdr")).unwrap();
+    HdrEncoder::new(std::io::BufWriter::new(file)).encode(&px, 4, 2).unwrap();
+    let src = ball_under("kind = \"diffuse\"", "[environment]\nimage = \"sky.hdr\"\n");
+    std::fs::write(dir.path().join("scene.toml"), src).unwrap();
+    let (_, scene) = load_scene(&dir.path().join("scene.toml")).unwrap();
+    let env = scene.lights.environment().expect("the sky");
+    // Straight up is the top row's value, the mean of its four texels across the pole.
+    let up = env.radiance(Vec3::Y);
+    let want = Vec3::new(2.0, 2.0, 100.0);
+    assert!(((up - want) / want).abs().max_element() < 0.01, "{up}");
 }

@@ -1,5 +1,6 @@
 //! Whitted ray tracing: direct light from point lights with shadow rays at diffuse, Phong
-//! and glossy surfaces; mirrors and dielectrics followed recursively, blended as
+//! and glossy surfaces (a sun with an angle as its centre), and the sky's mean radiance at
+//! diffuse ones, unshadowed (the ambient term of Whitted's day); mirrors and dielectrics followed recursively, blended as
 //! `Kr * reflected + Kt * refracted` with the exact Fresnel Kr. A glossy lobe with no
 //! diffuse part under it (rough metal, rough glass) is followed by one ray sampled from it,
 //! as Cook's distributed ray tracing extends Whitted's, so that the passes of the progressive
@@ -74,6 +75,10 @@ impl Whitted {
         if lobes.has_non_delta() {
             // Diffuse and glossy lobes see the delta lights.
             l += direct_delta_lights(scene, &hit, material, &sh, wo, counter);
+        }
+        if lobes.has_diffuse() {
+            // A diffuse surface under the sky's mean radiance L sends back albedo x L.
+            l += material.albedo(&sh) * scene.lights.sky_mean();
         }
         if lobes.has_glossy() && !lobes.has_diffuse() {
             let (u_lobe, u) = (sampler.get_1d(), sampler.get_2d());

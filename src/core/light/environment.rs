@@ -34,9 +34,9 @@ pub struct EnvironmentMap {
     to_map: Mat3,
     to_world: Mat3,
     distribution: Piecewise2D,
-    /// The luminance of the radiance integrated over the sphere (W/m^2 through a surface
-    /// facing every way at once): with the disc's area, the light's power.
-    luminance_integral: f32,
+    /// The radiance integrated over the sphere, per channel (W/m^2 through a surface facing
+    /// every way at once): its luminance with the disc's area is the light's power.
+    integral: Vec3,
     bounds: SceneSphere,
 }
 
@@ -94,7 +94,7 @@ impl EnvironmentMap {
         }
         let weights = sampling_weights(&texels, width, height);
         Ok(EnvironmentMap {
-            luminance_integral: luminance_integral(&texels, width, height),
+            integral: sphere_integral(&texels, width, height),
             width,
             height,
             texels,
@@ -120,7 +120,12 @@ impl EnvironmentMap {
 
     /// The luminance of the radiance integrated over the sphere of directions.
     pub fn luminance_integral(&self) -> f32 {
-        self.luminance_integral
+        luminance(self.integral)
+    }
+
+    /// The mean radiance over the sphere of directions, per channel.
+    pub fn mean_radiance(&self) -> Vec3 {
+        self.integral / (4.0 * std::f32::consts::PI)
     }
 
     /// A constant radiance from every direction: one column of `CONSTANT_ROWS` equal texels,
@@ -175,7 +180,7 @@ impl EnvironmentMap {
 
 impl LightModel for EnvironmentMap {
     fn power(&self) -> f32 {
-        self.luminance_integral * self.bounds.disc_area()
+        self.luminance_integral() * self.bounds.disc_area()
     }
 
     fn is_finite(&self) -> bool {
@@ -248,10 +253,10 @@ impl LightModel for EnvironmentMap {
     }
 }
 
-/// The luminance of the bilinear read integrated over the sphere: each texel's tent
-/// integrates to 1 / width across; down, each row's tent (around v = y / (height - 1))
-/// against the solid angle 2 pi^2 sin(pi v) dv, by a midpoint rule.
-fn luminance_integral(texels: &[Vec3], width: usize, height: usize) -> f32 {
+/// The bilinear read integrated over the sphere, per channel: each texel's tent integrates
+/// to 1 / width across; down, each row's tent (around v = y / (height - 1)) against the
+/// solid angle 2 pi^2 sin(pi v) dv, by a midpoint rule.
+fn sphere_integral(texels: &[Vec3], width: usize, height: usize) -> Vec3 {
     const STEPS: usize = 64;
     let row_weight = |y: usize| -> f64 {
         if height == 1 {
@@ -272,14 +277,14 @@ fn luminance_integral(texels: &[Vec3], width: usize, height: usize) -> f32 {
             * std::f64::consts::PI
             * std::f64::consts::PI
     };
-    let total: f64 = (0..height)
+    let total: glam::DVec3 = (0..height)
         .map(|y| {
-            let row: f64 =
-                texels[y * width..(y + 1) * width].iter().map(|&t| luminance(t) as f64).sum();
-            row * row_weight(y) / width as f64
+            let row: glam::DVec3 =
+                texels[y * width..(y + 1) * width].iter().map(|t| t.as_dvec3()).sum();
+            row * (row_weight(y) / width as f64)
         })
         .sum();
-    total as f32
+    total.as_vec3()
 }
 
 /// Each texel's sampling weight: the brightest luminance among it and its eight neighbours
@@ -446,6 +451,7 @@ mod tests {
     #[test]
     fn constant_skies_read_constant_and_bad_images_are_refused() {
         let c = EnvironmentMap::constant(Vec3::new(0.5, 1.0, 2.0)).unwrap();
+        assert!((c.mean_radiance() - Vec3::new(0.5, 1.0, 2.0)).abs().max_element() < 1e-4);
         let mut rng = Pcg32::new(2, 2);
         for _ in 0..100 {
             let d = uniform_sphere(Vec2::new(rng.next_f32(), rng.next_f32()));

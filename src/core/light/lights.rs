@@ -108,6 +108,12 @@ impl Lights {
         }
     }
 
+    /// The environment's mean radiance over the sphere (zero without one): what Whitted
+    /// lights diffuse surfaces with, unshadowed.
+    pub fn sky_mean(&self) -> Vec3 {
+        self.environment().map_or(Vec3::ZERO, |e| e.mean_radiance())
+    }
+
     /// The distant lights that escaping rays see, by light index.
     pub fn distant(&self) -> &[usize] {
         &self.distant
